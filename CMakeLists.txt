@@ -1,0 +1,149 @@
+cmake_minimum_required(VERSION 3.16)
+project(vsonar VERSION 0.1.0 DESCRIPTION "Visual sonar: camera-only obstacle sensing" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VSONAR_BUILD_IO "Build vsonar_io (YAML config, images, .tm files) and the vsonar command" ON)
+option(VSONAR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VSONAR_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(VSONAR_WERROR "Treat the important warnings as errors" ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# Warnings for our own targets only (PRIVATE), errors on the ones that hide bugs.
+add_library(vsonar_warnings INTERFACE)
+target_compile_options(vsonar_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual)
+if(VSONAR_WERROR)
+  target_compile_options(vsonar_warnings INTERFACE -Werror=return-type -Werror=uninitialized
+                         -Werror=maybe-uninitialized -Werror=unused-result -Werror=format
+                         -Werror=shadow -Werror=unused-variable -Werror=sign-compare)
+endif()
+
+# --- core: Eigen and the standard library only -------------------------------
+add_library(vsonar
+  src/color_table.cpp
+  src/config.cpp
+  src/image.cpp
+  src/labels.cpp
+  src/training.cpp)
+add_library(vsonar::vsonar ALIAS vsonar)
+target_compile_features(vsonar PUBLIC cxx_std_17)
+target_include_directories(vsonar PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(vsonar PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:vsonar_warnings>)
+set_target_properties(vsonar PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set(vsonar_install_targets vsonar)
+
+# --- io: YAML, OpenCV, file formats ------------------------------------------
+if(VSONAR_BUILD_IO)
+  find_package(yaml-cpp REQUIRED)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+  find_package(CLI11 REQUIRED)
+
+  add_library(vsonar_io
+    io/src/config_io.cpp
+    io/src/file_util.cpp
+    io/src/image_io.cpp
+    io/src/tm_file.cpp)
+  add_library(vsonar::io ALIAS vsonar_io)
+  target_include_directories(vsonar_io PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/io/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # yaml-cpp and OpenCV stay out of the public headers.
+  target_link_libraries(vsonar_io PUBLIC vsonar
+    PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs $<BUILD_INTERFACE:vsonar_warnings>)
+  set_target_properties(vsonar_io PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME io)
+  list(APPEND vsonar_install_targets vsonar_io)
+
+  add_executable(vsonar_cli
+    tools/main.cpp
+    tools/command.cpp
+    tools/train_main.cpp
+    tools/classify_main.cpp
+    tools/print_config_main.cpp)
+  set_target_properties(vsonar_cli PROPERTIES OUTPUT_NAME vsonar)
+  target_compile_definitions(vsonar_cli PRIVATE VSONAR_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(vsonar_cli PRIVATE vsonar_io CLI11::CLI11 opencv_core vsonar_warnings)
+  list(APPEND vsonar_install_targets vsonar_cli)
+
+  # Makes the example scene of examples/data (kept in git; rerun to regenerate).
+  add_executable(vsonar_example_scene examples/data/make_example_scene.cpp)
+  target_link_libraries(vsonar_example_scene PRIVATE vsonar_io opencv_core opencv_imgproc
+                        opencv_imgcodecs vsonar_warnings)
+endif()
+
+# --- tests -------------------------------------------------------------------
+if(VSONAR_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  set(VSONAR_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+      "Folder of real robot images used by tests that skip when it is absent")
+
+  add_executable(vsonar_core_tests
+    src/color_table_test.cpp
+    src/config_test.cpp
+    src/image_test.cpp
+    src/labels_test.cpp
+    src/training_test.cpp)
+  target_link_libraries(vsonar_core_tests PRIVATE vsonar GTest::gtest_main vsonar_warnings)
+  gtest_discover_tests(vsonar_core_tests DISCOVERY_TIMEOUT 60)
+
+  if(VSONAR_BUILD_IO)
+    add_executable(vsonar_io_tests
+      io/src/config_io_test.cpp
+      io/src/file_util_test.cpp
+      io/src/image_io_test.cpp
+      io/src/tm_file_test.cpp)
+    target_compile_definitions(vsonar_io_tests PRIVATE
+      VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VSONAR_DATA_DIR="${VSONAR_DATA_DIR}")
+    target_link_libraries(vsonar_io_tests PRIVATE vsonar_io GTest::gtest_main
+                          opencv_core opencv_imgcodecs vsonar_warnings)
+    gtest_discover_tests(vsonar_io_tests DISCOVERY_TIMEOUT 60)
+
+    add_executable(vsonar_cli_tests tests/cli_test.cpp)
+    target_compile_definitions(vsonar_cli_tests PRIVATE
+      VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VSONAR_DATA_DIR="${VSONAR_DATA_DIR}"
+      VSONAR_CLI="$<TARGET_FILE:vsonar_cli>")
+    target_link_libraries(vsonar_cli_tests PRIVATE vsonar_io GTest::gtest_main vsonar_warnings)
+    add_dependencies(vsonar_cli_tests vsonar_cli)
+    gtest_discover_tests(vsonar_cli_tests DISCOVERY_TIMEOUT 60)
+  endif()
+endif()
+
+# --- benchmarks --------------------------------------------------------------
+if(VSONAR_BUILD_BENCH AND VSONAR_BUILD_IO)
+  find_package(benchmark REQUIRED)
+  add_executable(vsonar_bench bench/color_table_bench.cpp)
+  target_link_libraries(vsonar_bench PRIVATE vsonar benchmark::benchmark vsonar_warnings)
+endif()
+
+# --- install + CMake package -------------------------------------------------
+install(TARGETS ${vsonar_install_targets} EXPORT vsonarTargets
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/vsonar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(VSONAR_BUILD_IO)
+  install(DIRECTORY io/include/vsonar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vsonar/config)
+endif()
+install(EXPORT vsonarTargets NAMESPACE vsonar:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vsonar)
+set(VSONAR_WITH_IO ${VSONAR_BUILD_IO})
+configure_package_config_file(cmake/vsonarConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/vsonarConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vsonar)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/vsonarConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/vsonarConfig.cmake ${PROJECT_BINARY_DIR}/vsonarConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vsonar)

@@ -1,0 +1,29 @@
+# vsonar preset: a small indoor robot on a known floor of several colours
+# (e.g. grey tiles with a beige rug), with tape lines that it may drive over.
+# Anything that is not floor or tape is an obstacle.
+#
+# Train the floor from a region known to be free, e.g. the bottom of the image:
+#   vsonar train --config config/generic_indoor.yaml --image frame.png \
+#       --floor-region 0,400,640,400,640,480,0,480 --floor-class floor_grey -o floor.tm
+
+camera:
+  pose:
+    xyz: [0.10, 0.0, 0.30]    # a camera 30 cm above the floor, 10 cm ahead of the axle
+    rpy_deg: [0, 25, 0]
+
+colors:
+  unknown_class: obstacle
+  training:
+    decay_rate: 0.5
+    min_evidence: 1.0
+  classes:
+    - {name: obstacle,    display_rgb: [255, 0, 255]}
+    - {name: floor_grey,  display_rgb: [96, 96, 96],   confidence: 0.6}
+    - {name: floor_beige, display_rgb: [200, 180, 140], confidence: 0.6}
+    - {name: tape,        display_rgb: [255, 255, 0],   confidence: 0.7}
+
+objects:
+  floor_classes: [floor_grey, floor_beige]
+  ignore_classes: [tape]
+  types:
+    - {name: obstacle, ok: [obstacle], best: obstacle, k: 5}

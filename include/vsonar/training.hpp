@@ -1,0 +1,84 @@
+// Colour table training, the paper's section II: every hand-labelled example
+// pixel spreads over the whole YUV table with geometric decay in Manhattan
+// distance; each box takes the class whose share of the box's total weight
+// exceeds that class's confidence threshold, else the unknown class.
+//
+//   W_c(b) = sum over examples e of class c of  r^(|by-ey| + |bu-eu| + |bv-ev|)
+//
+// (distances in table bins: 16 Y, 64 U, 64 V). Because r^(a+b+c) = r^a r^b r^c the
+// spread is separable: a fill stage puts each class's example counts into its
+// boxes, then a forward and a backward sweep along each of the three axes compute
+// the exact sum (6 sweeps, independent of the number of examples).
+// docs/algorithm.md states the choices the paper leaves open.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "vsonar/color_table.hpp"
+#include "vsonar/image.hpp"
+#include "vsonar/result.hpp"
+
+namespace vsonar {
+
+struct TrainingOptions {
+  // Weight kept per bin of Manhattan distance, 0 < r < 1 (the paper: 0.5).
+  double decay_rate = 0.5;
+  // Boxes whose total weight (in example pixels) stays below this are unknown,
+  // so colours far from every example do not inherit the nearest class.
+  double min_evidence = 1.0;
+
+  Status validate() const;
+};
+
+// Label value meaning "no example here" in label images.
+inline constexpr std::uint8_t kNoLabel = 255;
+
+// Example pixels per class, counted per table box (the fill stage's input).
+class ColorExamples {
+ public:
+  explicit ColorExamples(int num_classes);
+
+  int numClasses() const { return static_cast<int>(counts_.size()); }
+
+  // One example of `class_id` with colour `p`.
+  void add(int class_id, Yuv p);
+  // Every pixel of `image` whose label (row r at labels + r * labels_stride) is
+  // a class id below numClasses(); kNoLabel pixels are skipped. Returns the
+  // image's validation error, or an error naming a label id out of range.
+  Status addLabelled(const ImageView& image, const std::uint8_t* labels,
+                     std::ptrdiff_t labels_stride);
+
+  // Example count of `class_id` in each of the ColorTable::kSize boxes.
+  const std::vector<double>& counts(int class_id) const { return counts_.at(class_id); }
+  // Number of example pixels of `class_id`, and of all classes.
+  double total(int class_id) const { return totals_.at(class_id); }
+  double total() const;
+
+ private:
+  std::vector<std::vector<double>> counts_;
+  std::vector<double> totals_;
+};
+
+// Spreads per-box counts in place: counts[b] becomes sum over boxes e of
+// counts[e] * decay_rate^manhattan(b, e). `counts` has ColorTable::kSize entries.
+void spreadEvidence(std::vector<double>& counts, double decay_rate);
+
+// Per-class parameters of training.
+struct ClassTraining {
+  // A box goes to this class when the class holds more than this share of the
+  // box's total weight, 0 < confidence <= 1.
+  double confidence = 0.5;
+};
+
+// Trains a table. `classes[i]` belongs to class id i; `unknown_class` is the id
+// boxes take when no class is confident or the evidence is too small. When more
+// than one class passes its threshold (thresholds below 0.5), the largest share
+// wins, ties to the lower id. Fails without examples, with a class count that
+// differs from the examples', or with invalid options.
+Result<ColorTable> trainColorTable(const ColorExamples& examples,
+                                   const std::vector<ClassTraining>& classes, int unknown_class,
+                                   const TrainingOptions& options);
+
+}  // namespace vsonar

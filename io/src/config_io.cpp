@@ -1,0 +1,440 @@
+#include "vsonar/io/config_io.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "vsonar/io/tm_file.hpp"
+
+namespace vsonar::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// A string field that holds a file path, resolved against the file's folder.
+struct PathField {
+  std::string& value;
+};
+
+// ---------------------------------------------------------------------------
+// The field lists: each option struct's keys, once. Decoder and Encoder walk
+// them, so unknown-key checks, print-config and parsing cannot drift apart.
+
+template <class V>
+void fields(V& v, TrainingOptions& o) {
+  v.field("decay_rate", o.decay_rate);
+  v.field("min_evidence", o.min_evidence);
+}
+
+template <class V>
+void fields(V& v, CameraPoseOptions& o) {
+  v.field("xyz", o.xyz);
+  v.angles("rpy", o.rpy);
+}
+
+template <class V>
+void fields(V& v, CameraOptions& o) {
+  v.field("pose", o.pose);
+}
+
+template <class V>
+void fields(V& v, ColorClass& o) {
+  v.field("name", o.name);
+  v.field("display_rgb", o.display_rgb);
+  v.field("confidence", o.confidence);
+}
+
+template <class V>
+void fields(V& v, ColorOptions& o) {
+  v.field("table", PathField{o.table});
+  v.field("col", PathField{o.col});
+  v.field("unknown_class", o.unknown_class);
+  v.field("classes", o.classes);
+  v.field("training", o.training);
+}
+
+template <class V>
+void fields(V& v, ObjectRule& o) {
+  v.field("name", o.name);
+  v.field("ok", o.ok);
+  v.field("best", o.best);
+  v.field("k", o.k);
+}
+
+template <class V>
+void fields(V& v, ObjectOptions& o) {
+  v.field("floor_classes", o.floor_classes);
+  v.field("ignore_classes", o.ignore_classes);
+  v.field("types", o.types);
+}
+
+template <class V>
+void fields(V& v, Config& o) {
+  v.field("camera", o.camera);
+  v.field("colors", o.colors);
+  v.field("objects", o.objects);
+}
+
+// ---------------------------------------------------------------------------
+// Decoding.
+
+std::string describe(const YAML::Node& node) {
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsSequence()) return "a sequence";
+  if (node.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw ConfigError(path + ": " + what);
+}
+
+template <class T>
+T scalarAs(const YAML::Node& node, const std::string& path, const char* expected) {
+  if (!node.IsScalar()) fail(path, std::string("expected ") + expected + ", got " + describe(node));
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    fail(path, std::string("expected ") + expected + ", got " + describe(node));
+  }
+}
+
+struct Decoder;
+
+void decodeValue(const YAML::Node& n, const std::string& path, const std::string&, double& out) {
+  out = scalarAs<double>(n, path, "a number");
+}
+void decodeValue(const YAML::Node& n, const std::string& path, const std::string&, int& out) {
+  out = scalarAs<int>(n, path, "an integer");
+}
+void decodeValue(const YAML::Node& n, const std::string& path, const std::string&,
+                 std::string& out) {
+  out = scalarAs<std::string>(n, path, "a string");
+}
+void decodeValue(const YAML::Node& n, const std::string& path, const std::string& base,
+                 PathField out) {
+  out.value = scalarAs<std::string>(n, path, "a file path");
+  if (!out.value.empty() && !base.empty() && fs::path(out.value).is_relative()) {
+    out.value = (fs::path(base) / out.value).lexically_normal().string();
+  }
+}
+void decodeValue(const YAML::Node& n, const std::string& path, const std::string&,
+                 std::array<double, 3>& out) {
+  if (!n.IsSequence() || n.size() != 3) fail(path, "expected 3 numbers, got " + describe(n));
+  for (int i = 0; i < 3; ++i) {
+    out[i] = scalarAs<double>(n[i], path + "[" + std::to_string(i) + "]", "a number");
+  }
+}
+void decodeValue(const YAML::Node& n, const std::string& path, const std::string&,
+                 std::array<std::uint8_t, 3>& out) {
+  if (!n.IsSequence() || n.size() != 3) {
+    fail(path, "expected 3 integers 0..255 (r, g, b), got " + describe(n));
+  }
+  for (int i = 0; i < 3; ++i) {
+    const std::string p = path + "[" + std::to_string(i) + "]";
+    const int c = scalarAs<int>(n[i], p, "an integer 0..255");
+    if (c < 0 || c > 255) fail(p, "expected an integer 0..255, got " + std::to_string(c));
+    out[i] = static_cast<std::uint8_t>(c);
+  }
+}
+template <class T>
+void decodeValue(const YAML::Node& n, const std::string& path, const std::string& base,
+                 std::vector<T>& out);
+template <class T>
+auto decodeValue(const YAML::Node& n, const std::string& path, const std::string& base, T& out)
+    -> decltype(fields(std::declval<Decoder&>(), out), void());
+
+struct Decoder {
+  const YAML::Node& node;
+  std::string path;  // "" at the root
+  std::string base_dir;
+  std::set<std::string> known;
+
+  std::string child(const std::string& key) const { return path.empty() ? key : path + "." + key; }
+
+  template <class T>
+  void field(const std::string& key, T&& out) {
+    known.insert(key);
+    if (const YAML::Node n = node[key]; n && !n.IsNull()) decodeValue(n, child(key), base_dir, out);
+  }
+
+  // Angles in radians under `key`, or in degrees under `key_deg`.
+  void angles(const std::string& key, std::array<double, 3>& out) {
+    const std::string deg = key + "_deg";
+    if (node[key] && node[deg]) fail(child(key), "give " + key + " or " + deg + ", not both");
+    field(key, out);
+    known.insert(deg);
+    if (const YAML::Node n = node[deg]; n && !n.IsNull()) {
+      decodeValue(n, child(deg), base_dir, out);
+      for (double& a : out) a *= M_PI / 180.0;
+    }
+  }
+
+  void rejectUnknown() const {
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      if (known.count(key) == 0) {
+        std::string hint;
+        for (const std::string& k : known) hint += (hint.empty() ? "" : ", ") + k;
+        fail(child(key), "unknown key (known here: " + hint + ")");
+      }
+    }
+  }
+};
+
+template <class T>
+auto decodeValue(const YAML::Node& n, const std::string& path, const std::string& base, T& out)
+    -> decltype(fields(std::declval<Decoder&>(), out), void()) {
+  if (!n.IsMap()) fail(path.empty() ? "config" : path, "expected a mapping, got " + describe(n));
+  Decoder d{n, path, base, {}};
+  fields(d, out);
+  d.rejectUnknown();
+}
+
+template <class T>
+void decodeValue(const YAML::Node& n, const std::string& path, const std::string& base,
+                 std::vector<T>& out) {
+  if (!n.IsSequence()) fail(path, "expected a sequence, got " + describe(n));
+  out.clear();
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    T item{};
+    decodeValue(n[i], path + "[" + std::to_string(i) + "]", base, item);
+    out.push_back(std::move(item));
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Encoding.
+
+struct Encoder;
+
+YAML::Node encodeValue(double v) {
+  // Shortest text that reads back to the same double.
+  std::ostringstream s;
+  s.precision(std::numeric_limits<double>::max_digits10);
+  s << v;
+  double back = 0;
+  for (int p = 1; p <= std::numeric_limits<double>::max_digits10; ++p) {
+    std::ostringstream t;
+    t.precision(p);
+    t << v;
+    std::istringstream(t.str()) >> back;
+    if (back == v) return YAML::Node(t.str());
+  }
+  return YAML::Node(s.str());
+}
+YAML::Node encodeValue(int v) { return YAML::Node(v); }
+YAML::Node encodeValue(const std::string& v) { return YAML::Node(v); }
+YAML::Node encodeValue(PathField v) { return YAML::Node(v.value); }
+YAML::Node encodeValue(const std::array<double, 3>& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (double x : v) n.push_back(encodeValue(x));
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+YAML::Node encodeValue(const std::array<std::uint8_t, 3>& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (std::uint8_t x : v) n.push_back(static_cast<int>(x));
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+YAML::Node encodeValue(std::vector<std::string>& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (const std::string& x : v) n.push_back(x);
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+template <class T>
+auto encodeValue(T& v) -> decltype(fields(std::declval<Encoder&>(), v), YAML::Node());
+template <class T>
+YAML::Node encodeValue(std::vector<T>& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (T& x : v) n.push_back(encodeValue(x));
+  return n;
+}
+
+struct Encoder {
+  YAML::Node node{YAML::NodeType::Map};
+  template <class T>
+  void field(const std::string& key, T&& v) {
+    node[key] = encodeValue(v);
+  }
+  void angles(const std::string& key, std::array<double, 3>& v) { field(key, v); }
+};
+
+template <class T>
+auto encodeValue(T& v) -> decltype(fields(std::declval<Encoder&>(), v), YAML::Node()) {
+  Encoder e;
+  fields(e, v);
+  return e.node;
+}
+
+std::string parentDir(const std::string& path) {
+  return fs::absolute(fs::path(path)).parent_path().lexically_normal().string();
+}
+
+}  // namespace
+
+Result<Config> parseConfig(const std::string& yaml_text, const std::string& base_dir,
+                           const std::string& source_name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    return Error{source_name + ": not valid YAML: " + e.msg + " (line " +
+                 std::to_string(e.mark.line + 1) + ")"};
+  }
+  Config config;
+  if (!root || root.IsNull()) return config;  // an empty file: all defaults
+  try {
+    decodeValue(root, "", base_dir, config);
+  } catch (const ConfigError& e) {
+    return Error{e.what()};
+  }
+  return config;
+}
+
+Result<Config> applySet(const Config& config, const std::string& assignment,
+                        const std::string& base_dir) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    return Error{"--set '" + assignment + "': expected path.to.key=VALUE"};
+  }
+  const std::string key = assignment.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    return Error{"--set " + key + ": value is not valid YAML: " + e.msg};
+  }
+
+  Config copy = config;
+  YAML::Node root = encodeValue(copy);
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+
+  // Walk to the parent of the last key. Sequence items go by index.
+  std::vector<YAML::Node> chain{root};
+  std::string walked;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    const YAML::Node& cur = chain.back();
+    walked += (walked.empty() ? "" : ".") + parts[i];
+    if (parts[i].empty()) return Error{"--set " + key + ": empty key component"};
+    if (cur.IsSequence()) {
+      std::size_t idx = 0;
+      try {
+        idx = std::stoul(parts[i]);
+      } catch (const std::exception&) {
+        return Error{"--set " + key + ": " + walked + " is a sequence; index it with a number"};
+      }
+      if (idx >= cur.size()) {
+        return Error{"--set " + key + ": " + walked + " has no item " + parts[i] + " (it has " +
+                     std::to_string(cur.size()) + ")"};
+      }
+      chain.push_back(cur[idx]);
+    } else if (cur.IsMap()) {
+      YAML::Node next = cur[parts[i]];
+      if (!next) return Error{"--set " + key + ": unknown key " + walked};
+      chain.push_back(next);
+    } else {
+      return Error{"--set " + key + ": " + walked + " is a value, not a section"};
+    }
+  }
+  YAML::Node parent = chain.back();
+  const std::string& last = parts.back();
+  if (last.empty()) return Error{"--set " + key + ": empty key component"};
+  if (parent.IsSequence()) {
+    std::size_t idx = 0;
+    try {
+      idx = std::stoul(last);
+    } catch (const std::exception&) {
+      return Error{"--set " + key + ": index the sequence with a number"};
+    }
+    if (idx >= parent.size()) return Error{"--set " + key + ": no item " + last};
+    parent[idx] = value;
+  } else if (parent.IsMap()) {
+    // An angle in degrees replaces the radians key and vice versa.
+    constexpr const char* kDeg = "_deg";
+    if (last.size() > 4 && last.compare(last.size() - 4, 4, kDeg) == 0) {
+      parent.remove(last.substr(0, last.size() - 4));
+    } else {
+      parent.remove(last + kDeg);
+    }
+    parent[last] = value;
+  } else {
+    return Error{"--set " + key + ": parent is a value, not a section"};
+  }
+
+  Config out;
+  try {
+    decodeValue(root, "", base_dir, out);
+  } catch (const ConfigError& e) {
+    return Error{"--set " + key + ": " + e.what()};
+  }
+  return out;
+}
+
+std::string toYaml(const Config& config) {
+  Config copy = config;
+  YAML::Emitter out;
+  out << encodeValue(copy);
+  return std::string(out.c_str()) + "\n";
+}
+
+Result<LoadedConfig> loadConfig(const std::string& path, const std::vector<std::string>& sets,
+                                ConfigErrorKind* kind) {
+  auto failWith = [kind](ConfigErrorKind k, std::string message) -> Result<LoadedConfig> {
+    if (kind != nullptr) *kind = k;
+    return Error{std::move(message)};
+  };
+  if (kind != nullptr) *kind = ConfigErrorKind::kNone;
+  LoadedConfig loaded;
+  loaded.path = path;
+  if (!path.empty()) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return failWith(ConfigErrorKind::kFile, path + ": cannot read config file");
+    std::stringstream text;
+    text << in.rdbuf();
+    Result<Config> parsed = parseConfig(text.str(), parentDir(path), path);
+    if (!parsed) {
+      const std::string& e = parsed.error();
+      return failWith(ConfigErrorKind::kFile, e.rfind(path, 0) == 0 ? e : path + ": " + e);
+    }
+    loaded.config = std::move(parsed).value();
+  }
+  const std::string cwd = fs::current_path().string();
+  for (const std::string& s : sets) {
+    Result<Config> next = applySet(loaded.config, s, cwd);
+    if (!next) return failWith(ConfigErrorKind::kUsage, next.error());
+    loaded.config = std::move(next).value();
+  }
+  ColorOptions& colors = loaded.config.colors;
+  if (!colors.col.empty()) {
+    if (!colors.classes.empty()) {
+      return failWith(ConfigErrorKind::kFile,
+                      "colors: give either colors.col or colors.classes, not both");
+    }
+    Result<std::vector<ColorClass>> classes = readColFile(colors.col);
+    if (!classes) return failWith(ConfigErrorKind::kFile, classes.error());
+    colors.classes = std::move(classes).value();
+    colors.col.clear();  // the classes now stand in the config itself
+  }
+  if (Status s = validate(loaded.config); !s) {
+    return failWith(sets.empty() ? ConfigErrorKind::kFile : ConfigErrorKind::kUsage,
+                    (path.empty() ? std::string() : path + ": ") + s.error());
+  }
+  return loaded;
+}
+
+}  // namespace vsonar::io

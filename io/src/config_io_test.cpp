@@ -1,0 +1,166 @@
+#include "vsonar/io/config_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "test_paths.hpp"
+#include "vsonar/io/file_util.hpp"
+
+namespace vsonar::io {
+namespace {
+
+namespace fs = std::filesystem;
+using vsonar::testing::ScratchDir;
+using vsonar::testing::sourceDir;
+
+void expectError(const Result<Config>& r, const std::string& part) {
+  ASSERT_FALSE(r.ok()) << "expected an error containing: " << part;
+  EXPECT_NE(r.error().find(part), std::string::npos) << r.error();
+}
+
+TEST(ShippedConfigs, EveryPresetLoadsAndValidates) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(sourceDir() + "/config")) {
+    if (e.path().extension() != ".yaml") continue;
+    const Result<LoadedConfig> c = loadConfig(e.path().string(), {});
+    ASSERT_TRUE(c.ok()) << c.error();
+    EXPECT_FALSE(c->config.colors.classes.empty()) << e.path();
+    EXPECT_FALSE(c->config.objects.floor_classes.empty()) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 2);
+}
+
+TEST(ShippedConfigs, RobocupPresetHasThePapersClassesAndObjects) {
+  const Config c = loadConfig(sourceDir() + "/config/robocup_aibo.yaml", {}).value().config;
+  for (const char* name :
+       {"unknown", "floor_green", "white", "orange", "cyan", "yellow", "red", "blue"}) {
+    EXPECT_GE(classId(c.colors, name), 0) << name;
+  }
+  std::vector<std::string> types;
+  for (const ObjectRule& r : c.objects.types) types.push_back(r.name);
+  EXPECT_EQ(types, (std::vector<std::string>{"wall", "stripe", "unknown_obstacle", "red_robot",
+                                             "blue_robot", "ball", "cyan_goal", "yellow_goal"}));
+  EXPECT_NEAR(c.camera.pose.rpy[1], 20.0 * M_PI / 180.0, 1e-12);  // rpy_deg
+}
+
+TEST(ConfigYaml, PrintedConfigLoadsBackUnchanged) {
+  for (const char* preset : {"robocup_aibo.yaml", "generic_indoor.yaml"}) {
+    const Config c = loadConfig(sourceDir() + "/config/" + preset, {}).value().config;
+    const std::string text = toYaml(c);
+    const Result<Config> back = parseConfig(text, "");
+    ASSERT_TRUE(back.ok()) << back.error();
+    EXPECT_EQ(toYaml(*back), text);
+    EXPECT_EQ(back->camera.pose.rpy, c.camera.pose.rpy);  // doubles survive exactly
+  }
+  EXPECT_EQ(toYaml(parseConfig("", "").value()), toYaml(Config{}));
+}
+
+TEST(ConfigYaml, UnknownKeysAreRejectedWithTheirPath) {
+  expectError(parseConfig("colors:\n  training:\n    decay_rat: 0.5\n", ""),
+              "colors.training.decay_rat: unknown key");
+  expectError(parseConfig("colours: {}\n", ""), "colours: unknown key");
+  expectError(parseConfig("colors:\n  classes:\n    - {name: a, colour: [1, 2, 3]}\n", ""),
+              "colors.classes[0].colour: unknown key");
+}
+
+TEST(ConfigYaml, WrongTypesNameTheKeyAndWhatWasExpected) {
+  expectError(parseConfig("colors: {training: {decay_rate: fast}}\n", ""),
+              "colors.training.decay_rate: expected a number, got 'fast'");
+  expectError(parseConfig("camera: {pose: {xyz: [1, 2]}}\n", ""),
+              "camera.pose.xyz: expected 3 numbers");
+  expectError(parseConfig("colors: {classes: [{name: a, display_rgb: [1, 2, 300]}]}\n", ""),
+              "colors.classes[0].display_rgb[2]: expected an integer 0..255");
+  expectError(parseConfig("objects: {types: [{name: a, k: 2.5}]}\n", ""),
+              "objects.types[0].k: expected an integer");
+  expectError(parseConfig("colors: [1, 2]\n", ""), "colors: expected a mapping");
+  expectError(parseConfig("colors: {table: [a]}\n", ""), "colors.table: expected a file path");
+  expectError(parseConfig("colors: {\n", "", "x.yaml"), "x.yaml: not valid YAML");
+  expectError(parseConfig("camera: {pose: {rpy: [0, 0, 0], rpy_deg: [0, 1, 0]}}\n", ""),
+              "not both");
+}
+
+TEST(ConfigYaml, RelativePathsResolveAgainstTheConfigFolder) {
+  const Config c = parseConfig("colors: {table: tables/field.tm, col: /abs/x.col}\n", "/robot/cfg")
+                       .value();
+  EXPECT_EQ(c.colors.table, "/robot/cfg/tables/field.tm");
+  EXPECT_EQ(c.colors.col, "/abs/x.col");
+}
+
+TEST(ConfigSet, OverridesNestedKeysSequenceItemsAndDegrees) {
+  const Config base = loadConfig(sourceDir() + "/config/robocup_aibo.yaml", {}).value().config;
+  Config c = applySet(base, "camera.pose.rpy=[0,0.35,0]", "/cwd").value();
+  EXPECT_DOUBLE_EQ(c.camera.pose.rpy[1], 0.35);
+  c = applySet(c, "camera.pose.rpy_deg=[0,45,0]", "/cwd").value();
+  EXPECT_NEAR(c.camera.pose.rpy[1], M_PI / 4, 1e-12);
+  c = applySet(c, "colors.classes.2.confidence=0.9", "/cwd").value();
+  EXPECT_DOUBLE_EQ(c.colors.classes[2].confidence, 0.9);
+  c = applySet(c, "colors.table=my.tm", "/cwd").value();
+  EXPECT_EQ(c.colors.table, "/cwd/my.tm");
+  c = applySet(c, "objects.floor_classes=[floor_green, white]", "/cwd").value();
+  EXPECT_EQ(c.objects.floor_classes.size(), 2u);
+  // Everything not set stays.
+  EXPECT_EQ(c.colors.classes.size(), base.colors.classes.size());
+  EXPECT_EQ(c.camera.pose.xyz, base.camera.pose.xyz);
+}
+
+TEST(ConfigSet, BadAssignmentsAreRejectedAndNothingChanges) {
+  const Config base;
+  expectError(applySet(base, "colors.training.decay_rat=0.4", ""),
+              "--set colors.training.decay_rat: colors.training.decay_rat: unknown key");
+  expectError(applySet(base, "colors.nothing.deeper=1", ""), "unknown key colors.nothing");
+  expectError(applySet(base, "colors.training.decay_rate=abc", ""),
+              "colors.training.decay_rate: expected a number, got 'abc'");
+  expectError(applySet(base, "camera.pose.rpy=[0,1]", ""), "camera.pose.rpy: expected 3 numbers");
+  expectError(applySet(base, "colors.classes.0.name=x", ""), "has no item 0");
+  expectError(applySet(base, "noequals", ""), "expected path.to.key=VALUE");
+  expectError(applySet(base, "=3", ""), "expected path.to.key=VALUE");
+}
+
+TEST(LoadConfig, SortsErrorsIntoFileAndCommandLine) {
+  ScratchDir dir;
+  ASSERT_TRUE(writeFileAtomic(dir / "bad.yaml", "colors: {bogus: 1}\n").ok());
+  ConfigErrorKind kind = ConfigErrorKind::kNone;
+  Result<LoadedConfig> r = loadConfig(dir / "bad.yaml", {}, &kind);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(kind, ConfigErrorKind::kFile);
+  EXPECT_NE(r.error().find("bad.yaml: colors.bogus: unknown key"), std::string::npos) << r.error();
+
+  r = loadConfig("", {"colors.bogus=1"}, &kind);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(kind, ConfigErrorKind::kUsage);
+
+  r = loadConfig(dir / "missing.yaml", {}, &kind);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(kind, ConfigErrorKind::kFile);
+
+  // A class referenced by a rule but not defined.
+  ASSERT_TRUE(writeFileAtomic(dir / "undef.yaml",
+                              "colors: {classes: [{name: unknown}]}\n"
+                              "objects: {types: [{name: ball, ok: [orange], best: orange}]}\n")
+                  .ok());
+  r = loadConfig(dir / "undef.yaml", {}, &kind);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("objects.types[0].ok[0]: class 'orange' is not defined"),
+            std::string::npos)
+      << r.error();
+}
+
+TEST(LoadConfig, ClassesFromAColFile) {
+  ScratchDir dir;
+  ASSERT_TRUE(writeFileAtomic(dir / "c.col", "0 (1 1 1) \"unclassified\" 8 1\n1 (0 200 0) \"green\" 8 0.75\n").ok());
+  const Result<LoadedConfig> r = loadConfig("", {"colors.col=" + (dir / "c.col")});
+  ASSERT_TRUE(r.ok()) << r.error();
+  ASSERT_EQ(r->config.colors.classes.size(), 2u);
+  EXPECT_EQ(r->config.colors.classes[1].name, "green");
+  EXPECT_EQ(unknownClassId(r->config.colors), 0);
+  const Result<LoadedConfig> both = loadConfig(
+      sourceDir() + "/config/robocup_aibo.yaml", {"colors.col=" + (dir / "c.col")});
+  ASSERT_FALSE(both.ok());
+  EXPECT_NE(both.error().find("not both"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vsonar::io

@@ -1,0 +1,192 @@
+#include "vsonar/io/image_io.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "vsonar/io/file_util.hpp"
+
+namespace vsonar::io {
+namespace {
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+bool startsWith(const std::string& bytes, const char* magic, std::size_t n) {
+  return bytes.size() >= n && bytes.compare(0, n, magic, n) == 0;
+}
+
+// Decoders of PNG and JPEG hand back partial images for truncated files (with a
+// warning on stderr at best); a file that is cut short must be an error instead.
+Status checkComplete(const std::string& bytes, const std::string& path) {
+  static const char kPng[] = "\x89PNG\r\n\x1a\n";
+  static const char kIend[] = "IEND\xae\x42\x60\x82";
+  if (startsWith(bytes, kPng, 8)) {
+    if (bytes.size() < 8 + 12 || bytes.compare(bytes.size() - 8, 8, kIend, 8) != 0) {
+      return Error{path + ": PNG is truncated (no IEND chunk at the end)"};
+    }
+  } else if (startsWith(bytes, "\xff\xd8", 2)) {
+    const std::size_t tail = bytes.size() > 64 ? bytes.size() - 64 : 0;
+    if (bytes.find("\xff\xd9", tail) == std::string::npos) {
+      return Error{path + ": JPEG is truncated (no end-of-image marker)"};
+    }
+  }
+  return okStatus();
+}
+
+}  // namespace
+
+Result<ImageFileFormat> parseImageFileFormat(const std::string& name) {
+  if (name == "auto") return ImageFileFormat::kAuto;
+  if (name == "rgb") return ImageFileFormat::kRgb;
+  if (name == "yuv-png") return ImageFileFormat::kYuvPng;
+  if (name == "yuyv") return ImageFileFormat::kYuyv;
+  if (name == "uyvy") return ImageFileFormat::kUyvy;
+  if (name == "nv12") return ImageFileFormat::kNv12;
+  return Error{"unknown image format '" + name + "' (auto, rgb, yuv-png, yuyv, uyvy, nv12)"};
+}
+
+ImageFileFormat resolveImageFileFormat(ImageFileFormat format, const std::string& path) {
+  if (format != ImageFileFormat::kAuto) return format;
+  const std::string ext = lowerExtension(path);
+  if (ext == ".yuyv" || ext == ".yuv422") return ImageFileFormat::kYuyv;
+  if (ext == ".uyvy") return ImageFileFormat::kUyvy;
+  if (ext == ".nv12") return ImageFileFormat::kNv12;
+  return ImageFileFormat::kRgb;
+}
+
+Result<ImageSize> parseImageSize(const std::string& text) {
+  ImageSize s;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &s.width, &x, &s.height, &extra) != 3 ||
+      (x != 'x' && x != 'X') || s.width <= 0 || s.height <= 0) {
+    return Error{"size '" + text + "' is not WIDTHxHEIGHT with positive numbers, e.g. 640x480"};
+  }
+  return s;
+}
+
+YuvImage::YuvImage(int width, int height, PixelFormat format, std::vector<std::uint8_t> bytes)
+    : width_(width), height_(height), format_(format), bytes_(std::move(bytes)) {}
+
+ImageView YuvImage::view() const {
+  ImageView v;
+  v.data = bytes_.data();
+  v.width = width_;
+  v.height = height_;
+  v.stride_bytes = minStrideBytes(format_, width_);
+  v.format = format_;
+  return v;
+}
+
+Result<RgbImage> readRgbImage(const std::string& path) {
+  Result<std::string> bytes = readFileBytes(path);
+  if (!bytes) return Error{bytes.error()};
+  if (bytes->empty()) return Error{path + ": file is empty"};
+  if (Status s = checkComplete(*bytes, path); !s) return Error{s.error()};
+  cv::Mat bgr;
+  try {
+    const cv::Mat buffer(1, static_cast<int>(bytes->size()), CV_8UC1,
+                         const_cast<char*>(bytes->data()));
+    bgr = cv::imdecode(buffer, cv::IMREAD_COLOR);
+  } catch (const cv::Exception& e) {
+    return Error{path + ": cannot decode image (" + e.msg + ")"};
+  }
+  if (bgr.empty()) return Error{path + ": not an image file OpenCV can decode"};
+  RgbImage out;
+  out.width = bgr.cols;
+  out.height = bgr.rows;
+  out.rgb.resize(static_cast<std::size_t>(out.width) * out.height * 3);
+  cv::Mat rgb(out.height, out.width, CV_8UC3, out.rgb.data());
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  return out;
+}
+
+YuvImage rgbToYuvImage(const RgbImage& image) {
+  std::vector<std::uint8_t> yuv(image.rgb.size());
+  for (std::size_t i = 0; i + 2 < image.rgb.size(); i += 3) {
+    const Yuv p = rgbToYuv(image.rgb[i], image.rgb[i + 1], image.rgb[i + 2]);
+    yuv[i] = p.y;
+    yuv[i + 1] = p.u;
+    yuv[i + 2] = p.v;
+  }
+  return YuvImage(image.width, image.height, PixelFormat::kYuv444, std::move(yuv));
+}
+
+Result<YuvImage> readImage(const std::string& path, ImageFileFormat format,
+                           std::optional<ImageSize> size) {
+  format = resolveImageFileFormat(format, path);
+  if (format == ImageFileFormat::kRgb || format == ImageFileFormat::kYuvPng) {
+    Result<RgbImage> rgb = readRgbImage(path);
+    if (!rgb) return Error{rgb.error()};
+    if (size && (size->width != rgb->width || size->height != rgb->height)) {
+      return Error{path + ": image is " + std::to_string(rgb->width) + "x" +
+                   std::to_string(rgb->height) + ", not the " + std::to_string(size->width) + "x" +
+                   std::to_string(size->height) + " given with --size"};
+    }
+    if (format == ImageFileFormat::kRgb) return rgbToYuvImage(*rgb);
+    return YuvImage(rgb->width, rgb->height, PixelFormat::kYuv444, std::move(rgb->rgb));
+  }
+
+  const PixelFormat pixel_format = format == ImageFileFormat::kYuyv   ? PixelFormat::kYuyv
+                                   : format == ImageFileFormat::kUyvy ? PixelFormat::kUyvy
+                                                                      : PixelFormat::kNv12;
+  const std::string name = pixelFormatName(pixel_format);
+  if (!size) return Error{path + ": a raw " + name + " frame needs its size (--size WxH)"};
+  ImageView probe;
+  static const std::uint8_t kByte = 0;
+  probe.data = &kByte;
+  probe.width = size->width;
+  probe.height = size->height;
+  probe.format = pixel_format;
+  probe.stride_bytes = minStrideBytes(pixel_format, size->width);
+  if (Status s = validate(probe); !s) return Error{path + ": " + s.error()};
+  const std::size_t expected =
+      pixel_format == PixelFormat::kNv12
+          ? static_cast<std::size_t>(size->width) * size->height * 3 / 2
+          : static_cast<std::size_t>(size->width) * size->height * 2;
+  Result<std::string> bytes = readFileBytes(path);
+  if (!bytes) return Error{bytes.error()};
+  if (bytes->size() != expected) {
+    return Error{path + ": a " + std::to_string(size->width) + "x" + std::to_string(size->height) +
+                 " " + name + " frame has " + std::to_string(expected) + " bytes, the file has " +
+                 std::to_string(bytes->size())};
+  }
+  return YuvImage(size->width, size->height, pixel_format,
+                  std::vector<std::uint8_t>(bytes->begin(), bytes->end()));
+}
+
+Status writePng(const std::string& path, const RgbImage& image) {
+  cv::Mat bgr;
+  const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  std::vector<std::uint8_t> encoded;
+  try {
+    if (!cv::imencode(".png", bgr, encoded)) return Error{path + ": PNG encoding failed"};
+  } catch (const cv::Exception& e) {
+    return Error{path + ": PNG encoding failed (" + e.msg + ")"};
+  }
+  return writeFileAtomic(path, std::string(encoded.begin(), encoded.end()));
+}
+
+RgbImage renderLabels(const std::vector<std::uint8_t>& labels, int width, int height,
+                      const std::vector<ColorClass>& classes) {
+  RgbImage out;
+  out.width = width;
+  out.height = height;
+  out.rgb.assign(static_cast<std::size_t>(width) * height * 3, 0);
+  for (std::size_t i = 0; i < labels.size() && i < static_cast<std::size_t>(width) * height; ++i) {
+    if (labels[i] < classes.size()) {
+      const auto& c = classes[labels[i]].display_rgb;
+      std::copy(c.begin(), c.end(), out.rgb.begin() + 3 * i);
+    }
+  }
+  return out;
+}
+
+}  // namespace vsonar::io

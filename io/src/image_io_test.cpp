@@ -1,0 +1,121 @@
+#include "vsonar/io/image_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+
+#include "test_paths.hpp"
+#include "vsonar/io/file_util.hpp"
+
+namespace vsonar::io {
+namespace {
+
+using vsonar::testing::ScratchDir;
+
+RgbImage randomRgb(int w, int h, unsigned seed) {
+  std::mt19937 rng(seed);
+  RgbImage img;
+  img.width = w;
+  img.height = h;
+  img.rgb.resize(static_cast<std::size_t>(w) * h * 3);
+  for (auto& b : img.rgb) b = static_cast<std::uint8_t>(rng());
+  return img;
+}
+
+void expectError(const Result<YuvImage>& r, const std::string& part) {
+  ASSERT_FALSE(r.ok()) << "expected: " << part;
+  EXPECT_NE(r.error().find(part), std::string::npos) << r.error();
+}
+
+TEST(ImageIo, PngRoundTripsExactlyAndConvertsToBt601Yuv) {
+  ScratchDir dir;
+  const RgbImage img = randomRgb(17, 9, 1);
+  ASSERT_TRUE(writePng(dir / "a.png", img).ok());
+  const RgbImage back = readRgbImage(dir / "a.png").value();
+  EXPECT_EQ(back.width, 17);
+  EXPECT_EQ(back.rgb, img.rgb);
+  const YuvImage yuv = readImage(dir / "a.png", ImageFileFormat::kAuto).value();
+  EXPECT_EQ(yuv.format(), PixelFormat::kYuv444);
+  const Yuv p = pixelAt(yuv.view(), 5, 3);
+  const std::size_t i = (3 * 17 + 5) * 3;
+  const Yuv want = rgbToYuv(img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]);
+  EXPECT_EQ(p.y, want.y);
+  EXPECT_EQ(p.u, want.u);
+  EXPECT_EQ(p.v, want.v);
+  // yuv-png takes the channels as they are.
+  const YuvImage raw = readImage(dir / "a.png", ImageFileFormat::kYuvPng).value();
+  EXPECT_EQ(pixelAt(raw.view(), 5, 3).u, img.rgb[i + 1]);
+}
+
+TEST(ImageIo, JpegDecodes) {
+  ScratchDir dir;
+  cv::Mat grey(24, 32, CV_8UC3, cv::Scalar(90, 90, 90));
+  ASSERT_TRUE(cv::imwrite(dir / "a.jpg", grey));
+  const YuvImage y = readImage(dir / "a.jpg", ImageFileFormat::kAuto).value();
+  EXPECT_EQ(y.width(), 32);
+  EXPECT_NEAR(pixelAt(y.view(), 10, 10).y, 90, 2);
+  EXPECT_NEAR(pixelAt(y.view(), 10, 10).u, 128, 2);
+}
+
+TEST(ImageIo, TruncatedAndUnreadableFilesAreErrors) {
+  ScratchDir dir;
+  ASSERT_TRUE(writePng(dir / "a.png", randomRgb(64, 64, 2)).ok());
+  const std::string png = readFileBytes(dir / "a.png").value();
+  ASSERT_TRUE(writeFileAtomic(dir / "cut.png", png.substr(0, png.size() / 2)).ok());
+  expectError(readImage(dir / "cut.png", ImageFileFormat::kAuto), "PNG is truncated");
+
+  cv::Mat noise(64, 64, CV_8UC3);
+  cv::randu(noise, 0, 255);
+  ASSERT_TRUE(cv::imwrite(dir / "a.jpg", noise));
+  const std::string jpg = readFileBytes(dir / "a.jpg").value();
+  ASSERT_TRUE(writeFileAtomic(dir / "cut.jpg", jpg.substr(0, jpg.size() * 2 / 3)).ok());
+  expectError(readImage(dir / "cut.jpg", ImageFileFormat::kAuto), "JPEG is truncated");
+
+  ASSERT_TRUE(writeFileAtomic(dir / "text.png", "hello, not an image").ok());
+  expectError(readImage(dir / "text.png", ImageFileFormat::kAuto), "not an image file");
+  ASSERT_TRUE(writeFileAtomic(dir / "empty.png", "").ok());
+  expectError(readImage(dir / "empty.png", ImageFileFormat::kAuto), "empty");
+  expectError(readImage(dir / "missing.png", ImageFileFormat::kAuto), "cannot open");
+}
+
+TEST(ImageIo, RawFramesNeedTheirSizeAndExactLength) {
+  ScratchDir dir;
+  std::string frame(8 * 4 * 2, '\0');
+  for (std::size_t i = 0; i < frame.size(); ++i) frame[i] = static_cast<char>(i);
+  ASSERT_TRUE(writeFileAtomic(dir / "f.yuyv", frame).ok());
+  const YuvImage y = readImage(dir / "f.yuyv", ImageFileFormat::kAuto, ImageSize{8, 4}).value();
+  EXPECT_EQ(y.format(), PixelFormat::kYuyv);
+  EXPECT_EQ(pixelAt(y.view(), 1, 0).y, 2);
+  EXPECT_EQ(pixelAt(y.view(), 1, 0).v, 3);
+  expectError(readImage(dir / "f.yuyv", ImageFileFormat::kAuto), "needs its size");
+  expectError(readImage(dir / "f.yuyv", ImageFileFormat::kAuto, ImageSize{8, 5}),
+              "has 80 bytes, the file has 64");
+  expectError(readImage(dir / "f.yuyv", ImageFileFormat::kYuyv, ImageSize{7, 4}), "even width");
+  const YuvImage u = readImage(dir / "f.yuyv", ImageFileFormat::kUyvy, ImageSize{8, 4}).value();
+  EXPECT_EQ(pixelAt(u.view(), 1, 0).y, 3);
+  ASSERT_TRUE(writeFileAtomic(dir / "f.nv12", std::string(8 * 4 * 3 / 2, 'a')).ok());
+  EXPECT_TRUE(readImage(dir / "f.nv12", ImageFileFormat::kAuto, ImageSize{8, 4}).ok());
+  expectError(readImage(dir / "f.nv12", ImageFileFormat::kNv12, ImageSize{8, 3}), "even height");
+}
+
+TEST(ImageIo, FormatAndSizeParsing) {
+  EXPECT_EQ(parseImageFileFormat("yuv-png").value(), ImageFileFormat::kYuvPng);
+  EXPECT_FALSE(parseImageFileFormat("bmp").ok());
+  EXPECT_EQ(parseImageSize("640x480")->height, 480);
+  EXPECT_FALSE(parseImageSize("640x").ok());
+  EXPECT_FALSE(parseImageSize("0x480").ok());
+  EXPECT_FALSE(parseImageSize("640x480x3").ok());
+  EXPECT_EQ(resolveImageFileFormat(ImageFileFormat::kAuto, "a.UYVY"), ImageFileFormat::kUyvy);
+  EXPECT_EQ(resolveImageFileFormat(ImageFileFormat::kAuto, "a.jpeg"), ImageFileFormat::kRgb);
+}
+
+TEST(ImageIo, RenderLabelsPaintsDisplayColours) {
+  std::vector<ColorClass> classes(2);
+  classes[1].display_rgb = {1, 2, 3};
+  const RgbImage r = renderLabels({1, 0, 9}, 3, 1, classes);
+  EXPECT_EQ(r.rgb, (std::vector<std::uint8_t>{1, 2, 3, 128, 128, 128, 0, 0, 0}));
+}
+
+}  // namespace
+}  // namespace vsonar::io

@@ -1,0 +1,75 @@
+#include "vsonar/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace vsonar {
+namespace {
+
+Config twoClasses() {
+  Config c;
+  c.colors.classes.resize(2);
+  c.colors.classes[0].name = "unknown";
+  c.colors.classes[0].display_rgb = {128, 128, 128};
+  c.colors.classes[1].name = "green";
+  c.colors.classes[1].display_rgb = {0, 160, 0};
+  c.objects.floor_classes = {"green"};
+  return c;
+}
+
+void expectError(const Config& c, const std::string& part) {
+  const Status s = validate(c);
+  ASSERT_FALSE(s.ok()) << "expected an error containing: " << part;
+  EXPECT_NE(s.error().find(part), std::string::npos) << s.error();
+}
+
+TEST(ConfigValidate, AcceptsAConsistentConfig) {
+  EXPECT_TRUE(validate(twoClasses()).ok());
+  EXPECT_TRUE(validate(Config{}).ok());  // defaults alone are consistent
+}
+
+TEST(ConfigValidate, NamesTheKeyOfAnUndefinedClass) {
+  Config c = twoClasses();
+  c.objects.types.push_back({"ball", {"orange"}, "orange", 5});
+  expectError(c, "objects.types[0].ok[0]: class 'orange' is not defined");
+  c = twoClasses();
+  c.objects.floor_classes.push_back("grey");
+  expectError(c, "objects.floor_classes[1]: class 'grey' is not defined");
+  c = twoClasses();
+  c.colors.unknown_class = "nothing";
+  expectError(c, "colors.unknown_class");
+  c = twoClasses();
+  c.objects.types.push_back({"wall", {"green"}, "unknown", 5});
+  expectError(c, "must also be one of the ok classes");
+}
+
+TEST(ConfigValidate, RejectsDuplicatesAndBadNumbers) {
+  Config c = twoClasses();
+  c.colors.classes[1].name = "unknown";
+  expectError(c, "defined twice");
+  c = twoClasses();
+  c.colors.classes[1].display_rgb = {128, 128, 128};
+  expectError(c, "same display colour");
+  c = twoClasses();
+  c.colors.classes[1].confidence = 0;
+  expectError(c, "colors.classes[1].confidence");
+  c = twoClasses();
+  c.colors.training.decay_rate = 2;
+  expectError(c, "decay_rate");
+  c = twoClasses();
+  c.camera.pose.rpy[1] = std::nan("");
+  expectError(c, "camera.pose");
+}
+
+TEST(ConfigClassIds, UnknownDefaultsToClassZero) {
+  Config c = twoClasses();
+  EXPECT_EQ(unknownClassId(c.colors), 0);
+  c.colors.unknown_class = "green";
+  EXPECT_EQ(unknownClassId(c.colors), 1);
+  EXPECT_EQ(classId(c.colors, "green"), 1);
+  EXPECT_EQ(classId(c.colors, "none"), -1);
+}
+
+}  // namespace
+}  // namespace vsonar

@@ -1,0 +1,84 @@
+#include "vsonar/labels.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+namespace vsonar {
+
+LabelImage labelsFromMask(const std::uint8_t* rgb, int width, int height,
+                          const std::vector<ColorClass>& classes) {
+  LabelImage out;
+  out.width = width;
+  out.height = height;
+  out.ids.assign(static_cast<std::size_t>(width) * height, kNoLabel);
+  std::map<std::array<std::uint8_t, 3>, std::uint8_t> by_colour;
+  for (std::size_t i = 0; i < classes.size() && i < kNoLabel; ++i) {
+    by_colour.emplace(classes[i].display_rgb, static_cast<std::uint8_t>(i));
+  }
+  std::array<std::uint8_t, 3> last{};
+  std::uint8_t last_id = kNoLabel;
+  bool have_last = false;
+  for (std::size_t i = 0; i < out.ids.size(); ++i) {
+    const std::array<std::uint8_t, 3> c{rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]};
+    if (!have_last || c != last) {  // masks are mostly runs of one colour
+      const auto it = by_colour.find(c);
+      last_id = it == by_colour.end() ? kNoLabel : it->second;
+      last = c;
+      have_last = true;
+    }
+    out.ids[i] = last_id;
+  }
+  return out;
+}
+
+int fillPolygon(LabelImage& labels, const std::vector<Point2>& polygon, std::uint8_t class_id) {
+  if (polygon.size() < 3) return 0;
+  int marked = 0;
+  std::vector<double> crossings;
+  for (int y = 0; y < labels.height; ++y) {
+    const double cy = y + 0.5;
+    crossings.clear();
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+      const Point2& a = polygon[i];
+      const Point2& b = polygon[(i + 1) % polygon.size()];
+      if ((a.y <= cy) != (b.y <= cy)) {
+        crossings.push_back(a.x + (cy - a.y) * (b.x - a.x) / (b.y - a.y));
+      }
+    }
+    std::sort(crossings.begin(), crossings.end());
+    for (std::size_t i = 0; i + 1 < crossings.size(); i += 2) {
+      // Pixel x is inside when crossings[i] <= x + 0.5 < crossings[i + 1].
+      const int x0 = std::max(0, static_cast<int>(std::ceil(crossings[i] - 0.5)));
+      const int x1 = std::min(labels.width, static_cast<int>(std::ceil(crossings[i + 1] - 0.5)));
+      for (int x = x0; x < x1; ++x) {
+        labels.ids[static_cast<std::size_t>(y) * labels.width + x] = class_id;
+        ++marked;
+      }
+    }
+  }
+  return marked;
+}
+
+Result<std::vector<Point2>> parsePolygon(const std::string& text) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(v)) {
+      return Error{"polygon '" + text + "': '" + item + "' is not a number"};
+    }
+    values.push_back(v);
+  }
+  if (values.size() < 6 || values.size() % 2 != 0) {
+    return Error{"polygon '" + text + "': expected x1,y1,x2,y2,x3,y3,... (three or more points)"};
+  }
+  std::vector<Point2> points;
+  for (std::size_t i = 0; i < values.size(); i += 2) points.push_back({values[i], values[i + 1]});
+  return points;
+}
+
+}  // namespace vsonar

@@ -1,0 +1,52 @@
+#include "vsonar/labels.hpp"
+
+#include <gtest/gtest.h>
+
+namespace vsonar {
+namespace {
+
+TEST(LabelsFromMask, MapsDisplayColoursAndIgnoresOthers) {
+  std::vector<ColorClass> classes(2);
+  classes[0].name = "a";
+  classes[0].display_rgb = {1, 2, 3};
+  classes[1].name = "b";
+  classes[1].display_rgb = {4, 5, 6};
+  const std::vector<std::uint8_t> rgb{1, 2, 3, 4, 5, 6, 4, 5, 6, 0, 0, 0, 1, 2, 4, 1, 2, 3};
+  const LabelImage l = labelsFromMask(rgb.data(), 3, 2, classes);
+  EXPECT_EQ(l.ids, (std::vector<std::uint8_t>{0, 1, 1, kNoLabel, kNoLabel, 0}));
+}
+
+TEST(FillPolygon, MarksPixelsWhoseCentresAreInside) {
+  LabelImage l;
+  l.width = 10;
+  l.height = 8;
+  l.ids.assign(80, kNoLabel);
+  // Rectangle from (2,1) to (6,4): pixel centres 2.5..5.5 x 1.5..3.5 → 4 x 3.
+  EXPECT_EQ(fillPolygon(l, {{2, 1}, {6, 1}, {6, 4}, {2, 4}}, 3), 12);
+  EXPECT_EQ(l.ids[1 * 10 + 2], 3);
+  EXPECT_EQ(l.ids[3 * 10 + 5], 3);
+  EXPECT_EQ(l.ids[4 * 10 + 5], kNoLabel);
+  EXPECT_EQ(l.ids[1 * 10 + 6], kNoLabel);
+  // A polygon larger than the image is clipped to it.
+  LabelImage all = l;
+  EXPECT_EQ(fillPolygon(all, {{-5, -5}, {50, -5}, {50, 50}, {-5, 50}}, 1), 80);
+  // A triangle covers about half its bounding box.
+  LabelImage tri = l;
+  std::fill(tri.ids.begin(), tri.ids.end(), kNoLabel);
+  const int n = fillPolygon(tri, {{0, 0}, {10, 8}, {0, 8}}, 2);
+  EXPECT_NEAR(n, 40, 4);
+}
+
+TEST(ParsePolygon, ReadsPointsAndRejectsBadText) {
+  const Result<std::vector<Point2>> p = parsePolygon("0,100,320,100,320,240.5");
+  ASSERT_TRUE(p.ok());
+  ASSERT_EQ(p->size(), 3u);
+  EXPECT_DOUBLE_EQ((*p)[2].y, 240.5);
+  EXPECT_FALSE(parsePolygon("1,2,3,4").ok());
+  EXPECT_FALSE(parsePolygon("1,2,3,4,5").ok());
+  EXPECT_FALSE(parsePolygon("1,2,3,x,5,6").ok());
+  EXPECT_FALSE(parsePolygon("").ok());
+}
+
+}  // namespace
+}  // namespace vsonar

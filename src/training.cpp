@@ -1,0 +1,138 @@
+#include "vsonar/training.hpp"
+
+#include <cmath>
+#include <numeric>
+
+namespace vsonar {
+
+Status TrainingOptions::validate() const {
+  if (!(decay_rate > 0.0 && decay_rate < 1.0)) {
+    return Error{"colors.training.decay_rate must lie in (0, 1), got " +
+                 std::to_string(decay_rate)};
+  }
+  if (!(min_evidence >= 0.0) || !std::isfinite(min_evidence)) {
+    return Error{"colors.training.min_evidence must be a finite number >= 0, got " +
+                 std::to_string(min_evidence)};
+  }
+  return okStatus();
+}
+
+ColorExamples::ColorExamples(int num_classes)
+    : counts_(static_cast<std::size_t>(num_classes), std::vector<double>(ColorTable::kSize, 0.0)),
+      totals_(static_cast<std::size_t>(num_classes), 0.0) {}
+
+void ColorExamples::add(int class_id, Yuv p) {
+  counts_.at(class_id)[ColorTable::index(p.y, p.u, p.v)] += 1.0;
+  totals_[class_id] += 1.0;
+}
+
+Status ColorExamples::addLabelled(const ImageView& image, const std::uint8_t* labels,
+                                  std::ptrdiff_t labels_stride) {
+  if (Status s = validate(image); !s) return s;
+  for (int r = 0; r < image.height; ++r) {
+    const std::uint8_t* row = labels + labels_stride * r;
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t id = row[x];
+      if (id == kNoLabel) continue;
+      if (id >= numClasses()) {
+        return Error{"label id " + std::to_string(id) + " at (" + std::to_string(x) + ", " +
+                     std::to_string(r) + ") is not one of the " + std::to_string(numClasses()) +
+                     " classes"};
+      }
+      add(id, pixelAt(image, x, r));
+    }
+  }
+  return okStatus();
+}
+
+double ColorExamples::total() const { return std::accumulate(totals_.begin(), totals_.end(), 0.0); }
+
+namespace {
+
+// One axis of the separable spread: for every line of `n` cells spaced `step`
+// apart, out[i] = sum_j in[j] r^|i-j|, by a forward sweep (f[i] = in[i] + r f[i-1])
+// and a backward sweep (g[i] = in[i] + r g[i+1]); out = f + g - in.
+void sweepAxis(std::vector<double>& a, int n, int step, int lines_outer, int outer_step,
+               int lines_inner, double r, std::vector<double>& scratch) {
+  for (int o = 0; o < lines_outer; ++o) {
+    for (int in = 0; in < lines_inner; ++in) {
+      double* line = a.data() + o * outer_step + in;
+      double carry = 0.0;
+      for (int i = 0; i < n; ++i) {  // forward
+        carry = line[i * step] + r * carry;
+        scratch[i] = carry;
+      }
+      carry = 0.0;
+      for (int i = n - 1; i >= 0; --i) {  // backward, then combine
+        const double x = line[i * step];
+        carry = x + r * carry;
+        line[i * step] = scratch[i] + carry - x;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void spreadEvidence(std::vector<double>& counts, double decay_rate) {
+  constexpr int kY = ColorTable::kYBins;
+  constexpr int kU = ColorTable::kUBins;
+  constexpr int kV = ColorTable::kVBins;
+  std::vector<double> scratch(kU);  // longest axis
+  // Layout [y][u][v], v fastest.
+  sweepAxis(counts, kV, 1, kY * kU, kV, 1, decay_rate, scratch);   // along v
+  sweepAxis(counts, kU, kV, kY, kU * kV, kV, decay_rate, scratch);  // along u
+  sweepAxis(counts, kY, kU * kV, 1, 0, kU * kV, decay_rate, scratch);  // along y
+}
+
+Result<ColorTable> trainColorTable(const ColorExamples& examples,
+                                   const std::vector<ClassTraining>& classes, int unknown_class,
+                                   const TrainingOptions& options) {
+  if (Status s = options.validate(); !s) return Error{s.error()};
+  const int n = examples.numClasses();
+  if (static_cast<int>(classes.size()) != n) {
+    return Error{"training got " + std::to_string(classes.size()) + " class settings for " +
+                 std::to_string(n) + " example classes"};
+  }
+  if (n == 0 || n > kNoLabel) {
+    return Error{"training needs between 1 and " + std::to_string(kNoLabel) + " classes, got " +
+                 std::to_string(n)};
+  }
+  if (unknown_class < 0 || unknown_class >= n) {
+    return Error{"unknown class id " + std::to_string(unknown_class) + " is not a class"};
+  }
+  for (int c = 0; c < n; ++c) {
+    const double t = classes[c].confidence;
+    if (!(t > 0.0 && t <= 1.0)) {
+      return Error{"class " + std::to_string(c) + ": confidence must lie in (0, 1], got " +
+                   std::to_string(t)};
+    }
+  }
+  if (examples.total() <= 0.0) return Error{"training has no example pixels"};
+
+  std::vector<std::vector<double>> weight(n);
+  for (int c = 0; c < n; ++c) {
+    weight[c] = examples.counts(c);
+    if (examples.total(c) > 0.0) spreadEvidence(weight[c], options.decay_rate);
+  }
+
+  ColorTable table(static_cast<std::uint8_t>(unknown_class));
+  for (int b = 0; b < ColorTable::kSize; ++b) {
+    double total = 0.0;
+    for (int c = 0; c < n; ++c) total += weight[c][b];
+    if (total < options.min_evidence || total <= 0.0) continue;
+    int best = -1;
+    double best_share = 0.0;
+    for (int c = 0; c < n; ++c) {
+      const double share = weight[c][b] / total;
+      if (share > classes[c].confidence && share > best_share) {
+        best = c;
+        best_share = share;
+      }
+    }
+    if (best >= 0) table.data()[b] = static_cast<std::uint8_t>(best);
+  }
+  return table;
+}
+
+}  // namespace vsonar

@@ -1,0 +1,202 @@
+#include "vsonar/training.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <random>
+
+namespace vsonar {
+namespace {
+
+struct Box {
+  int y, u, v;
+};
+
+Box boxOf(int index) {
+  return {index / (ColorTable::kUBins * ColorTable::kVBins),
+          (index / ColorTable::kVBins) % ColorTable::kUBins, index % ColorTable::kVBins};
+}
+
+// The definition: W(b) = sum over examples e of count(e) * r^manhattan(b, e).
+std::vector<double> bruteForceSpread(const std::vector<double>& counts, double r) {
+  std::vector<double> out(ColorTable::kSize, 0.0);
+  std::vector<int> sources;
+  for (int i = 0; i < ColorTable::kSize; ++i) {
+    if (counts[i] != 0.0) sources.push_back(i);
+  }
+  for (int b = 0; b < ColorTable::kSize; ++b) {
+    const Box q = boxOf(b);
+    double sum = 0.0;
+    for (int e : sources) {
+      const Box p = boxOf(e);
+      sum += counts[e] * std::pow(r, std::abs(p.y - q.y) + std::abs(p.u - q.u) + std::abs(p.v - q.v));
+    }
+    out[b] = sum;
+  }
+  return out;
+}
+
+Yuv randomColour(std::mt19937& rng) {
+  return {static_cast<std::uint8_t>(rng()), static_cast<std::uint8_t>(rng()),
+          static_cast<std::uint8_t>(rng())};
+}
+
+// Clustered random examples of `n` classes, like labelled images give.
+ColorExamples randomExamples(int n, unsigned seed, int per_class) {
+  std::mt19937 rng(seed);
+  ColorExamples ex(n);
+  for (int c = 0; c < n; ++c) {
+    const Yuv centre = randomColour(rng);
+    std::normal_distribution<double> noise(0.0, 12.0);
+    for (int i = 0; i < per_class; ++i) {
+      auto jitter = [&](std::uint8_t x) {
+        return static_cast<std::uint8_t>(std::clamp(x + noise(rng), 0.0, 255.0));
+      };
+      ex.add(c, {jitter(centre.y), jitter(centre.u), jitter(centre.v)});
+    }
+  }
+  return ex;
+}
+
+TEST(SpreadEvidence, SweepsEqualTheBruteForceSum) {
+  for (double r : {0.5, 0.3, 0.8}) {
+    std::mt19937 rng(1234);
+    std::vector<double> counts(ColorTable::kSize, 0.0);
+    for (int i = 0; i < 40; ++i) counts[rng() % ColorTable::kSize] += 1 + rng() % 5;
+    const std::vector<double> expected = bruteForceSpread(counts, r);
+    std::vector<double> swept = counts;
+    spreadEvidence(swept, r);
+    for (int b = 0; b < ColorTable::kSize; ++b) {
+      ASSERT_NEAR(swept[b], expected[b], 1e-9 * std::max(1.0, expected[b]))
+          << "box " << b << " rate " << r;
+    }
+  }
+}
+
+TEST(SpreadEvidence, OneExampleDecaysGeometricallyWithManhattanDistance) {
+  std::vector<double> counts(ColorTable::kSize, 0.0);
+  counts[ColorTable::boxIndex(8, 32, 32)] = 1.0;
+  spreadEvidence(counts, 0.5);
+  EXPECT_DOUBLE_EQ(counts[ColorTable::boxIndex(8, 32, 32)], 1.0);
+  EXPECT_DOUBLE_EQ(counts[ColorTable::boxIndex(8, 33, 32)], 0.5);
+  EXPECT_DOUBLE_EQ(counts[ColorTable::boxIndex(9, 31, 33)], 0.125);
+  EXPECT_DOUBLE_EQ(counts[ColorTable::boxIndex(0, 32, 32)], std::pow(0.5, 8));
+}
+
+// The table the sweeps give equals the table the definition gives.
+TEST(TrainColorTable, EqualsTheTableOfTheBruteForceWeights) {
+  const int n = 3;
+  const ColorExamples ex = randomExamples(n, 99, 30);
+  const std::vector<ClassTraining> params{{0.5}, {0.6}, {0.4}};
+  TrainingOptions options;
+  options.min_evidence = 0.01;
+  const Result<ColorTable> table = trainColorTable(ex, params, 0, options);
+  ASSERT_TRUE(table.ok()) << table.error();
+
+  std::vector<std::vector<double>> w;
+  for (int c = 0; c < n; ++c) w.push_back(bruteForceSpread(ex.counts(c), options.decay_rate));
+  int checked = 0;
+  for (int b = 0; b < ColorTable::kSize; ++b) {
+    double total = 0;
+    for (int c = 0; c < n; ++c) total += w[c][b];
+    int want = 0;
+    double best = 0;
+    bool near_tie = false;
+    if (total >= options.min_evidence) {
+      for (int c = 0; c < n; ++c) {
+        const double share = w[c][b] / total;
+        near_tie = near_tie || std::abs(share - params[c].confidence) < 1e-9 ||
+                   (share > params[c].confidence && std::abs(share - best) < 1e-9);
+        if (share > params[c].confidence && share > best) {
+          want = c;
+          best = share;
+        }
+      }
+    }
+    if (near_tie || std::abs(total - options.min_evidence) < 1e-9) continue;  // float ties
+    ASSERT_EQ(table->data()[b], want) << "box " << b;
+    ++checked;
+  }
+  EXPECT_GT(checked, ColorTable::kSize - 100);
+}
+
+TEST(TrainColorTable, IsDeterministic) {
+  const ColorExamples ex = randomExamples(5, 7, 500);
+  const std::vector<ClassTraining> params(5, ClassTraining{0.5});
+  const Result<ColorTable> a = trainColorTable(ex, params, 0, {});
+  const Result<ColorTable> b = trainColorTable(ex, params, 0, {});
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_TRUE(*a == *b);
+  EXPECT_GT(a->boxCounts().size(), 2u);  // more than one class was learned
+}
+
+TEST(TrainColorTable, ExamplesWinTheirOwnBoxesAndFarColoursStayUnknown) {
+  ColorExamples ex(3);  // 0 = unknown, 1 = green, 2 = orange
+  for (int i = 0; i < 200; ++i) ex.add(1, {100, 90, 80});
+  for (int i = 0; i < 50; ++i) ex.add(2, {150, 60, 200});
+  const std::vector<ClassTraining> params(3, ClassTraining{0.5});
+  TrainingOptions options;  // min_evidence 1
+  const ColorTable t = trainColorTable(ex, params, 0, options).value();
+  EXPECT_EQ(t.classify(100, 90, 80), 1);
+  EXPECT_EQ(t.classify(150, 60, 200), 2);
+  EXPECT_EQ(t.classify(100, 94, 80), 1);  // a neighbouring box
+  // 200 * 0.5^d < 1 for d >= 8: far boxes have too little evidence.
+  EXPECT_EQ(t.classify(100, 90 + 4 * 9, 80), 0);
+  EXPECT_EQ(t.classify(250, 250, 10), 0);
+  // Without a minimum, every box with any weight goes to a confident class.
+  options.min_evidence = 0;
+  const ColorTable all = trainColorTable(ex, params, 0, options).value();
+  EXPECT_EQ(all.classify(100, 90 + 4 * 9, 80), 1);
+}
+
+TEST(TrainColorTable, ConfidenceThresholdDecidesMixedBoxes) {
+  ColorExamples ex(3);
+  for (int i = 0; i < 60; ++i) ex.add(1, {100, 100, 100});
+  for (int i = 0; i < 40; ++i) ex.add(2, {100, 100, 100});
+  const ColorTable half = trainColorTable(ex, {{0.5}, {0.5}, {0.5}}, 0, {}).value();
+  EXPECT_EQ(half.classify(100, 100, 100), 1);  // 60 % > 50 %
+  const ColorTable strict = trainColorTable(ex, {{0.5}, {0.7}, {0.5}}, 0, {}).value();
+  EXPECT_EQ(strict.classify(100, 100, 100), 0);  // 60 % < 70 %: unknown
+  const ColorTable loose = trainColorTable(ex, {{0.5}, {0.3}, {0.3}}, 0, {}).value();
+  EXPECT_EQ(loose.classify(100, 100, 100), 1);  // both pass, the larger share wins
+}
+
+TEST(TrainColorTable, RejectsNoExamplesAndBadOptions) {
+  const ColorExamples empty(2);
+  const Result<ColorTable> none = trainColorTable(empty, {{0.5}, {0.5}}, 0, {});
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().find("no example pixels"), std::string::npos);
+
+  ColorExamples ex(2);
+  ex.add(1, {1, 2, 3});
+  TrainingOptions bad;
+  bad.decay_rate = 1.0;
+  EXPECT_FALSE(trainColorTable(ex, {{0.5}, {0.5}}, 0, bad).ok());
+  EXPECT_FALSE(trainColorTable(ex, {{0.5}}, 0, {}).ok());            // class count
+  EXPECT_FALSE(trainColorTable(ex, {{0.5}, {1.5}}, 0, {}).ok());     // confidence
+  EXPECT_FALSE(trainColorTable(ex, {{0.5}, {0.5}}, 2, {}).ok());     // unknown id
+}
+
+TEST(ColorExamples, AddLabelledCountsLabelledPixelsOnly) {
+  const std::vector<std::uint8_t> yuv{10, 20, 30, 40, 50, 60, 70, 80, 90};
+  ImageView v;
+  v.data = yuv.data();
+  v.width = 3;
+  v.height = 1;
+  v.stride_bytes = 9;
+  v.format = PixelFormat::kYuv444;
+  ColorExamples ex(2);
+  const std::vector<std::uint8_t> labels{1, kNoLabel, 0};
+  ASSERT_TRUE(ex.addLabelled(v, labels.data(), 3).ok());
+  EXPECT_EQ(ex.total(), 2.0);
+  EXPECT_EQ(ex.counts(1)[ColorTable::index(10, 20, 30)], 1.0);
+  EXPECT_EQ(ex.counts(0)[ColorTable::index(70, 80, 90)], 1.0);
+  const std::vector<std::uint8_t> bad{1, 7, 0};
+  const Status s = ex.addLabelled(v, bad.data(), 3);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().find("label id 7"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vsonar

@@ -1,0 +1,71 @@
+#include "command.hpp"
+
+#include <unistd.h>
+
+#include "vsonar/io/tm_file.hpp"
+
+namespace vsonar::tools {
+
+void addConfigOptions(CLI::App& command, ConfigArgs& args) {
+  command.add_option("--config", args.path, "Robot config YAML (default: built-in defaults)")
+      ->check(CLI::ExistingFile);
+  command.add_option("--set", args.sets,
+                     "Override one config key, VALUE in YAML syntax (repeatable), e.g. "
+                     "--set camera.pose.rpy=[0,0.35,0]")
+      ->type_name("KEY.PATH=VALUE")
+      ->take_all();
+}
+
+void addImageOptions(CLI::App& command, ImageArgs& args) {
+  command
+      .add_option("--format", args.format,
+                  "Input pixel format: auto (by extension), rgb (PNG/JPEG), yuv-png (Y,U,V stored "
+                  "in R,G,B as Tekkotsu does), yuyv, uyvy, nv12 (raw, need --size)")
+      ->capture_default_str();
+  command.add_option("--size", args.size, "Size of raw frames, WIDTHxHEIGHT (e.g. 640x480)");
+}
+
+io::LoadedConfig loadConfigOrThrow(const ConfigArgs& args) {
+  io::ConfigErrorKind kind = io::ConfigErrorKind::kNone;
+  Result<io::LoadedConfig> loaded = io::loadConfig(args.path, args.sets, &kind);
+  if (!loaded) {
+    if (kind == io::ConfigErrorKind::kUsage) throw UsageError(loaded.error());
+    throw RuntimeError(loaded.error());
+  }
+  return std::move(loaded).value();
+}
+
+io::YuvImage readImageOrThrow(const std::string& path, const ImageArgs& args) {
+  Result<io::ImageFileFormat> format = io::parseImageFileFormat(args.format);
+  if (!format) throw UsageError("--format: " + format.error());
+  std::optional<io::ImageSize> size;
+  if (!args.size.empty()) {
+    Result<io::ImageSize> parsed = io::parseImageSize(args.size);
+    if (!parsed) throw UsageError("--size: " + parsed.error());
+    size = *parsed;
+  }
+  return orThrow(io::readImage(path, *format, size));
+}
+
+ColorTable loadTableOrThrow(const Config& config) {
+  const ColorOptions& colors = config.colors;
+  if (colors.table.empty()) {
+    throw UsageError(
+        "no colour table: set colors.table in the config or pass --set colors.table=FILE.tm");
+  }
+  if (colors.classes.empty()) {
+    throw UsageError("no colour classes: define colors.classes or colors.col in the config");
+  }
+  io::TmFile file = orThrow(io::readTmFile(colors.table));
+  const int max_id = file.table.maxClassId();
+  if (max_id >= static_cast<int>(colors.classes.size())) {
+    throw RuntimeError(colors.table + ": table holds class id " + std::to_string(max_id) +
+                       " but the config defines only " + std::to_string(colors.classes.size()) +
+                       " classes (ids 0.." + std::to_string(colors.classes.size() - 1) + ")");
+  }
+  return file.table;
+}
+
+bool stderrIsTty() { return ::isatty(STDERR_FILENO) == 1; }
+
+}  // namespace vsonar::tools

@@ -1,0 +1,66 @@
+// What every vsonar subcommand shares: --config / --set, loading the config and
+// the colour table, and the error kinds that become exit codes (SPEC §4):
+// UsageError → 2, RuntimeError → 1, each printed as one line on stderr.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "vsonar/color_table.hpp"
+#include "vsonar/io/config_io.hpp"
+#include "vsonar/io/image_io.hpp"
+
+namespace vsonar::tools {
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+struct RuntimeError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct ConfigArgs {
+  std::string path;
+  std::vector<std::string> sets;
+};
+
+// Adds --config FILE and repeatable --set key.path=VALUE.
+void addConfigOptions(CLI::App& command, ConfigArgs& args);
+
+// Input image options: --format and --size.
+struct ImageArgs {
+  std::string format = "auto";
+  std::string size;
+};
+void addImageOptions(CLI::App& command, ImageArgs& args);
+
+// The effective config, or a UsageError / RuntimeError.
+io::LoadedConfig loadConfigOrThrow(const ConfigArgs& args);
+
+// Reads an input image as ImageArgs say, or throws.
+io::YuvImage readImageOrThrow(const std::string& path, const ImageArgs& args);
+
+// The table named by colors.table, checked against the classes, or throws.
+ColorTable loadTableOrThrow(const Config& config);
+
+// True when stderr is a terminal (progress is shown only then).
+bool stderrIsTty();
+
+// Unwraps a Result or throws RuntimeError with its message.
+template <class T>
+T orThrow(Result<T> r) {
+  if (!r) throw RuntimeError(r.error());
+  return std::move(r).value();
+}
+inline void orThrow(const Status& s) {
+  if (!s) throw RuntimeError(s.error());
+}
+
+// Subcommands: each adds itself to the app and runs when chosen.
+void addTrainCommand(CLI::App& app);
+void addClassifyCommand(CLI::App& app);
+void addPrintConfigCommand(CLI::App& app);
+
+}  // namespace vsonar::tools

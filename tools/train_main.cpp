@@ -1,0 +1,156 @@
+// vsonar train: a colour table from labelled example images (SPEC §4, §2.2).
+#include <cstdio>
+#include <iostream>
+
+#include "command.hpp"
+#include "vsonar/io/file_util.hpp"
+#include "vsonar/io/tm_file.hpp"
+#include "vsonar/labels.hpp"
+#include "vsonar/training.hpp"
+
+namespace vsonar::tools {
+namespace {
+
+struct TrainArgs {
+  ConfigArgs config;
+  ImageArgs image;
+  std::vector<std::string> images;
+  std::vector<std::string> labels;
+  std::string floor_region;
+  std::string floor_class;
+  std::string output;
+  std::string col_output;
+};
+
+std::string percent(double part, double whole) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f%%", whole > 0 ? 100.0 * part / whole : 0.0);
+  return buf;
+}
+
+void runTrain(const TrainArgs& args) {
+  if (args.labels.size() != args.images.size() &&
+      !(args.labels.empty() && !args.floor_region.empty())) {
+    throw UsageError("give one --labels mask per --image (got " +
+                     std::to_string(args.images.size()) + " images and " +
+                     std::to_string(args.labels.size()) +
+                     " masks), or none with --floor-region");
+  }
+  std::vector<Point2> polygon;
+  if (!args.floor_region.empty()) {
+    Result<std::vector<Point2>> parsed = parsePolygon(args.floor_region);
+    if (!parsed) throw UsageError("--floor-region: " + parsed.error());
+    polygon = *parsed;
+  }
+  const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
+  const Config& config = loaded.config;
+  const ColorOptions& colors = config.colors;
+  if (colors.classes.empty()) {
+    throw UsageError("no colour classes: define colors.classes or colors.col in the config");
+  }
+  int floor_id = -1;
+  if (!polygon.empty()) {
+    std::string floor_name = args.floor_class;
+    if (floor_name.empty()) {
+      if (config.objects.floor_classes.empty()) {
+        throw UsageError("--floor-region needs --floor-class or objects.floor_classes in the config");
+      }
+      floor_name = config.objects.floor_classes.front();
+    }
+    floor_id = classId(colors, floor_name);
+    if (floor_id < 0) throw UsageError("--floor-class: class '" + floor_name + "' is not defined");
+  }
+
+  const int num_classes = static_cast<int>(colors.classes.size());
+  ColorExamples examples(num_classes);
+  const bool progress = stderrIsTty();
+  for (std::size_t i = 0; i < args.images.size(); ++i) {
+    if (progress) {
+      std::cerr << "\rtrain: reading image " << (i + 1) << "/" << args.images.size() << std::flush;
+    }
+    const io::YuvImage image = readImageOrThrow(args.images[i], args.image);
+    LabelImage labels;
+    if (!args.labels.empty()) {
+      const io::RgbImage mask = orThrow(io::readRgbImage(args.labels[i]));
+      if (mask.width != image.width() || mask.height != image.height()) {
+        throw RuntimeError(args.labels[i] + ": mask is " + std::to_string(mask.width) + "x" +
+                           std::to_string(mask.height) + " but its image " + args.images[i] +
+                           " is " + std::to_string(image.width()) + "x" +
+                           std::to_string(image.height()));
+      }
+      labels = labelsFromMask(mask.rgb.data(), mask.width, mask.height, colors.classes);
+    } else {
+      labels.width = image.width();
+      labels.height = image.height();
+      labels.ids.assign(static_cast<std::size_t>(labels.width) * labels.height, kNoLabel);
+    }
+    if (floor_id >= 0) fillPolygon(labels, polygon, static_cast<std::uint8_t>(floor_id));
+    orThrow(examples.addLabelled(image.view(), labels.ids.data(), labels.width));
+  }
+  if (progress) std::cerr << "\r\033[K" << std::flush;
+
+  if (examples.total() <= 0) {
+    std::string known;
+    for (const ColorClass& c : colors.classes) {
+      known += (known.empty() ? "" : ", ") + c.name + " (" + std::to_string(c.display_rgb[0]) +
+               " " + std::to_string(c.display_rgb[1]) + " " + std::to_string(c.display_rgb[2]) +
+               ")";
+    }
+    throw RuntimeError("no example pixels: no mask pixel has the display_rgb of a class [" +
+                       known + "] and no --floor-region was given");
+  }
+
+  std::vector<ClassTraining> params;
+  for (const ColorClass& c : colors.classes) params.push_back({c.confidence});
+  const ColorTable table =
+      orThrow(trainColorTable(examples, params, unknownClassId(colors), colors.training));
+
+  io::TmFile file;
+  file.table = table;
+  orThrow(io::writeTmFile(args.output, file));
+  if (!args.col_output.empty()) {
+    orThrow(io::writeFileAtomic(args.col_output, io::serializeCol(io::colEntries(colors.classes))));
+  }
+
+  std::cout << "trained on " << args.images.size() << " image(s), "
+            << static_cast<long long>(examples.total()) << " example pixels:";
+  for (int c = 0; c < num_classes; ++c) {
+    if (examples.total(c) > 0) {
+      std::cout << " " << colors.classes[c].name << " " << static_cast<long long>(examples.total(c));
+    }
+  }
+  std::cout << "\nwrote " << args.output << " (" << ColorTable::kSize << " boxes:";
+  const std::vector<int> boxes = table.boxCounts();
+  for (std::size_t c = 0; c < boxes.size(); ++c) {
+    if (boxes[c] > 0) {
+      std::cout << " " << colors.classes[c].name << " " << percent(boxes[c], ColorTable::kSize);
+    }
+  }
+  std::cout << ")\n";
+  if (!args.col_output.empty()) std::cout << "wrote " << args.col_output << "\n";
+}
+
+}  // namespace
+
+void addTrainCommand(CLI::App& app) {
+  auto args = std::make_shared<TrainArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "train",
+      "Train a colour table (.tm) from example images and label masks painted in the classes' "
+      "display_rgb (other mask colours are ignored), as the paper's section II");
+  addConfigOptions(*cmd, args->config);
+  addImageOptions(*cmd, args->image);
+  cmd->add_option("--image", args->images, "Example image (repeatable)")->required()->take_all();
+  cmd->add_option("--labels", args->labels, "Label mask PNG for the --image at the same position")
+      ->take_all();
+  cmd->add_option("--floor-region", args->floor_region,
+                  "Polygon x1,y1,x2,y2,x3,y3,... (pixels) known to be free floor in every image; "
+                  "its pixels become examples of the floor class");
+  cmd->add_option("--floor-class", args->floor_class,
+                  "Class for --floor-region (default: the first of objects.floor_classes)");
+  cmd->add_option("-o,--output", args->output, "Output table, Tekkotsu/CMVision .tm")->required();
+  cmd->add_option("--col", args->col_output, "Also write the classes as a CMVision .col file");
+  cmd->callback([args] { runTrain(*args); });
+}
+
+}  // namespace vsonar::tools

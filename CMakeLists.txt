@@ -124,8 +124,10 @@ endif()
 # --- benchmarks --------------------------------------------------------------
 if(VSONAR_BUILD_BENCH AND VSONAR_BUILD_IO)
   find_package(benchmark REQUIRED)
-  add_executable(vsonar_bench bench/color_table_bench.cpp)
-  target_link_libraries(vsonar_bench PRIVATE vsonar benchmark::benchmark vsonar_warnings)
+  add_executable(vsonar_bench bench/color_table_bench.cpp bench/bench_frames.cpp)
+  target_compile_definitions(vsonar_bench PRIVATE VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(vsonar_bench PRIVATE vsonar_io benchmark::benchmark opencv_core
+                        opencv_imgproc vsonar_warnings)
 endif()
 
 # --- install + CMake package -------------------------------------------------

@@ -1,6 +1,7 @@
 #include "vsonar/color_table.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 namespace vsonar {
 
@@ -18,15 +19,32 @@ std::vector<int> ColorTable::boxCounts() const {
 
 namespace {
 
-// 4:2:2 packed rows: one U, V pair serves two pixels, so the UV part of the
-// index is built once per pair. y0, y1, u, v are the byte offsets in a pair.
-template <int kY0, int kY1, int kU, int kV>
+// 4:2:2 packed rows, one 32-bit load per pixel pair. With the pair's bytes at
+// b0..b3 of w (little-endian), Y0, U, Y1, V sit at kY0..kV; the index of each
+// pixel is (Y >> 4) << 12 | (U >> 2) << 6 | (V >> 2), built with shifts and
+// masks instead of four byte loads (bench: classify vs classify_plain).
+template <int kShift>
+constexpr std::uint32_t shiftRight(std::uint32_t w) {
+  if constexpr (kShift >= 0) {
+    return w >> kShift;
+  } else {
+    return w << -kShift;
+  }
+}
+
+template <int kY0, int kU, int kY1, int kV>
 void classifyPacked422(const std::uint8_t* lut, const std::uint8_t* row, int width,
                        std::uint8_t* out) {
+  static_assert(kY0 + kU + kY1 + kV == 6, "a permutation of byte offsets 0..3");
   for (int x = 0; x + 1 < width; x += 2, row += 4) {
-    const int uv = ((row[kU] >> 2) << 6) | (row[kV] >> 2);
-    out[x] = lut[((row[kY0] >> 4) << 12) | uv];
-    out[x + 1] = lut[((row[kY1] >> 4) << 12) | uv];
+    std::uint32_t w;
+    std::memcpy(&w, row, 4);
+    const std::uint32_t uv =
+        (shiftRight<8 * kU - 4>(w) & 0xFC0u) | (shiftRight<8 * kV + 2>(w) & 0x3Fu);
+    const std::uint32_t y0 = shiftRight<8 * kY0 + 4>(w) & 0xFu;
+    const std::uint32_t y1 = shiftRight<8 * kY1 + 4>(w) & 0xFu;
+    out[x] = lut[(y0 << 12) | uv];
+    out[x + 1] = lut[(y1 << 12) | uv];
   }
 }
 
@@ -41,10 +59,10 @@ Status classifyImage(const ColorTable& table, const ImageView& image, std::uint8
     std::uint8_t* out = labels + labels_stride * r;
     switch (image.format) {
       case PixelFormat::kYuyv:
-        classifyPacked422<0, 2, 1, 3>(lut, row, image.width, out);
+        classifyPacked422<0, 1, 2, 3>(lut, row, image.width, out);
         break;
       case PixelFormat::kUyvy:
-        classifyPacked422<1, 3, 0, 2>(lut, row, image.width, out);
+        classifyPacked422<1, 0, 3, 2>(lut, row, image.width, out);
         break;
       case PixelFormat::kNv12: {
         const std::uint8_t* chroma = image.chroma != nullptr

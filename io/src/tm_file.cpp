@@ -1,7 +1,6 @@
 #include "vsonar/io/tm_file.hpp"
 
 #include <cstdio>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -113,8 +112,6 @@ Status writeTmFile(const std::string& path, const TmFile& file) {
 }
 
 Result<std::vector<ColEntry>> parseCol(const std::string& text, const std::string& name) {
-  static const std::regex kLine(
-      R"re(^\s*(\d+)\s*\(\s*(\d+)\s+(\d+)\s+(\d+)\s*\)\s*"([^"]*)"\s*(?:(\d+)\s*(?:([0-9.]+)\s*)?)?$)re");
   std::vector<ColEntry> entries;
   std::istringstream in(text);
   int line_no = 0;
@@ -123,24 +120,36 @@ Result<std::vector<ColEntry>> parseCol(const std::string& text, const std::strin
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const std::size_t first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') continue;
-    std::smatch m;
-    if (!std::regex_match(line, m, kLine)) {
+    // index (r g b) "name" [merge [density]]
+    ColEntry e;
+    int rgb[3] = {0, 0, 0};
+    char name_buf[256] = {};
+    int used = 0;
+    const int got = std::sscanf(line.c_str(), " %d ( %d %d %d ) \"%255[^\"]\"%n", &e.index, &rgb[0],
+                                &rgb[1], &rgb[2], name_buf, &used);
+    bool ok = got == 5;
+    if (ok) {
+      int more = 0;
+      const char* rest = line.c_str() + used;
+      if (std::sscanf(rest, " %d%n", &e.merge_threshold, &more) == 1) {
+        rest += more;
+        if (std::sscanf(rest, " %lf%n", &e.density, &more) == 1) rest += more;
+      }
+      while (*rest == ' ' || *rest == '\t') ++rest;
+      ok = *rest == '\0' && e.index >= 0;
+    }
+    if (!ok) {
       return Error{name + ":" + std::to_string(line_no) +
                    ": not a .col line (expected: index (r g b) \"name\" merge density)"};
     }
-    ColEntry e;
-    e.index = std::stoi(m[1]);
     for (int i = 0; i < 3; ++i) {
-      const int c = std::stoi(m[2 + i]);
-      if (c > 255) {
+      if (rgb[i] < 0 || rgb[i] > 255) {
         return Error{name + ":" + std::to_string(line_no) + ": colour component " +
-                     std::to_string(c) + " is above 255"};
+                     std::to_string(rgb[i]) + " is outside 0..255"};
       }
-      e.rgb[i] = static_cast<std::uint8_t>(c);
+      e.rgb[i] = static_cast<std::uint8_t>(rgb[i]);
     }
-    e.name = m[5];
-    if (m[6].matched) e.merge_threshold = std::stoi(m[6]);
-    if (m[7].matched) e.density = std::stod(m[7]);
+    e.name = name_buf;
     entries.push_back(e);
   }
   if (entries.empty()) return Error{name + ": .col file lists no classes"};

@@ -1,0 +1,79 @@
+# vsonar: the two commands of the README, and the rest.
+#
+#   make demo      install what is missing, build Release, run the main job
+#   make test      install what is missing, build, run the whole suite
+#   make build     build into build/ (the command lands at build/bin/vsonar)
+#   make install   install library, headers, CMake package and command (PREFIX=/usr/local)
+#   make bench     run the benchmarks, write build/bench/results.json, print the table
+#   make asan      the suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/)
+#   make deps      only install the Debian packages
+
+SHELL := /bin/bash
+PREFIX ?= /usr/local
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+BUILD_TYPE ?= Release
+CMAKE_FLAGS ?=
+
+# Every Debian package the build, tests and benchmarks need.
+APT_PACKAGES := build-essential cmake pkg-config python3 \
+  libeigen3-dev libopencv-dev libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev
+
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: all deps build test demo install bench asan format clean
+
+all: build
+
+deps:
+	@missing=""; for p in $(APT_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "make deps: installing$$missing"; \
+	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
+	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+
+build/CMakeCache.txt: | deps
+	cmake -S . -B build -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DCMAKE_INSTALL_PREFIX=$(PREFIX) $(CMAKE_FLAGS)
+
+build: deps build/CMakeCache.txt
+	cmake --build build -j $(JOBS)
+
+test: build
+	cd build && ctest --output-on-failure -j $(JOBS)
+
+DEMO_OUT := out/demo
+demo: build
+	@mkdir -p $(DEMO_OUT)
+	@echo "== vsonar demo: train a colour table on a labelled example, segment another image"
+	build/bin/vsonar train --config config/robocup_aibo.yaml \
+	  --image examples/data/field_train.png --labels examples/data/field_train_labels.png \
+	  -o $(DEMO_OUT)/field.tm --col $(DEMO_OUT)/field.col
+	build/bin/vsonar classify --config config/robocup_aibo.yaml --set colors.table=$(CURDIR)/$(DEMO_OUT)/field.tm \
+	  --image examples/data/field_test.png -o $(DEMO_OUT)/field_test_segmented.png
+	@echo "== open $(DEMO_OUT)/field_test_segmented.png beside examples/data/field_test.png"
+
+install: build
+	cmake --install build --prefix $(PREFIX)
+
+bench: build
+	@mkdir -p build/bench
+	build/bin/vsonar_bench --benchmark_repetitions=12 --benchmark_enable_random_interleaving=true \
+	  --benchmark_report_aggregates_only=true \
+	  --benchmark_out=build/bench/results.json --benchmark_out_format=json
+	python3 bench/make_table.py build/bench/results.json
+
+asan: deps
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVSONAR_BUILD_BENCH=OFF \
+	  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
+	  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
+	cmake --build build-asan -j $(JOBS)
+	cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS)
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+clean:
+	rm -rf build build-asan build-consumer out

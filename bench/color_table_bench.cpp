@@ -7,8 +7,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cstring>
-#include <memory>
 #include <map>
+#include <memory>
 
 #include "bench_frames.hpp"
 #include "vsonar/color_table.hpp"
@@ -109,7 +109,8 @@ void BM_ClassifyPlain(benchmark::State& state, int w, int h) {
   for (auto _ : state) {
     const ImageView v = pool.frame(kCold ? i++ : 0);
     for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) labels[static_cast<std::size_t>(y) * w + x] = table.classify(pixelAt(v, x, y));
+      for (int x = 0; x < w; ++x)
+        labels[static_cast<std::size_t>(y) * w + x] = table.classify(pixelAt(v, x, y));
     }
     benchmark::DoNotOptimize(labels.data());
     benchmark::ClobberMemory();

@@ -65,9 +65,8 @@ Status classifyImage(const ColorTable& table, const ImageView& image, std::uint8
         classifyPacked422<1, 0, 3, 2>(lut, row, image.width, out);
         break;
       case PixelFormat::kNv12: {
-        const std::uint8_t* chroma = image.chroma != nullptr
-                                         ? image.chroma
-                                         : image.data + image.stride_bytes * image.height;
+        const std::uint8_t* chroma =
+            image.chroma != nullptr ? image.chroma : image.data + image.stride_bytes * image.height;
         const std::ptrdiff_t chroma_stride =
             image.chroma_stride_bytes != 0 ? image.chroma_stride_bytes : image.stride_bytes;
         const std::uint8_t* uv_row = chroma + chroma_stride * (r >> 1);

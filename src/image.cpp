@@ -50,8 +50,8 @@ Status validate(const ImageView& image) {
   const std::ptrdiff_t min_stride = minStrideBytes(image.format, image.width);
   if (image.stride_bytes < min_stride) {
     return Error{"stride of " + std::to_string(image.stride_bytes) + " bytes is below the " +
-                 std::to_string(min_stride) + " that a " + std::to_string(image.width) +
-                 "-pixel " + name + " row needs"};
+                 std::to_string(min_stride) + " that a " + std::to_string(image.width) + "-pixel " +
+                 name + " row needs"};
   }
   if (image.format == PixelFormat::kNv12 && image.chroma_stride_bytes != 0 &&
       image.chroma_stride_bytes < image.width) {

@@ -80,8 +80,8 @@ void spreadEvidence(std::vector<double>& counts, double decay_rate) {
   constexpr int kV = ColorTable::kVBins;
   std::vector<double> scratch(kU);  // longest axis
   // Layout [y][u][v], v fastest.
-  sweepAxis(counts, kV, 1, kY * kU, kV, 1, decay_rate, scratch);   // along v
-  sweepAxis(counts, kU, kV, kY, kU * kV, kV, decay_rate, scratch);  // along u
+  sweepAxis(counts, kV, 1, kY * kU, kV, 1, decay_rate, scratch);       // along v
+  sweepAxis(counts, kU, kV, kY, kU * kV, kV, decay_rate, scratch);     // along u
   sweepAxis(counts, kY, kU * kV, 1, 0, kU * kV, decay_rate, scratch);  // along y
 }
 

@@ -30,7 +30,8 @@ std::vector<double> bruteForceSpread(const std::vector<double>& counts, double r
     double sum = 0.0;
     for (int e : sources) {
       const Box p = boxOf(e);
-      sum += counts[e] * std::pow(r, std::abs(p.y - q.y) + std::abs(p.u - q.u) + std::abs(p.v - q.v));
+      sum +=
+          counts[e] * std::pow(r, std::abs(p.y - q.y) + std::abs(p.u - q.u) + std::abs(p.v - q.v));
     }
     out[b] = sum;
   }
@@ -173,9 +174,9 @@ TEST(TrainColorTable, RejectsNoExamplesAndBadOptions) {
   TrainingOptions bad;
   bad.decay_rate = 1.0;
   EXPECT_FALSE(trainColorTable(ex, {{0.5}, {0.5}}, 0, bad).ok());
-  EXPECT_FALSE(trainColorTable(ex, {{0.5}}, 0, {}).ok());            // class count
-  EXPECT_FALSE(trainColorTable(ex, {{0.5}, {1.5}}, 0, {}).ok());     // confidence
-  EXPECT_FALSE(trainColorTable(ex, {{0.5}, {0.5}}, 2, {}).ok());     // unknown id
+  EXPECT_FALSE(trainColorTable(ex, {{0.5}}, 0, {}).ok());         // class count
+  EXPECT_FALSE(trainColorTable(ex, {{0.5}, {1.5}}, 0, {}).ok());  // confidence
+  EXPECT_FALSE(trainColorTable(ex, {{0.5}, {0.5}}, 2, {}).ok());  // unknown id
 }
 
 TEST(ColorExamples, AddLabelledCountsLabelledPixelsOnly) {

@@ -73,21 +73,21 @@ TEST(Cli, TrainsOnTheShippedExampleAndSegmentsAnotherImage) {
   EXPECT_TRUE(io::readTmFile(dir / "field.tm").ok());
   EXPECT_TRUE(io::readColFile(dir / "field.col").ok());
 
-  const CommandRun c = vsonar(dir, "classify --config " + kConfig + " --set colors.table=" +
-                                (dir / "field.tm") + " --image " + kData +
-                                "/field_test.png -o " + (dir / "seg.png"));
+  const CommandRun c =
+      vsonar(dir, "classify --config " + kConfig + " --set colors.table=" + (dir / "field.tm") +
+                      " --image " + kData + "/field_test.png -o " + (dir / "seg.png"));
   ASSERT_EQ(c.code, 0) << c.err;
   EXPECT_NE(c.out.find("floor_green"), std::string::npos) << c.out;
   // Known surfaces of the test scene (examples/data/make_example_scene.cpp).
   const std::string seg = dir / "seg.png";
-  EXPECT_EQ(colourAt(seg, 90, 170), kOrange);   // the ball
-  EXPECT_EQ(colourAt(seg, 160, 220), kGreen);   // carpet
-  EXPECT_EQ(colourAt(seg, 120, 70), kWhite);    // the border wall
-  EXPECT_EQ(colourAt(seg, 40, 60), kYellow);    // the yellow goal
-  EXPECT_EQ(colourAt(seg, 175, 138), kBlue);    // the blue robot's uniform
-  EXPECT_EQ(colourAt(seg, 70, 100), kRed);      // the red robot's uniform
-  EXPECT_EQ(colourAt(seg, 260, 185), kUnknown); // the brown box: an unknown obstacle
-  EXPECT_EQ(colourAt(seg, 160, 20), kUnknown);  // the room beyond the field
+  EXPECT_EQ(colourAt(seg, 90, 170), kOrange);    // the ball
+  EXPECT_EQ(colourAt(seg, 160, 220), kGreen);    // carpet
+  EXPECT_EQ(colourAt(seg, 120, 70), kWhite);     // the border wall
+  EXPECT_EQ(colourAt(seg, 40, 60), kYellow);     // the yellow goal
+  EXPECT_EQ(colourAt(seg, 175, 138), kBlue);     // the blue robot's uniform
+  EXPECT_EQ(colourAt(seg, 70, 100), kRed);       // the red robot's uniform
+  EXPECT_EQ(colourAt(seg, 260, 185), kUnknown);  // the brown box: an unknown obstacle
+  EXPECT_EQ(colourAt(seg, 160, 20), kUnknown);   // the room beyond the field
 
   // The labelled mask of the test scene agrees with the segmentation almost everywhere.
   const io::RgbImage truth = io::readRgbImage(kData + "/field_test_labels.png").value();
@@ -111,14 +111,15 @@ TEST(Cli, TrainingTwiceWritesIdenticalTables) {
 TEST(Cli, FloorRegionBootstrapsTheFloorClass) {
   ScratchDir dir;
   // The bottom strip of the training scene is carpet (and a bit of the stripe).
-  const CommandRun t = vsonar(dir, "train --config " + kConfig + " --image " + kData +
-                                "/field_train.png --floor-region 0,215,100,215,100,240,0,240 -o " +
-                                (dir / "floor.tm"));
+  const CommandRun t =
+      vsonar(dir, "train --config " + kConfig + " --image " + kData +
+                      "/field_train.png --floor-region 0,215,100,215,100,240,0,240 -o " +
+                      (dir / "floor.tm"));
   ASSERT_EQ(t.code, 0) << t.err;
   EXPECT_NE(t.out.find("floor_green"), std::string::npos);
-  const CommandRun c = vsonar(dir, "classify --config " + kConfig + " --set colors.table=" +
-                                (dir / "floor.tm") + " --image " + kData +
-                                "/field_test.png -o " + (dir / "seg.png"));
+  const CommandRun c =
+      vsonar(dir, "classify --config " + kConfig + " --set colors.table=" + (dir / "floor.tm") +
+                      " --image " + kData + "/field_test.png -o " + (dir / "seg.png"));
   ASSERT_EQ(c.code, 0) << c.err;
   EXPECT_EQ(colourAt(dir / "seg.png", 160, 220), kGreen);
   EXPECT_EQ(colourAt(dir / "seg.png", 90, 170), kUnknown);  // the ball is not floor
@@ -126,7 +127,8 @@ TEST(Cli, FloorRegionBootstrapsTheFloorClass) {
 
 TEST(Cli, PrintConfigLoadsBackUnchanged) {
   ScratchDir dir;
-  const CommandRun a = vsonar(dir, "print-config --config " + kConfig + " --set camera.pose.rpy=[0,0.3,0]");
+  const CommandRun a =
+      vsonar(dir, "print-config --config " + kConfig + " --set camera.pose.rpy=[0,0.3,0]");
   ASSERT_EQ(a.code, 0) << a.err;
   EXPECT_NE(a.out.find("rpy: [0, 0.3, 0]"), std::string::npos) << a.out;
   ASSERT_TRUE(io::writeFileAtomic(dir / "printed.yaml", a.out).ok());
@@ -181,8 +183,9 @@ TEST(Cli, UsageErrorsExitWithTwo) {
   expectFailure(dir, trainArgs(out) + " --image " + kData + "/field_test.png", 2,
                 "one --labels mask per --image", out);
   expectFailure(dir, trainArgs(out) + " --floor-region 1,2,3", 2, "--floor-region", out);
-  expectFailure(dir, "classify --config " + kConfig + " --image " + kData + "/field_test.png -o " +
-                         (dir / "s.png"),
+  expectFailure(dir,
+                "classify --config " + kConfig + " --image " + kData + "/field_test.png -o " +
+                    (dir / "s.png"),
                 2, "no colour table", dir / "s.png");
 }
 
@@ -238,21 +241,24 @@ TEST(Cli, BadTablesAndRawFramesAreRuntimeErrors) {
   const std::string good = io::readFileBytes(dir / "good.tm").value();
   ASSERT_TRUE(io::writeFileAtomic(dir / "short.tm", good.substr(0, 30000)).ok());
   ASSERT_TRUE(io::writeFileAtomic(dir / "long.tm", good + good.substr(0, 500)).ok());
-  ASSERT_TRUE(io::writeFileAtomic(dir / "header.tm", "TMAP\nRGB8\n16 64 64\n" + good.substr(20)).ok());
+  ASSERT_TRUE(
+      io::writeFileAtomic(dir / "header.tm", "TMAP\nRGB8\n16 64 64\n" + good.substr(20)).ok());
   const std::string seg = dir / "seg.png";
-  const std::string base = "classify --config " + kConfig + " --image " + kData + "/field_test.png -o " + seg;
+  const std::string base =
+      "classify --config " + kConfig + " --image " + kData + "/field_test.png -o " + seg;
   expectFailure(dir, base + " --set colors.table=" + (dir / "short.tm"), 1, "short", seg);
   expectFailure(dir, base + " --set colors.table=" + (dir / "long.tm"), 1, "long", seg);
-  expectFailure(dir, base + " --set colors.table=" + (dir / "header.tm"), 1, "unsupported .tm type", seg);
+  expectFailure(dir, base + " --set colors.table=" + (dir / "header.tm"), 1, "unsupported .tm type",
+                seg);
   // An existing output stays untouched by a failed run.
   ASSERT_EQ(vsonar(dir, base + " --set colors.table=" + (dir / "good.tm")).code, 0);
   expectFailure(dir, base + " --set colors.table=" + (dir / "long.tm"), 1, "long", seg);
 
   // A raw YUYV frame with an odd width.
   ASSERT_TRUE(io::writeFileAtomic(dir / "f.yuyv", std::string(7 * 4 * 2, 'a')).ok());
-  const std::string yuyv = "classify --config " + kConfig + " --set colors.table=" +
-                           (dir / "good.tm") + " --image " + (dir / "f.yuyv") + " -o " +
-                           (dir / "y.png");
+  const std::string yuyv = "classify --config " + kConfig +
+                           " --set colors.table=" + (dir / "good.tm") + " --image " +
+                           (dir / "f.yuyv") + " -o " + (dir / "y.png");
   expectFailure(dir, yuyv + " --size 7x4", 1, "even width", dir / "y.png");
   expectFailure(dir, yuyv + " --size 8x4", 1, "frame has 64 bytes, the file has 56", dir / "y.png");
   expectFailure(dir, yuyv, 1, "needs its size", dir / "y.png");

@@ -20,8 +20,8 @@ void runClassify(const ClassifyArgs& args) {
   const io::YuvImage image = readImageOrThrow(args.input, args.image);
   std::vector<std::uint8_t> labels(static_cast<std::size_t>(image.width()) * image.height());
   orThrow(classifyImage(table, image.view(), labels.data(), image.width()));
-  orThrow(io::writePng(args.output, io::renderLabels(labels, image.width(), image.height(),
-                                                     colors.classes)));
+  orThrow(io::writePng(args.output,
+                       io::renderLabels(labels, image.width(), image.height(), colors.classes)));
 
   std::vector<long long> counts(colors.classes.size(), 0);
   for (std::uint8_t id : labels) ++counts[id];
@@ -41,9 +41,10 @@ void runClassify(const ClassifyArgs& args) {
 
 void addClassifyCommand(CLI::App& app) {
   auto args = std::make_shared<ClassifyArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "classify", "Segment an image with the colour table of colors.table; write a PNG with "
-                  "every pixel in its class's display_rgb");
+  CLI::App* cmd =
+      app.add_subcommand("classify",
+                         "Segment an image with the colour table of colors.table; write a PNG with "
+                         "every pixel in its class's display_rgb");
   addConfigOptions(*cmd, args->config);
   addImageOptions(*cmd, args->image);
   cmd->add_option("--image", args->input, "Input image")->required();

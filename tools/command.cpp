@@ -9,9 +9,10 @@ namespace vsonar::tools {
 void addConfigOptions(CLI::App& command, ConfigArgs& args) {
   command.add_option("--config", args.path, "Robot config YAML (default: built-in defaults)")
       ->check(CLI::ExistingFile);
-  command.add_option("--set", args.sets,
-                     "Override one config key, VALUE in YAML syntax (repeatable), e.g. "
-                     "--set camera.pose.rpy=[0,0.35,0]")
+  command
+      .add_option("--set", args.sets,
+                  "Override one config key, VALUE in YAML syntax (repeatable), e.g. "
+                  "--set camera.pose.rpy=[0,0.35,0]")
       ->type_name("KEY.PATH=VALUE")
       ->take_all();
 }

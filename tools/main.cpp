@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
     std::string what = e.what();
     for (char& c : what) c = c == '\n' ? ' ' : c;
     std::string help = "vsonar --help";
-    for (const CLI::App* sub : app.get_subcommands()) help = "vsonar " + sub->get_name() + " --help";
+    for (const CLI::App* sub : app.get_subcommands())
+      help = "vsonar " + sub->get_name() + " --help";
     std::cerr << "vsonar: error: " << what << " (see " << help << ")\n";
     return 2;
   } catch (const UsageError& e) {

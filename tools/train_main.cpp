@@ -33,8 +33,7 @@ void runTrain(const TrainArgs& args) {
       !(args.labels.empty() && !args.floor_region.empty())) {
     throw UsageError("give one --labels mask per --image (got " +
                      std::to_string(args.images.size()) + " images and " +
-                     std::to_string(args.labels.size()) +
-                     " masks), or none with --floor-region");
+                     std::to_string(args.labels.size()) + " masks), or none with --floor-region");
   }
   std::vector<Point2> polygon;
   if (!args.floor_region.empty()) {
@@ -53,7 +52,8 @@ void runTrain(const TrainArgs& args) {
     std::string floor_name = args.floor_class;
     if (floor_name.empty()) {
       if (config.objects.floor_classes.empty()) {
-        throw UsageError("--floor-region needs --floor-class or objects.floor_classes in the config");
+        throw UsageError(
+            "--floor-region needs --floor-class or objects.floor_classes in the config");
       }
       floor_name = config.objects.floor_classes.front();
     }
@@ -96,8 +96,8 @@ void runTrain(const TrainArgs& args) {
                " " + std::to_string(c.display_rgb[1]) + " " + std::to_string(c.display_rgb[2]) +
                ")";
     }
-    throw RuntimeError("no example pixels: no mask pixel has the display_rgb of a class [" +
-                       known + "] and no --floor-region was given");
+    throw RuntimeError("no example pixels: no mask pixel has the display_rgb of a class [" + known +
+                       "] and no --floor-region was given");
   }
 
   std::vector<ClassTraining> params;
@@ -116,7 +116,8 @@ void runTrain(const TrainArgs& args) {
             << static_cast<long long>(examples.total()) << " example pixels:";
   for (int c = 0; c < num_classes; ++c) {
     if (examples.total(c) > 0) {
-      std::cout << " " << colors.classes[c].name << " " << static_cast<long long>(examples.total(c));
+      std::cout << " " << colors.classes[c].name << " "
+                << static_cast<long long>(examples.total(c));
     }
   }
   std::cout << "\nwrote " << args.output << " (" << ColorTable::kSize << " boxes:";

@@ -22,16 +22,16 @@ struct Surface {
   cv::Vec3b label;  // display_rgb of its class in config/robocup_aibo.yaml
 };
 
-const Surface kRoom{{168, 158, 148}, {128, 128, 128}};    // unknown
-const Surface kCarpet{{58, 138, 66}, {0, 160, 0}};        // floor_green
-const Surface kWhite{{236, 236, 230}, {255, 255, 255}};   // white
-const Surface kOrange{{250, 118, 28}, {255, 128, 0}};     // orange
-const Surface kCyan{{52, 186, 208}, {0, 200, 255}};       // cyan
-const Surface kYellow{{232, 206, 44}, {255, 230, 0}};     // yellow
-const Surface kRed{{204, 36, 48}, {220, 0, 0}};           // red
-const Surface kBlue{{36, 56, 176}, {0, 0, 220}};          // blue
-const Surface kDark{{72, 72, 78}, {128, 128, 128}};       // robot bodies: unknown
-const Surface kBrown{{118, 84, 56}, {128, 128, 128}};     // a box: unknown
+const Surface kRoom{{168, 158, 148}, {128, 128, 128}};   // unknown
+const Surface kCarpet{{58, 138, 66}, {0, 160, 0}};       // floor_green
+const Surface kWhite{{236, 236, 230}, {255, 255, 255}};  // white
+const Surface kOrange{{250, 118, 28}, {255, 128, 0}};    // orange
+const Surface kCyan{{52, 186, 208}, {0, 200, 255}};      // cyan
+const Surface kYellow{{232, 206, 44}, {255, 230, 0}};    // yellow
+const Surface kRed{{204, 36, 48}, {220, 0, 0}};          // red
+const Surface kBlue{{36, 56, 176}, {0, 0, 220}};         // blue
+const Surface kDark{{72, 72, 78}, {128, 128, 128}};      // robot bodies: unknown
+const Surface kBrown{{118, 84, 56}, {128, 128, 128}};    // a box: unknown
 
 struct Canvas {
   cv::Mat colour;  // CV_8UC3, RGB order
@@ -64,26 +64,29 @@ struct Layout {
   int stripe_bottom_x;  // where it leaves the image
   cv::Point ball;
   int ball_r;
-  int cyan_goal_x;    // goals stand on the wall
+  int cyan_goal_x;  // goals stand on the wall
   int yellow_goal_x;
-  cv::Point red_robot;   // foot of a robot's body on the carpet
+  cv::Point red_robot;  // foot of a robot's body on the carpet
   cv::Point blue_robot;
   int box_x;
 };
 
 void render(const Layout& l, int w, int h, cv::Mat& rgb_out, cv::Mat& labels_out) {
   Canvas c(w, h);
-  c.add(kRoom);                                  // id 0: background
-  c.rect(0, l.horizon, w, h, kCarpet);           // floor
+  c.add(kRoom);                                     // id 0: background
+  c.rect(0, l.horizon, w, h, kCarpet);              // floor
   c.rect(0, l.horizon - 22, w, l.horizon, kWhite);  // the field's border wall
   c.rect(l.cyan_goal_x, l.horizon - 40, l.cyan_goal_x + 80, l.horizon, kCyan);
   c.rect(l.yellow_goal_x, l.horizon - 40, l.yellow_goal_x + 80, l.horizon, kYellow);
   // A stripe on the carpet, narrowing with distance.
-  c.poly({{l.stripe_top_x - 2, l.horizon}, {l.stripe_top_x + 2, l.horizon},
-          {l.stripe_bottom_x + 9, h}, {l.stripe_bottom_x - 9, h}},
+  c.poly({{l.stripe_top_x - 2, l.horizon},
+          {l.stripe_top_x + 2, l.horizon},
+          {l.stripe_bottom_x + 9, h},
+          {l.stripe_bottom_x - 9, h}},
          kWhite);
   // Robots: dark bodies with a coloured uniform patch, legs to the floor.
-  for (const auto& [foot, uniform] : {std::pair{l.red_robot, kRed}, std::pair{l.blue_robot, kBlue}}) {
+  for (const auto& [foot, uniform] :
+       {std::pair{l.red_robot, kRed}, std::pair{l.blue_robot, kBlue}}) {
     const int rx = foot.x, ry = foot.y;
     c.rect(rx, ry - 34, rx + 60, ry, kDark);
     c.rect(rx + 12, ry - 30, rx + 48, ry - 14, uniform);
@@ -144,7 +147,8 @@ int main(int argc, char** argv) {
   const int w = 320, h = 240;
   const Layout train{1, 92, 150, 120, {250, 190}, 16, 20, 210, {190, 132}, {70, 150}, 20};
   const Layout test{2, 84, 230, 250, {90, 170}, 13, 200, 10, {40, 124}, {150, 160}, 235};
-  for (const auto& [name, layout] : {std::pair{"field_train", train}, std::pair{"field_test", test}}) {
+  for (const auto& [name, layout] :
+       {std::pair{"field_train", train}, std::pair{"field_test", test}}) {
     cv::Mat image, labels;
     render(layout, w, h, image, labels);
     const std::string a = dir + "/" + name + ".png", b = dir + "/" + name + "_labels.png";

@@ -83,8 +83,8 @@ TEST(ConfigYaml, WrongTypesNameTheKeyAndWhatWasExpected) {
 }
 
 TEST(ConfigYaml, RelativePathsResolveAgainstTheConfigFolder) {
-  const Config c = parseConfig("colors: {table: tables/field.tm, col: /abs/x.col}\n", "/robot/cfg")
-                       .value();
+  const Config c =
+      parseConfig("colors: {table: tables/field.tm, col: /abs/x.col}\n", "/robot/cfg").value();
   EXPECT_EQ(c.colors.table, "/robot/cfg/tables/field.tm");
   EXPECT_EQ(c.colors.col, "/abs/x.col");
 }
@@ -150,14 +150,16 @@ TEST(LoadConfig, SortsErrorsIntoFileAndCommandLine) {
 
 TEST(LoadConfig, ClassesFromAColFile) {
   ScratchDir dir;
-  ASSERT_TRUE(writeFileAtomic(dir / "c.col", "0 (1 1 1) \"unclassified\" 8 1\n1 (0 200 0) \"green\" 8 0.75\n").ok());
+  ASSERT_TRUE(writeFileAtomic(dir / "c.col",
+                              "0 (1 1 1) \"unclassified\" 8 1\n1 (0 200 0) \"green\" 8 0.75\n")
+                  .ok());
   const Result<LoadedConfig> r = loadConfig("", {"colors.col=" + (dir / "c.col")});
   ASSERT_TRUE(r.ok()) << r.error();
   ASSERT_EQ(r->config.colors.classes.size(), 2u);
   EXPECT_EQ(r->config.colors.classes[1].name, "green");
   EXPECT_EQ(unknownClassId(r->config.colors), 0);
-  const Result<LoadedConfig> both = loadConfig(
-      sourceDir() + "/config/robocup_aibo.yaml", {"colors.col=" + (dir / "c.col")});
+  const Result<LoadedConfig> both =
+      loadConfig(sourceDir() + "/config/robocup_aibo.yaml", {"colors.col=" + (dir / "c.col")});
   ASSERT_FALSE(both.ok());
   EXPECT_NE(both.error().find("not both"), std::string::npos);
 }

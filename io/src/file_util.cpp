@@ -28,10 +28,12 @@ Status writeFileAtomic(const std::string& path, const std::string& bytes) {
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return Error{path + ": folder " + dir.string() + " does not exist"};
+  if (!fs::is_directory(dir, ec))
+    return Error{path + ": folder " + dir.string() + " does not exist"};
   std::string tmp = (dir / ("." + target.filename().string() + ".tmpXXXXXX")).string();
   const int fd = ::mkstemp(tmp.data());
-  if (fd < 0) return Error{path + ": cannot create a temporary file (" + std::strerror(errno) + ")"};
+  if (fd < 0)
+    return Error{path + ": cannot create a temporary file (" + std::strerror(errno) + ")"};
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);

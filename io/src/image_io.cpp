@@ -146,10 +146,9 @@ Result<YuvImage> readImage(const std::string& path, ImageFileFormat format,
   probe.format = pixel_format;
   probe.stride_bytes = minStrideBytes(pixel_format, size->width);
   if (Status s = validate(probe); !s) return Error{path + ": " + s.error()};
-  const std::size_t expected =
-      pixel_format == PixelFormat::kNv12
-          ? static_cast<std::size_t>(size->width) * size->height * 3 / 2
-          : static_cast<std::size_t>(size->width) * size->height * 2;
+  const std::size_t expected = pixel_format == PixelFormat::kNv12
+                                   ? static_cast<std::size_t>(size->width) * size->height * 3 / 2
+                                   : static_cast<std::size_t>(size->width) * size->height * 2;
   Result<std::string> bytes = readFileBytes(path);
   if (!bytes) return Error{bytes.error()};
   if (bytes->size() != expected) {
@@ -163,7 +162,8 @@ Result<YuvImage> readImage(const std::string& path, ImageFileFormat format,
 
 Status writePng(const std::string& path, const RgbImage& image) {
   cv::Mat bgr;
-  const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
+  const cv::Mat rgb(image.height, image.width, CV_8UC3,
+                    const_cast<std::uint8_t*>(image.rgb.data()));
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   std::vector<std::uint8_t> encoded;
   try {

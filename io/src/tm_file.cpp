@@ -22,9 +22,8 @@ bool isPadding(char c) { return c == '\0' || c == '\n' || c == '\r' || c == ' ' 
 
 // File offset of box (y, u, v) within the data section.
 int fileOffset(TmLayout layout, int y, int u, int v) {
-  return layout == TmLayout::kYuvPrime
-             ? ColorTable::boxIndex(y, u, v)
-             : (y * ColorTable::kVBins + v) * ColorTable::kUBins + u;
+  return layout == TmLayout::kYuvPrime ? ColorTable::boxIndex(y, u, v)
+                                       : (y * ColorTable::kVBins + v) * ColorTable::kUBins + u;
 }
 
 }  // namespace
@@ -80,7 +79,8 @@ Result<TmFile> parseTm(const std::string& bytes, const std::string& name) {
   for (int y = 0; y < ColorTable::kYBins; ++y) {
     for (int u = 0; u < ColorTable::kUBins; ++u) {
       for (int v = 0; v < ColorTable::kVBins; ++v) {
-        file.table.setBox(y, u, v, static_cast<std::uint8_t>(data[fileOffset(file.layout, y, u, v)]));
+        file.table.setBox(y, u, v,
+                          static_cast<std::uint8_t>(data[fileOffset(file.layout, y, u, v)]));
       }
     }
   }

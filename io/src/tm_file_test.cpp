@@ -107,9 +107,8 @@ TEST(TmFile, FailedWriteLeavesTheOldFileWhole) {
 }
 
 TEST(ColFile, ParsesTekkotsuLinesAndRejectsOthers) {
-  const Result<std::vector<ColEntry>> e =
-      parseCol("0 (128 128 128) \"unclassified\" 8 1.00\r\n\n1 (1 2 3) \"dark blue\" 8 0.75\r\n",
-               "c.col");
+  const Result<std::vector<ColEntry>> e = parseCol(
+      "0 (128 128 128) \"unclassified\" 8 1.00\r\n\n1 (1 2 3) \"dark blue\" 8 0.75\r\n", "c.col");
   ASSERT_TRUE(e.ok()) << e.error();
   ASSERT_EQ(e->size(), 2u);
   EXPECT_EQ((*e)[1].name, "dark blue");

@@ -22,19 +22,25 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_library(vsonar_warnings INTERFACE)
 target_compile_options(vsonar_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual)
+# -Wmaybe-uninitialized stays a warning: GCC 12 reports false positives in
+# Eigen and libstdc++ containers at -O2.
 if(VSONAR_WERROR)
   target_compile_options(vsonar_warnings INTERFACE -Werror=return-type -Werror=uninitialized
-                         -Werror=maybe-uninitialized -Werror=unused-result -Werror=format
+                         -Wno-error=maybe-uninitialized -Werror=unused-result -Werror=format
                          -Werror=shadow -Werror=unused-variable -Werror=sign-compare)
 endif()
 
 # --- core: Eigen and the standard library only -------------------------------
 add_library(vsonar
+  src/camera.cpp
   src/color_table.cpp
   src/config.cpp
   src/image.cpp
   src/labels.cpp
-  src/training.cpp)
+  src/objects.cpp
+  src/scan_lines.cpp
+  src/training.cpp
+  src/vision.cpp)
 add_library(vsonar::vsonar ALIAS vsonar)
 target_compile_features(vsonar PUBLIC cxx_std_17)
 target_include_directories(vsonar PUBLIC
@@ -43,6 +49,16 @@ target_include_directories(vsonar PUBLIC
 target_link_libraries(vsonar PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:vsonar_warnings>)
 set_target_properties(vsonar PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set(vsonar_install_targets vsonar)
+
+# --- sim: analytic scenes, ray-cast rendering, ground truth (core only) -----
+add_library(vsonar_sim sim/src/scene.cpp)
+add_library(vsonar::sim ALIAS vsonar_sim)
+target_include_directories(vsonar_sim PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/sim/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(vsonar_sim PUBLIC vsonar PRIVATE $<BUILD_INTERFACE:vsonar_warnings>)
+set_target_properties(vsonar_sim PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME sim)
+list(APPEND vsonar_install_targets vsonar_sim)
 
 # --- io: YAML, OpenCV, file formats ------------------------------------------
 if(VSONAR_BUILD_IO)
@@ -91,6 +107,7 @@ if(VSONAR_BUILD_TESTS)
       "Folder of real robot images used by tests that skip when it is absent")
 
   add_executable(vsonar_core_tests
+    src/camera_test.cpp
     src/color_table_test.cpp
     src/config_test.cpp
     src/image_test.cpp
@@ -136,6 +153,7 @@ install(TARGETS ${vsonar_install_targets} EXPORT vsonarTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/vsonar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY sim/include/vsonar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 if(VSONAR_BUILD_IO)
   install(DIRECTORY io/include/vsonar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vsonar/config)

@@ -7,6 +7,14 @@
 #       --floor-region 0,400,640,400,640,480,0,480 --floor-class floor_grey -o floor.tm
 
 camera:
+  # A 640x480 webcam with a 60 degree horizontal field of view; replace with
+  # the path of your camera's ROS camera_info YAML (relative to this file).
+  camera_info:
+    image_width: 640
+    image_height: 480
+    camera_matrix: {rows: 3, cols: 3, data: [554.3, 0, 319.5, 0, 554.3, 239.5, 0, 0, 1]}
+    distortion_model: plumb_bob
+    distortion_coefficients: {rows: 1, cols: 5, data: [0, 0, 0, 0, 0]}
   pose:
     xyz: [0.10, 0.0, 0.30]    # a camera 30 cm above the floor, 10 cm ahead of the axle
     rpy_deg: [0, 25, 0]
@@ -22,8 +30,13 @@ colors:
     - {name: floor_beige, display_rgb: [200, 180, 140], confidence: 0.6}
     - {name: tape,        display_rgb: [255, 255, 0],   confidence: 0.7}
 
+scan:
+  angle_increment_deg: 5
+  min_range_m: 0.0
+  max_range_m: 4.0
+
 objects:
   floor_classes: [floor_grey, floor_beige]
   ignore_classes: [tape]
   types:
-    - {name: obstacle, ok: [obstacle], best: obstacle, k: 5}
+    - {name: obstacle, ok: [obstacle], best: obstacle, k: 5, display_rgb: [255, 0, 255]}

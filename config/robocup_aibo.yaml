@@ -7,6 +7,14 @@
 #   vsonar classify --config config/robocup_aibo.yaml --set colors.table=field.tm --image IMG -o seg.png
 
 camera:
+  # The AIBO ERS-210 camera: 176x144, about 55 degrees horizontally. A path to a
+  # ROS camera_info YAML file works here too (relative to this file).
+  camera_info:
+    image_width: 176
+    image_height: 144
+    camera_matrix: {rows: 3, cols: 3, data: [169.05, 0, 87.5, 0, 169.05, 71.5, 0, 0, 1]}
+    distortion_model: none
+    distortion_coefficients: {rows: 1, cols: 0, data: []}
   pose:
     xyz: [0.05, 0.0, 0.20]    # the AIBO's head camera, metres in base_footprint
     rpy_deg: [0, 20, 0]       # pitched 20 degrees down
@@ -28,17 +36,28 @@ colors:
     - {name: red,         display_rgb: [220, 0, 0],     confidence: 0.6}
     - {name: blue,        display_rgb: [0, 0, 220],     confidence: 0.6}
 
-# The paper's object types (section II "Object detection"): the first run made
-# only of `ok` classes with at least k more pixels of `best` than of the others.
-# The wall/stripe width test and the robot peek-ahead come with the detector.
+scan:
+  angle_increment_deg: 5      # the paper's spacing
+  min_range_m: 0.0
+  max_range_m: 3.0            # far enough for the 4.2 m x 2.7 m field
+
+# The paper's object types (section II "Object detection"): the first set of
+# runs made only of `ok` classes with at least k more pixels of `best` than of
+# all the others. A white set is a wall when it is at least 50 mm wide on the
+# ground and has at least as many white pixels as there are carpet pixels after
+# it; otherwise a stripe (which does not hide what lies behind it). An unknown
+# obstacle followed within 20 pixels by a robot's uniform becomes that robot.
 objects:
   floor_classes: [floor_green]
   types:
-    - {name: wall,             ok: [white],          best: white,   k: 5}
-    - {name: stripe,           ok: [white],          best: white,   k: 5}
-    - {name: unknown_obstacle, ok: [unknown],        best: unknown, k: 5}
-    - {name: red_robot,        ok: [red, unknown],   best: red,     k: 5}
-    - {name: blue_robot,       ok: [blue, unknown],  best: blue,    k: 5}
-    - {name: ball,             ok: [orange],         best: orange,  k: 5}
-    - {name: cyan_goal,        ok: [cyan],           best: cyan,    k: 5}
-    - {name: yellow_goal,      ok: [yellow],         best: yellow,  k: 5}
+    - {name: wall, ok: [white], best: white, k: 5, min_width_m: 0.05,
+       min_best_to_floor_after: 1.0, display_rgb: [255, 255, 255]}
+    - {name: stripe, ok: [white], best: white, k: 5, unless: wall, occludes: false,
+       display_rgb: [180, 180, 255]}
+    - {name: unknown_obstacle, ok: [unknown], best: unknown, k: 5,
+       peek_types: [red_robot, blue_robot], peek_px: 20, display_rgb: [255, 0, 255]}
+    - {name: red_robot, ok: [red], best: red, k: 5, display_rgb: [220, 0, 0]}
+    - {name: blue_robot, ok: [blue], best: blue, k: 5, display_rgb: [0, 0, 220]}
+    - {name: ball, ok: [orange], best: orange, k: 5, display_rgb: [255, 128, 0]}
+    - {name: cyan_goal, ok: [cyan], best: cyan, k: 5, display_rgb: [0, 200, 255]}
+    - {name: yellow_goal, ok: [yellow], best: yellow, k: 5, display_rgb: [255, 230, 0]}

@@ -12,6 +12,58 @@ int classId(const ColorOptions& colors, const std::string& name) {
   return -1;
 }
 
+int objectTypeId(const ObjectOptions& objects, const std::string& name) {
+  for (std::size_t i = 0; i < objects.types.size(); ++i) {
+    if (objects.types[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+Result<CameraIntrinsics> toIntrinsics(const CameraInfo& info) {
+  const std::string key = "camera.camera_info";
+  auto checkMatrix = [&](const RosMatrix& m, const std::string& name) -> Status {
+    if (m.rows < 0 || m.cols < 0 ||
+        static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.cols) != m.data.size()) {
+      return Error{key + "." + name + ": rows x cols is " + std::to_string(m.rows) + "x" +
+                   std::to_string(m.cols) + " but data holds " + std::to_string(m.data.size()) +
+                   " values"};
+    }
+    return okStatus();
+  };
+  if (Status s = checkMatrix(info.camera_matrix, "camera_matrix"); !s) return Error{s.error()};
+  if (Status s = checkMatrix(info.distortion_coefficients, "distortion_coefficients"); !s) {
+    return Error{s.error()};
+  }
+  const RosMatrix& k = info.camera_matrix;
+  if (k.rows != 3 || k.cols != 3) return Error{key + ".camera_matrix: must be 3x3"};
+  if (k.data[3] != 0.0 || k.data[6] != 0.0 || k.data[7] != 0.0 || k.data[8] != 1.0) {
+    return Error{key + ".camera_matrix: must be [fx s cx; 0 fy cy; 0 0 1]"};
+  }
+  CameraIntrinsics in;
+  in.width = info.image_width;
+  in.height = info.image_height;
+  in.fx = k.data[0];
+  in.skew = k.data[1];
+  in.cx = k.data[2];
+  in.fy = k.data[4];
+  in.cy = k.data[5];
+  in.coefficients = info.distortion_coefficients.data;
+  const std::string& model = info.distortion_model;
+  if (model == "none" || model.empty()) {
+    in.distortion = DistortionModel::kNone;
+  } else if (model == "plumb_bob") {
+    in.distortion = DistortionModel::kPlumbBob;
+  } else if (model == "equidistant" || model == "fisheye") {
+    in.distortion = DistortionModel::kEquidistant;
+  } else {
+    return Error{key + ".distortion_model: '" + model +
+                 "' is not supported (none, plumb_bob, equidistant)"};
+  }
+  Result<CameraModel> m = CameraModel::create(in);
+  if (!m) return Error{key + ": " + m.error()};
+  return in;
+}
+
 int unknownClassId(const ColorOptions& colors) {
   return colors.unknown_class.empty() ? 0 : classId(colors, colors.unknown_class);
 }
@@ -43,6 +95,11 @@ Status validate(const Config& config) {
       return Error{"camera.pose: xyz and rpy must be finite numbers"};
     }
   }
+
+  if (Result<CameraIntrinsics> k = toIntrinsics(config.camera.camera_info); !k) {
+    return Error{k.error()};
+  }
+  if (Status s = config.scan.validate(); !s) return s;
 
   const ColorOptions& colors = config.colors;
   std::set<std::string> names;
@@ -95,6 +152,19 @@ Status validate(const Config& config) {
       return Error{key + ".best: class '" + rule.best + "' must also be one of the ok classes"};
     }
     if (rule.k < 0) return Error{key + ".k: must be >= 0, got " + std::to_string(rule.k)};
+    if (!(rule.min_width_m >= 0.0) || !(rule.min_best_to_floor_after >= 0.0)) {
+      return Error{key + ": min_width_m and min_best_to_floor_after must be >= 0"};
+    }
+    if (rule.peek_px < 0) return Error{key + ".peek_px: must be >= 0"};
+    if (!rule.unless.empty() && (objectTypeId(objects, rule.unless) < 0 || rule.unless == rule.name)) {
+      return Error{key + ".unless: '" + rule.unless + "' is not another object type"};
+    }
+    for (std::size_t j = 0; j < rule.peek_types.size(); ++j) {
+      if (objectTypeId(objects, rule.peek_types[j]) < 0) {
+        return Error{key + ".peek_types[" + std::to_string(j) + "]: '" + rule.peek_types[j] +
+                     "' is not an object type"};
+      }
+    }
   }
   return okStatus();
 }

@@ -31,7 +31,11 @@ TEST(ConfigValidate, AcceptsAConsistentConfig) {
 
 TEST(ConfigValidate, NamesTheKeyOfAnUndefinedClass) {
   Config c = twoClasses();
-  c.objects.types.push_back({"ball", {"orange"}, "orange", 5});
+  ObjectRule ball;
+  ball.name = "ball";
+  ball.ok = {"orange"};
+  ball.best = "orange";
+  c.objects.types.push_back(ball);
   expectError(c, "objects.types[0].ok[0]: class 'orange' is not defined");
   c = twoClasses();
   c.objects.floor_classes.push_back("grey");
@@ -40,7 +44,11 @@ TEST(ConfigValidate, NamesTheKeyOfAnUndefinedClass) {
   c.colors.unknown_class = "nothing";
   expectError(c, "colors.unknown_class");
   c = twoClasses();
-  c.objects.types.push_back({"wall", {"green"}, "unknown", 5});
+  ObjectRule wall;
+  wall.name = "wall";
+  wall.ok = {"green"};
+  wall.best = "unknown";
+  c.objects.types.push_back(wall);
   expectError(c, "must also be one of the ok classes");
 }
 

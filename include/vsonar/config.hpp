@@ -1,8 +1,9 @@
 // The options of every stage, with their defaults: the only place defaults live
 // (SPEC §3). io/ reads them from YAML; nothing here knows about files.
 //
-// Sections so far: `camera` (the pose), `colors` (classes, table, training) and
-// `objects` (which classes are floor, and the per-type rules of SPEC §2.5).
+// Sections so far: `camera` (camera_info and pose), `colors` (classes, table,
+// training), `objects` (floor classes and the per-type rules of SPEC §2.5) and
+// `scan` (ground angles and ranges of the scan lines).
 #pragma once
 
 #include <array>
@@ -10,7 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "vsonar/camera.hpp"
 #include "vsonar/result.hpp"
+#include "vsonar/scan_lines.hpp"
 #include "vsonar/training.hpp"
 
 namespace vsonar {
@@ -23,7 +26,33 @@ struct CameraPoseOptions {
   std::array<double, 3> rpy{0.0, 0.35, 0.0};
 };
 
+// A matrix as ROS camera_info files write it: {rows, cols, data (row-major)}.
+struct RosMatrix {
+  int rows = 0;
+  int cols = 0;
+  std::vector<double> data;
+};
+
+// The keys of a ROS camera_info YAML file (camera_calibration_parsers).
+// Defaults: an AIBO-like 176x144 camera with a 55 degree horizontal field of view.
+struct CameraInfo {
+  int image_width = 176;
+  int image_height = 144;
+  std::string camera_name;
+  RosMatrix camera_matrix{3, 3, {169.05, 0.0, 87.5, 0.0, 169.05, 71.5, 0.0, 0.0, 1.0}};
+  std::string distortion_model = "none";  // none, plumb_bob or equidistant
+  RosMatrix distortion_coefficients{1, 0, {}};
+  RosMatrix rectification_matrix{3, 3, {1, 0, 0, 0, 1, 0, 0, 0, 1}};  // read, not used
+  RosMatrix projection_matrix{3, 4, {169.05, 0, 87.5, 0, 0, 169.05, 71.5, 0, 0, 0, 1, 0}};  // read, not used
+};
+
+// Intrinsics from camera_info: K and D of the raw (distorted) image. Names the
+// key that is wrong (e.g. "camera.camera_info.distortion_coefficients: plumb_bob
+// needs 5 coefficients, got 4").
+Result<CameraIntrinsics> toIntrinsics(const CameraInfo& info);
+
 struct CameraOptions {
+  CameraInfo camera_info;
   CameraPoseOptions pose;
 };
 
@@ -52,11 +81,26 @@ struct ColorOptions {
 // Identification rule of one object type (SPEC §2.5, the paper's section II
 // "Object detection"): the first continuous run of pixels made only of `ok`
 // classes with at least `k` more pixels of `best` than of the other classes.
+// Extra filters decide between types made of the same colours (the paper's
+// wall / stripe test); `peek_types` re-labels an obstacle when one of those
+// types starts within `peek_px` pixels after its start (the robot peek-ahead).
 struct ObjectRule {
   std::string name;
   std::vector<std::string> ok;
   std::string best;
   int k = 5;
+  // Ground width (m along the ray) the run set must cover at least.
+  double min_width_m = 0.0;
+  // `best` pixels of the set must be >= this times the floor pixels after it (0: off).
+  double min_best_to_floor_after = 0.0;
+  // A set that would be of this other type is not of this type (stripe: unless wall).
+  std::string unless;
+  // Whether the type hides what is behind it (ends the ray's visible part).
+  bool occludes = true;
+  std::vector<std::string> peek_types;
+  int peek_px = 0;
+  // Colour of the type in overlays and pictures.
+  std::array<std::uint8_t, 3> display_rgb{255, 0, 255};
 };
 
 struct ObjectOptions {
@@ -71,6 +115,7 @@ struct Config {
   CameraOptions camera;
   ColorOptions colors;
   ObjectOptions objects;
+  ScanOptions scan;
 };
 
 // Checks what the structs alone can: finite pose, unique non-empty class names
@@ -78,6 +123,9 @@ struct Config {
 // class named by `colors.unknown_class` and by `objects` is defined. The error
 // names the offending key, e.g. "objects.types[2].best: class 'pink' is not defined".
 Status validate(const Config& config);
+
+// Index of an object type by name, or -1.
+int objectTypeId(const ObjectOptions& objects, const std::string& name);
 
 // Id of a class by name, or -1.
 int classId(const ColorOptions& colors, const std::string& name);

@@ -26,6 +26,11 @@ struct PathField {
   std::string& value;
 };
 
+// camera.camera_info: the path of a ROS camera_info YAML file, or its keys inline.
+struct CameraInfoField {
+  CameraInfo& value;
+};
+
 // ---------------------------------------------------------------------------
 // The field lists: each option struct's keys, once. Decoder and Encoder walk
 // them, so unknown-key checks, print-config and parsing cannot drift apart.
@@ -43,8 +48,36 @@ void fields(V& v, CameraPoseOptions& o) {
 }
 
 template <class V>
+void fields(V& v, RosMatrix& o) {
+  v.field("rows", o.rows);
+  v.field("cols", o.cols);
+  v.field("data", o.data);
+}
+
+template <class V>
+void fields(V& v, CameraInfo& o) {
+  v.field("image_width", o.image_width);
+  v.field("image_height", o.image_height);
+  v.field("camera_name", o.camera_name);
+  v.field("camera_matrix", o.camera_matrix);
+  v.field("distortion_model", o.distortion_model);
+  v.field("distortion_coefficients", o.distortion_coefficients);
+  v.field("rectification_matrix", o.rectification_matrix);
+  v.field("projection_matrix", o.projection_matrix);
+}
+
+template <class V>
 void fields(V& v, CameraOptions& o) {
+  v.field("camera_info", CameraInfoField{o.camera_info});
   v.field("pose", o.pose);
+}
+
+template <class V>
+void fields(V& v, ScanOptions& o) {
+  v.field("angle_increment_deg", o.angle_increment_deg);
+  v.field("min_range_m", o.min_range_m);
+  v.field("max_range_m", o.max_range_m);
+  v.field("body_mask", o.body_mask);
 }
 
 template <class V>
@@ -69,6 +102,13 @@ void fields(V& v, ObjectRule& o) {
   v.field("ok", o.ok);
   v.field("best", o.best);
   v.field("k", o.k);
+  v.field("min_width_m", o.min_width_m);
+  v.field("min_best_to_floor_after", o.min_best_to_floor_after);
+  v.field("unless", o.unless);
+  v.field("occludes", o.occludes);
+  v.field("peek_types", o.peek_types);
+  v.field("peek_px", o.peek_px);
+  v.field("display_rgb", o.display_rgb);
 }
 
 template <class V>
@@ -83,6 +123,7 @@ void fields(V& v, Config& o) {
   v.field("camera", o.camera);
   v.field("colors", o.colors);
   v.field("objects", o.objects);
+  v.field("scan", o.scan);
 }
 
 // ---------------------------------------------------------------------------
@@ -117,6 +158,26 @@ void decodeValue(const YAML::Node& n, const std::string& path, const std::string
 void decodeValue(const YAML::Node& n, const std::string& path, const std::string&, int& out) {
   out = scalarAs<int>(n, path, "an integer");
 }
+void decodeValue(const YAML::Node& n, const std::string& path, const std::string&, bool& out) {
+  out = scalarAs<bool>(n, path, "true or false");
+}
+void decodeValue(const YAML::Node& n, const std::string& path, const std::string&,
+                 std::array<double, 2>& out) {
+  if (!n.IsSequence() || n.size() != 2) fail(path, "expected 2 numbers [u, v], got " + describe(n));
+  for (int i = 0; i < 2; ++i) {
+    out[i] = scalarAs<double>(n[i], path + "[" + std::to_string(i) + "]", "a number");
+  }
+}
+void decodeValue(const YAML::Node& n, const std::string& path, const std::string&,
+                 std::vector<double>& out) {
+  if (!n.IsSequence()) fail(path, "expected a sequence of numbers, got " + describe(n));
+  out.clear();
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    out.push_back(scalarAs<double>(n[i], path + "[" + std::to_string(i) + "]", "a number"));
+  }
+}
+void decodeValue(const YAML::Node& n, const std::string& path, const std::string& base,
+                 CameraInfoField out);
 void decodeValue(const YAML::Node& n, const std::string& path, const std::string&,
                  std::string& out) {
   out = scalarAs<std::string>(n, path, "a string");
@@ -201,6 +262,36 @@ auto decodeValue(const YAML::Node& n, const std::string& path, const std::string
   d.rejectUnknown();
 }
 
+void decodeValue(const YAML::Node& n, const std::string& path, const std::string& base,
+                 CameraInfoField out) {
+  if (!n.IsScalar()) {
+    decodeValue(n, path, base, out.value);
+    return;
+  }
+  std::string file = n.Scalar();
+  if (!base.empty() && fs::path(file).is_relative()) file = (fs::path(base) / file).string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail(path, "cannot read camera_info file " + file);
+  std::stringstream text;
+  text << in.rdbuf();
+  YAML::Node root;
+  try {
+    root = YAML::Load(text.str());
+  } catch (const YAML::Exception& e) {
+    fail(path, file + " is not a camera_info file (not valid YAML: " + e.msg + ")");
+  }
+  if (!root.IsMap() || !root["camera_matrix"]) {
+    fail(path, file + " is not a camera_info file (no camera_matrix)");
+  }
+  CameraInfo info;
+  try {
+    decodeValue(root, "", base, info);
+  } catch (const ConfigError& e) {
+    fail(path, file + " is not a valid camera_info file: " + e.what());
+  }
+  out.value = info;
+}
+
 template <class T>
 void decodeValue(const YAML::Node& n, const std::string& path, const std::string& base,
                  std::vector<T>& out) {
@@ -234,6 +325,19 @@ YAML::Node encodeValue(double v) {
   return YAML::Node(s.str());
 }
 YAML::Node encodeValue(int v) { return YAML::Node(v); }
+YAML::Node encodeValue(bool v) { return YAML::Node(v); }
+YAML::Node encodeValue(std::vector<double>& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (double x : v) n.push_back(encodeValue(x));
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+YAML::Node encodeValue(const std::array<double, 2>& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (double x : v) n.push_back(encodeValue(x));
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
 YAML::Node encodeValue(const std::string& v) { return YAML::Node(v); }
 YAML::Node encodeValue(PathField v) { return YAML::Node(v.value); }
 YAML::Node encodeValue(const std::array<double, 3>& v) {
@@ -256,6 +360,7 @@ YAML::Node encodeValue(std::vector<std::string>& v) {
 }
 template <class T>
 auto encodeValue(T& v) -> decltype(fields(std::declval<Encoder&>(), v), YAML::Node());
+YAML::Node encodeValue(CameraInfoField v) { return encodeValue(v.value); }
 template <class T>
 YAML::Node encodeValue(std::vector<T>& v) {
   YAML::Node n(YAML::NodeType::Sequence);

@@ -1,0 +1,100 @@
+// Object identification along scan lines (SPEC §2.5, the paper's section II
+// "Object detection"), and the per-frame result of the vision pipeline.
+//
+// Per ray and object type: the first continuous set of runs made only of the
+// type's `ok` classes in which the `best` class has at least k more pixels than
+// all other classes of the set together, and which passes the type's filters.
+// Its range is where the ray through the set's closest pixel meets the floor:
+// the boundary between the last pixel before the set and its first pixel.
+// docs/algorithm.md states every reading of the paper taken here.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "vsonar/config.hpp"
+#include "vsonar/scan_lines.hpp"
+
+namespace vsonar {
+
+struct Detection {
+  bool valid = false;
+  // The set starts at the first scanned pixel: the object reaches closer than
+  // the view does, so range_m is only an upper bound (REP 117: -inf).
+  bool at_near_edge = false;
+  double range_m = std::numeric_limits<double>::quiet_NaN();
+  double x_m = std::numeric_limits<double>::quiet_NaN();  // robot frame, on the ray
+  double y_m = std::numeric_limits<double>::quiet_NaN();
+  std::uint16_t u = 0, v = 0;         // image coordinates of the closest pixel
+  std::uint32_t first_pixel = 0;      // pixel indices of the set along the ray
+  std::uint32_t last_pixel = 0;
+};
+
+struct RayResult {
+  double angle_rad = 0.0;
+  bool in_view = false;
+  // The part of the ground ray that was seen (m): from the first scanned pixel
+  // to the first occluding object, or the last scanned pixel. NaN when not in view.
+  double visible_start_m = std::numeric_limits<double>::quiet_NaN();
+  double visible_end_m = std::numeric_limits<double>::quiet_NaN();
+};
+
+// What the vision pipeline reports for one frame: one RayResult per ground
+// angle and one Detection per (angle, object type). Reused frame after frame.
+class VisionFrame {
+ public:
+  // Sizes the frame (allocates only when the sizes change).
+  void reset(int num_rays, int num_types);
+  int numRays() const { return static_cast<int>(rays_.size()); }
+  int numTypes() const { return num_types_; }
+  RayResult& ray(int k) { return rays_[static_cast<std::size_t>(k)]; }
+  const RayResult& ray(int k) const { return rays_[static_cast<std::size_t>(k)]; }
+  Detection& at(int k, int type) { return detections_[static_cast<std::size_t>(k) * num_types_ + type]; }
+  const Detection& at(int k, int type) const {
+    return detections_[static_cast<std::size_t>(k) * num_types_ + type];
+  }
+
+ private:
+  std::vector<RayResult> rays_;
+  std::vector<Detection> detections_;
+  int num_types_ = 0;
+};
+
+class ObjectIdentifier {
+ public:
+  static Result<ObjectIdentifier> create(const ColorOptions& colors, const ObjectOptions& objects);
+
+  int numTypes() const { return static_cast<int>(rules_.size()); }
+  const std::string& typeName(int t) const { return names_[static_cast<std::size_t>(t)]; }
+
+  // Identifies objects on every ray of `geometry` from its runs into `out`
+  // (sized to the geometry's rays and numTypes()).
+  void identify(const ScanGeometry& geometry, const ScanRuns& runs, VisionFrame& out) const;
+
+ private:
+  struct Rule {
+    std::array<bool, 256> ok{};
+    int best = 0;
+    int k = 5;
+    double min_width_m = 0.0;
+    double min_best_to_floor_after = 0.0;
+    int unless = -1;
+    bool occludes = true;
+    std::vector<int> peek;
+    int peek_px = 0;
+  };
+  struct Candidate {
+    std::uint32_t first_run, last_run;  // inclusive
+  };
+  bool passes(const Rule& rule, const ScanGeometry& g, const ScanRay& ray, const Run* runs,
+              std::uint32_t num_runs, Candidate c, int floor_after) const;
+
+  std::vector<Rule> rules_;
+  std::vector<std::string> names_;
+  std::array<bool, 256> floor_{};
+};
+
+}  // namespace vsonar

@@ -1,0 +1,170 @@
+// Scan lines (SPEC §2.4, the paper's section II and Figure 2): for each fixed
+// ground angle θ, the image of the ground ray P(s) = s (cos θ, sin θ, 0) from the
+// robot's reference point, clipped to the image, to [min_range_m, max_range_m]
+// (so always below the horizon), to rays in front of the camera, and to the
+// robot-body mask; its pixels listed from near to far. Computed once per camera
+// pose; traversing them classifies only those pixels (lazily, one table lookup
+// each) and run-length encodes the classes.
+//
+//       image                           ground (robot frame, from above)
+//   +-----------------+                      far
+//   |   horizon . . . |                  \    |    /     ray k at θ_k = k · increment
+//   |     \   |   /   |                   \   |   /
+//   |      \  |  /    |   <- near          \  |  /
+//   +-----------------+                     robot
+//
+// Pinhole cameras take a closed form (the ray's image is a straight segment);
+// distorted ones a sampled, bisected and subdivided polyline.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "vsonar/camera.hpp"
+#include "vsonar/color_table.hpp"
+#include "vsonar/image.hpp"
+#include "vsonar/result.hpp"
+
+namespace vsonar {
+
+struct ScanOptions {
+  // Spacing of the ground angles; 360 / angle_increment_deg must be a whole number.
+  double angle_increment_deg = 5.0;
+  // Part of each ground ray that is scanned, metres from the robot's reference point.
+  double min_range_m = 0.0;
+  double max_range_m = 4.0;
+  // Polygon (pixels, [u, v] vertices) of the robot's own body in the image;
+  // scan lines start after it and end where they enter it.
+  std::vector<std::array<double, 2>> body_mask;
+
+  Status validate() const;
+  int numAngles() const;
+  double angleIncrementRad() const;
+  // Angle of ray k, in (-π, π]: k · increment, wrapped.
+  double angleRad(int k) const;
+};
+
+// Where a frame's bytes are: everything of an ImageView but the pointers.
+struct ImageLayout {
+  int width = 0;
+  int height = 0;
+  std::ptrdiff_t stride_bytes = 0;
+  PixelFormat format = PixelFormat::kYuyv;
+  std::ptrdiff_t chroma_offset = 0;  // NV12: chroma plane - data, in bytes
+  std::ptrdiff_t chroma_stride_bytes = 0;
+
+  static ImageLayout of(const ImageView& image);
+  bool operator==(const ImageLayout& o) const;
+};
+
+// One pixel of a scan line: (u, v) and the byte offset the classifier loads:
+// the 4-byte pixel pair for YUYV/UYVY (parity = u & 1), the Y sample otherwise.
+struct ScanPixel {
+  std::uint32_t offset = 0;
+  std::uint16_t u = 0;
+  std::uint16_t v = 0;
+};
+
+struct ScanRay {
+  double angle_rad = 0.0;
+  double cos = 1.0;
+  double sin = 0.0;
+  bool in_view = false;
+  double near_m = 0.0;  // range of the first pixel's centre
+  double far_m = 0.0;   // range of the last pixel's centre
+  // Pinhole cameras: the exact image segment of the visible part, near → far
+  // (the pixels are its rounding); used to place boundaries with sub-pixel care.
+  double u_near = 0.0, v_near = 0.0, u_far = 0.0, v_far = 0.0;
+  std::uint32_t first_pixel = 0;
+  std::uint32_t num_pixels = 0;
+};
+
+// Pixels of the image that belong to the robot's body (from ScanOptions::body_mask).
+class BodyMask {
+ public:
+  BodyMask() = default;
+  BodyMask(const std::vector<std::array<double, 2>>& polygon, int width, int height);
+  bool empty() const { return inside_.empty(); }
+  bool contains(int u, int v) const {
+    return !inside_.empty() && inside_[static_cast<std::size_t>(v) * width_ + u] != 0;
+  }
+
+ private:
+  int width_ = 0;
+  std::vector<std::uint8_t> inside_;
+};
+
+class ScanGeometry {
+ public:
+  // Reserves for `num_angles` rays in a width x height image, so that compute()
+  // never allocates afterwards.
+  void reserve(int num_angles, int width, int height);
+
+  const std::vector<ScanRay>& rays() const { return rays_; }
+  const ScanPixel* pixels(const ScanRay& ray) const { return pixels_.data() + ray.first_pixel; }
+  const ScanPixel* allPixels() const { return pixels_.data(); }
+  std::size_t numPixels() const { return pixels_.size(); }
+  std::size_t pixelCapacity() const { return capacity_; }
+  const ImageLayout& layout() const { return layout_; }
+  const PlacedCamera& camera() const { return camera_; }
+
+  // Range (m along the ray) of the boundary before pixel i of `ray`: the
+  // midpoint of pixels i-1 and i (sub-pixel near edge); near_m for i = 0.
+  double rangeBefore(const ScanRay& ray, std::uint32_t i) const;
+  // Range of the centre of pixel i.
+  double rangeAt(const ScanRay& ray, std::uint32_t i) const;
+
+  // Number of rays in view.
+  int raysInView() const;
+
+ private:
+  friend Status computeScanGeometry(const PlacedCamera&, const ScanOptions&, const ImageLayout&,
+                                    const BodyMask&, ScanGeometry&);
+  double groundRange(const ScanRay& ray, double u, double v) const;
+
+  std::vector<ScanRay> rays_;
+  std::vector<ScanPixel> pixels_;
+  std::size_t capacity_ = 0;
+  ImageLayout layout_;
+  PlacedCamera camera_;
+};
+
+// Fills `out` for the camera at its pose. Fails when the layout does not match
+// the camera's image size or the options are invalid; a pose whose view holds
+// no floor gives rays that are all out of view (not an error).
+Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& options,
+                           const ImageLayout& layout, const BodyMask& mask, ScanGeometry& out);
+
+// A run of pixels of one class along a scan line (pixel indices first ..
+// first + count - 1 of the ray), with the image coordinates of its ends.
+struct Run {
+  std::uint8_t class_id = 0;
+  std::uint16_t first = 0;
+  std::uint16_t count = 0;
+  std::uint16_t u0 = 0, v0 = 0;  // first pixel
+  std::uint16_t u1 = 0, v1 = 0;  // last pixel
+};
+
+class ScanRuns {
+ public:
+  void reserve(const ScanGeometry& geometry);
+  const Run* runs(int ray) const { return runs_.data() + first_[ray]; }
+  std::uint32_t numRuns(int ray) const { return count_[ray]; }
+
+ private:
+  friend Status classifyScanLines(const ScanGeometry&, const ColorTable&, const ImageView&,
+                                  ScanRuns&, bool);
+  std::vector<Run> runs_;
+  std::vector<std::uint32_t> first_;
+  std::vector<std::uint32_t> count_;
+};
+
+// Classifies the pixels of every scan line (one table lookup each) and
+// run-length encodes them. The image must have the geometry's layout.
+// `prefetch` issues software prefetches a few pixels ahead (the addresses are
+// known in advance); false gives the plain loop (bench: pipeline_noprefetch).
+Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
+                         const ImageView& image, ScanRuns& out, bool prefetch = true);
+
+}  // namespace vsonar

@@ -1,0 +1,147 @@
+#include "vsonar/objects.hpp"
+
+namespace vsonar {
+
+void VisionFrame::reset(int num_rays, int num_types) {
+  rays_.resize(static_cast<std::size_t>(num_rays));
+  detections_.resize(static_cast<std::size_t>(num_rays) * num_types);
+  num_types_ = num_types;
+}
+
+Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
+                                                  const ObjectOptions& objects) {
+  Config probe;  // validate() checks every reference
+  probe.colors = colors;
+  probe.objects = objects;
+  if (Status s = validate(probe); !s) return Error{s.error()};
+  ObjectIdentifier id;
+  for (const std::string& f : objects.floor_classes) id.floor_[classId(colors, f)] = true;
+  for (const ObjectRule& r : objects.types) {
+    Rule rule;
+    for (const std::string& c : r.ok) rule.ok[classId(colors, c)] = true;
+    rule.best = classId(colors, r.best);
+    rule.k = r.k;
+    rule.min_width_m = r.min_width_m;
+    rule.min_best_to_floor_after = r.min_best_to_floor_after;
+    rule.unless = r.unless.empty() ? -1 : objectTypeId(objects, r.unless);
+    rule.occludes = r.occludes;
+    for (const std::string& p : r.peek_types) rule.peek.push_back(objectTypeId(objects, p));
+    rule.peek_px = r.peek_px;
+    id.rules_.push_back(rule);
+    id.names_.push_back(r.name);
+  }
+  return id;
+}
+
+bool ObjectIdentifier::passes(const Rule& rule, const ScanGeometry& g, const ScanRay& ray,
+                              const Run* runs, std::uint32_t num_runs, Candidate c,
+                              int floor_after) const {
+  int best = 0, other = 0;
+  for (std::uint32_t j = c.first_run; j <= c.last_run; ++j) {
+    if (!rule.ok[runs[j].class_id]) return false;
+    (runs[j].class_id == rule.best ? best : other) += runs[j].count;
+  }
+  if (best - other < rule.k) return false;
+  if (rule.min_width_m > 0.0) {
+    const std::uint32_t first = runs[c.first_run].first;
+    const std::uint32_t end = runs[c.last_run].first + runs[c.last_run].count;  // one past
+    const double near = g.rangeBefore(ray, first);
+    const double far = end < ray.num_pixels ? g.rangeBefore(ray, end) : ray.far_m;
+    if (far - near < rule.min_width_m) return false;
+  }
+  if (rule.min_best_to_floor_after > 0.0 && best < rule.min_best_to_floor_after * floor_after) {
+    return false;
+  }
+  if (rule.unless >= 0 &&
+      passes(rules_[static_cast<std::size_t>(rule.unless)], g, ray, runs, num_runs, c, floor_after)) {
+    return false;
+  }
+  return true;
+}
+
+void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan,
+                                VisionFrame& out) const {
+  const int num_types = numTypes();
+  out.reset(static_cast<int>(g.rays().size()), num_types);
+  for (std::size_t k = 0; k < g.rays().size(); ++k) {
+    const ScanRay& ray = g.rays()[k];
+    RayResult& result = out.ray(static_cast<int>(k));
+    result = RayResult{};
+    result.angle_rad = ray.angle_rad;
+    for (int t = 0; t < num_types; ++t) out.at(static_cast<int>(k), t) = Detection{};
+    if (!ray.in_view) continue;
+    result.in_view = true;
+    result.visible_start_m = ray.near_m;
+
+    const Run* runs = scan.runs(static_cast<int>(k));
+    const std::uint32_t n = scan.numRuns(static_cast<int>(k));
+    int floor_total = 0;
+    for (std::uint32_t j = 0; j < n; ++j) floor_total += floor_[runs[j].class_id] ? runs[j].count : 0;
+
+    for (int t = 0; t < num_types; ++t) {
+      const Rule& rule = rules_[static_cast<std::size_t>(t)];
+      int floor_through = 0;  // floor pixels up to the current run
+      std::uint32_t j = 0;
+      while (j < n) {
+        if (!rule.ok[runs[j].class_id]) {
+          floor_through += floor_[runs[j].class_id] ? runs[j].count : 0;
+          ++j;
+          continue;
+        }
+        // The maximal set of consecutive ok runs starting at j.
+        std::uint32_t last = j;
+        while (last + 1 < n && rule.ok[runs[last + 1].class_id]) ++last;
+        for (std::uint32_t q = j; q <= last; ++q) floor_through += floor_[runs[q].class_id] ? runs[q].count : 0;
+        const Candidate c{j, last};
+        if (passes(rule, g, ray, runs, n, c, floor_total - floor_through)) {
+          Detection& d = out.at(static_cast<int>(k), t);
+          d.valid = true;
+          d.first_pixel = runs[j].first;
+          d.last_pixel = runs[last].first + runs[last].count - 1u;
+          d.at_near_edge = d.first_pixel == 0;
+          d.range_m = g.rangeBefore(ray, d.first_pixel);
+          d.x_m = d.range_m * ray.cos;
+          d.y_m = d.range_m * ray.sin;
+          d.u = runs[j].u0;
+          d.v = runs[j].v0;
+          break;
+        }
+        j = last + 1;
+      }
+    }
+
+    // Peek ahead: an obstacle followed closely by an identifiable type becomes
+    // that type, at the obstacle's (nearer) range.
+    for (int t = 0; t < num_types; ++t) {
+      const Rule& rule = rules_[static_cast<std::size_t>(t)];
+      Detection& d = out.at(static_cast<int>(k), t);
+      if (!d.valid || rule.peek.empty()) continue;
+      for (int p : rule.peek) {
+        Detection& e = out.at(static_cast<int>(k), p);
+        if (!e.valid || e.first_pixel < d.first_pixel ||
+            e.first_pixel > d.last_pixel + 1u + static_cast<std::uint32_t>(rule.peek_px)) {
+          continue;
+        }
+        e.range_m = d.range_m;
+        e.x_m = d.x_m;
+        e.y_m = d.y_m;
+        e.u = d.u;
+        e.v = d.v;
+        e.first_pixel = d.first_pixel;
+        e.at_near_edge = d.at_near_edge;
+        d = Detection{};
+        break;
+      }
+    }
+
+    result.visible_end_m = ray.far_m;
+    for (int t = 0; t < num_types; ++t) {
+      const Detection& d = out.at(static_cast<int>(k), t);
+      if (d.valid && rules_[static_cast<std::size_t>(t)].occludes && d.range_m < result.visible_end_m) {
+        result.visible_end_m = d.range_m;
+      }
+    }
+  }
+}
+
+}  // namespace vsonar

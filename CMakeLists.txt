@@ -128,6 +128,12 @@ if(VSONAR_BUILD_TESTS)
                           opencv_core opencv_imgcodecs vsonar_warnings)
     gtest_discover_tests(vsonar_io_tests DISCOVERY_TIMEOUT 60)
 
+    add_executable(vsonar_vision_tests tests/vision_test.cpp)
+    target_compile_definitions(vsonar_vision_tests PRIVATE VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_link_libraries(vsonar_vision_tests PRIVATE vsonar_io vsonar_sim GTest::gtest_main
+                          vsonar_warnings)
+    gtest_discover_tests(vsonar_vision_tests DISCOVERY_TIMEOUT 60)
+
     add_executable(vsonar_cli_tests tests/cli_test.cpp)
     target_compile_definitions(vsonar_cli_tests PRIVATE
       VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VSONAR_DATA_DIR="${VSONAR_DATA_DIR}"

@@ -208,15 +208,18 @@ std::optional<double> trueRange(const Scene& scene, const Eigen::Vector3d& cam, 
     }
     return hit.surface;
   };
-  constexpr double kStep = 0.002;
-  for (double s = kStep; s <= max_range_m; s += kStep) {
+  // March to the first floor point that `type` hides, then bisect its start.
+  auto hiddenByType = [&](double s) {
     const Surface* h = hider(s);
-    if (h == nullptr) continue;
-    if (h->object_type != type) return std::nullopt;  // hidden first by something else
+    return h != nullptr && h->object_type == type;
+  };
+  constexpr double kStep = 0.004;
+  for (double s = kStep; s <= max_range_m; s += kStep) {
+    if (!hiddenByType(s)) continue;
     double a = s - kStep, b = s;
     for (int it = 0; it < 40; ++it) {
       const double m = 0.5 * (a + b);
-      (hider(m) != nullptr ? b : a) = m;
+      (hiddenByType(m) ? b : a) = m;
     }
     return b;
   }

@@ -57,12 +57,12 @@ struct Scene {
   // Floor outside `floor_extent` (a polygon; empty = infinite floor).
   std::vector<Eigen::Vector2d> floor_extent;
   Surface outside{{150, 140, 130}, "unknown", "unknown_obstacle"};
-  Surface sky{{200, 200, 210}, "unknown", ""};
+  Surface sky{{150, 110, 170}, "unknown", ""};  // the room above the floor
   std::vector<FloorRegion> regions;
   std::vector<Box> boxes;
   std::vector<Cylinder> cylinders;
   std::vector<Sphere> spheres;
-  Eigen::Vector3d light_dir{-0.4, 0.3, -0.85};  // towards the floor
+  Eigen::Vector3d light_dir{0.5, 0.2, -0.85};  // from above, behind the robot
 };
 
 struct Hit {
@@ -92,10 +92,11 @@ void renderRgb(const Scene& scene, const PlacedCamera& camera, const RenderOptio
 // RGB → YUYV with vsonar::rgbToYuv (chroma averaged over each pixel pair).
 std::vector<std::uint8_t> rgbToYuyv(const std::vector<std::uint8_t>& rgb, int width, int height);
 
-// True range along the ground ray at `angle_rad` of the first floor point hidden
-// from the camera by a surface whose object_type is `type`, searched up to
-// `max_range_m` (what visual sonar measures: the occlusion boundary). nullopt when
-// no such point. Points hidden first by another type do not count.
+// True range along the ground ray at `angle_rad` of the first floor point whose
+// line of sight from the camera is blocked first by a surface whose object_type
+// is `type`, searched up to `max_range_m`: the occlusion boundary, what visual
+// sonar measures. nullopt when there is none. Floor outside the floor's extent
+// counts as hidden by `outside`.
 std::optional<double> trueRange(const Scene& scene, const Eigen::Vector3d& camera_position,
                                 double angle_rad, const std::string& type, double max_range_m);
 

@@ -112,6 +112,7 @@ if(VSONAR_BUILD_TESTS)
     src/config_test.cpp
     src/image_test.cpp
     src/labels_test.cpp
+    src/scan_lines_test.cpp
     src/training_test.cpp)
   target_link_libraries(vsonar_core_tests PRIVATE vsonar GTest::gtest_main vsonar_warnings)
   gtest_discover_tests(vsonar_core_tests DISCOVERY_TIMEOUT 60)
@@ -133,6 +134,12 @@ if(VSONAR_BUILD_TESTS)
     target_link_libraries(vsonar_vision_tests PRIVATE vsonar_io vsonar_sim GTest::gtest_main
                           vsonar_warnings)
     gtest_discover_tests(vsonar_vision_tests DISCOVERY_TIMEOUT 60)
+
+    add_executable(vsonar_alloc_tests tests/alloc_test.cpp)
+    target_compile_definitions(vsonar_alloc_tests PRIVATE VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_link_libraries(vsonar_alloc_tests PRIVATE vsonar_io vsonar_sim GTest::gtest_main
+                          vsonar_warnings)
+    gtest_discover_tests(vsonar_alloc_tests DISCOVERY_TIMEOUT 60)
 
     add_executable(vsonar_cli_tests tests/cli_test.cpp)
     target_compile_definitions(vsonar_cli_tests PRIVATE

@@ -273,7 +273,7 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
       }
       (void)prev_visible;
       if (s0 < 0 || s1 < s0) continue;
-      // Polyline through the curve: split until the midpoint is within 0.25 px of the chord.
+      // Polyline through the curve: split until the midpoint is within 0.15 px of the chord.
       struct Node {
         double s;
         Eigen::Vector2d p;
@@ -292,7 +292,7 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
         const double dev =
             len > 0 ? std::abs(chord.x() * (pm.y() - a.p.y()) - chord.y() * (pm.x() - a.p.x())) / len
                     : (pm - a.p).norm();
-        if (dev > 0.25 && len > 1.0 && top < 63) {
+        if ((dev > 0.15 || len > 8.0) && len > 1.0 && top < 63) {  // short chords: no S-bends
           stack[top++] = {sm, pm};
           continue;
         }

@@ -1,0 +1,283 @@
+#include "vsonar/scan_lines.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace vsonar {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+CameraIntrinsics pinhole(int w = 320, int h = 240, double hfov_deg = 60.0) {
+  CameraIntrinsics k;
+  k.width = w;
+  k.height = h;
+  k.fx = k.fy = 0.5 * w / std::tan(0.5 * hfov_deg * kDeg);
+  k.cx = 0.5 * (w - 1);
+  k.cy = 0.5 * (h - 1);
+  return k;
+}
+
+Eigen::Isometry3d pose(double z, double pitch_deg, double yaw_deg = 0, double roll_deg = 0,
+                       double x = 0) {
+  return poseFromXyzRpy({x, 0, z}, {roll_deg * kDeg, pitch_deg * kDeg, yaw_deg * kDeg}).value();
+}
+
+ImageLayout layoutOf(const CameraModel& m) {
+  ImageLayout l;
+  l.width = m.width();
+  l.height = m.height();
+  l.stride_bytes = 2 * m.width();
+  l.format = PixelFormat::kYuyv;
+  return l;
+}
+
+ScanGeometry geometryFor(const CameraModel& m, const Eigen::Isometry3d& p, ScanOptions o = {},
+                         const BodyMask& mask = {}) {
+  const PlacedCamera cam = PlacedCamera::create(m, p).value();
+  ScanGeometry g;
+  const Status s = computeScanGeometry(cam, o, layoutOf(m), mask, g);
+  EXPECT_TRUE(s.ok()) << s.error();
+  return g;
+}
+
+// Every scanned pixel lies on the image of its ground ray (within rounding),
+// inside the image, in front of the camera, within the range limits, and the
+// pixels run from near to far.
+void expectRaysAreTheImagesOfGroundRays(const ScanGeometry& g, const ScanOptions& o, double tol_px) {
+  const PlacedCamera& cam = g.camera();
+  const int w = cam.model().width(), h = cam.model().height();
+  for (const ScanRay& ray : g.rays()) {
+    if (!ray.in_view) continue;
+    double last = -1;
+    for (std::uint32_t i = 0; i < ray.num_pixels; ++i) {
+      const ScanPixel& p = g.pixels(ray)[i];
+      ASSERT_LT(p.u, w);
+      ASSERT_LT(p.v, h);
+      const std::optional<Eigen::Vector3d> gp = cam.pixelToGround({p.u, p.v});
+      ASSERT_TRUE(gp.has_value()) << "a scanned pixel above the horizon";
+      const double s = gp->x() * ray.cos + gp->y() * ray.sin;  // along the ray
+      // Image distance from the pixel to the image of the ground ray (minimised
+      // over the ray near s by golden-section search): within tol.
+      auto dist = [&](double t) {
+        const std::optional<Eigen::Vector2d> q =
+            cam.pointToPixel(Eigen::Vector3d(t * ray.cos, t * ray.sin, 0.0));
+        return q ? (*q - Eigen::Vector2d(p.u, p.v)).norm() : 1e9;
+      };
+      double a = 0.7 * s, b = 1.4 * s;
+      for (int it = 0; it < 60; ++it) {
+        const double m1 = b - 0.618 * (b - a), m2 = a + 0.618 * (b - a);
+        (dist(m1) < dist(m2) ? b : a) = dist(m1) < dist(m2) ? m2 : m1;
+      }
+      EXPECT_LT(dist(0.5 * (a + b)), tol_px) << "ray " << ray.angle_rad / kDeg << " pixel " << i;
+      // Within the range limits, up to the rounding of one pixel.
+      const double step = i > 0 ? std::abs(g.rangeAt(ray, i) - g.rangeAt(ray, i - 1)) : 0.0;
+      EXPECT_GE(s, o.min_range_m - step - 0.01);
+      EXPECT_LE(s, o.max_range_m + step + 0.01);
+      EXPECT_GE(g.rangeAt(ray, i), last - std::max(1e-3, 0.02 * last)) << "near to far";
+      last = std::max(last, g.rangeAt(ray, i));
+      continue;
+      last = g.rangeAt(ray, i);
+    }
+  }
+}
+
+TEST(ScanGeometry, PinholeRaysFollowTheirGroundRaysUnderTiltPanAndRoll) {
+  const CameraModel m = CameraModel::create(pinhole()).value();
+  const ScanOptions o;
+  for (double yaw : {0.0, 35.0, -90.0, 100.0, 180.0}) {
+    for (double pitch : {10.0, 30.0, 60.0}) {
+      const ScanGeometry g = geometryFor(m, pose(0.25, pitch, yaw, 4.0), o);
+      EXPECT_GT(g.raysInView(), 5) << yaw << " " << pitch;
+      expectRaysAreTheImagesOfGroundRays(g, o, 0.75);
+    }
+  }
+}
+
+TEST(ScanGeometry, DistortedRaysAreCurvesThatFollowTheirGroundRays) {
+  CameraIntrinsics k = pinhole(640, 480, 90.0);
+  k.distortion = DistortionModel::kPlumbBob;
+  k.coefficients = {-0.3, 0.08, 0.0, 0.0, 0.0};
+  const CameraModel m = CameraModel::create(k).value();
+  const ScanOptions o;
+  const ScanGeometry g = geometryFor(m, pose(0.3, 30, 20, 2), o);
+  EXPECT_GT(g.raysInView(), 10);
+  expectRaysAreTheImagesOfGroundRays(g, o, 0.8);
+}
+
+TEST(ScanGeometry, FisheyeScansWideButNeverBehindTheCamera) {
+  CameraIntrinsics k;
+  k.width = 800;
+  k.height = 608;
+  k.fx = k.fy = 230;
+  k.cx = 399.5;
+  k.cy = 303.5;
+  k.distortion = DistortionModel::kEquidistant;
+  k.coefficients = {0.01, -0.002, 0.0, 0.0};
+  const CameraModel m = CameraModel::create(k).value();
+  const ScanOptions o;
+  const ScanGeometry g = geometryFor(m, pose(0.6, 40), o);
+  // A ~180 degree fisheye pitched down sees the floor over far more than 90 degrees.
+  int in_view = 0;
+  for (const ScanRay& r : g.rays()) in_view += r.in_view;
+  EXPECT_GT(in_view, 36);
+  expectRaysAreTheImagesOfGroundRays(g, o, 0.8);
+  // Every scanned pixel is in front of the camera (positive depth).
+  for (const ScanRay& r : g.rays()) {
+    for (std::uint32_t i = 0; r.in_view && i < r.num_pixels; ++i) {
+      const std::optional<Eigen::Vector3d> ray = m.pixelToRay({g.pixels(r)[i].u, g.pixels(r)[i].v});
+      ASSERT_TRUE(ray.has_value());
+    }
+  }
+}
+
+// The closed form for pinhole cameras and the sampled polyline agree.
+TEST(ScanGeometry, ClosedFormEqualsTheGeneralPath) {
+  CameraIntrinsics plain = pinhole();
+  CameraIntrinsics zero = plain;
+  zero.distortion = DistortionModel::kPlumbBob;  // zero coefficients: same camera, general path
+  zero.coefficients = {0, 0, 0, 0, 0};
+  const CameraModel a = CameraModel::create(plain).value(), b = CameraModel::create(zero).value();
+  for (double yaw : {0.0, 40.0}) {
+    const ScanGeometry ga = geometryFor(a, pose(0.25, 25, yaw, 3));
+    const ScanGeometry gb = geometryFor(b, pose(0.25, 25, yaw, 3));
+    ASSERT_EQ(ga.rays().size(), gb.rays().size());
+    for (std::size_t k = 0; k < ga.rays().size(); ++k) {
+      const ScanRay& ra = ga.rays()[k];
+      const ScanRay& rb = gb.rays()[k];
+      EXPECT_EQ(ra.in_view, rb.in_view) << k;
+      if (!ra.in_view || !rb.in_view) continue;
+      EXPECT_NEAR(ra.num_pixels, rb.num_pixels, std::max(3.0, 0.03 * ra.num_pixels)) << k;
+      EXPECT_NEAR(ra.near_m, rb.near_m, 0.01) << k;
+      EXPECT_NEAR(ra.far_m, rb.far_m, 0.05) << k;
+    }
+  }
+}
+
+TEST(ScanGeometry, StraightDownSeesEveryDirection) {
+  const CameraModel m = CameraModel::create(pinhole()).value();
+  const ScanGeometry g = geometryFor(m, pose(0.5, 90));
+  EXPECT_EQ(g.raysInView(), 72);  // the robot's origin is in the image centre
+  ScanOptions o;
+  expectRaysAreTheImagesOfGroundRays(g, o, 0.75);
+  // Ahead of the camera's position: looking down from x = 1 m, the rays start out of view.
+  const ScanGeometry ahead = geometryFor(m, pose(0.5, 90, 0, 0, 1.0));
+  EXPECT_LT(ahead.raysInView(), 10);
+  EXPECT_GT(ahead.raysInView(), 0);
+}
+
+TEST(ScanGeometry, PanTurnsTheRaysInView) {
+  const CameraModel m = CameraModel::create(pinhole()).value();
+  const ScanOptions o;
+  for (double yaw : {90.0, -90.0, 150.0}) {
+    const ScanGeometry g = geometryFor(m, pose(0.25, 30, yaw), o);
+    for (const ScanRay& r : g.rays()) {
+      double diff = std::remainder(r.angle_rad - yaw * kDeg, 2 * M_PI);
+      if (std::abs(diff) > 60 * kDeg) EXPECT_FALSE(r.in_view) << yaw << " " << r.angle_rad / kDeg;
+      if (std::abs(diff) < 20 * kDeg) EXPECT_TRUE(r.in_view) << yaw << " " << r.angle_rad / kDeg;
+    }
+  }
+}
+
+TEST(ScanGeometry, HorizonInViewAndTheSky) {
+  const CameraModel m = CameraModel::create(pinhole()).value();
+  ScanOptions o;
+  o.max_range_m = 50.0;  // scan up to just below the horizon
+  const ScanGeometry level = geometryFor(m, pose(0.25, 5), o);
+  EXPECT_GT(level.raysInView(), 5);
+  expectRaysAreTheImagesOfGroundRays(level, o, 0.75);
+  const double horizon_v = m.intrinsics().cy - m.intrinsics().fy * std::tan(5 * kDeg);
+  for (const ScanRay& r : level.rays()) {
+    for (std::uint32_t i = 0; r.in_view && i < r.num_pixels; ++i) {
+      EXPECT_GT(level.pixels(r)[i].v, horizon_v) << "at or above the horizon";
+    }
+  }
+  // Looking up: no floor in view, every ray out of view, no error.
+  const ScanGeometry sky = geometryFor(m, pose(0.25, -40), o);
+  EXPECT_EQ(sky.raysInView(), 0);
+}
+
+TEST(ScanGeometry, BodyMaskIsNeverScanned) {
+  const CameraModel m = CameraModel::create(pinhole()).value();
+  ScanOptions o;
+  o.body_mask = {{100, 200}, {220, 200}, {240, 250}, {80, 250}};  // the nose, past the border
+  const BodyMask mask(o.body_mask, 320, 240);
+  const ScanGeometry g = geometryFor(m, pose(0.25, 45), o, mask);
+  int pixels = 0;
+  for (const ScanRay& r : g.rays()) {
+    for (std::uint32_t i = 0; r.in_view && i < r.num_pixels; ++i) {
+      EXPECT_FALSE(mask.contains(g.pixels(r)[i].u, g.pixels(r)[i].v));
+      ++pixels;
+    }
+  }
+  EXPECT_GT(pixels, 500);
+  EXPECT_TRUE(mask.contains(160, 230));
+  const ScanGeometry free = geometryFor(m, pose(0.25, 45), ScanOptions{});
+  EXPECT_LT(g.rays()[0].num_pixels, free.rays()[0].num_pixels);  // straight ahead starts later
+  EXPECT_GT(g.rays()[0].near_m, free.rays()[0].near_m);
+}
+
+TEST(ScanGeometry, BadInputIsAnError) {
+  const CameraModel m = CameraModel::create(pinhole()).value();
+  const PlacedCamera cam = PlacedCamera::create(m, pose(0.25, 30)).value();
+  ScanGeometry g;
+  ImageLayout l = layoutOf(m);
+  l.width = 640;
+  const Status size = computeScanGeometry(cam, {}, l, {}, g);
+  ASSERT_FALSE(size.ok());
+  EXPECT_NE(size.error().find("camera_info is for 320x240"), std::string::npos) << size.error();
+  ScanOptions o;
+  o.angle_increment_deg = 7;  // does not divide 360
+  EXPECT_FALSE(computeScanGeometry(cam, o, layoutOf(m), {}, g).ok());
+  o = {};
+  o.max_range_m = 0;
+  EXPECT_FALSE(computeScanGeometry(cam, o, layoutOf(m), {}, g).ok());
+}
+
+TEST(ScanRuns, LazyClassificationRunLengthEncodesEachRay) {
+  const CameraModel m = CameraModel::create(pinhole()).value();
+  const ScanGeometry g = geometryFor(m, pose(0.25, 30));
+  // A YUYV frame: Y = 40 in the left half, 200 in the right; table maps Y bins to ids.
+  std::vector<std::uint8_t> frame(320 * 240 * 2, 128);
+  for (int v = 0; v < 240; ++v) {
+    for (int u = 0; u < 320; ++u) frame[(v * 320 + u) * 2] = u < 160 ? 40 : 200;
+  }
+  ColorTable t(0);
+  for (int ub = 0; ub < 64; ++ub) {
+    for (int vb = 0; vb < 64; ++vb) t.setBox(200 >> 4, ub, vb, 1);
+  }
+  const ImageView view{frame.data(), 320, 240, 640, PixelFormat::kYuyv};
+  ScanRuns runs;
+  runs.reserve(g);
+  ASSERT_TRUE(classifyScanLines(g, t, view, runs).ok());
+  ScanRuns plain;
+  ASSERT_TRUE(classifyScanLines(g, t, view, plain, false).ok());
+  for (std::size_t k = 0; k < g.rays().size(); ++k) {
+    const ScanRay& r = g.rays()[k];
+    ASSERT_EQ(runs.numRuns(static_cast<int>(k)), plain.numRuns(static_cast<int>(k)));
+    if (!r.in_view) {
+      EXPECT_EQ(runs.numRuns(static_cast<int>(k)), 0u);
+      continue;
+    }
+    std::uint32_t covered = 0;
+    for (std::uint32_t j = 0; j < runs.numRuns(static_cast<int>(k)); ++j) {
+      const vsonar::Run& run = runs.runs(static_cast<int>(k))[j];
+      EXPECT_EQ(run.first, covered);
+      covered += run.count;
+      for (std::uint32_t i = run.first; i < run.first + run.count; ++i) {
+        EXPECT_EQ(g.pixels(r)[i].u < 160 ? 0 : 1, run.class_id);
+      }
+      EXPECT_EQ(run.u0, g.pixels(r)[run.first].u);
+      EXPECT_EQ(run.v1, g.pixels(r)[run.first + run.count - 1].v);
+      if (j > 0) EXPECT_NE(run.class_id, runs.runs(static_cast<int>(k))[j - 1].class_id);
+    }
+    EXPECT_EQ(covered, r.num_pixels);
+  }
+  // A frame whose stride differs from the geometry's layout is refused.
+  const ImageView padded{frame.data(), 320, 200, 644, PixelFormat::kYuyv};
+  EXPECT_FALSE(classifyScanLines(g, t, padded, runs).ok());
+}
+
+}  // namespace
+}  // namespace vsonar

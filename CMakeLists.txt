@@ -51,7 +51,7 @@ set_target_properties(vsonar PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set(vsonar_install_targets vsonar)
 
 # --- sim: analytic scenes, ray-cast rendering, ground truth (core only) -----
-add_library(vsonar_sim sim/src/scene.cpp)
+add_library(vsonar_sim sim/src/arena.cpp sim/src/scene.cpp)
 add_library(vsonar::sim ALIAS vsonar_sim)
 target_include_directories(vsonar_sim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/sim/include>
@@ -65,19 +65,22 @@ if(VSONAR_BUILD_IO)
   find_package(yaml-cpp REQUIRED)
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
   find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
 
   add_library(vsonar_io
     io/src/config_io.cpp
     io/src/file_util.cpp
     io/src/image_io.cpp
-    io/src/tm_file.cpp)
+    io/src/tm_file.cpp
+    io/src/vision_io.cpp)
   add_library(vsonar::io ALIAS vsonar_io)
   target_include_directories(vsonar_io PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/io/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   # yaml-cpp and OpenCV stay out of the public headers.
   target_link_libraries(vsonar_io PUBLIC vsonar
-    PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs $<BUILD_INTERFACE:vsonar_warnings>)
+    PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json
+    $<BUILD_INTERFACE:vsonar_warnings>)
   set_target_properties(vsonar_io PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME io)
   list(APPEND vsonar_install_targets vsonar_io)
 
@@ -86,6 +89,7 @@ if(VSONAR_BUILD_IO)
     tools/command.cpp
     tools/train_main.cpp
     tools/classify_main.cpp
+    tools/detect_main.cpp
     tools/print_config_main.cpp)
   set_target_properties(vsonar_cli PROPERTIES OUTPUT_NAME vsonar)
   target_compile_definitions(vsonar_cli PRIVATE VSONAR_VERSION="${PROJECT_VERSION}")
@@ -94,8 +98,8 @@ if(VSONAR_BUILD_IO)
 
   # Makes the example scene of examples/data (kept in git; rerun to regenerate).
   add_executable(vsonar_example_scene examples/data/make_example_scene.cpp)
-  target_link_libraries(vsonar_example_scene PRIVATE vsonar_io opencv_core opencv_imgproc
-                        opencv_imgcodecs vsonar_warnings)
+  target_compile_definitions(vsonar_example_scene PRIVATE VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(vsonar_example_scene PRIVATE vsonar_io vsonar_sim vsonar_warnings)
 endif()
 
 # --- tests -------------------------------------------------------------------
@@ -145,7 +149,8 @@ if(VSONAR_BUILD_TESTS)
     target_compile_definitions(vsonar_cli_tests PRIVATE
       VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VSONAR_DATA_DIR="${VSONAR_DATA_DIR}"
       VSONAR_CLI="$<TARGET_FILE:vsonar_cli>")
-    target_link_libraries(vsonar_cli_tests PRIVATE vsonar_io GTest::gtest_main vsonar_warnings)
+    target_link_libraries(vsonar_cli_tests PRIVATE vsonar_io GTest::gtest_main
+                          nlohmann_json::nlohmann_json vsonar_warnings)
     add_dependencies(vsonar_cli_tests vsonar_cli)
     gtest_discover_tests(vsonar_cli_tests DISCOVERY_TIMEOUT 60)
   endif()

@@ -16,7 +16,8 @@ CMAKE_FLAGS ?=
 
 # Every Debian package the build, tests and benchmarks need.
 APT_PACKAGES := build-essential cmake pkg-config python3 \
-  libeigen3-dev libopencv-dev libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev
+  libeigen3-dev libopencv-dev libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev \
+  nlohmann-json3-dev
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

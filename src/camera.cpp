@@ -46,8 +46,8 @@ double monotonicLimit(F f, double limit) {
 
 Result<CameraModel> CameraModel::create(const CameraIntrinsics& k) {
   if (k.width <= 0 || k.height <= 0) {
-    return Error{"camera: image size " + std::to_string(k.width) + "x" +
-                 std::to_string(k.height) + " is empty"};
+    return Error{"camera: image size " + std::to_string(k.width) + "x" + std::to_string(k.height) +
+                 " is empty"};
   }
   if (!(k.fx > 0.0) || !(k.fy > 0.0) || !std::isfinite(k.fx) || !std::isfinite(k.fy) ||
       !std::isfinite(k.cx) || !std::isfinite(k.cy) || !std::isfinite(k.skew)) {
@@ -71,8 +71,8 @@ Result<CameraModel> CameraModel::create(const CameraIntrinsics& k) {
         return Error{"camera: plumb_bob needs 5 distortion coefficients (k1 k2 p1 p2 k3), got " +
                      std::to_string(k.coefficients.size())};
       }
-      m.max_radius_ = monotonicLimit([&](double r) { return radialPlumbBob(k.coefficients, r); },
-                                     20.0);
+      m.max_radius_ =
+          monotonicLimit([&](double r) { return radialPlumbBob(k.coefficients, r); }, 20.0);
       m.max_angle_ = std::atan(m.max_radius_);
       break;
     }
@@ -171,7 +171,8 @@ std::optional<Eigen::Vector3d> CameraModel::pixelToRay(const Eigen::Vector2d& uv
       for (int it = 0; it < 50; ++it) {
         const double t2 = t * t;
         const double f = thetaDistorted(d, t) - theta_d;
-        const double df = 1.0 + t2 * (3.0 * d[0] + t2 * (5.0 * d[1] + t2 * (7.0 * d[2] + t2 * 9.0 * d[3])));
+        const double df =
+            1.0 + t2 * (3.0 * d[0] + t2 * (5.0 * d[1] + t2 * (7.0 * d[2] + t2 * 9.0 * d[3])));
         const double step = f / df;
         t -= step;
         if (std::abs(step) < 1e-15) break;

@@ -99,7 +99,8 @@ TEST(CameraModel, PixelToRayAndBackAreExactInverses) {
 TEST(CameraModel, FisheyeSeesBeyondNinetyDegrees) {
   const CameraModel m = CameraModel::create(fisheye()).value();
   EXPECT_GT(m.maxRayAngle(), 95 * kDeg);
-  const Eigen::Vector3d side(std::sin(95 * kDeg), 0.0, std::cos(95 * kDeg));  // behind the image plane
+  const Eigen::Vector3d side(std::sin(95 * kDeg), 0.0,
+                             std::cos(95 * kDeg));  // behind the image plane
   const std::optional<Eigen::Vector2d> p = m.rayToPixel(side);
   ASSERT_TRUE(p.has_value());
   const std::optional<Eigen::Vector3d> back = m.pixelToRay(*p);

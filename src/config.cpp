@@ -156,7 +156,8 @@ Status validate(const Config& config) {
       return Error{key + ": min_width_m and min_best_to_floor_after must be >= 0"};
     }
     if (rule.peek_px < 0) return Error{key + ".peek_px: must be >= 0"};
-    if (!rule.unless.empty() && (objectTypeId(objects, rule.unless) < 0 || rule.unless == rule.name)) {
+    if (!rule.unless.empty() &&
+        (objectTypeId(objects, rule.unless) < 0 || rule.unless == rule.name)) {
       return Error{key + ".unless: '" + rule.unless + "' is not another object type"};
     }
     for (std::size_t j = 0; j < rule.peek_types.size(); ++j) {

@@ -52,8 +52,8 @@ bool ObjectIdentifier::passes(const Rule& rule, const ScanGeometry& g, const Sca
   if (rule.min_best_to_floor_after > 0.0 && best < rule.min_best_to_floor_after * floor_after) {
     return false;
   }
-  if (rule.unless >= 0 &&
-      passes(rules_[static_cast<std::size_t>(rule.unless)], g, ray, runs, num_runs, c, floor_after)) {
+  if (rule.unless >= 0 && passes(rules_[static_cast<std::size_t>(rule.unless)], g, ray, runs,
+                                 num_runs, c, floor_after)) {
     return false;
   }
   return true;
@@ -76,7 +76,8 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan,
     const Run* runs = scan.runs(static_cast<int>(k));
     const std::uint32_t n = scan.numRuns(static_cast<int>(k));
     int floor_total = 0;
-    for (std::uint32_t j = 0; j < n; ++j) floor_total += floor_[runs[j].class_id] ? runs[j].count : 0;
+    for (std::uint32_t j = 0; j < n; ++j)
+      floor_total += floor_[runs[j].class_id] ? runs[j].count : 0;
 
     for (int t = 0; t < num_types; ++t) {
       const Rule& rule = rules_[static_cast<std::size_t>(t)];
@@ -91,7 +92,8 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan,
         // The maximal set of consecutive ok runs starting at j.
         std::uint32_t last = j;
         while (last + 1 < n && rule.ok[runs[last + 1].class_id]) ++last;
-        for (std::uint32_t q = j; q <= last; ++q) floor_through += floor_[runs[q].class_id] ? runs[q].count : 0;
+        for (std::uint32_t q = j; q <= last; ++q)
+          floor_through += floor_[runs[q].class_id] ? runs[q].count : 0;
         const Candidate c{j, last};
         if (passes(rule, g, ray, runs, n, c, floor_total - floor_through)) {
           Detection& d = out.at(static_cast<int>(k), t);
@@ -137,7 +139,8 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan,
     result.visible_end_m = ray.far_m;
     for (int t = 0; t < num_types; ++t) {
       const Detection& d = out.at(static_cast<int>(k), t);
-      if (d.valid && rules_[static_cast<std::size_t>(t)].occludes && d.range_m < result.visible_end_m) {
+      if (d.valid && rules_[static_cast<std::size_t>(t)].occludes &&
+          d.range_m < result.visible_end_m) {
         result.visible_end_m = d.range_m;
       }
     }

@@ -155,8 +155,8 @@ void rasterise(Pt a, Pt b, int width, int height, std::vector<ScanPixel>& out, s
     const int u = std::clamp(static_cast<int>(std::lround(a.u + t * du)), 0, width - 1);
     const int v = std::clamp(static_cast<int>(std::lround(a.v + t * dv)), 0, height - 1);
     if (out.size() > ray_start && out.back().u == u && out.back().v == v) continue;
-    out.push_back({pixelOffset(layout, u, v), static_cast<std::uint16_t>(u),
-                   static_cast<std::uint16_t>(v)});
+    out.push_back(
+        {pixelOffset(layout, u, v), static_cast<std::uint16_t>(u), static_cast<std::uint16_t>(v)});
   }
 }
 
@@ -187,9 +187,9 @@ bool pinholeInterval(const PlacedCamera& cam, double c, double s, double lo, dou
   // In front of the camera, with a margin that keeps pixels finite.
   const double kMinDepth = 1e-3;
   constrain(a.z() - kMinDepth, b.z());
-  constrain(a.x(), b.x());                                // u >= 0
-  constrain((width - 1) * a.z() - a.x(), (width - 1) * b.z() - b.x());  // u <= W - 1
-  constrain(a.y(), b.y());                                // v >= 0
+  constrain(a.x(), b.x());                                                // u >= 0
+  constrain((width - 1) * a.z() - a.x(), (width - 1) * b.z() - b.x());    // u <= W - 1
+  constrain(a.y(), b.y());                                                // v >= 0
   constrain((height - 1) * a.z() - a.y(), (height - 1) * b.z() - b.y());  // v <= H - 1
   if (!(lo <= hi)) return false;
   s0 = lo;
@@ -290,14 +290,15 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
         const Eigen::Vector2d chord = b.p - a.p;
         const double len = chord.norm();
         const double dev =
-            len > 0 ? std::abs(chord.x() * (pm.y() - a.p.y()) - chord.y() * (pm.x() - a.p.x())) / len
-                    : (pm - a.p).norm();
+            len > 0
+                ? std::abs(chord.x() * (pm.y() - a.p.y()) - chord.y() * (pm.x() - a.p.x())) / len
+                : (pm - a.p).norm();
         if ((dev > 0.15 || len > 8.0) && len > 1.0 && top < 63) {  // short chords: no S-bends
           stack[top++] = {sm, pm};
           continue;
         }
-        rasterise({a.p.x(), a.p.y()}, {b.p.x(), b.p.y()}, w, h, out.pixels_, out.capacity_,
-                  layout, start);
+        rasterise({a.p.x(), a.p.y()}, {b.p.x(), b.p.y()}, w, h, out.pixels_, out.capacity_, layout,
+                  start);
         a = b;
         --top;
       }
@@ -306,11 +307,13 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
     // The robot's body: skip it before the floor, stop where the ray enters it.
     if (!mask.empty()) {
       std::size_t first = start;
-      while (first < out.pixels_.size() && mask.contains(out.pixels_[first].u, out.pixels_[first].v)) {
+      while (first < out.pixels_.size() &&
+             mask.contains(out.pixels_[first].u, out.pixels_[first].v)) {
         ++first;
       }
       std::size_t last = first;
-      while (last < out.pixels_.size() && !mask.contains(out.pixels_[last].u, out.pixels_[last].v)) {
+      while (last < out.pixels_.size() &&
+             !mask.contains(out.pixels_[last].u, out.pixels_[last].v)) {
         ++last;
       }
       std::copy(out.pixels_.begin() + static_cast<std::ptrdiff_t>(first),
@@ -355,7 +358,8 @@ inline std::uint8_t classifyAt(const std::uint8_t* lut, const std::uint8_t* data
     }
     return lut[((y >> 4) << 12) | ((u >> 2) << 6) | (v >> 2)];
   } else if constexpr (kFormat == PixelFormat::kNv12) {
-    const std::uint8_t* uv = data + l.chroma_offset + l.chroma_stride_bytes * (p.v >> 1) + (p.u & ~1);
+    const std::uint8_t* uv =
+        data + l.chroma_offset + l.chroma_stride_bytes * (p.v >> 1) + (p.u & ~1);
     return lut[ColorTable::index(data[p.offset], uv[0], uv[1])];
   } else {
     const std::uint8_t* q = data + p.offset;
@@ -421,16 +425,20 @@ Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
   const std::uint8_t* lut = table.data();
   switch (image.format) {
     case PixelFormat::kYuyv:
-      scanAll<PixelFormat::kYuyv>(geometry, lut, image.data, out.runs_, out.first_, out.count_, prefetch);
+      scanAll<PixelFormat::kYuyv>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
+                                  prefetch);
       break;
     case PixelFormat::kUyvy:
-      scanAll<PixelFormat::kUyvy>(geometry, lut, image.data, out.runs_, out.first_, out.count_, prefetch);
+      scanAll<PixelFormat::kUyvy>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
+                                  prefetch);
       break;
     case PixelFormat::kNv12:
-      scanAll<PixelFormat::kNv12>(geometry, lut, image.data, out.runs_, out.first_, out.count_, prefetch);
+      scanAll<PixelFormat::kNv12>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
+                                  prefetch);
       break;
     case PixelFormat::kYuv444:
-      scanAll<PixelFormat::kYuv444>(geometry, lut, image.data, out.runs_, out.first_, out.count_, prefetch);
+      scanAll<PixelFormat::kYuv444>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
+                                    prefetch);
       break;
   }
   return okStatus();

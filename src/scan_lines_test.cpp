@@ -45,7 +45,8 @@ ScanGeometry geometryFor(const CameraModel& m, const Eigen::Isometry3d& p, ScanO
 // Every scanned pixel lies on the image of its ground ray (within rounding),
 // inside the image, in front of the camera, within the range limits, and the
 // pixels run from near to far.
-void expectRaysAreTheImagesOfGroundRays(const ScanGeometry& g, const ScanOptions& o, double tol_px) {
+void expectRaysAreTheImagesOfGroundRays(const ScanGeometry& g, const ScanOptions& o,
+                                        double tol_px) {
   const PlacedCamera& cam = g.camera();
   const int w = cam.model().width(), h = cam.model().height();
   for (const ScanRay& ray : g.rays()) {
@@ -174,8 +175,12 @@ TEST(ScanGeometry, PanTurnsTheRaysInView) {
     const ScanGeometry g = geometryFor(m, pose(0.25, 30, yaw), o);
     for (const ScanRay& r : g.rays()) {
       double diff = std::remainder(r.angle_rad - yaw * kDeg, 2 * M_PI);
-      if (std::abs(diff) > 60 * kDeg) EXPECT_FALSE(r.in_view) << yaw << " " << r.angle_rad / kDeg;
-      if (std::abs(diff) < 20 * kDeg) EXPECT_TRUE(r.in_view) << yaw << " " << r.angle_rad / kDeg;
+      if (std::abs(diff) > 60 * kDeg) {
+        EXPECT_FALSE(r.in_view) << yaw << " " << r.angle_rad / kDeg;
+      }
+      if (std::abs(diff) < 20 * kDeg) {
+        EXPECT_TRUE(r.in_view) << yaw << " " << r.angle_rad / kDeg;
+      }
     }
   }
 }
@@ -270,7 +275,9 @@ TEST(ScanRuns, LazyClassificationRunLengthEncodesEachRay) {
       }
       EXPECT_EQ(run.u0, g.pixels(r)[run.first].u);
       EXPECT_EQ(run.v1, g.pixels(r)[run.first + run.count - 1].v);
-      if (j > 0) EXPECT_NE(run.class_id, runs.runs(static_cast<int>(k))[j - 1].class_id);
+      if (j > 0) {
+        EXPECT_NE(run.class_id, runs.runs(static_cast<int>(k))[j - 1].class_id);
+      }
     }
     EXPECT_EQ(covered, r.num_pixels);
   }

@@ -6,6 +6,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "../io/src/test_paths.hpp"
@@ -54,16 +57,8 @@ std::string trainArgs(const std::string& out) {
          "/field_train_labels.png -o " + out;
 }
 
-// The class colour at (x, y) of a segmented PNG.
-std::array<std::uint8_t, 3> colourAt(const std::string& png, int x, int y) {
-  const io::RgbImage img = io::readRgbImage(png).value();
-  const std::size_t i = (static_cast<std::size_t>(y) * img.width + x) * 3;
-  return {img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]};
-}
-
 using Rgb = std::array<std::uint8_t, 3>;
-const Rgb kGreen{0, 160, 0}, kOrange{255, 128, 0}, kUnknown{128, 128, 128}, kWhite{255, 255, 255},
-    kYellow{255, 230, 0}, kBlue{0, 0, 220}, kRed{220, 0, 0};
+const Rgb kGreen{0, 160, 0};
 
 TEST(Cli, TrainsOnTheShippedExampleAndSegmentsAnotherImage) {
   ScratchDir dir;
@@ -78,17 +73,26 @@ TEST(Cli, TrainsOnTheShippedExampleAndSegmentsAnotherImage) {
                       " --image " + kData + "/field_test.png -o " + (dir / "seg.png"));
   ASSERT_EQ(c.code, 0) << c.err;
   EXPECT_NE(c.out.find("floor_green"), std::string::npos) << c.out;
-  // Known surfaces of the test scene (examples/data/make_example_scene.cpp).
+  // Every class of the test scene's mask is recognised on most of its pixels.
   const std::string seg = dir / "seg.png";
-  EXPECT_EQ(colourAt(seg, 90, 170), kOrange);    // the ball
-  EXPECT_EQ(colourAt(seg, 160, 220), kGreen);    // carpet
-  EXPECT_EQ(colourAt(seg, 120, 70), kWhite);     // the border wall
-  EXPECT_EQ(colourAt(seg, 40, 60), kYellow);     // the yellow goal
-  EXPECT_EQ(colourAt(seg, 175, 138), kBlue);     // the blue robot's uniform
-  EXPECT_EQ(colourAt(seg, 70, 100), kRed);       // the red robot's uniform
-  EXPECT_EQ(colourAt(seg, 260, 185), kUnknown);  // the brown box: an unknown obstacle
-  EXPECT_EQ(colourAt(seg, 160, 20), kUnknown);   // the room beyond the field
-
+  {
+    const io::RgbImage truth = io::readRgbImage(kData + "/field_test_labels.png").value();
+    const io::RgbImage got = io::readRgbImage(seg).value();
+    std::map<Rgb, std::pair<int, int>> per_class;  // labelled, agreeing
+    for (std::size_t i = 0; i < truth.rgb.size(); i += 3) {
+      const Rgb want{truth.rgb[i], truth.rgb[i + 1], truth.rgb[i + 2]};
+      if (want == Rgb{0, 0, 0}) continue;
+      auto& [n, ok] = per_class[want];
+      ++n;
+      ok += std::equal(got.rgb.begin() + i, got.rgb.begin() + i + 3, truth.rgb.begin() + i);
+    }
+    EXPECT_GE(per_class.size(), 6u);  // floor, white, unknown, orange, red, blue, ...
+    for (const auto& [colour, counts] : per_class) {
+      if (counts.first < 30) continue;
+      EXPECT_GT(counts.second, 0.9 * counts.first)
+          << "class colour " << int(colour[0]) << "," << int(colour[1]) << "," << int(colour[2]);
+    }
+  }
   // The labelled mask of the test scene agrees with the segmentation almost everywhere.
   const io::RgbImage truth = io::readRgbImage(kData + "/field_test_labels.png").value();
   const io::RgbImage got = io::readRgbImage(seg).value();
@@ -110,10 +114,10 @@ TEST(Cli, TrainingTwiceWritesIdenticalTables) {
 
 TEST(Cli, FloorRegionBootstrapsTheFloorClass) {
   ScratchDir dir;
-  // The bottom strip of the training scene is carpet (and a bit of the stripe).
+  // The bottom strip of the training scene is carpet.
   const CommandRun t =
       vsonar(dir, "train --config " + kConfig + " --image " + kData +
-                      "/field_train.png --floor-region 0,215,100,215,100,240,0,240 -o " +
+                      "/field_train.png --floor-region 0,125,176,125,176,144,0,144 -o " +
                       (dir / "floor.tm"));
   ASSERT_EQ(t.code, 0) << t.err;
   EXPECT_NE(t.out.find("floor_green"), std::string::npos);
@@ -121,8 +125,24 @@ TEST(Cli, FloorRegionBootstrapsTheFloorClass) {
       vsonar(dir, "classify --config " + kConfig + " --set colors.table=" + (dir / "floor.tm") +
                       " --image " + kData + "/field_test.png -o " + (dir / "seg.png"));
   ASSERT_EQ(c.code, 0) << c.err;
-  EXPECT_EQ(colourAt(dir / "seg.png", 160, 220), kGreen);
-  EXPECT_EQ(colourAt(dir / "seg.png", 90, 170), kUnknown);  // the ball is not floor
+  // Carpet pixels of the test scene are floor, nothing else is.
+  const io::RgbImage truth = io::readRgbImage(kData + "/field_test_labels.png").value();
+  const io::RgbImage got = io::readRgbImage(dir / "seg.png").value();
+  int carpet = 0, carpet_ok = 0, other = 0, other_floor = 0;
+  for (std::size_t i = 0; i < truth.rgb.size(); i += 3) {
+    const Rgb want{truth.rgb[i], truth.rgb[i + 1], truth.rgb[i + 2]};
+    const Rgb g{got.rgb[i], got.rgb[i + 1], got.rgb[i + 2]};
+    if (want == Rgb{0, 0, 0}) continue;
+    if (want == kGreen) {
+      ++carpet;
+      carpet_ok += g == kGreen;
+    } else {
+      ++other;
+      other_floor += g == kGreen;
+    }
+  }
+  EXPECT_GT(carpet_ok, 0.9 * carpet);
+  EXPECT_LT(other_floor, 0.02 * other);
 }
 
 TEST(Cli, PrintConfigLoadsBackUnchanged) {
@@ -204,9 +224,9 @@ TEST(Cli, RuntimeErrorsExitWithOneAndWriteNothing) {
                 1, "mask is 8x8 but its image", out);
   // No examples: a mask without any class colour.
   io::RgbImage black;
-  black.width = 320;
-  black.height = 240;
-  black.rgb.assign(320 * 240 * 3, 0);
+  black.width = 176;
+  black.height = 144;
+  black.rgb.assign(176 * 144 * 3, 0);
   ASSERT_TRUE(io::writePng(dir / "black.png", black).ok());
   expectFailure(dir,
                 "train --config " + kConfig + " --image " + kData + "/field_train.png --labels " +
@@ -262,6 +282,82 @@ TEST(Cli, BadTablesAndRawFramesAreRuntimeErrors) {
   expectFailure(dir, yuyv + " --size 7x4", 1, "even width", dir / "y.png");
   expectFailure(dir, yuyv + " --size 8x4", 1, "frame has 64 bytes, the file has 56", dir / "y.png");
   expectFailure(dir, yuyv, 1, "needs its size", dir / "y.png");
+}
+
+// vsonar detect on the shipped example: JSON as SPEC §4 says, and an overlay.
+TEST(Cli, DetectWritesJsonAndOverlay) {
+  ScratchDir dir;
+  ASSERT_EQ(vsonar(dir, trainArgs(dir / "field.tm")).code, 0);
+  const std::string base = "detect --config " + kConfig +
+                           " --set colors.table=" + (dir / "field.tm") + " --image " + kData +
+                           "/field_test.png";
+  const CommandRun r =
+      vsonar(dir, base + " --json " + (dir / "d.json") + " --overlay " + (dir / "d.png"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(io::readFileBytes(dir / "d.json").value());
+  EXPECT_EQ(j["width"], 176);
+  EXPECT_EQ(j["height"], 144);
+  EXPECT_NEAR(j["angle_increment_rad"].get<double>(), 5 * M_PI / 180, 1e-6);
+  ASSERT_GE(j["rays"].size(), 8u);
+  double last = -10;
+  std::set<std::string> types;
+  for (const auto& ray : j["rays"]) {
+    const double a = ray["angle_rad"];
+    EXPECT_GT(a, last);  // by increasing angle
+    last = a;
+    const double start = ray["visible_start_m"], end = ray["visible_end_m"];
+    EXPECT_LE(start, end);
+    for (const auto& [type, o] : ray["objects"].items()) {
+      types.insert(type);
+      const double range = o["range_m"];
+      EXPECT_GE(range, start - 1e-3);
+      EXPECT_LE(range, 3.2);
+      EXPECT_NEAR(std::atan2(o["y_m"].get<double>(), o["x_m"].get<double>()), a, 1e-3);
+      EXPECT_LT(o["u"].get<int>(), 176);
+      EXPECT_LT(o["v"].get<int>(), 144);
+    }
+  }
+  // The test scene has robots, a ball and unknown obstacles in front of the camera.
+  EXPECT_TRUE(types.count("unknown_obstacle")) << r.out;
+  EXPECT_TRUE(types.count("ball"));
+  EXPECT_TRUE(types.count("red_robot"));
+  EXPECT_EQ(types.count("wall"), 0u);
+  const io::RgbImage overlay = io::readRgbImage(dir / "d.png").value();
+  EXPECT_EQ(overlay.width, 176 * 4);
+  // Without --json / --overlay the JSON goes to stdout.
+  const CommandRun out = vsonar(dir, base);
+  ASSERT_EQ(out.code, 0);
+  EXPECT_EQ(nlohmann::json::parse(out.out), j);
+}
+
+TEST(Cli, DetectBadInputIsAClearError) {
+  ScratchDir dir;
+  ASSERT_EQ(vsonar(dir, trainArgs(dir / "field.tm")).code, 0);
+  const std::string json = dir / "d.json";
+  const std::string base = "detect --config " + kConfig +
+                           " --set colors.table=" + (dir / "field.tm") + " --json " + json;
+  const std::string image = " --image " + kData + "/field_test.png";
+  // An image whose size is not the camera's.
+  io::RgbImage big;
+  big.width = 320;
+  big.height = 240;
+  big.rgb.assign(320 * 240 * 3, 90);
+  ASSERT_TRUE(io::writePng(dir / "big.png", big).ok());
+  expectFailure(dir, base + " --image " + (dir / "big.png"), 1, "camera_info is for 176x144", json);
+  // The camera below the floor, a NaN pose, distortion coefficients of the wrong count.
+  expectFailure(dir, base + image + " --set camera.pose.xyz=[0,0,-0.1]", 1, "below the floor",
+                json);
+  expectFailure(dir, base + image + " --set camera.pose.rpy=[0,.nan,0]", 2, "camera.pose", json);
+  expectFailure(dir, base + image + " --set camera.camera_info.distortion_model=plumb_bob", 2,
+                "5 distortion coefficients", json);
+  // A camera_info file that is not one.
+  ASSERT_TRUE(io::writeFileAtomic(dir / "not_info.yaml", "hello: [1, 2]\n").ok());
+  expectFailure(dir, base + image + " --set camera.camera_info=" + (dir / "not_info.yaml"), 2,
+                "is not a camera_info file", json);
+  // Looking at the sky is no error: no ray is in view.
+  const CommandRun sky = vsonar(dir, base + image + " --set camera.pose.rpy_deg=[0,-60,0]");
+  ASSERT_EQ(sky.code, 0) << sky.err;
+  EXPECT_TRUE(nlohmann::json::parse(io::readFileBytes(json).value())["rays"].empty());
 }
 
 }  // namespace

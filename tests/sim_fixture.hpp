@@ -23,7 +23,8 @@ inline Config robocupConfig(int width = 320, int height = 240, double hfov_deg =
   const double f = 0.5 * width / std::tan(0.5 * hfov_deg * kDeg);
   c.camera.camera_info.image_width = width;
   c.camera.camera_info.image_height = height;
-  c.camera.camera_info.camera_matrix.data = {f, 0, 0.5 * (width - 1), 0, f, 0.5 * (height - 1), 0, 0, 1};
+  c.camera.camera_info.camera_matrix.data = {f, 0, 0.5 * (width - 1), 0, f, 0.5 * (height - 1), 0,
+                                             0, 1};
   return c;
 }
 
@@ -111,9 +112,12 @@ inline ColorTable trainOnArena(const Config& c) {
   unsigned seed = 100;
   for (double pitch : {15.0, 30.0}) {
     for (double yaw : {-50.0, 0.0, 50.0}) {
-      const Eigen::Isometry3d pose = poseFromXyzRpy({0, 0, 0.25}, {0, pitch * kDeg, yaw * kDeg}).value();
+      const Eigen::Isometry3d pose =
+          poseFromXyzRpy({0, 0, 0.25}, {0, pitch * kDeg, yaw * kDeg}).value();
       const Frame f = render(scene, model, pose, c, seed++);
-      EXPECT_TRUE(ex.addLabelled(f.view(model.width(), model.height()), f.labels.data(), model.width()).ok());
+      EXPECT_TRUE(
+          ex.addLabelled(f.view(model.width(), model.height()), f.labels.data(), model.width())
+              .ok());
     }
   }
   std::vector<ClassTraining> params;

@@ -66,7 +66,8 @@ Counts checkPose(const Config& config, VisionPipeline& pipeline, const sim::Scen
                  const Eigen::Isometry3d& pose, unsigned seed) {
   const testing::Frame f = render(scene, pipeline.camera(), pose, config, seed);
   VisionFrame out;
-  const Status s = pipeline.process(f.view(pipeline.camera().width(), pipeline.camera().height()), pose, out);
+  const Status s =
+      pipeline.process(f.view(pipeline.camera().width(), pipeline.camera().height()), pose, out);
   EXPECT_TRUE(s.ok()) << s.error();
   const ScanGeometry& g = pipeline.geometry();
   const Eigen::Vector3d cam = robotTOptical(pose).translation();
@@ -86,7 +87,8 @@ Counts checkPose(const Config& config, VisionPipeline& pipeline, const sim::Scen
     for (const auto& [type, colour] : types) {
       const int t = objectTypeId(config.objects, type);
       const Detection& d = out.at(k, t);
-      const std::optional<double> truth = sim::trueRange(scene, cam, ray.angle_rad, type, ray.far_m + 0.05);
+      const std::optional<double> truth =
+          sim::trueRange(scene, cam, ray.angle_rad, type, ray.far_m + 0.05);
       const std::string where = "pose z=" + std::to_string(pose.translation().z()) + " ray " +
                                 std::to_string(ray.angle_rad / kDeg) + " deg, " + type;
       if (d.valid) {
@@ -152,9 +154,6 @@ Counts checkPose(const Config& config, VisionPipeline& pipeline, const sim::Scen
   return c;
 }
 
-
-
-
 class VisionAccuracy : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -190,7 +189,8 @@ TEST_F(VisionAccuracy, RangesUnderTiltPanAndRollWithinOnePixel) {
       }
     }
   }
-  std::cout << "rays " << total.rays << " detections " << total.detections << " truths checked " << total.truths << "\n";
+  std::cout << "rays " << total.rays << " detections " << total.detections << " truths checked "
+            << total.truths << "\n";
   // The scene is seen: many rays, obstacles found and checked.
   EXPECT_GT(total.rays, 500);
   EXPECT_GT(total.detections, 300);
@@ -202,7 +202,8 @@ TEST_F(VisionAccuracy, NothingOnBareFloor) {
   sim::Scene bare;  // infinite green floor
   for (double tilt : {10.0, 30.0, 60.0, 90.0}) {
     for (double pan : {-90.0, 0.0, 120.0}) {
-      const Eigen::Isometry3d pose = poseFromXyzRpy({0.1, 0.0, 0.3}, {0.0, tilt * kDeg, pan * kDeg}).value();
+      const Eigen::Isometry3d pose =
+          poseFromXyzRpy({0.1, 0.0, 0.3}, {0.0, tilt * kDeg, pan * kDeg}).value();
       const testing::Frame f = render(bare, pipeline.camera(), pose, *config_, 7);
       VisionFrame out;
       ASSERT_TRUE(pipeline.process(f.view(320, 240), pose, out).ok());
@@ -237,7 +238,8 @@ TEST_F(VisionAccuracy, StripesAreNeverWallsOrObstacles) {
   const int unknown = objectTypeId(config_->objects, "unknown_obstacle");
   int stripes = 0;
   for (double pan : {-30.0, 0.0, 35.0}) {
-    const Eigen::Isometry3d pose = poseFromXyzRpy({0, 0, 0.25}, {0.02, 25 * kDeg, pan * kDeg}).value();
+    const Eigen::Isometry3d pose =
+        poseFromXyzRpy({0, 0, 0.25}, {0.02, 25 * kDeg, pan * kDeg}).value();
     const testing::Frame f = render(s, pipeline.camera(), pose, *config_, 3);
     VisionFrame out;
     ASSERT_TRUE(pipeline.process(f.view(320, 240), pose, out).ok());
@@ -275,11 +277,12 @@ TEST_F(VisionAccuracy, OffCentreObstaclesUnderTiltAndPan) {
     if (!ray.in_view) continue;
     const ScanPixel* px = g.pixels(ray);
     slanted += std::abs(px[0].u - px[ray.num_pixels - 1].u) > 20;
-    const std::optional<double> truth =
-        sim::trueRange(s, robotTOptical(pose).translation(), ray.angle_rad, "unknown_obstacle", ray.far_m);
+    const std::optional<double> truth = sim::trueRange(
+        s, robotTOptical(pose).translation(), ray.angle_rad, "unknown_obstacle", ray.far_m);
     if (out.at(k, t).valid) {
       ASSERT_TRUE(truth.has_value()) << "ray " << ray.angle_rad / kDeg;
-      EXPECT_NEAR(out.at(k, t).range_m, *truth, pixelSpacing(g, ray, out.at(k, t).first_pixel) + 1e-3);
+      EXPECT_NEAR(out.at(k, t).range_m, *truth,
+                  pixelSpacing(g, ray, out.at(k, t).first_pixel) + 1e-3);
       EXPECT_GT(ray.angle_rad, 20 * kDeg);
       ++found;
     }

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   addTrainCommand(app);
   addClassifyCommand(app);
+  addDetectCommand(app);
   addPrintConfigCommand(app);
 
   try {

@@ -67,9 +67,9 @@ class CameraModel {
   Eigen::Vector2d distortNormalised(const Eigen::Vector2d& xy) const;  // plumb_bob
 
   CameraIntrinsics k_;
-  double max_angle_ = 0.0;      // rad from the optical axis
-  double max_radius_ = 0.0;     // plumb_bob: undistorted normalised radius limit
-  double max_theta_d_ = 0.0;    // equidistant: distorted angle limit
+  double max_angle_ = 0.0;    // rad from the optical axis
+  double max_radius_ = 0.0;   // plumb_bob: undistorted normalised radius limit
+  double max_theta_d_ = 0.0;  // equidistant: distorted angle limit
 };
 
 // robot_T_camera from URDF xyz (m) and fixed-axis roll, pitch, yaw (rad):
@@ -104,7 +104,9 @@ class PlacedCamera {
 
  private:
   PlacedCamera(const CameraModel& model, const Eigen::Isometry3d& robot_T_optical)
-      : model_(&model), robot_T_optical_(robot_T_optical), optical_T_robot_(robot_T_optical.inverse()) {}
+      : model_(&model),
+        robot_T_optical_(robot_T_optical),
+        optical_T_robot_(robot_T_optical.inverse()) {}
   const CameraModel* model_ = nullptr;
   Eigen::Isometry3d robot_T_optical_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d optical_T_robot_ = Eigen::Isometry3d::Identity();

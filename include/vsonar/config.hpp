@@ -43,7 +43,8 @@ struct CameraInfo {
   std::string distortion_model = "none";  // none, plumb_bob or equidistant
   RosMatrix distortion_coefficients{1, 0, {}};
   RosMatrix rectification_matrix{3, 3, {1, 0, 0, 0, 1, 0, 0, 0, 1}};  // read, not used
-  RosMatrix projection_matrix{3, 4, {169.05, 0, 87.5, 0, 0, 169.05, 71.5, 0, 0, 0, 1, 0}};  // read, not used
+  RosMatrix projection_matrix{
+      3, 4, {169.05, 0, 87.5, 0, 0, 169.05, 71.5, 0, 0, 0, 1, 0}};  // read, not used
 };
 
 // Intrinsics from camera_info: K and D of the raw (distorted) image. Names the

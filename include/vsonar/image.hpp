@@ -87,4 +87,15 @@ inline Yuv rgbToYuv(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
   return {clamp(y), clamp(u), clamp(v)};
 }
 
+// The inverse of rgbToYuv (BT.601, full range), rounded and clamped.
+inline void yuvToRgb(Yuv p, std::uint8_t& r, std::uint8_t& g, std::uint8_t& b) {
+  const double y = p.y, u = p.u - 128.0, v = p.v - 128.0;
+  auto clamp = [](double c) {
+    return static_cast<std::uint8_t>(c < 0 ? 0 : (c > 255 ? 255 : static_cast<int>(c + 0.5)));
+  };
+  r = clamp(y + 1.402 * v);
+  g = clamp(y - 0.344136 * u - 0.714136 * v);
+  b = clamp(y + 1.772 * u);
+}
+
 }  // namespace vsonar

@@ -28,8 +28,8 @@ struct Detection {
   double range_m = std::numeric_limits<double>::quiet_NaN();
   double x_m = std::numeric_limits<double>::quiet_NaN();  // robot frame, on the ray
   double y_m = std::numeric_limits<double>::quiet_NaN();
-  std::uint16_t u = 0, v = 0;         // image coordinates of the closest pixel
-  std::uint32_t first_pixel = 0;      // pixel indices of the set along the ray
+  std::uint16_t u = 0, v = 0;     // image coordinates of the closest pixel
+  std::uint32_t first_pixel = 0;  // pixel indices of the set along the ray
   std::uint32_t last_pixel = 0;
 };
 
@@ -52,7 +52,9 @@ class VisionFrame {
   int numTypes() const { return num_types_; }
   RayResult& ray(int k) { return rays_[static_cast<std::size_t>(k)]; }
   const RayResult& ray(int k) const { return rays_[static_cast<std::size_t>(k)]; }
-  Detection& at(int k, int type) { return detections_[static_cast<std::size_t>(k) * num_types_ + type]; }
+  Detection& at(int k, int type) {
+    return detections_[static_cast<std::size_t>(k) * num_types_ + type];
+  }
   const Detection& at(int k, int type) const {
     return detections_[static_cast<std::size_t>(k) * num_types_ + type];
   }

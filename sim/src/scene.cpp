@@ -173,7 +173,8 @@ void renderRgb(const Scene& scene, const PlacedCamera& camera, const RenderOptio
       }
       if (labels != nullptr) {
         const auto it = std::find(class_names.begin(), class_names.end(), surface->color_class);
-        if (it != class_names.end()) (*labels)[i] = static_cast<std::uint8_t>(it - class_names.begin());
+        if (it != class_names.end())
+          (*labels)[i] = static_cast<std::uint8_t>(it - class_names.begin());
       }
     }
   }

@@ -76,9 +76,9 @@ struct Hit {
 Hit castRay(const Scene& scene, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir);
 
 struct RenderOptions {
-  double noise_sigma = 2.0;   // sensor noise per channel (0..255 units)
+  double noise_sigma = 2.0;  // sensor noise per channel (0..255 units)
   unsigned seed = 1;
-  double ambient = 0.55;      // shading: ambient + diffuse · max(0, n·(-light))
+  double ambient = 0.55;  // shading: ambient + diffuse · max(0, n·(-light))
   double diffuse = 0.45;
 };
 

@@ -1,0 +1,36 @@
+// What `vsonar detect` writes: the JSON of SPEC §4 and the Figure-1 overlay
+// (scan lines and detections drawn on the image).
+#pragma once
+
+#include <string>
+
+#include "vsonar/io/image_io.hpp"
+#include "vsonar/objects.hpp"
+#include "vsonar/scan_lines.hpp"
+
+namespace vsonar::io {
+
+// {"width", "height", "angle_increment_rad", "rays": [{"angle_rad", "visible_start_m",
+//  "visible_end_m", "objects": {TYPE: {"range_m", "x_m", "y_m", "u", "v"}}}]}
+// One entry per ray in view, by increasing angle (right to left). Non-finite
+// numbers follow REP 117 as strings: "inf", "-inf"; NaN as null. An object that
+// reaches the near edge of the view has range_m "-inf" (x_m, y_m, u, v: its near
+// edge). Two-space indented, one ray per block.
+std::string visionJson(const ScanGeometry& geometry, const VisionFrame& frame,
+                       const ObjectOptions& objects, double angle_increment_rad);
+
+// Every pixel of a frame as RGB (BT.601 full range), for pictures.
+RgbImage toRgb(const YuvImage& image);
+
+// The paper's Figure 1: the image scaled up by `scale` (nearest neighbour), every
+// scan line drawn (seen part light, beyond the first occluding object dark),
+// every detection a dot in its type's display_rgb at its closest pixel, and a
+// legend of the types found.
+RgbImage drawOverlay(const RgbImage& image, const ScanGeometry& geometry, const VisionFrame& frame,
+                     const ObjectOptions& objects, int scale);
+
+// The scale drawOverlay uses by default: the smallest integer that makes the
+// picture at least 640 pixels wide.
+int overlayScale(int width);
+
+}  // namespace vsonar::io

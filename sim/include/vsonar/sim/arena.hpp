@@ -1,0 +1,31 @@
+// The paper's arena (Figure 7): a 4.2 m x 2.7 m green carpet with white walls
+// around it, a white centre stripe, cyan and yellow goals on the short walls,
+// an orange ball, a red and a blue robot and a few unknown obstacles placed
+// from a seed; grey floor outside. Built in the frame of a robot standing at
+// (x, y, yaw) in the arena (arena origin at its centre, x along its length).
+#pragma once
+
+#include "vsonar/sim/scene.hpp"
+
+namespace vsonar::sim {
+
+struct ArenaOptions {
+  double robot_x = -1.2;
+  double robot_y = 0.0;
+  double robot_yaw = 0.0;
+  unsigned clutter_seed = 1;
+  int obstacles = 4;
+  // false: walls, goals and the stripe only (place your own objects).
+  bool clutter = true;
+  // Place the robots, the ball and the obstacles in the sector in front of the
+  // robot (|angle| <= in_view_half_angle_rad, in_view_min_m..in_view_max_m),
+  // e.g. for pictures; otherwise anywhere in the arena.
+  bool in_view = false;
+  double in_view_half_angle_rad = 0.45;
+  double in_view_min_m = 0.5;
+  double in_view_max_m = 2.0;
+};
+
+Scene paperArena(const ArenaOptions& options);
+
+}  // namespace vsonar::sim

@@ -60,7 +60,7 @@ install: build
 
 bench: build
 	@mkdir -p build/bench
-	build/bin/vsonar_bench --benchmark_repetitions=12 --benchmark_enable_random_interleaving=true \
+	build/bin/vsonar_bench --benchmark_repetitions=12 --benchmark_enable_random_interleaving=true --benchmark_min_time=0.2 \
 	  --benchmark_report_aggregates_only=true \
 	  --benchmark_out=build/bench/results.json --benchmark_out_format=json
 	python3 bench/make_table.py build/bench/results.json

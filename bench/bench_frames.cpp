@@ -1,82 +1,121 @@
 #include "bench_frames.hpp"
 
+#include <cmath>
 #include <cstring>
-#include <opencv2/imgproc.hpp>
+#include <map>
+#include <memory>
 #include <random>
 #include <stdexcept>
 
-#include "vsonar/io/image_io.hpp"
+#include "vsonar/io/config_io.hpp"
+#include "vsonar/sim/arena.hpp"
+#include "vsonar/training.hpp"
 
 namespace vsonar::bench {
 
-Scene loadScene(int width, int height) {
-  const std::string dir = std::string(VSONAR_SOURCE_DIR) + "/examples/data/";
-  const Result<io::RgbImage> rgb = io::readRgbImage(dir + "field_train.png");
-  const Result<io::RgbImage> labels = io::readRgbImage(dir + "field_train_labels.png");
-  if (!rgb || !labels) throw std::runtime_error("bench: cannot read the example scene");
-  Scene s;
-  s.width = width;
-  s.height = height;
-  s.rgb.resize(static_cast<std::size_t>(width) * height * 3);
-  s.labels_rgb.resize(s.rgb.size());
-  const cv::Mat src(rgb->height, rgb->width, CV_8UC3, const_cast<std::uint8_t*>(rgb->rgb.data()));
-  const cv::Mat lab(labels->height, labels->width, CV_8UC3,
-                    const_cast<std::uint8_t*>(labels->rgb.data()));
-  cv::Mat dst(height, width, CV_8UC3, s.rgb.data());
-  cv::Mat dst_labels(height, width, CV_8UC3, s.labels_rgb.data());
-  cv::resize(src, dst, dst.size(), 0, 0, cv::INTER_LINEAR);
-  cv::resize(lab, dst_labels, dst_labels.size(), 0, 0, cv::INTER_NEAREST);
-  return s;
+Config benchConfig(int width, int height, double step_deg) {
+  Result<io::LoadedConfig> loaded =
+      io::loadConfig(std::string(VSONAR_SOURCE_DIR) + "/config/robocup_aibo.yaml", {});
+  if (!loaded) throw std::runtime_error(loaded.error());
+  Config c = loaded->config;
+  const double f = 0.5 * width / std::tan(30.0 * M_PI / 180.0);
+  c.camera.camera_info.image_width = width;
+  c.camera.camera_info.image_height = height;
+  c.camera.camera_info.camera_matrix.data = {f, 0, 0.5 * (width - 1), 0, f, 0.5 * (height - 1), 0,
+                                             0, 1};
+  c.camera.pose.xyz = {0.0, 0.0, 0.25};
+  c.camera.pose.rpy = {0.0, 20.0 * M_PI / 180.0, 0.0};
+  c.scan.angle_increment_deg = step_deg;
+  return c;
 }
 
-std::vector<std::uint8_t> toYuyv(const Scene& scene, double noise_sigma, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0.0, noise_sigma);
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(scene.width) * scene.height * 2);
-  auto jitter = [&](std::uint8_t c) {
-    const double v = c + noise(rng);
-    return static_cast<std::uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v));
-  };
-  for (std::size_t p = 0; p + 1 < static_cast<std::size_t>(scene.width) * scene.height; p += 2) {
-    const std::uint8_t* a = &scene.rgb[3 * p];
-    const Yuv y0 = rgbToYuv(jitter(a[0]), jitter(a[1]), jitter(a[2]));
-    const Yuv y1 = rgbToYuv(jitter(a[3]), jitter(a[4]), jitter(a[5]));
-    out[2 * p] = y0.y;
-    out[2 * p + 1] = static_cast<std::uint8_t>((y0.u + y1.u + 1) / 2);
-    out[2 * p + 2] = y1.y;
-    out[2 * p + 3] = static_cast<std::uint8_t>((y0.v + y1.v + 1) / 2);
-  }
-  return out;
+Eigen::Isometry3d benchPose(double yaw_deg) {
+  return poseFromXyzRpy({0.0, 0.0, 0.25}, {0.0, 20.0 * M_PI / 180.0, yaw_deg * M_PI / 180.0})
+      .value();
 }
 
-FramePool::FramePool(const Scene& scene, std::size_t pool_bytes)
-    : width_(scene.width),
-      height_(scene.height),
-      frame_bytes_(static_cast<std::size_t>(scene.width) * scene.height * 2),
-      count_(std::max<std::size_t>(2, (pool_bytes + frame_bytes_ - 1) / frame_bytes_)),
+LabelledFrame renderFrame(int width, int height, unsigned seed) {
+  const Config c = benchConfig(width, height);
+  const CameraModel model = CameraModel::create(toIntrinsics(c.camera.camera_info).value()).value();
+  const PlacedCamera cam = PlacedCamera::create(model, benchPose()).value();
+  sim::ArenaOptions arena;
+  arena.robot_x = -1.0;
+  arena.robot_y = 0.2;
+  arena.clutter_seed = seed;
+  arena.in_view = true;
+  arena.in_view_min_m = 0.5;
+  arena.in_view_max_m = 2.2;
+  std::vector<std::string> names;
+  for (const ColorClass& k : c.colors.classes) names.push_back(k.name);
+  LabelledFrame f;
+  f.width = width;
+  f.height = height;
+  std::vector<std::uint8_t> rgb;
+  sim::RenderOptions ro;
+  ro.seed = seed;
+  sim::renderRgb(sim::paperArena(arena), cam, ro, rgb, &f.labels, names);
+  f.yuyv = sim::rgbToYuyv(rgb, width, height);
+  return f;
+}
+
+const ColorTable& benchTable() {
+  static const ColorTable table = [] {
+    const Config c = benchConfig(320, 240);
+    ColorExamples ex(static_cast<int>(c.colors.classes.size()));
+    for (unsigned seed : {1u, 2u, 3u}) {
+      const LabelledFrame f = renderFrame(320, 240, seed);
+      (void)ex.addLabelled(f.view(), f.labels.data(), f.width);
+    }
+    std::vector<ClassTraining> params;
+    for (const ColorClass& k : c.colors.classes) params.push_back({k.confidence});
+    return trainColorTable(ex, params, unknownClassId(c.colors), c.colors.training).value();
+  }();
+  return table;
+}
+
+FramePool::FramePool(const LabelledFrame& base, std::size_t pool_bytes)
+    : width_(base.width),
+      height_(base.height),
+      frame_bytes_(base.yuyv.size()),
+      count_(std::max<std::size_t>(1, (pool_bytes + frame_bytes_ - 1) / frame_bytes_)),
       bytes_(count_ * frame_bytes_) {
-  // A few distinct noisy frames, copied around the pool with a small shift so
-  // that no two frames are byte-identical.
-  constexpr int kDistinct = 8;
-  std::vector<std::vector<std::uint8_t>> base;
-  for (int i = 0; i < kDistinct; ++i) base.push_back(toYuyv(scene, 3.0, 100 + i));
+  // Eight noise variants of the rendered frame, copied around the pool.
+  constexpr std::size_t kVariants = 8;
+  std::mt19937 rng(7);
+  std::vector<std::vector<std::uint8_t>> variants(kVariants, base.yuyv);
+  for (std::size_t v = 1; v < kVariants; ++v) {
+    for (std::uint8_t& b : variants[v]) {
+      const int x = b + static_cast<int>(rng() % 5) - 2;
+      b = static_cast<std::uint8_t>(x < 0 ? 0 : (x > 255 ? 255 : x));
+    }
+  }
   for (std::size_t i = 0; i < count_; ++i) {
-    std::uint8_t* dst = bytes_.data() + i * frame_bytes_;
-    const std::vector<std::uint8_t>& src = base[i % kDistinct];
-    const std::size_t shift = 4 * ((i / kDistinct) % 16);
-    std::memcpy(dst, src.data() + shift, frame_bytes_ - shift);
-    std::memcpy(dst + frame_bytes_ - shift, src.data(), shift);
+    std::memcpy(bytes_.data() + i * frame_bytes_, variants[i % kVariants].data(), frame_bytes_);
   }
 }
 
 ImageView FramePool::frame(std::size_t i) const {
-  ImageView v;
-  v.data = bytes_.data() + (i % count_) * frame_bytes_;
-  v.width = width_;
-  v.height = height_;
-  v.stride_bytes = 2 * width_;
-  v.format = PixelFormat::kYuyv;
-  return v;
+  return {bytes_.data() + (i % count_) * frame_bytes_, width_, height_, 2 * width_,
+          PixelFormat::kYuyv};
 }
+
+namespace {
+struct Pools {
+  std::unique_ptr<FramePool> cold, hot;
+};
+Pools& pools(int w, int h) {
+  static std::map<std::pair<int, int>, Pools> cache;
+  Pools& p = cache[{w, h}];
+  if (!p.cold) {
+    const LabelledFrame f = renderFrame(w, h, 4);
+    p.cold = std::make_unique<FramePool>(f, kColdPoolBytes);
+    p.hot = std::make_unique<FramePool>(f, 0);
+  }
+  return p;
+}
+}  // namespace
+
+const FramePool& coldPool(int w, int h) { return *pools(w, h).cold; }
+const FramePool& hotPool(int w, int h) { return *pools(w, h).hot; }
 
 }  // namespace vsonar::bench

@@ -87,6 +87,8 @@ Result<CameraModel> CameraModel::create(const CameraIntrinsics& k) {
       break;
     }
   }
+  const double t = std::tan(std::min(m.max_angle_, 0.5 * kPi * 0.999));
+  m.max_tan2_ = t * t;
   return m;
 }
 
@@ -107,7 +109,7 @@ std::optional<Eigen::Vector2d> CameraModel::rayToPixel(const Eigen::Vector3d& di
       if (!(dir.z() > 1e-12 * dir.norm())) return std::nullopt;
       const Eigen::Vector2d xy(dir.x() / dir.z(), dir.y() / dir.z());
       if (k_.distortion == DistortionModel::kNone) {
-        if (xy.norm() > std::tan(max_angle_)) return std::nullopt;
+        if (xy.squaredNorm() > max_tan2_) return std::nullopt;
         xd = xy;
       } else {
         if (xy.norm() > max_radius_) return std::nullopt;
@@ -136,7 +138,7 @@ std::optional<Eigen::Vector3d> CameraModel::pixelToRay(const Eigen::Vector2d& uv
   const double xd = (uv.x() - k_.cx - k_.skew * yd) / k_.fx;
   switch (k_.distortion) {
     case DistortionModel::kNone:
-      if (std::hypot(xd, yd) > std::tan(max_angle_)) return std::nullopt;
+      if (xd * xd + yd * yd > max_tan2_) return std::nullopt;
       return Eigen::Vector3d(xd, yd, 1.0);
     case DistortionModel::kPlumbBob: {
       // Newton on distort(p) = (xd, yd), from p = (xd, yd).

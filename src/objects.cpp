@@ -68,7 +68,7 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan,
     RayResult& result = out.ray(static_cast<int>(k));
     result = RayResult{};
     result.angle_rad = ray.angle_rad;
-    for (int t = 0; t < num_types; ++t) out.at(static_cast<int>(k), t) = Detection{};
+    for (int t = 0; t < num_types; ++t) out.at(static_cast<int>(k), t).valid = false;
     if (!ray.in_view) continue;
     result.in_view = true;
     result.visible_start_m = ray.near_m;
@@ -97,6 +97,7 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan,
         const Candidate c{j, last};
         if (passes(rule, g, ray, runs, n, c, floor_total - floor_through)) {
           Detection& d = out.at(static_cast<int>(k), t);
+          d = Detection{};
           d.valid = true;
           d.first_pixel = runs[j].first;
           d.last_pixel = runs[last].first + runs[last].count - 1u;

@@ -87,8 +87,10 @@ BodyMask::BodyMask(const std::vector<std::array<double, 2>>& polygon, int width,
 
 void ScanGeometry::reserve(int num_angles, int width, int height) {
   rays_.reserve(static_cast<std::size_t>(num_angles));
+  cos_.reserve(static_cast<std::size_t>(num_angles));
+  sin_.reserve(static_cast<std::size_t>(num_angles));
   capacity_ = static_cast<std::size_t>(num_angles) * (static_cast<std::size_t>(width) + height + 4);
-  pixels_.reserve(capacity_);
+  pixels_.resize(capacity_);  // written in place; used_ says how many hold pixels
 }
 
 int ScanGeometry::raysInView() const {
@@ -126,52 +128,67 @@ double ScanGeometry::rangeBefore(const ScanRay& ray, std::uint32_t i) const {
 
 namespace {
 
-// Offset of the bytes the classifier loads for pixel (u, v).
-std::uint32_t pixelOffset(const ImageLayout& l, int u, int v) {
-  switch (l.format) {
-    case PixelFormat::kYuyv:
-    case PixelFormat::kUyvy:
-      return static_cast<std::uint32_t>(l.stride_bytes * v + 4 * (u >> 1));
-    case PixelFormat::kNv12:
-      return static_cast<std::uint32_t>(l.stride_bytes * v + u);
-    case PixelFormat::kYuv444:
-      return static_cast<std::uint32_t>(l.stride_bytes * v + 3 * u);
-  }
-  return 0;
-}
-
+// The byte offset a ScanPixel holds: the 4-byte pixel pair for YUYV/UYVY,
+// the Y sample for NV12, the Y, U, V triple for YUV 4:4:4 (rasterise).
 struct Pt {
   double u, v;
 };
 
-// Appends the pixels of segment a → b (one step per pixel of the major axis),
-// skipping a pixel equal to the last one appended.
-void rasterise(Pt a, Pt b, int width, int height, std::vector<ScanPixel>& out, std::size_t cap,
-               const ImageLayout& layout, std::size_t ray_start) {
+// Appends the pixels of segment a -> b at out[n...]: one pixel per integer step
+// of the major axis (so no pixel twice), the minor axis rounded; a first pixel
+// equal to the last one appended (a polyline joint) is skipped. Both ends lie
+// in the image.
+void rasterise(Pt a, Pt b, int width, int height, ScanPixel* out, std::size_t& n, std::size_t cap,
+               const ImageLayout& layout, std::size_t ray_start, const std::uint8_t* prefetch) {
   const double du = b.u - a.u, dv = b.v - a.v;
-  const int n = static_cast<int>(std::ceil(std::max(std::abs(du), std::abs(dv)) - 1e-9));
-  for (int i = 0; i <= n && out.size() < cap; ++i) {
-    const double t = n == 0 ? 0.0 : static_cast<double>(i) / n;
-    const int u = std::clamp(static_cast<int>(std::lround(a.u + t * du)), 0, width - 1);
-    const int v = std::clamp(static_cast<int>(std::lround(a.v + t * dv)), 0, height - 1);
-    if (out.size() > ray_start && out.back().u == u && out.back().v == v) continue;
-    out.push_back(
-        {pixelOffset(layout, u, v), static_cast<std::uint16_t>(u), static_cast<std::uint16_t>(v)});
+  const bool u_major = std::abs(du) >= std::abs(dv);
+  const double a_major = u_major ? a.u : a.v, b_major = u_major ? b.u : b.v;
+  const double a_minor = u_major ? a.v : a.u;
+  const double slope = u_major ? (du != 0 ? dv / du : 0.0) : (dv != 0 ? du / dv : 0.0);
+  const int m0 = static_cast<int>(std::lround(a_major)),
+            m1 = static_cast<int>(std::lround(b_major));
+  const int step = m1 >= m0 ? 1 : -1;
+  const int minor_max = (u_major ? height : width) - 1;
+  const int count = std::abs(m1 - m0) + 1;
+  if (n + static_cast<std::size_t>(count) > cap) return;  // cannot happen with reserve()
+  double minor = a_minor + (m0 - a_major) * slope;
+  const double dminor = slope * step;
+  const std::ptrdiff_t stride = layout.stride_bytes;
+  const int bytes_per_u = layout.format == PixelFormat::kYuv444 ? 3 : 1;
+  const bool pairs = layout.format == PixelFormat::kYuyv || layout.format == PixelFormat::kUyvy;
+  int i = 0;
+  for (int m = m0; i < count; ++i, m += step, minor += dminor) {
+    const int q = std::clamp(static_cast<int>(minor + 0.5), 0, minor_max);
+    const int u = u_major ? m : q, v = u_major ? q : m;
+    if (i == 0 && n > ray_start && out[n - 1].u == u && out[n - 1].v == v) continue;
+    const int col = pairs ? 2 * (u & ~1) : bytes_per_u * u;
+    const auto offset = static_cast<std::uint32_t>(stride * v + col);
+    if (prefetch != nullptr) __builtin_prefetch(prefetch + offset);
+    out[n++] = {offset, static_cast<std::uint16_t>(u), static_cast<std::uint16_t>(v)};
   }
 }
 
-// Pinhole: the visible interval of s in closed form. Pixel of P(s) is
-// (A + s B)_xy / (A + s B)_z with A = K O, B = K D (optical frame); each image
-// bound is a linear inequality in s where the depth is positive.
-bool pinholeInterval(const PlacedCamera& cam, double c, double s, double lo, double hi, int width,
-                     int height, double& s0, double& s1) {
+// Pinhole: the visible interval of s in closed form. The homogeneous pixel of
+// P(s) is A + s B with A = K O (the robot origin in the optical frame) and
+// B = K R^T (cos, sin, 0) = cos M0 + sin M1; each image bound is a linear
+// inequality in s where the depth is positive. A and M are per pose.
+struct PinholeSetup {
+  Eigen::Vector3d a;
+  Eigen::Vector3d m0, m1;
+};
+
+PinholeSetup pinholeSetup(const PlacedCamera& cam) {
   const CameraIntrinsics& k = cam.model().intrinsics();
-  const Eigen::Matrix3d r_t = cam.opticalTRobot().linear();
-  const Eigen::Vector3d o = cam.opticalTRobot().translation();  // robot origin in the optical frame
-  const Eigen::Vector3d d = r_t * Eigen::Vector3d(c, s, 0.0);
   Eigen::Matrix3d kk;
   kk << k.fx, k.skew, k.cx, 0, k.fy, k.cy, 0, 0, 1;
-  const Eigen::Vector3d a = kk * o, b = kk * d;
+  const Eigen::Matrix3d m = kk * cam.opticalTRobot().linear();
+  return {kk * cam.opticalTRobot().translation(), m.col(0), m.col(1)};
+}
+
+bool pinholeInterval(const PinholeSetup& p, double c, double s, double lo, double hi, int width,
+                     int height, double& s0, double& s1) {
+  const Eigen::Vector3d& a = p.a;
+  const Eigen::Vector3d b = c * p.m0 + s * p.m1;
   auto constrain = [&](double alpha, double beta) {  // alpha + s beta >= 0
     if (std::abs(beta) < 1e-15) {
       if (alpha < 0) hi = lo - 1;  // never
@@ -204,7 +221,8 @@ bool inImage(const std::optional<Eigen::Vector2d>& p, int width, int height) {
 }  // namespace
 
 Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& options,
-                           const ImageLayout& layout, const BodyMask& mask, ScanGeometry& out) {
+                           const ImageLayout& layout, const BodyMask& mask, ScanGeometry& out,
+                           const std::uint8_t* prefetch) {
   if (Status s = options.validate(); !s) return s;
   const int w = camera.model().width(), h = camera.model().height();
   if (layout.width != w || layout.height != h) {
@@ -219,22 +237,37 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
   out.layout_ = layout;
   out.camera_ = camera;
   out.rays_.resize(static_cast<std::size_t>(n));
-  out.pixels_.clear();
+  out.used_ = 0;
   const double lo = std::max(options.min_range_m, 1e-4), hi = options.max_range_m;
+  const bool pinhole = camera.model().isPinhole();
+  const PinholeSetup setup = pinhole ? pinholeSetup(camera) : PinholeSetup{};
+  if (out.cos_.size() != static_cast<std::size_t>(n) ||
+      out.increment_deg_ != options.angle_increment_deg) {
+    out.cos_.resize(static_cast<std::size_t>(n));  // once per angle set
+    out.sin_.resize(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      out.cos_[static_cast<std::size_t>(k)] = std::cos(options.angleRad(k));
+      out.sin_[static_cast<std::size_t>(k)] = std::sin(options.angleRad(k));
+    }
+    out.increment_deg_ = options.angle_increment_deg;
+  }
 
   for (int k = 0; k < n; ++k) {
     ScanRay& ray = out.rays_[static_cast<std::size_t>(k)];
     ray = ScanRay{};
     ray.angle_rad = options.angleRad(k);
-    ray.cos = std::cos(ray.angle_rad);
-    ray.sin = std::sin(ray.angle_rad);
-    ray.first_pixel = static_cast<std::uint32_t>(out.pixels_.size());
-    const std::size_t start = out.pixels_.size();
+    ray.cos = out.cos_[static_cast<std::size_t>(k)];
+    ray.sin = out.sin_[static_cast<std::size_t>(k)];
+    ray.first_pixel = static_cast<std::uint32_t>(out.used_);
+    const std::size_t start = out.used_;
     auto ground = [&](double s) { return Eigen::Vector3d(s * ray.cos, s * ray.sin, 0.0); };
 
-    if (camera.model().isPinhole()) {
+    double exact_near = -1, exact_far = -1;  // pinhole: the interval's ends
+    if (pinhole) {
       double s0 = 0, s1 = 0;
-      if (!pinholeInterval(camera, ray.cos, ray.sin, lo, hi, w, h, s0, s1)) continue;
+      if (!pinholeInterval(setup, ray.cos, ray.sin, lo, hi, w, h, s0, s1)) continue;
+      exact_near = s0;
+      exact_far = s1;
       const std::optional<Eigen::Vector2d> p0 = camera.pointToPixel(ground(s0));
       const std::optional<Eigen::Vector2d> p1 = camera.pointToPixel(ground(s1));
       if (!p0 || !p1) continue;
@@ -242,8 +275,8 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
       ray.v_near = p0->y();
       ray.u_far = p1->x();
       ray.v_far = p1->y();
-      rasterise({p0->x(), p0->y()}, {p1->x(), p1->y()}, w, h, out.pixels_, out.capacity_, layout,
-                start);
+      rasterise({p0->x(), p0->y()}, {p1->x(), p1->y()}, w, h, out.pixels_.data(), out.used_,
+                out.capacity_, layout, start, prefetch);
     } else {
       // Sample s geometrically, find the first visible stretch, refine its ends
       // by bisection, then follow the curve with a subdivided polyline.
@@ -273,6 +306,8 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
       }
       (void)prev_visible;
       if (s0 < 0 || s1 < s0) continue;
+      exact_near = s0;
+      exact_far = s1;
       // Polyline through the curve: split until the midpoint is within 0.15 px of the chord.
       struct Node {
         double s;
@@ -297,8 +332,8 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
           stack[top++] = {sm, pm};
           continue;
         }
-        rasterise({a.p.x(), a.p.y()}, {b.p.x(), b.p.y()}, w, h, out.pixels_, out.capacity_, layout,
-                  start);
+        rasterise({a.p.x(), a.p.y()}, {b.p.x(), b.p.y()}, w, h, out.pixels_.data(), out.used_,
+                  out.capacity_, layout, start, prefetch);
         a = b;
         --top;
       }
@@ -307,25 +342,24 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
     // The robot's body: skip it before the floor, stop where the ray enters it.
     if (!mask.empty()) {
       std::size_t first = start;
-      while (first < out.pixels_.size() &&
-             mask.contains(out.pixels_[first].u, out.pixels_[first].v)) {
+      while (first < out.used_ && mask.contains(out.pixels_[first].u, out.pixels_[first].v)) {
         ++first;
       }
       std::size_t last = first;
-      while (last < out.pixels_.size() &&
-             !mask.contains(out.pixels_[last].u, out.pixels_[last].v)) {
+      while (last < out.used_ && !mask.contains(out.pixels_[last].u, out.pixels_[last].v)) {
         ++last;
       }
       std::copy(out.pixels_.begin() + static_cast<std::ptrdiff_t>(first),
                 out.pixels_.begin() + static_cast<std::ptrdiff_t>(last),
                 out.pixels_.begin() + static_cast<std::ptrdiff_t>(start));
-      out.pixels_.resize(start + (last - first));
+      out.used_ = start + (last - first);
     }
-    ray.num_pixels = static_cast<std::uint32_t>(out.pixels_.size() - start);
+    ray.num_pixels = static_cast<std::uint32_t>(out.used_ - start);
     if (ray.num_pixels == 0) continue;
     ray.in_view = true;
-    ray.near_m = out.rangeAt(ray, 0);
-    ray.far_m = out.rangeAt(ray, ray.num_pixels - 1);
+    const bool masked = !mask.empty();
+    ray.near_m = exact_near >= 0 && !masked ? exact_near : out.rangeAt(ray, 0);
+    ray.far_m = exact_far >= 0 && !masked ? exact_far : out.rangeAt(ray, ray.num_pixels - 1);
   }
   return okStatus();
 }
@@ -367,26 +401,20 @@ inline std::uint8_t classifyAt(const std::uint8_t* lut, const std::uint8_t* data
   }
 }
 
-template <PixelFormat kFormat>
-void scanAll(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t* data,
-             std::vector<Run>& runs, std::vector<std::uint32_t>& first,
-             std::vector<std::uint32_t>& count, bool prefetch) {
-  constexpr std::uint32_t kAhead = 12;  // pixels; a row apart each, so cache lines
-  const ImageLayout& l = g.layout();
-  const ScanPixel* all = g.allPixels();
-  const std::size_t total = g.numPixels();
+// Run-length encodes every ray; classOf(px, i) gives the class of pixel i of a
+// ray whose pixels start at px.
+template <class ClassOf>
+void encodeAll(const ScanGeometry& g, ClassOf classOf, std::vector<Run>& runs,
+               std::vector<std::uint32_t>& first, std::vector<std::uint32_t>& count) {
   for (std::size_t k = 0; k < g.rays().size(); ++k) {
     const ScanRay& ray = g.rays()[k];
     first[k] = static_cast<std::uint32_t>(runs.size());
     count[k] = 0;
     if (!ray.in_view) continue;
-    const ScanPixel* px = all + ray.first_pixel;
+    const ScanPixel* px = g.pixels(ray);
     Run run;
     for (std::uint32_t i = 0; i < ray.num_pixels; ++i) {
-      if (prefetch && ray.first_pixel + i + kAhead < total) {
-        __builtin_prefetch(data + px[i + kAhead].offset);
-      }
-      const std::uint8_t c = classifyAt<kFormat>(lut, data, l, px[i]);
+      const std::uint8_t c = classOf(px, i, ray);
       if (i == 0 || c != run.class_id) {
         if (i != 0) {
           run.u1 = px[i - 1].u;
@@ -408,7 +436,43 @@ void scanAll(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t*
   }
 }
 
+template <PixelFormat kFormat>
+void scanAll(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t* data,
+             std::vector<Run>& runs, std::vector<std::uint32_t>& first,
+             std::vector<std::uint32_t>& count, bool prefetch) {
+  // Scan pixels are mostly a row apart, so each is a new cache line that the
+  // hardware prefetcher cannot guess; their addresses are known in advance.
+  constexpr std::uint32_t kAhead = 12;
+  const ImageLayout& l = g.layout();
+  const std::size_t total = g.numPixels();
+  const ScanPixel* all = g.allPixels();
+  auto classOf = [&](const ScanPixel* px, std::uint32_t i, const ScanRay& ray) {
+    const std::size_t next = ray.first_pixel + i + kAhead;
+    if (prefetch && next < total) __builtin_prefetch(data + all[next].offset);
+    return classifyAt<kFormat>(lut, data, l, px[i]);
+  };
+  encodeAll(g, classOf, runs, first, count);
+}
+
 }  // namespace
+
+Status runLengthEncodeLabels(const ScanGeometry& geometry, const std::uint8_t* labels,
+                             std::ptrdiff_t labels_stride, ScanRuns& out) {
+  if (labels == nullptr || labels_stride < geometry.layout().width) {
+    return Error{"label image is missing or its stride is below the width"};
+  }
+  if (out.runs_.capacity() < geometry.numPixels()) out.runs_.reserve(geometry.numPixels());
+  out.runs_.clear();
+  out.first_.resize(geometry.rays().size());
+  out.count_.resize(geometry.rays().size());
+  encodeAll(
+      geometry,
+      [&](const ScanPixel* px, std::uint32_t i, const ScanRay&) {
+        return labels[labels_stride * px[i].v + px[i].u];
+      },
+      out.runs_, out.first_, out.count_);
+  return okStatus();
+}
 
 Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
                          const ImageView& image, ScanRuns& out, bool prefetch) {

@@ -45,7 +45,11 @@ Status VisionPipeline::process(const ImageView& image, const Eigen::Isometry3d& 
       !robot_T_camera.isApprox(geometry_pose_, 0.0)) {
     Result<PlacedCamera> placed = PlacedCamera::create(*camera_, robot_T_camera);
     if (!placed) return Error{placed.error()};
-    if (Status s = computeScanGeometry(*placed, scan_, layout, mask_, geometry_); !s) return s;
+    if (Status s = computeScanGeometry(*placed, scan_, layout, mask_, geometry_,
+                                       prefetch_ ? image.data : nullptr);
+        !s) {
+      return s;
+    }
     have_geometry_ = true;
     geometry_pose_ = robot_T_camera;
   }

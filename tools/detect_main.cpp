@@ -32,9 +32,8 @@ void runDetect(const DetectArgs& args) {
   const std::string json =
       io::visionJson(pipeline->geometry(), frame, config.objects, config.scan.angleIncrementRad());
   if (!args.overlay.empty()) {
-    const io::RgbImage overlay =
-        io::drawOverlay(io::toRgb(image), pipeline->geometry(), frame, config.objects,
-                        io::overlayScale(image.width()));
+    const io::RgbImage overlay = io::drawOverlay(io::toRgb(image), pipeline->geometry(), frame,
+                                                 config.objects, io::overlayScale(image.width()));
     orThrow(io::writePng(args.overlay, overlay));
   }
   if (!args.json.empty()) orThrow(io::writeFileAtomic(args.json, json));

@@ -68,6 +68,7 @@ class CameraModel {
 
   CameraIntrinsics k_;
   double max_angle_ = 0.0;    // rad from the optical axis
+  double max_tan2_ = 0.0;     // pinhole models: tan² of max_angle_
   double max_radius_ = 0.0;   // plumb_bob: undistorted normalised radius limit
   double max_theta_d_ = 0.0;  // equidistant: distorted angle limit
 };

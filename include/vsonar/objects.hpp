@@ -20,6 +20,7 @@
 
 namespace vsonar {
 
+// Fields other than `valid` are meaningful only when it is true.
 struct Detection {
   bool valid = false;
   // The set starts at the first scanned pixel: the object reaches closer than

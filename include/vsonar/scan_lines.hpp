@@ -71,8 +71,10 @@ struct ScanRay {
   double cos = 1.0;
   double sin = 0.0;
   bool in_view = false;
-  double near_m = 0.0;  // range of the first pixel's centre
-  double far_m = 0.0;   // range of the last pixel's centre
+  // Range (m) of the near and far ends of the scanned part: the exact ends of
+  // the visible interval (with a body mask: of the first and last pixel).
+  double near_m = 0.0;
+  double far_m = 0.0;
   // Pinhole cameras: the exact image segment of the visible part, near → far
   // (the pixels are its rounding); used to place boundaries with sub-pixel care.
   double u_near = 0.0, v_near = 0.0, u_far = 0.0, v_far = 0.0;
@@ -98,13 +100,13 @@ class BodyMask {
 class ScanGeometry {
  public:
   // Reserves for `num_angles` rays in a width x height image, so that compute()
-  // never allocates afterwards.
+  // never allocates afterwards (but once for a new angle increment).
   void reserve(int num_angles, int width, int height);
 
   const std::vector<ScanRay>& rays() const { return rays_; }
   const ScanPixel* pixels(const ScanRay& ray) const { return pixels_.data() + ray.first_pixel; }
   const ScanPixel* allPixels() const { return pixels_.data(); }
-  std::size_t numPixels() const { return pixels_.size(); }
+  std::size_t numPixels() const { return used_; }
   std::size_t pixelCapacity() const { return capacity_; }
   const ImageLayout& layout() const { return layout_; }
   const PlacedCamera& camera() const { return camera_; }
@@ -120,11 +122,14 @@ class ScanGeometry {
 
  private:
   friend Status computeScanGeometry(const PlacedCamera&, const ScanOptions&, const ImageLayout&,
-                                    const BodyMask&, ScanGeometry&);
+                                    const BodyMask&, ScanGeometry&, const std::uint8_t*);
   double groundRange(const ScanRay& ray, double u, double v) const;
 
   std::vector<ScanRay> rays_;
-  std::vector<ScanPixel> pixels_;
+  std::vector<ScanPixel> pixels_;  // sized to capacity_; the first used_ hold pixels
+  std::size_t used_ = 0;
+  std::vector<double> cos_, sin_;  // per ray, for increment_deg_
+  double increment_deg_ = 0.0;
   std::size_t capacity_ = 0;
   ImageLayout layout_;
   PlacedCamera camera_;
@@ -132,9 +137,12 @@ class ScanGeometry {
 
 // Fills `out` for the camera at its pose. Fails when the layout does not match
 // the camera's image size or the options are invalid; a pose whose view holds
-// no floor gives rays that are all out of view (not an error).
+// no floor gives rays that are all out of view (not an error). With `prefetch`
+// (the frame about to be scanned), every scan pixel's cache line is requested
+// as soon as its address is known, so memory latency hides behind the geometry.
 Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& options,
-                           const ImageLayout& layout, const BodyMask& mask, ScanGeometry& out);
+                           const ImageLayout& layout, const BodyMask& mask, ScanGeometry& out,
+                           const std::uint8_t* prefetch = nullptr);
 
 // A run of pixels of one class along a scan line (pixel indices first ..
 // first + count - 1 of the ray), with the image coordinates of its ends.
@@ -155,6 +163,8 @@ class ScanRuns {
  private:
   friend Status classifyScanLines(const ScanGeometry&, const ColorTable&, const ImageView&,
                                   ScanRuns&, bool);
+  friend Status runLengthEncodeLabels(const ScanGeometry&, const std::uint8_t*, std::ptrdiff_t,
+                                      ScanRuns&);
   std::vector<Run> runs_;
   std::vector<std::uint32_t> first_;
   std::vector<std::uint32_t> count_;
@@ -166,5 +176,11 @@ class ScanRuns {
 // known in advance); false gives the plain loop (bench: pipeline_noprefetch).
 Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
                          const ImageView& image, ScanRuns& out, bool prefetch = true);
+
+// The same runs from an image that is already segmented (one class id per
+// pixel, row r at labels + r * labels_stride), as when another module does the
+// segmentation (the paper's setting); also the "full_classify_scan" baseline.
+Status runLengthEncodeLabels(const ScanGeometry& geometry, const std::uint8_t* labels,
+                             std::ptrdiff_t labels_stride, ScanRuns& out);
 
 }  // namespace vsonar

@@ -21,7 +21,9 @@ Json number(double v) {
 double round6(double v) { return std::round(v * 1e6) / 1e6; }
 double round4(double v) { return std::round(v * 1e4) / 1e4; }
 
-cv::Scalar bgr(const std::array<std::uint8_t, 3>& rgb) { return cv::Scalar(rgb[2], rgb[1], rgb[0]); }
+cv::Scalar bgr(const std::array<std::uint8_t, 3>& rgb) {
+  return cv::Scalar(rgb[2], rgb[1], rgb[0]);
+}
 
 }  // namespace
 
@@ -81,9 +83,11 @@ int overlayScale(int width) { return std::max(1, (640 + width - 1) / std::max(1,
 
 RgbImage drawOverlay(const RgbImage& image, const ScanGeometry& geometry, const VisionFrame& frame,
                      const ObjectOptions& objects, int scale) {
-  const cv::Mat src(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
+  const cv::Mat src(image.height, image.width, CV_8UC3,
+                    const_cast<std::uint8_t*>(image.rgb.data()));
   cv::Mat rgb;
-  cv::resize(src, rgb, cv::Size(image.width * scale, image.height * scale), 0, 0, cv::INTER_NEAREST);
+  cv::resize(src, rgb, cv::Size(image.width * scale, image.height * scale), 0, 0,
+             cv::INTER_NEAREST);
   cv::Mat canvas;
   cv::cvtColor(rgb, canvas, cv::COLOR_RGB2BGR);
   auto centre = [&](int u, int v) {
@@ -99,7 +103,8 @@ RgbImage drawOverlay(const RgbImage& image, const ScanGeometry& geometry, const 
     // Seen part light, the part behind the first occluding object dark. Pinhole
     // rays are drawn along their exact image, others through the pixel centres.
     std::uint32_t split = 0;
-    while (split < ray.num_pixels && geometry.rangeAt(ray, split) <= r.visible_end_m + 1e-9) ++split;
+    while (split < ray.num_pixels && geometry.rangeAt(ray, split) <= r.visible_end_m + 1e-9)
+      ++split;
     const int thick = std::max(1, scale / 3);
     const cv::Scalar seen(255, 255, 160), hidden(60, 60, 60);
     auto exact = [&](double u, double v) {
@@ -134,7 +139,8 @@ RgbImage drawOverlay(const RgbImage& image, const ScanGeometry& geometry, const 
   int y = 18;
   for (std::size_t t = 0; t < objects.types.size(); ++t) {
     if (!type_seen[t]) continue;
-    cv::rectangle(canvas, cv::Rect(6, y - 11, 12, 12), bgr(objects.types[t].display_rgb), cv::FILLED);
+    cv::rectangle(canvas, cv::Rect(6, y - 11, 12, 12), bgr(objects.types[t].display_rgb),
+                  cv::FILLED);
     cv::rectangle(canvas, cv::Rect(6, y - 11, 12, 12), cv::Scalar(0, 0, 0), 1);
     cv::putText(canvas, objects.types[t].name, cv::Point(24, y), cv::FONT_HERSHEY_SIMPLEX, 0.45,
                 cv::Scalar(0, 0, 0), 3, cv::LINE_AA);

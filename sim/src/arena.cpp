@@ -41,10 +41,12 @@ Scene paperArena(const ArenaOptions& o) {
     box(side * (hl + kWall / 2), 0.85, kWall, 1.0, kWallHeight, 0, white);
     box(side * (hl + kWall / 2), -0.85, kWall, 1.0, kWallHeight, 0, white);
     box(side * (hl + 0.2), 0, 0.2, 0.7, 0.3, 0,
-        side > 0 ? surf({52, 186, 208}, "cyan", "cyan_goal") : surf({232, 206, 44}, "yellow", "yellow_goal"));
+        side > 0 ? surf({52, 186, 208}, "cyan", "cyan_goal")
+                 : surf({232, 206, 44}, "yellow", "yellow_goal"));
   }
   FloorRegion stripe;  // the centre line, 25 mm wide
-  stripe.polygon = {toRobot(-0.0125, -hw), toRobot(0.0125, -hw), toRobot(0.0125, hw), toRobot(-0.0125, hw)};
+  stripe.polygon = {toRobot(-0.0125, -hw), toRobot(0.0125, -hw), toRobot(0.0125, hw),
+                    toRobot(-0.0125, hw)};
   stripe.surface = surf({236, 236, 236}, "white", "stripe");
   scene.regions.push_back(stripe);
 
@@ -81,7 +83,8 @@ Scene paperArena(const ArenaOptions& o) {
   ball.radius = 0.04;
   ball.surface = surf({250, 120, 30}, "orange", "ball");
   scene.spheres.push_back(ball);
-  const Eigen::Vector3d unknown_colours[] = {{120, 82, 52}, {110, 60, 140}, {60, 60, 66}, {150, 120, 100}};
+  const Eigen::Vector3d unknown_colours[] = {
+      {120, 82, 52}, {110, 60, 140}, {60, 60, 66}, {150, 120, 100}};
   for (int i = 0; i < o.obstacles; ++i) {
     freeSpot(p);
     const Surface sf = surf(unknown_colours[i % 4], "unknown", "unknown_obstacle");

@@ -1,0 +1,165 @@
+// The per-frame vision pipeline (issue 3) side by side with what a user would
+// otherwise do, in one run. Names: <case>/<cold|hot>/<W>x<H>[/<step>deg]:
+//
+//   pipeline            VisionPipeline::process with the camera pose changing every frame
+//                       (a panning head): scan-line geometry, lazy classification of the
+//                       scan-line pixels only, RLE, objects
+//   pipeline_fixed_pose the same with a fixed pose (geometry computed once and reused)
+//   pipeline_noprefetch the same as pipeline without software prefetch (the plain loop)
+//   full_classify_scan  classify the whole frame, then geometry, RLE of the same scan lines
+//                       from the label image, objects
+//   opencv_baseline     cvtColor YUYV->BGR->HSV, inRange on the floor colour, the first
+//                       non-floor pixel of every column from the bottom, pixel->ground
+//   memcpy              copy the frame
+#include <benchmark/benchmark.h>
+
+#include <cstring>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "bench_frames.hpp"
+#include "vsonar/vision.hpp"
+
+namespace vsonar::bench {
+namespace {
+
+enum class Pose { kMoving, kFixed };
+
+template <bool kCold>
+void BM_Pipeline(benchmark::State& state, int w, int h, double step, Pose pose_mode, bool prefetch) {
+  const Config c = benchConfig(w, h, step);
+  VisionPipeline pipeline = VisionPipeline::create(c, benchTable()).value();
+  pipeline.setPrefetch(prefetch);
+  const FramePool& pool = kCold ? coldPool(w, h) : hotPool(w, h);
+  const Eigen::Isometry3d poses[2] = {benchPose(0.0), benchPose(0.25)};
+  VisionFrame out;
+  (void)pipeline.process(pool.frame(0), poses[0], out);  // warm-up: sizes the buffers
+  std::size_t i = 0;
+  int rays = 0;
+  for (auto _ : state) {
+    const Eigen::Isometry3d& p = poses[pose_mode == Pose::kMoving ? (i & 1) : 0];
+    (void)pipeline.process(pool.frame(kCold ? i : 0), p, out);
+    ++i;
+    benchmark::DoNotOptimize(out.ray(0));
+  }
+  rays = pipeline.geometry().raysInView();
+  state.counters["rays_in_view"] = rays;
+  state.counters["pixels_scanned"] = static_cast<double>(pipeline.geometry().numPixels());
+}
+
+template <bool kCold>
+void BM_FullClassifyScan(benchmark::State& state, int w, int h, double step) {
+  const Config c = benchConfig(w, h, step);
+  const CameraModel model = CameraModel::create(toIntrinsics(c.camera.camera_info).value()).value();
+  const ObjectIdentifier objects = ObjectIdentifier::create(c.colors, c.objects).value();
+  const ColorTable& table = benchTable();
+  const FramePool& pool = kCold ? coldPool(w, h) : hotPool(w, h);
+  const Eigen::Isometry3d poses[2] = {benchPose(0.0), benchPose(0.25)};
+  std::vector<std::uint8_t> labels(static_cast<std::size_t>(w) * h);
+  ScanGeometry geometry;
+  geometry.reserve(c.scan.numAngles(), w, h);
+  ScanRuns runs;
+  runs.reserve(geometry);
+  VisionFrame out;
+  const BodyMask mask;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const ImageView frame = pool.frame(kCold ? i : 0);
+    (void)classifyImage(table, frame, labels.data(), w);
+    const PlacedCamera cam = PlacedCamera::create(model, poses[i & 1]).value();
+    (void)computeScanGeometry(cam, c.scan, ImageLayout::of(frame), mask, geometry);
+    (void)runLengthEncodeLabels(geometry, labels.data(), w, runs);
+    objects.identify(geometry, runs, out);
+    ++i;
+    benchmark::DoNotOptimize(out.ray(0));
+  }
+}
+
+// The scan-line geometry alone, for a new pose every call.
+void BM_Geometry(benchmark::State& state, int w, int h, double step) {
+  const Config c = benchConfig(w, h, step);
+  const CameraModel model = CameraModel::create(toIntrinsics(c.camera.camera_info).value()).value();
+  const Eigen::Isometry3d poses[2] = {benchPose(0.0), benchPose(0.25)};
+  ScanGeometry geometry;
+  geometry.reserve(c.scan.numAngles(), w, h);
+  ImageLayout layout;
+  layout.width = w;
+  layout.height = h;
+  layout.stride_bytes = 2 * w;
+  const BodyMask mask;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const PlacedCamera cam = PlacedCamera::create(model, poses[i++ & 1]).value();
+    (void)computeScanGeometry(cam, c.scan, layout, mask, geometry);
+    benchmark::DoNotOptimize(geometry.allPixels());
+  }
+  state.counters["pixels"] = static_cast<double>(geometry.numPixels());
+}
+
+// What a user would write with OpenCV today (single thread).
+template <bool kCold>
+void BM_OpenCvBaseline(benchmark::State& state, int w, int h) {
+  const Config c = benchConfig(w, h);
+  const CameraModel model = CameraModel::create(toIntrinsics(c.camera.camera_info).value()).value();
+  const PlacedCamera cam = PlacedCamera::create(model, benchPose()).value();
+  const FramePool& pool = kCold ? coldPool(w, h) : hotPool(w, h);
+  cv::Mat bgr, hsv, floor;
+  std::vector<double> range(static_cast<std::size_t>(w));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const ImageView f = pool.frame(kCold ? i++ : 0);
+    const cv::Mat yuyv(h, w, CV_8UC2, const_cast<std::uint8_t*>(f.data));
+    cv::cvtColor(yuyv, bgr, cv::COLOR_YUV2BGR_YUYV);
+    cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+    cv::inRange(hsv, cv::Scalar(45, 70, 35), cv::Scalar(85, 255, 255), floor);
+    for (int u = 0; u < w; ++u) {
+      int v = h - 1;
+      while (v >= 0 && floor.at<std::uint8_t>(v, u) != 0) --v;
+      const std::optional<Eigen::Vector3d> g = v >= 0 ? cam.pixelToGround({u, v + 0.5}) : std::nullopt;
+      range[static_cast<std::size_t>(u)] = g ? g->head<2>().norm() : 0.0;
+    }
+    benchmark::DoNotOptimize(range.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+template <bool kCold>
+void BM_Memcpy(benchmark::State& state, int w, int h) {
+  const FramePool& pool = kCold ? coldPool(w, h) : hotPool(w, h);
+  std::vector<std::uint8_t> dst(pool.frameBytes());
+  std::size_t i = 0;
+  for (auto _ : state) {
+    std::memcpy(dst.data(), pool.frame(kCold ? i++ : 0).data, dst.size());
+    benchmark::DoNotOptimize(dst.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+}  // namespace
+
+void registerPipelineBenchmarks() {
+  cv::setNumThreads(1);
+  const std::pair<int, int> sizes[] = {{176, 144}, {320, 240}, {640, 480}, {1280, 720}, {1920, 1080}};
+  for (const auto& [w, h] : sizes) {
+    const std::string size = std::to_string(w) + "x" + std::to_string(h);
+    auto name = [&](const char* c, const char* temp, const std::string& rest = "") {
+      return std::string(c) + "/" + temp + "/" + size + rest;
+    };
+    for (double step : {5.0, 1.0}) {
+      const std::string s = "/" + std::to_string(static_cast<int>(step)) + "deg";
+      benchmark::RegisterBenchmark(name("pipeline", "cold", s).c_str(), BM_Pipeline<true>, w, h, step, Pose::kMoving, true);
+      benchmark::RegisterBenchmark(name("pipeline", "hot", s).c_str(), BM_Pipeline<false>, w, h, step, Pose::kMoving, true);
+      benchmark::RegisterBenchmark(name("pipeline_fixed_pose", "cold", s).c_str(), BM_Pipeline<true>, w, h, step, Pose::kFixed, true);
+      benchmark::RegisterBenchmark(name("pipeline_noprefetch", "cold", s).c_str(), BM_Pipeline<true>, w, h, step, Pose::kMoving, false);
+      benchmark::RegisterBenchmark(name("full_classify_scan", "cold", s).c_str(), BM_FullClassifyScan<true>, w, h, step);
+      benchmark::RegisterBenchmark(name("scan_geometry", "hot", s).c_str(), BM_Geometry, w, h, step);
+      benchmark::RegisterBenchmark(name("full_classify_scan", "hot", s).c_str(), BM_FullClassifyScan<false>, w, h, step);
+    }
+    benchmark::RegisterBenchmark(name("opencv_baseline", "cold").c_str(), BM_OpenCvBaseline<true>, w, h);
+    benchmark::RegisterBenchmark(name("opencv_baseline", "hot").c_str(), BM_OpenCvBaseline<false>, w, h);
+    benchmark::RegisterBenchmark(name("memcpy", "cold").c_str(), BM_Memcpy<true>, w, h);
+    benchmark::RegisterBenchmark(name("memcpy", "hot").c_str(), BM_Memcpy<false>, w, h);
+  }
+}
+
+}  // namespace vsonar::bench

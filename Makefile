@@ -47,13 +47,16 @@ test: build
 DEMO_OUT := out/demo
 demo: build
 	@mkdir -p $(DEMO_OUT)
-	@echo "== vsonar demo: train a colour table on a labelled example, segment another image"
+	@echo "== vsonar demo: train a colour table on a labelled example, segment and scan another image"
 	build/bin/vsonar train --config config/robocup_aibo.yaml \
 	  --image examples/data/field_train.png --labels examples/data/field_train_labels.png \
 	  -o $(DEMO_OUT)/field.tm --col $(DEMO_OUT)/field.col
 	build/bin/vsonar classify --config config/robocup_aibo.yaml --set colors.table=$(CURDIR)/$(DEMO_OUT)/field.tm \
 	  --image examples/data/field_test.png -o $(DEMO_OUT)/field_test_segmented.png
-	@echo "== open $(DEMO_OUT)/field_test_segmented.png beside examples/data/field_test.png"
+	build/bin/vsonar detect --config config/robocup_aibo.yaml --set colors.table=$(CURDIR)/$(DEMO_OUT)/field.tm \
+	  --image examples/data/field_test.png --json $(DEMO_OUT)/detect.json --overlay $(DEMO_OUT)/detect.png
+	@echo "== look at $(DEMO_OUT)/field_test_segmented.png and $(DEMO_OUT)/detect.png (scan lines and"
+	@echo "   detections, like the paper's Figure 1); ranges per ray are in $(DEMO_OUT)/detect.json"
 
 install: build
 	cmake --install build --prefix $(PREFIX)

@@ -64,16 +64,64 @@ def tables(doc):
         lines += ["| training | ms |", "|---|---:|",
                   f"| 10 labelled 640×480 images, 8 classes (examples + spread + decide) | "
                   f"{m['train/10x640x480'] / 1000:.1f} |", ""]
+    lines += ["### Colour table: full-frame classification against the memory floor", ""]
     head = ("| frame | classify cold | classify hot | plain per-pixel cold | read cold (floor) "
             "| memcpy cold | classify ÷ read, cold | plain ÷ classify, cold |")
     lines += [head, "|---|---:|---:|---:|---:|---:|---:|---:|"]
     for s in sizes:
         g = lambda case, temp="cold": m.get(f"{case}/{temp}/{s}")
+        if g("classify") is None:
+            continue
         lines.append(
             f"| {s.replace('x', '×')} | {fmt(g('classify'))} | {fmt(g('classify', 'hot'))} | "
             f"{fmt(g('classify_plain'))} | {fmt(g('read'))} | {fmt(g('memcpy'))} | "
             f"{ratio(g('classify'), g('read'))} | {ratio(g('classify_plain'), g('classify'))} |")
+    lines += pipeline_tables(m, sizes)
     return "\n".join(lines) + "\n"
+
+
+def pipeline_tables(m, sizes):
+    """The vision pipeline beside its baselines (issue 3), and its targets."""
+    if not any(n.startswith("pipeline/") for n in m):
+        return []
+    out = ["", "### Vision pipeline against full-frame classification, OpenCV and memcpy", "",
+           "| frame | step | pipeline cold | pipeline hot | fixed pose cold | no prefetch cold "
+           "| geometry only | full_classify_scan cold | opencv_baseline cold | memcpy cold "
+           "| opencv ÷ pipeline | memcpy ÷ pipeline |",
+           "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for s in sizes:
+        for step in ("5deg", "1deg"):
+            p = lambda case, temp="cold": m.get(f"{case}/{temp}/{s}/{step}")
+            base = lambda case: m.get(f"{case}/cold/{s}")
+            if p("pipeline") is None:
+                continue
+            out.append(
+                f"| {s.replace('x', '×')} | {step[:-3]}° | {fmt(p('pipeline'))} | "
+                f"{fmt(p('pipeline', 'hot'))} | {fmt(p('pipeline_fixed_pose'))} | "
+                f"{fmt(p('pipeline_noprefetch'))} | {fmt(p('scan_geometry', 'hot'))} | "
+                f"{fmt(p('full_classify_scan'))} | {fmt(base('opencv_baseline'))} | "
+                f"{fmt(base('memcpy'))} | {ratio(base('opencv_baseline'), p('pipeline'))} | "
+                f"{ratio(base('memcpy'), p('pipeline'))} |")
+    out += ["", "Targets (single thread, cold medians, 5° steps, pose changing every frame):", ""]
+
+    def target(label, value, goal, above=True):
+        if value is None:
+            return f"- {label}: not measured"
+        ok = value >= goal if above else value <= goal
+        verdict = "met" if ok else f"**missed** (by {goal / value:.2f}×)" if above else "**missed**"
+        return f"- {label}: {value:.1f}× (target {'≥' if above else '≤'} {goal}×) — {verdict}"
+
+    def r(a, b):
+        return None if a is None or b is None else a / b
+
+    out.append(target("OpenCV way ÷ pipeline at 176×144",
+                      r(m.get("opencv_baseline/cold/176x144"), m.get("pipeline/cold/176x144/5deg")), 10))
+    out.append(target("OpenCV way ÷ pipeline at 1920×1080",
+                      r(m.get("opencv_baseline/cold/1920x1080"), m.get("pipeline/cold/1920x1080/5deg")), 40))
+    for s in ("1280x720", "1920x1080"):
+        out.append(target(f"memcpy ÷ pipeline at {s.replace('x', '×')} (faster than a copy: > 1)",
+                          r(m.get(f"memcpy/cold/{s}"), m.get(f"pipeline/cold/{s}/5deg")), 1.0))
+    return out
 
 
 def main(argv):

@@ -26,7 +26,8 @@ namespace {
 enum class Pose { kMoving, kFixed };
 
 template <bool kCold>
-void BM_Pipeline(benchmark::State& state, int w, int h, double step, Pose pose_mode, bool prefetch) {
+void BM_Pipeline(benchmark::State& state, int w, int h, double step, Pose pose_mode,
+                 bool prefetch) {
   const Config c = benchConfig(w, h, step);
   VisionPipeline pipeline = VisionPipeline::create(c, benchTable()).value();
   pipeline.setPrefetch(prefetch);
@@ -115,7 +116,8 @@ void BM_OpenCvBaseline(benchmark::State& state, int w, int h) {
     for (int u = 0; u < w; ++u) {
       int v = h - 1;
       while (v >= 0 && floor.at<std::uint8_t>(v, u) != 0) --v;
-      const std::optional<Eigen::Vector3d> g = v >= 0 ? cam.pixelToGround({u, v + 0.5}) : std::nullopt;
+      const std::optional<Eigen::Vector3d> g =
+          v >= 0 ? cam.pixelToGround({u, v + 0.5}) : std::nullopt;
       range[static_cast<std::size_t>(u)] = g ? g->head<2>().norm() : 0.0;
     }
     benchmark::DoNotOptimize(range.data());
@@ -139,7 +141,8 @@ void BM_Memcpy(benchmark::State& state, int w, int h) {
 
 void registerPipelineBenchmarks() {
   cv::setNumThreads(1);
-  const std::pair<int, int> sizes[] = {{176, 144}, {320, 240}, {640, 480}, {1280, 720}, {1920, 1080}};
+  const std::pair<int, int> sizes[] = {
+      {176, 144}, {320, 240}, {640, 480}, {1280, 720}, {1920, 1080}};
   for (const auto& [w, h] : sizes) {
     const std::string size = std::to_string(w) + "x" + std::to_string(h);
     auto name = [&](const char* c, const char* temp, const std::string& rest = "") {
@@ -147,16 +150,25 @@ void registerPipelineBenchmarks() {
     };
     for (double step : {5.0, 1.0}) {
       const std::string s = "/" + std::to_string(static_cast<int>(step)) + "deg";
-      benchmark::RegisterBenchmark(name("pipeline", "cold", s).c_str(), BM_Pipeline<true>, w, h, step, Pose::kMoving, true);
-      benchmark::RegisterBenchmark(name("pipeline", "hot", s).c_str(), BM_Pipeline<false>, w, h, step, Pose::kMoving, true);
-      benchmark::RegisterBenchmark(name("pipeline_fixed_pose", "cold", s).c_str(), BM_Pipeline<true>, w, h, step, Pose::kFixed, true);
-      benchmark::RegisterBenchmark(name("pipeline_noprefetch", "cold", s).c_str(), BM_Pipeline<true>, w, h, step, Pose::kMoving, false);
-      benchmark::RegisterBenchmark(name("full_classify_scan", "cold", s).c_str(), BM_FullClassifyScan<true>, w, h, step);
-      benchmark::RegisterBenchmark(name("scan_geometry", "hot", s).c_str(), BM_Geometry, w, h, step);
-      benchmark::RegisterBenchmark(name("full_classify_scan", "hot", s).c_str(), BM_FullClassifyScan<false>, w, h, step);
+      benchmark::RegisterBenchmark(name("pipeline", "cold", s).c_str(), BM_Pipeline<true>, w, h,
+                                   step, Pose::kMoving, true);
+      benchmark::RegisterBenchmark(name("pipeline", "hot", s).c_str(), BM_Pipeline<false>, w, h,
+                                   step, Pose::kMoving, true);
+      benchmark::RegisterBenchmark(name("pipeline_fixed_pose", "cold", s).c_str(),
+                                   BM_Pipeline<true>, w, h, step, Pose::kFixed, true);
+      benchmark::RegisterBenchmark(name("pipeline_noprefetch", "cold", s).c_str(),
+                                   BM_Pipeline<true>, w, h, step, Pose::kMoving, false);
+      benchmark::RegisterBenchmark(name("full_classify_scan", "cold", s).c_str(),
+                                   BM_FullClassifyScan<true>, w, h, step);
+      benchmark::RegisterBenchmark(name("scan_geometry", "hot", s).c_str(), BM_Geometry, w, h,
+                                   step);
+      benchmark::RegisterBenchmark(name("full_classify_scan", "hot", s).c_str(),
+                                   BM_FullClassifyScan<false>, w, h, step);
     }
-    benchmark::RegisterBenchmark(name("opencv_baseline", "cold").c_str(), BM_OpenCvBaseline<true>, w, h);
-    benchmark::RegisterBenchmark(name("opencv_baseline", "hot").c_str(), BM_OpenCvBaseline<false>, w, h);
+    benchmark::RegisterBenchmark(name("opencv_baseline", "cold").c_str(), BM_OpenCvBaseline<true>,
+                                 w, h);
+    benchmark::RegisterBenchmark(name("opencv_baseline", "hot").c_str(), BM_OpenCvBaseline<false>,
+                                 w, h);
     benchmark::RegisterBenchmark(name("memcpy", "cold").c_str(), BM_Memcpy<true>, w, h);
     benchmark::RegisterBenchmark(name("memcpy", "hot").c_str(), BM_Memcpy<false>, w, h);
   }

@@ -281,6 +281,20 @@ TEST(ScanRuns, LazyClassificationRunLengthEncodesEachRay) {
     }
     EXPECT_EQ(covered, r.num_pixels);
   }
+  // The same runs from the fully classified image.
+  std::vector<std::uint8_t> labels(320 * 240);
+  ASSERT_TRUE(classifyImage(t, view, labels.data(), 320).ok());
+  ScanRuns from_labels;
+  ASSERT_TRUE(runLengthEncodeLabels(g, labels.data(), 320, from_labels).ok());
+  for (std::size_t k = 0; k < g.rays().size(); ++k) {
+    const int ki = static_cast<int>(k);
+    ASSERT_EQ(from_labels.numRuns(ki), runs.numRuns(ki));
+    for (std::uint32_t j = 0; j < runs.numRuns(ki); ++j) {
+      EXPECT_EQ(from_labels.runs(ki)[j].class_id, runs.runs(ki)[j].class_id);
+      EXPECT_EQ(from_labels.runs(ki)[j].count, runs.runs(ki)[j].count);
+    }
+  }
+  EXPECT_FALSE(runLengthEncodeLabels(g, labels.data(), 100, from_labels).ok());  // stride < width
   // A frame whose stride differs from the geometry's layout is refused.
   const ImageView padded{frame.data(), 320, 200, 644, PixelFormat::kYuyv};
   EXPECT_FALSE(classifyScanLines(g, t, padded, runs).ok());

@@ -293,3 +293,92 @@ TEST_F(VisionAccuracy, OffCentreObstaclesUnderTiltAndPan) {
 
 }  // namespace
 }  // namespace vsonar
+
+namespace vsonar {
+namespace {
+
+// The generic indoor preset: a two-colour floor, tape that may be driven over,
+// everything else an obstacle. Obstacles are found at their true range; the
+// tape and the floor's second colour never are.
+TEST(GenericPreset, TwoColourFloorWithTape) {
+  Config c = io::loadConfig(std::string(VSONAR_SOURCE_DIR) + "/config/generic_indoor.yaml", {})
+                 .value()
+                 .config;
+  const CameraModel model = CameraModel::create(toIntrinsics(c.camera.camera_info).value()).value();
+  const Eigen::Isometry3d pose = poseFromXyzRpy(c.camera.pose.xyz, c.camera.pose.rpy).value();
+  sim::Scene s;
+  s.floor = testing::surface({96, 96, 100}, "floor_grey", "");
+  sim::FloorRegion rug;
+  rug.polygon = {{0.6, -0.6}, {1.6, -0.6}, {1.6, 0.2}, {0.6, 0.2}};
+  rug.surface = testing::surface({200, 180, 140}, "floor_beige", "");
+  s.regions.push_back(rug);
+  sim::FloorRegion tape;
+  tape.polygon = {{0.4, -2}, {0.45, -2}, {0.45, 2}, {0.4, 2}};
+  tape.surface = testing::surface({240, 220, 30}, "tape", "");
+  s.regions.push_back(tape);
+  sim::Box chair;
+  chair.centre = {1.9, 0.4};
+  chair.size = {0.4, 0.4, 0.45};
+  chair.surface = testing::surface({150, 40, 40}, "obstacle", "obstacle");
+  s.boxes.push_back(chair);
+  sim::Cylinder bin;
+  bin.centre = {1.2, -0.4};
+  bin.radius = 0.12;
+  bin.height = 0.4;
+  bin.surface = testing::surface({40, 90, 160}, "obstacle", "obstacle");
+  s.cylinders.push_back(bin);
+  s.sky = testing::surface({230, 230, 225}, "obstacle", "");  // the room's walls
+
+  // Train on the scene's own labels, as from labelled frames.
+  ColorExamples ex(static_cast<int>(c.colors.classes.size()));
+  std::vector<testing::Frame> frames;
+  for (unsigned seed : {1u, 2u}) {
+    frames.push_back(testing::render(s, model, pose, c, seed));
+    ASSERT_TRUE(
+        ex.addLabelled(frames.back().view(640, 480), frames.back().labels.data(), 640).ok());
+  }
+  std::vector<ClassTraining> params;
+  for (const ColorClass& k : c.colors.classes) params.push_back({k.confidence});
+  const ColorTable table =
+      trainColorTable(ex, params, unknownClassId(c.colors), c.colors.training).value();
+  VisionPipeline pipeline = VisionPipeline::create(c, table).value();
+  VisionFrame out;
+  ASSERT_TRUE(pipeline.process(frames[1].view(640, 480), out).ok());
+
+  const int obstacle = objectTypeId(c.objects, "obstacle");
+  int found = 0;
+  for (int k = 0; k < out.numRays(); ++k) {
+    const ScanRay& ray = pipeline.geometry().rays()[static_cast<std::size_t>(k)];
+    if (!ray.in_view) continue;
+    const Detection& d = out.at(k, obstacle);
+    const std::optional<double> truth =
+        sim::trueRange(s, robotTOptical(pose).translation(), ray.angle_rad, "obstacle", ray.far_m);
+    if (!d.valid) {
+      // Missed only if the obstacle covers k + 3 scan pixels from its truth on.
+      if (truth && *truth < ray.far_m) {
+        const int want = classId(c.colors, "obstacle");
+        std::uint32_t run = 0;
+        for (std::uint32_t i = pixelAtRange(pipeline.geometry(), ray, *truth); i < ray.num_pixels;
+             ++i) {
+          const ScanPixel& p = pipeline.geometry().pixels(ray)[i];
+          if (frames[1].labels[static_cast<std::size_t>(p.v) * 640 + p.u] != want) break;
+          ++run;
+        }
+        EXPECT_LT(run, 8u) << "missed at " << ray.angle_rad / kDeg << " deg, truth " << *truth;
+      }
+      continue;
+    }
+    ++found;
+    // As in checkPose: the truth on rays within 1.5 px, within one pixel (1.5 at silhouettes).
+    const auto band = truthBand(s, pipeline.geometry().camera(), ray, "obstacle", d.range_m);
+    ASSERT_TRUE(band.has_value()) << "false obstacle at " << ray.angle_rad / kDeg << " deg, "
+                                  << d.range_m << " m (tape at 0.4 m, rug at 0.6 m)";
+    const double tol = 1.5 * pixelSpacing(pipeline.geometry(), ray, d.first_pixel) + 1e-3;
+    EXPECT_GE(d.range_m, band->first - tol) << ray.angle_rad / kDeg;
+    EXPECT_LE(d.range_m, band->second + tol) << ray.angle_rad / kDeg;
+  }
+  EXPECT_GE(found, 3);
+}
+
+}  // namespace
+}  // namespace vsonar

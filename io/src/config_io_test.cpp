@@ -166,3 +166,78 @@ TEST(LoadConfig, ClassesFromAColFile) {
 
 }  // namespace
 }  // namespace vsonar::io
+
+namespace vsonar::io {
+namespace {
+
+// A camera_info file as ROS's camera_calibration_parsers writes it.
+constexpr const char* kCameraInfo = R"(image_width: 640
+image_height: 480
+camera_name: narrow_stereo
+camera_matrix:
+  rows: 3
+  cols: 3
+  data: [520.1, 0, 321.3, 0, 519.4, 238.6, 0, 0, 1]
+distortion_model: plumb_bob
+distortion_coefficients:
+  rows: 1
+  cols: 5
+  data: [-0.21, 0.045, 0.0003, -0.0004, 0]
+rectification_matrix:
+  rows: 3
+  cols: 3
+  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]
+projection_matrix:
+  rows: 3
+  cols: 4
+  data: [430.2, 0, 325.1, 0, 0, 480.6, 238.2, 0, 0, 0, 1, 0]
+)";
+
+TEST(CameraInfoConfig, LoadsARosCameraInfoFileRelativeToTheConfig) {
+  vsonar::testing::ScratchDir dir;
+  std::filesystem::create_directories(dir.path() / "calib");
+  ASSERT_TRUE(writeFileAtomic(dir / "calib/cam.yaml", kCameraInfo).ok());
+  ASSERT_TRUE(writeFileAtomic(dir / "robot.yaml", "camera: {camera_info: calib/cam.yaml}\n").ok());
+  const Result<LoadedConfig> r = loadConfig(dir / "robot.yaml", {});
+  ASSERT_TRUE(r.ok()) << r.error();
+  const CameraInfo& info = r->config.camera.camera_info;
+  EXPECT_EQ(info.image_width, 640);
+  EXPECT_EQ(info.camera_name, "narrow_stereo");
+  const CameraIntrinsics k = toIntrinsics(info).value();
+  EXPECT_DOUBLE_EQ(k.fx, 520.1);
+  EXPECT_DOUBLE_EQ(k.cy, 238.6);
+  EXPECT_EQ(k.distortion, DistortionModel::kPlumbBob);
+  EXPECT_EQ(k.coefficients.size(), 5u);
+  // The printed config holds the keys inline and loads back the same.
+  const Result<Config> back = parseConfig(toYaml(r->config), "");
+  ASSERT_TRUE(back.ok()) << back.error();
+  EXPECT_EQ(toYaml(*back), toYaml(r->config));
+}
+
+TEST(CameraInfoConfig, BadCameraInfoIsAClearError) {
+  vsonar::testing::ScratchDir dir;
+  ASSERT_TRUE(writeFileAtomic(dir / "notinfo.yaml", "some: [other, file]\n").ok());
+  ASSERT_TRUE(writeFileAtomic(dir / "a.yaml", "camera: {camera_info: notinfo.yaml}\n").ok());
+  Result<LoadedConfig> r = loadConfig(dir / "a.yaml", {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("is not a camera_info file"), std::string::npos) << r.error();
+  ASSERT_TRUE(writeFileAtomic(dir / "b.yaml", "camera: {camera_info: missing.yaml}\n").ok());
+  r = loadConfig(dir / "b.yaml", {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("cannot read camera_info file"), std::string::npos) << r.error();
+  // Coefficients of the wrong count for the model, and a matrix of the wrong shape.
+  r = loadConfig("", {"camera.camera_info.distortion_model=equidistant"});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("equidistant needs 4 distortion coefficients"), std::string::npos)
+      << r.error();
+  r = loadConfig("", {"camera.camera_info.camera_matrix.data=[1, 2, 3]"});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("camera_matrix: rows x cols is 3x3 but data holds 3"), std::string::npos)
+      << r.error();
+  r = loadConfig("", {"camera.camera_info.distortion_model=rational_polynomial"});
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("not supported"), std::string::npos) << r.error();
+}
+
+}  // namespace
+}  // namespace vsonar::io

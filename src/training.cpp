@@ -1,5 +1,6 @@
 #include "vsonar/training.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -13,6 +14,10 @@ Status TrainingOptions::validate() const {
   if (!(min_evidence >= 0.0) || !std::isfinite(min_evidence)) {
     return Error{"colors.training.min_evidence must be a finite number >= 0, got " +
                  std::to_string(min_evidence)};
+  }
+  if (max_distance_bins < 0) {
+    return Error{"colors.training.max_distance_bins must be >= 0, got " +
+                 std::to_string(max_distance_bins)};
   }
   return okStatus();
 }
@@ -85,6 +90,35 @@ void spreadEvidence(std::vector<double>& counts, double decay_rate) {
   sweepAxis(counts, kY, kU * kV, 1, 0, kU * kV, decay_rate, scratch);  // along y
 }
 
+void distanceToExamples(const std::vector<double>& counts, std::vector<std::uint16_t>& dist) {
+  constexpr int kY = ColorTable::kYBins, kU = ColorTable::kUBins, kV = ColorTable::kVBins;
+  constexpr std::uint16_t kFar = 65535;
+  dist.assign(ColorTable::kSize, kFar);
+  for (int b = 0; b < ColorTable::kSize; ++b) {
+    if (counts[b] != 0.0) dist[b] = 0;
+  }
+  // L1 distance is separable: along each axis, d[i] = min(d[i], d[i-1] + 1) forward
+  // and backward, as the decay sweeps do with sums and products.
+  auto sweep = [&](int n, int step, int outer, int outer_step, int inner) {
+    for (int o = 0; o < outer; ++o) {
+      for (int in = 0; in < inner; ++in) {
+        std::uint16_t* line = dist.data() + o * outer_step + in;
+        for (int i = 1; i < n; ++i) {
+          line[i * step] = std::min<std::uint16_t>(
+              line[i * step], line[(i - 1) * step] == kFar ? kFar : line[(i - 1) * step] + 1);
+        }
+        for (int i = n - 2; i >= 0; --i) {
+          line[i * step] = std::min<std::uint16_t>(
+              line[i * step], line[(i + 1) * step] == kFar ? kFar : line[(i + 1) * step] + 1);
+        }
+      }
+    }
+  };
+  sweep(kV, 1, kY * kU, kV, 1);
+  sweep(kU, kV, kY, kU * kV, kV);
+  sweep(kY, kU * kV, 1, 0, kU * kV);
+}
+
 Result<ColorTable> trainColorTable(const ColorExamples& examples,
                                    const std::vector<ClassTraining>& classes, int unknown_class,
                                    const TrainingOptions& options) {
@@ -111,8 +145,10 @@ Result<ColorTable> trainColorTable(const ColorExamples& examples,
   if (examples.total() <= 0.0) return Error{"training has no example pixels"};
 
   std::vector<std::vector<double>> weight(n);
+  std::vector<std::vector<std::uint16_t>> dist(n);
   for (int c = 0; c < n; ++c) {
     weight[c] = examples.counts(c);
+    if (options.max_distance_bins > 0) distanceToExamples(weight[c], dist[c]);
     if (examples.total(c) > 0.0) spreadEvidence(weight[c], options.decay_rate);
   }
 
@@ -129,6 +165,9 @@ Result<ColorTable> trainColorTable(const ColorExamples& examples,
         best = c;
         best_share = share;
       }
+    }
+    if (best >= 0 && options.max_distance_bins > 0 && dist[best][b] > options.max_distance_bins) {
+      best = -1;  // too far from any example of the class
     }
     if (best >= 0) table.data()[b] = static_cast<std::uint8_t>(best);
   }

@@ -75,6 +75,46 @@ TEST(SpreadEvidence, SweepsEqualTheBruteForceSum) {
   }
 }
 
+TEST(DistanceToExamples, EqualsTheBruteForceManhattanDistance) {
+  std::mt19937 rng(5);
+  std::vector<double> counts(ColorTable::kSize, 0.0);
+  std::vector<int> sources;
+  for (int i = 0; i < 12; ++i) {
+    const int b = static_cast<int>(rng() % ColorTable::kSize);
+    counts[b] = 1.0;
+    sources.push_back(b);
+  }
+  std::vector<std::uint16_t> dist;
+  distanceToExamples(counts, dist);
+  for (int b = 0; b < ColorTable::kSize; b += 7) {
+    const Box q = boxOf(b);
+    int best = 1 << 20;
+    for (int e : sources) {
+      const Box p = boxOf(e);
+      best = std::min(best, std::abs(p.y - q.y) + std::abs(p.u - q.u) + std::abs(p.v - q.v));
+    }
+    ASSERT_EQ(dist[b], best) << b;
+  }
+  distanceToExamples(std::vector<double>(ColorTable::kSize, 0.0), dist);
+  EXPECT_EQ(dist[123], 65535);
+}
+
+// A class trained alone (the floor from --floor-region) claims only colours
+// near its examples, however many examples it has.
+TEST(TrainColorTable, MaxDistanceKeepsALoneClassNearItsExamples) {
+  ColorExamples ex(2);
+  for (int i = 0; i < 200000; ++i) ex.add(1, {100, 110, 120});
+  const ColorTable t = trainColorTable(ex, {{0.5}, {0.5}}, 0, {}).value();
+  EXPECT_EQ(t.classify(100, 110, 120), 1);
+  EXPECT_EQ(t.classify(100, 110 + 4 * 4, 120), 1);  // 4 bins away
+  EXPECT_EQ(t.classify(100, 110 + 4 * 5, 120), 0);  // 5 bins: unknown
+  EXPECT_EQ(t.classify(230, 128, 128), 0);          // white is not floor
+  TrainingOptions unlimited;
+  unlimited.max_distance_bins = 0;
+  const ColorTable u = trainColorTable(ex, {{0.5}, {0.5}}, 0, unlimited).value();
+  EXPECT_EQ(u.classify(230, 128, 128), 1);  // what the limit prevents: 200000 * 0.5^14 > 1
+}
+
 TEST(SpreadEvidence, OneExampleDecaysGeometricallyWithManhattanDistance) {
   std::vector<double> counts(ColorTable::kSize, 0.0);
   counts[ColorTable::boxIndex(8, 32, 32)] = 1.0;
@@ -92,6 +132,7 @@ TEST(TrainColorTable, EqualsTheTableOfTheBruteForceWeights) {
   const std::vector<ClassTraining> params{{0.5}, {0.6}, {0.4}};
   TrainingOptions options;
   options.min_evidence = 0.01;
+  options.max_distance_bins = 0;  // the definition alone
   const Result<ColorTable> table = trainColorTable(ex, params, 0, options);
   ASSERT_TRUE(table.ok()) << table.error();
 
@@ -145,8 +186,9 @@ TEST(TrainColorTable, ExamplesWinTheirOwnBoxesAndFarColoursStayUnknown) {
   // 200 * 0.5^d < 1 for d >= 8: far boxes have too little evidence.
   EXPECT_EQ(t.classify(100, 90 + 4 * 9, 80), 0);
   EXPECT_EQ(t.classify(250, 250, 10), 0);
-  // Without a minimum, every box with any weight goes to a confident class.
+  // Without a minimum and a distance limit, every box with any weight goes to a confident class.
   options.min_evidence = 0;
+  options.max_distance_bins = 0;
   const ColorTable all = trainColorTable(ex, params, 0, options).value();
   EXPECT_EQ(all.classify(100, 90 + 4 * 9, 80), 1);
 }

@@ -18,6 +18,7 @@ struct TrainArgs {
   std::vector<std::string> labels;
   std::string floor_region;
   std::string floor_class;
+  std::vector<std::string> regions;  // CLASS=x1,y1,...
   std::string output;
   std::string col_output;
 };
@@ -61,6 +62,18 @@ void runTrain(const TrainArgs& args) {
     if (floor_id < 0) throw UsageError("--floor-class: class '" + floor_name + "' is not defined");
   }
 
+  // --region CLASS=POLYGON: examples of any class from image regions.
+  std::vector<std::pair<std::uint8_t, std::vector<Point2>>> regions;
+  for (const std::string& r : args.regions) {
+    const std::size_t eq = r.find('=');
+    if (eq == std::string::npos) throw UsageError("--region '" + r + "': expected CLASS=x1,y1,x2,y2,...");
+    const int id = classId(colors, r.substr(0, eq));
+    if (id < 0) throw UsageError("--region: class '" + r.substr(0, eq) + "' is not defined");
+    Result<std::vector<Point2>> parsed = parsePolygon(r.substr(eq + 1));
+    if (!parsed) throw UsageError("--region: " + parsed.error());
+    regions.emplace_back(static_cast<std::uint8_t>(id), *parsed);
+  }
+
   const int num_classes = static_cast<int>(colors.classes.size());
   ColorExamples examples(num_classes);
   const bool progress = stderrIsTty();
@@ -85,6 +98,7 @@ void runTrain(const TrainArgs& args) {
       labels.ids.assign(static_cast<std::size_t>(labels.width) * labels.height, kNoLabel);
     }
     if (floor_id >= 0) fillPolygon(labels, polygon, static_cast<std::uint8_t>(floor_id));
+    for (const auto& [id, poly] : regions) fillPolygon(labels, poly, id);
     orThrow(examples.addLabelled(image.view(), labels.ids.data(), labels.width));
   }
   if (progress) std::cerr << "\r\033[K" << std::flush;
@@ -147,6 +161,11 @@ void addTrainCommand(CLI::App& app) {
   cmd->add_option("--floor-region", args->floor_region,
                   "Polygon x1,y1,x2,y2,x3,y3,... (pixels) known to be free floor in every image; "
                   "its pixels become examples of the floor class");
+  cmd->add_option("--region", args->regions,
+                  "CLASS=x1,y1,x2,y2,x3,y3,...: the pixels of this polygon are examples of CLASS in "
+                  "every image (repeatable; applied after --labels and --floor-region)")
+      ->type_name("CLASS=POLYGON")
+      ->take_all();
   cmd->add_option("--floor-class", args->floor_class,
                   "Class for --floor-region (default: the first of objects.floor_classes)");
   cmd->add_option("-o,--output", args->output, "Output table, Tekkotsu/CMVision .tm")->required();

@@ -28,6 +28,11 @@ struct TrainingOptions {
   // Boxes whose total weight (in example pixels) stays below this are unknown,
   // so colours far from every example do not inherit the nearest class.
   double min_evidence = 1.0;
+  // A box goes to a class only within this Manhattan distance (in bins) of a box
+  // holding an example of that class; 0 = no limit. The decay never reaches
+  // zero, so without it a class trained alone (the floor, from --floor-region)
+  // would claim every colour up to log2(examples) bins away.
+  int max_distance_bins = 4;
 
   Status validate() const;
 };
@@ -65,6 +70,11 @@ class ColorExamples {
 // counts[e] * decay_rate^manhattan(b, e). `counts` has ColorTable::kSize entries.
 void spreadEvidence(std::vector<double>& counts, double decay_rate);
 
+// Manhattan distance (in bins) from every box to the nearest box with a
+// non-zero count, by a forward and a backward min-plus sweep per axis; boxes
+// farther than 65,535 (none, without examples) hold 65,535.
+void distanceToExamples(const std::vector<double>& counts, std::vector<std::uint16_t>& dist);
+
 // Per-class parameters of training.
 struct ClassTraining {
   // A box goes to this class when the class holds more than this share of the
@@ -75,7 +85,8 @@ struct ClassTraining {
 // Trains a table. `classes[i]` belongs to class id i; `unknown_class` is the id
 // boxes take when no class is confident or the evidence is too small. When more
 // than one class passes its threshold (thresholds below 0.5), the largest share
-// wins, ties to the lower id. Fails without examples, with a class count that
+// wins, ties to the lower id. A class wins only within max_distance_bins of its
+// own examples. Fails without examples, with a class count that
 // differs from the examples', or with invalid options.
 Result<ColorTable> trainColorTable(const ColorExamples& examples,
                                    const std::vector<ClassTraining>& classes, int unknown_class,

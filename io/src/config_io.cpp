@@ -39,6 +39,7 @@ template <class V>
 void fields(V& v, TrainingOptions& o) {
   v.field("decay_rate", o.decay_rate);
   v.field("min_evidence", o.min_evidence);
+  v.field("max_distance_bins", o.max_distance_bins);
 }
 
 template <class V>

@@ -44,6 +44,16 @@ double monotonicLimit(F f, double limit) {
 
 }  // namespace
 
+CameraIntrinsics pinholeIntrinsics(int width, int height, double hfov_deg) {
+  CameraIntrinsics k;
+  k.width = width;
+  k.height = height;
+  k.fx = k.fy = 0.5 * width / std::tan(0.5 * hfov_deg * kPi / 180.0);
+  k.cx = 0.5 * (width - 1);
+  k.cy = 0.5 * (height - 1);
+  return k;
+}
+
 Result<CameraModel> CameraModel::create(const CameraIntrinsics& k) {
   if (k.width <= 0 || k.height <= 0) {
     return Error{"camera: image size " + std::to_string(k.width) + "x" + std::to_string(k.height) +

@@ -10,13 +10,7 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 CameraIntrinsics pinhole(int w = 320, int h = 240, double hfov_deg = 60.0) {
-  CameraIntrinsics k;
-  k.width = w;
-  k.height = h;
-  k.fx = k.fy = 0.5 * w / std::tan(0.5 * hfov_deg * kDeg);
-  k.cx = 0.5 * (w - 1);
-  k.cy = 0.5 * (h - 1);
-  return k;
+  return pinholeIntrinsics(w, h, hfov_deg);
 }
 
 CameraIntrinsics plumbBob() {

@@ -66,7 +66,8 @@ void runTrain(const TrainArgs& args) {
   std::vector<std::pair<std::uint8_t, std::vector<Point2>>> regions;
   for (const std::string& r : args.regions) {
     const std::size_t eq = r.find('=');
-    if (eq == std::string::npos) throw UsageError("--region '" + r + "': expected CLASS=x1,y1,x2,y2,...");
+    if (eq == std::string::npos)
+      throw UsageError("--region '" + r + "': expected CLASS=x1,y1,x2,y2,...");
     const int id = classId(colors, r.substr(0, eq));
     if (id < 0) throw UsageError("--region: class '" + r.substr(0, eq) + "' is not defined");
     Result<std::vector<Point2>> parsed = parsePolygon(r.substr(eq + 1));
@@ -161,9 +162,10 @@ void addTrainCommand(CLI::App& app) {
   cmd->add_option("--floor-region", args->floor_region,
                   "Polygon x1,y1,x2,y2,x3,y3,... (pixels) known to be free floor in every image; "
                   "its pixels become examples of the floor class");
-  cmd->add_option("--region", args->regions,
-                  "CLASS=x1,y1,x2,y2,x3,y3,...: the pixels of this polygon are examples of CLASS in "
-                  "every image (repeatable; applied after --labels and --floor-region)")
+  cmd->add_option(
+         "--region", args->regions,
+         "CLASS=x1,y1,x2,y2,x3,y3,...: the pixels of this polygon are examples of CLASS in "
+         "every image (repeatable; applied after --labels and --floor-region)")
       ->type_name("CLASS=POLYGON")
       ->take_all();
   cmd->add_option("--floor-class", args->floor_class,

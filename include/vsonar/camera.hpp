@@ -39,6 +39,10 @@ struct CameraIntrinsics {
   std::vector<double> coefficients;  // 0 (none), 5 (plumb_bob) or 4 (equidistant)
 };
 
+// An ideal pinhole camera of `width` x `height` pixels with `hfov_deg` degrees of
+// horizontal field of view, square pixels and the principal point in the centre.
+CameraIntrinsics pinholeIntrinsics(int width, int height, double hfov_deg);
+
 class CameraModel {
  public:
   // Checks sizes, focal lengths and the coefficient count of the model.

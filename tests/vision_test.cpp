@@ -382,3 +382,46 @@ TEST(GenericPreset, TwoColourFloorWithTape) {
 
 }  // namespace
 }  // namespace vsonar
+
+namespace vsonar {
+namespace {
+
+// Bad input to the pipeline: a clear error or an honest all-NaN result.
+TEST(VisionPipelineInput, BadFramesAndPosesAreErrorsAndTheSkyIsEmpty) {
+  const Config c = testing::robocupConfig(320, 240, 60.0);
+  VisionPipeline pipeline = VisionPipeline::create(c, ColorTable(1)).value();
+  std::vector<std::uint8_t> frame(640 * 480 * 2, 128);
+  VisionFrame out;
+  const Eigen::Isometry3d pose = poseFromXyzRpy({0, 0, 0.25}, {0, 0.4, 0}).value();
+  // Wrong size for the camera.
+  Status s = pipeline.process(ImageView{frame.data(), 640, 480, 1280, PixelFormat::kYuyv}, pose, out);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().find("camera_info is for 320x240"), std::string::npos) << s.error();
+  // Stride too small.
+  s = pipeline.process(ImageView{frame.data(), 320, 240, 600, PixelFormat::kYuyv}, pose, out);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().find("stride"), std::string::npos) << s.error();
+  const ImageView good{frame.data(), 320, 240, 640, PixelFormat::kYuyv};
+  // NaN pose, camera below the floor.
+  Eigen::Isometry3d nan = pose;
+  nan.translation().x() = std::nan("");
+  EXPECT_FALSE(pipeline.process(good, nan, out).ok());
+  const Eigen::Isometry3d below = poseFromXyzRpy({0, 0, -0.05}, {0, 0.4, 0}).value();
+  s = pipeline.process(good, below, out);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().find("below the floor"), std::string::npos);
+  // Looking at the sky: no error, every ray out of view, ranges NaN.
+  const Eigen::Isometry3d sky = poseFromXyzRpy({0, 0, 0.25}, {0, -0.8, 0}).value();
+  ASSERT_TRUE(pipeline.process(good, sky, out).ok());
+  for (int k = 0; k < out.numRays(); ++k) {
+    EXPECT_FALSE(out.ray(k).in_view);
+    EXPECT_TRUE(std::isnan(out.ray(k).visible_start_m));
+    EXPECT_TRUE(std::isnan(out.ray(k).visible_end_m));
+    for (int t = 0; t < out.numTypes(); ++t) EXPECT_FALSE(out.at(k, t).valid);
+  }
+  // A table with class ids the config does not define is refused up front.
+  EXPECT_FALSE(VisionPipeline::create(c, ColorTable(200)).ok());
+}
+
+}  // namespace
+}  // namespace vsonar

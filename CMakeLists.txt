@@ -38,6 +38,7 @@ add_library(vsonar
   src/image.cpp
   src/labels.cpp
   src/objects.cpp
+  src/radial_model.cpp
   src/scan_lines.cpp
   src/training.cpp
   src/vision.cpp)
@@ -116,6 +117,7 @@ if(VSONAR_BUILD_TESTS)
     src/config_test.cpp
     src/image_test.cpp
     src/labels_test.cpp
+    src/radial_model_test.cpp
     src/scan_lines_test.cpp
     src/training_test.cpp)
   target_link_libraries(vsonar_core_tests PRIVATE vsonar GTest::gtest_main vsonar_warnings)

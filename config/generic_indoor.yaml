@@ -35,6 +35,10 @@ scan:
   min_range_m: 0.0
   max_range_m: 4.0
 
+model:
+  too_old_s: 4.0              # forget what was not seen again for 4 s
+  max_gap_m: 0.3              # connect neighbouring points closer than this
+
 objects:
   floor_classes: [floor_grey, floor_beige]
   ignore_classes: [tape]

@@ -47,6 +47,10 @@ scan:
 # ground and has at least as many white pixels as there are carpet pixels after
 # it; otherwise a stripe (which does not hide what lies behind it). An unknown
 # obstacle followed within 20 pixels by a robot's uniform becomes that robot.
+model:
+  too_old_s: 4.0              # forget what was not seen again for 4 s
+  max_gap_m: 0.3              # connect neighbouring points closer than this
+
 objects:
   floor_classes: [floor_green]
   types:

@@ -100,6 +100,7 @@ Status validate(const Config& config) {
     return Error{k.error()};
   }
   if (Status s = config.scan.validate(); !s) return s;
+  if (Status s = config.model.validate(); !s) return s;
 
   const ColorOptions& colors = config.colors;
   std::set<std::string> names;

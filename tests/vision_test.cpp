@@ -394,7 +394,8 @@ TEST(VisionPipelineInput, BadFramesAndPosesAreErrorsAndTheSkyIsEmpty) {
   VisionFrame out;
   const Eigen::Isometry3d pose = poseFromXyzRpy({0, 0, 0.25}, {0, 0.4, 0}).value();
   // Wrong size for the camera.
-  Status s = pipeline.process(ImageView{frame.data(), 640, 480, 1280, PixelFormat::kYuyv}, pose, out);
+  Status s =
+      pipeline.process(ImageView{frame.data(), 640, 480, 1280, PixelFormat::kYuyv}, pose, out);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.error().find("camera_info is for 320x240"), std::string::npos) << s.error();
   // Stride too small.

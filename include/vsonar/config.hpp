@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "vsonar/camera.hpp"
+#include "vsonar/model_options.hpp"
 #include "vsonar/result.hpp"
 #include "vsonar/scan_lines.hpp"
 #include "vsonar/training.hpp"
@@ -117,6 +118,7 @@ struct Config {
   ColorOptions colors;
   ObjectOptions objects;
   ScanOptions scan;
+  ModelOptions model;
 };
 
 // Checks what the structs alone can: finite pose, unique non-empty class names

@@ -120,11 +120,18 @@ void fields(V& v, ObjectOptions& o) {
 }
 
 template <class V>
+void fields(V& v, ModelOptions& o) {
+  v.field("too_old_s", o.too_old_s);
+  v.field("max_gap_m", o.max_gap_m);
+}
+
+template <class V>
 void fields(V& v, Config& o) {
   v.field("camera", o.camera);
   v.field("colors", o.colors);
   v.field("objects", o.objects);
   v.field("scan", o.scan);
+  v.field("model", o.model);
 }
 
 // ---------------------------------------------------------------------------

@@ -1,0 +1,229 @@
+#include "vsonar/radial_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace vsonar {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr int kAngles = 72, kTypes = 2;
+
+Eigen::Isometry2d motion(double dx, double dy, double dtheta) {
+  // The robot moves by (dx, dy, dtheta) in its old frame; points move against it.
+  Eigen::Isometry2d old_T_new = Eigen::Isometry2d::Identity();
+  old_T_new.translate(Eigen::Vector2d(dx, dy));
+  old_T_new.rotate(dtheta);
+  return old_T_new.inverse();
+}
+
+// A frame that sees rays [first, last] from `start` to `end`, with obstacles
+// of type `type` at the given ranges (NaN: none).
+VisionFrame frameSeeing(int first, int last, double start, double end,
+                        const std::vector<std::pair<int, double>>& obstacles, int type = 0) {
+  VisionFrame f;
+  f.reset(kAngles, kTypes);
+  for (int k = 0; k < kAngles; ++k) {
+    f.ray(k).angle_rad = k * 5 * kDeg;
+    for (int t = 0; t < kTypes; ++t) f.at(k, t).valid = false;
+  }
+  for (int k = first; k <= last; ++k) {
+    const int s = (k + kAngles) % kAngles;
+    f.ray(s).in_view = true;
+    f.ray(s).visible_start_m = start;
+    f.ray(s).visible_end_m = end;
+  }
+  for (const auto& [k, r] : obstacles) {
+    const int s = (k + kAngles) % kAngles;
+    Detection& d = f.at(s, type);
+    d.valid = true;
+    d.range_m = r;
+    d.x_m = r * std::cos(s * 5 * kDeg);
+    d.y_m = r * std::sin(s * 5 * kDeg);
+    f.ray(s).visible_end_m = std::min(end, r);
+  }
+  return f;
+}
+
+TEST(RadialModel, VisionUpdateIsFigureThree) {
+  RadialModel m({}, kAngles, kTypes);
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(-3, 3, 0.3, 3.0, {{0, 1.5}, {1, 2.0}}), 1.0).ok());
+  EXPECT_TRUE(m.at(0, 0).valid);
+  EXPECT_NEAR(m.at(0, 0).range(), 1.5, 1e-12);
+  EXPECT_EQ(m.at(0, 0).last_seen_s, 1.0);
+  // A nearer point replaces it; a farther one does not.
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(-3, 3, 0.3, 3.0, {{0, 1.0}, {1, 2.0}}), 2.0).ok());
+  EXPECT_NEAR(m.at(0, 0).range(), 1.0, 1e-12);
+  // Seen again without it: dropped (it lies in the visible part).
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(-3, 3, 0.3, 3.0, {{1, 2.0}}), 3.0).ok());
+  EXPECT_FALSE(m.at(0, 0).valid);
+  // Too close to be seen (closer than the visible start): kept.
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(-3, 3, 0.3, 3.0, {{2, 0.5}}), 4.0).ok());
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(-3, 3, 0.8, 3.0, {}), 5.0).ok());
+  EXPECT_TRUE(m.at(2, 0).valid);
+  // Beyond the visible end (hidden behind something): kept.
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(-3, 3, 0.3, 1.5, {{1, 1.5}}), 6.0).ok());
+  EXPECT_TRUE(m.at(1, 0).valid);
+  // Rays out of view change nothing.
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(20, 25, 0.3, 3.0, {}), 7.0).ok());
+  EXPECT_TRUE(m.at(1, 0).valid);
+  // Types are kept apart.
+  EXPECT_FALSE(m.at(1, 1).valid);
+}
+
+TEST(RadialModel, EveryPointStaysInsideItsSliceAndTheNearestWins) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> r(0.2, 3.0), a(-M_PI, M_PI), small(-0.05, 0.05);
+  RadialModel m({}, kAngles, kTypes);
+  for (int step = 0; step < 200; ++step) {
+    std::vector<std::pair<int, double>> obs;
+    for (int k = 0; k < 4; ++k) obs.push_back({static_cast<int>(rng() % kAngles), r(rng)});
+    ASSERT_TRUE(m.visionUpdate(frameSeeing(0, kAngles - 1, 0.1, 3.5, obs), step * 0.1).ok());
+    m.motionUpdate(motion(small(rng), small(rng), small(rng)), step * 0.1 + 0.05);
+    for (int k = 0; k < kAngles; ++k) {
+      for (int t = 0; t < kTypes; ++t) {
+        const ModelPoint& p = m.at(k, t);
+        if (!p.valid) continue;
+        const double angle = std::atan2(p.y_m, p.x_m);
+        const double diff = std::remainder(angle - k * 5 * kDeg, 2 * M_PI);
+        ASSERT_LE(std::abs(diff), 2.5 * kDeg + 1e-9) << "slice " << k;
+      }
+    }
+  }
+}
+
+TEST(RadialModel, MotionAndItsInverseBringPointsBack) {
+  RadialModel m({}, kAngles, kTypes);
+  // Isolated points (no neighbours, so no fill-in).
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(0, kAngles - 1, 0.1, 3.5, {{0, 1.0}, {9, 1.7}, {30, 2.2}, {50, 0.8}}), 0.0).ok());
+  const RadialModel before = m;
+  const Eigen::Isometry2d mv = motion(0.07, -0.02, 0.01);
+  m.motionUpdate(mv, 0.1);
+  m.motionUpdate(mv.inverse(), 0.2);
+  for (int k = 0; k < kAngles; ++k) {
+    ASSERT_EQ(m.at(k, 0).valid, before.at(k, 0).valid) << k;
+    if (!m.at(k, 0).valid) continue;
+    EXPECT_NEAR(m.at(k, 0).x_m, before.at(k, 0).x_m, 1e-9);
+    EXPECT_NEAR(m.at(k, 0).y_m, before.at(k, 0).y_m, 1e-9);
+  }
+}
+
+TEST(RadialModel, TwoSmallMotionsAreTheirComposition) {
+  RadialModel a({}, kAngles, kTypes), b({}, kAngles, kTypes);
+  const VisionFrame f = frameSeeing(0, kAngles - 1, 0.1, 3.5, {{3, 1.2}, {20, 2.0}, {44, 1.5}, {60, 0.9}});
+  ASSERT_TRUE(a.visionUpdate(f, 0.0).ok());
+  ASSERT_TRUE(b.visionUpdate(f, 0.0).ok());
+  const Eigen::Isometry2d m1 = motion(0.03, 0.01, 0.02), m2 = motion(0.02, -0.01, -0.01);
+  a.motionUpdate(m1, 0.1);
+  a.motionUpdate(m2, 0.2);
+  b.motionUpdate(m2 * m1, 0.2);
+  for (int k = 0; k < kAngles; ++k) {
+    ASSERT_EQ(a.at(k, 0).valid, b.at(k, 0).valid) << k;
+    if (!a.at(k, 0).valid) continue;
+    EXPECT_NEAR(a.at(k, 0).x_m, b.at(k, 0).x_m, 1e-9);
+    EXPECT_NEAR(a.at(k, 0).y_m, b.at(k, 0).y_m, 1e-9);
+  }
+}
+
+// The paper's Figure 5: an object seen, then turned away from, is still
+// reported where it is after the robot moves.
+TEST(RadialModel, RemembersWhatItTurnedAwayFrom) {
+  RadialModel m({}, kAngles, kTypes);
+  // A box 1 m ahead, seen on rays -2..2 (-10..10 degrees).
+  std::vector<std::pair<int, double>> box;
+  for (int k = -2; k <= 2; ++k) box.push_back({k, 1.0 / std::cos(k * 5 * kDeg)});
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(-5, 5, 0.2, 3.0, box), 0.0).ok());
+  // Turn 90 degrees left (the camera now looks left) and walk 0.3 m forward.
+  m.motionUpdate(motion(0.0, 0.0, M_PI / 2), 0.5);
+  m.motionUpdate(motion(0.3, 0.0, 0.0), 1.0);
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(13, 23, 0.2, 3.0, {}), 1.0).ok());  // sees only the left
+  // In the new frame the box centre is at (1, 0) of the old frame: rotated by
+  // -90 degrees it is at (0, -1), then 0.3 m forward (along new x): (-0.3, -1).
+  const int k = m.sliceOf(std::atan2(-1.0, -0.3));
+  ASSERT_TRUE(m.at(k, 0).valid) << "slice " << k;
+  EXPECT_NEAR(m.at(k, 0).range(), std::hypot(0.3, 1.0), 0.1);
+  std::vector<double> ranges;
+  m.nearestRanges(1u, ranges);
+  EXPECT_TRUE(std::isfinite(ranges[static_cast<std::size_t>(k)]));
+}
+
+TEST(RadialModel, OldObservationsVanish) {
+  ModelOptions o;
+  o.too_old_s = 2.0;
+  RadialModel m(o, kAngles, kTypes);
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(-2, 2, 0.2, 3.0, {{0, 1.0}}), 0.0).ok());
+  m.motionUpdate(Eigen::Isometry2d::Identity(), 1.9);
+  EXPECT_TRUE(m.at(0, 0).valid);
+  m.motionUpdate(Eigen::Isometry2d::Identity(), 2.1);
+  EXPECT_FALSE(m.at(0, 0).valid);
+}
+
+// As the robot walks towards a straight wall, the wall covers more and more
+// slices; connectivity fill-in keeps it whole (Figure 5's bold points).
+TEST(RadialModel, AStraightWallStaysConnectedAsTheRobotApproaches) {
+  RadialModel m({}, kAngles, kTypes);
+  std::vector<std::pair<int, double>> wall;  // x = 2 m, rays -5..5
+  for (int k = -5; k <= 5; ++k) wall.push_back({k, 2.0 / std::cos(k * 5 * kDeg)});
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(-6, 6, 0.2, 3.0, wall), 0.0).ok());
+  for (int step = 1; step <= 14; ++step) {
+    m.motionUpdate(motion(0.1, 0.0, 0.0), step * 0.1);
+    int lo = 0, hi = 0;
+    while (m.at((lo - 1 + kAngles) % kAngles, 0).valid && lo > -kAngles / 2) --lo;
+    while (m.at((hi + 1) % kAngles, 0).valid && hi < kAngles / 2) ++hi;
+    // The wall's ends (y = ±2 tan 25° = ±0.93 m) are now seen at wider angles.
+    const double x = 2.0 - 0.1 * step, end_deg = std::atan2(0.93, x) / kDeg;
+    EXPECT_GE(hi * 5, end_deg - 5.0) << "step " << step;
+    EXPECT_LE(lo * 5, -(end_deg - 5.0)) << "step " << step;
+    for (int k = lo; k <= hi; ++k) {
+      const ModelPoint& p = m.at((k + kAngles) % kAngles, 0);
+      ASSERT_TRUE(p.valid);
+      EXPECT_NEAR(p.x_m, x, 0.02) << "on the wall, slice " << k;
+    }
+  }
+}
+
+// Without connectivity (every gap too large to fill), the same approach leaves
+// holes: the fill-in is what keeps the wall whole.
+TEST(RadialModel, WithoutFillInTheWallFragments) {
+  ModelOptions o;
+  o.max_gap_m = 1e-6;
+  RadialModel m(o, kAngles, kTypes);
+  std::vector<std::pair<int, double>> wall;
+  for (int k = -5; k <= 5; ++k) wall.push_back({k, 2.0 / std::cos(k * 5 * kDeg)});
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(-6, 6, 0.2, 3.0, wall), 0.0).ok());
+  for (int step = 1; step <= 14; ++step) m.motionUpdate(motion(0.1, 0.0, 0.0), step * 0.1);
+  int holes = 0;
+  for (int k = -10; k <= 10; ++k) holes += !m.at((k + kAngles) % kAngles, 0).valid;
+  EXPECT_GT(holes, 0);
+}
+
+TEST(RadialModel, Rep117Scan) {
+  RadialModel m({}, kAngles, kTypes);
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(-3, 3, 0.2, 3.0, {{0, 1.0}}), 0.0).ok());
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(10, 10, 0.2, 3.0, {{10, 2.0}}, 1), 0.0).ok());
+  std::vector<double> s;
+  m.scan(1u, 0.5, s);  // avoid type 0 only
+  EXPECT_DOUBLE_EQ(s[0], 1.0);
+  EXPECT_TRUE(std::isinf(s[1]) && s[1] > 0);  // seen free
+  EXPECT_TRUE(std::isnan(s[40]));             // never seen
+  EXPECT_TRUE(std::isinf(s[10]));             // a type-1 object only: free for type 0
+  m.scan(3u, 0.5, s);
+  EXPECT_DOUBLE_EQ(s[10], 2.0);
+  m.scan(1u, 10.0, s);  // long after: no information any more
+  EXPECT_TRUE(std::isnan(s[1]));
+}
+
+TEST(RadialModel, RejectsFramesOfAnotherShape) {
+  RadialModel m({}, kAngles, kTypes);
+  VisionFrame f;
+  f.reset(36, kTypes);
+  EXPECT_FALSE(m.visionUpdate(f, 0.0).ok());
+  ModelOptions bad;
+  bad.too_old_s = 0.0;
+  EXPECT_FALSE(bad.validate().ok());
+}
+
+}  // namespace
+}  // namespace vsonar

@@ -32,6 +32,7 @@ endif()
 
 # --- core: Eigen and the standard library only -------------------------------
 add_library(vsonar
+  src/behavior.cpp
   src/camera.cpp
   src/color_table.cpp
   src/config.cpp
@@ -112,6 +113,7 @@ if(VSONAR_BUILD_TESTS)
       "Folder of real robot images used by tests that skip when it is absent")
 
   add_executable(vsonar_core_tests
+    src/behavior_test.cpp
     src/camera_test.cpp
     src/color_table_test.cpp
     src/config_test.cpp

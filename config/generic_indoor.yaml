@@ -39,6 +39,12 @@ model:
   too_old_s: 4.0              # forget what was not seen again for 4 s
   max_gap_m: 0.3              # connect neighbouring points closer than this
 
+behavior:
+  max_avoid_dist_m: 1.2
+  stop_avoid_dist_m: 0.3
+  max_speed_mps: 0.3
+  avoid_types: [obstacle]
+
 objects:
   floor_classes: [floor_grey, floor_beige]
   ignore_classes: [tape]

@@ -51,6 +51,13 @@ model:
   too_old_s: 4.0              # forget what was not seen again for 4 s
   max_gap_m: 0.3              # connect neighbouring points closer than this
 
+# The paper's wander (section IV). Stripes and the ball are walked over / through.
+behavior:
+  max_avoid_dist_m: 1.0
+  stop_avoid_dist_m: 0.25
+  max_speed_mps: 0.2
+  avoid_types: [wall, unknown_obstacle, red_robot, blue_robot, cyan_goal, yellow_goal]
+
 objects:
   floor_classes: [floor_green]
   types:

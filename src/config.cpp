@@ -101,6 +101,13 @@ Status validate(const Config& config) {
   }
   if (Status s = config.scan.validate(); !s) return s;
   if (Status s = config.model.validate(); !s) return s;
+  if (Status s = config.behavior.validate(); !s) return s;
+  for (std::size_t i = 0; i < config.behavior.avoid_types.size(); ++i) {
+    if (objectTypeId(config.objects, config.behavior.avoid_types[i]) < 0) {
+      return Error{"behavior.avoid_types[" + std::to_string(i) + "]: '" +
+                   config.behavior.avoid_types[i] + "' is not an object type"};
+    }
+  }
 
   const ColorOptions& colors = config.colors;
   std::set<std::string> names;

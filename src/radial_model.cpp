@@ -49,7 +49,7 @@ Status RadialModel::visionUpdate(const VisionFrame& frame, double time_s) {
       ModelPoint& m = point(points_, a, i);
       const Detection& v = frame.at(a, i);
       if (!v.valid) clear_seen_s_[static_cast<std::size_t>(a) * num_types_ + i] = time_s;
-      if (m.valid && m.range() < start) continue;          // too close to be seen: keep
+      if (m.valid && m.range() < start) continue;  // too close to be seen: keep
       if (m.valid && start <= m.range() && m.range() < end) m.valid = false;  // not seen again
       if (v.valid && (!m.valid || v.range_m <= m.range())) {
         m.valid = true;
@@ -62,7 +62,8 @@ Status RadialModel::visionUpdate(const VisionFrame& frame, double time_s) {
   return okStatus();
 }
 
-void RadialModel::keepNearest(std::vector<ModelPoint>& v, int slice, int type, const ModelPoint& p) {
+void RadialModel::keepNearest(std::vector<ModelPoint>& v, int slice, int type,
+                              const ModelPoint& p) {
   ModelPoint& m = point(v, slice, type);
   if (!m.valid || p.range() <= m.range()) m = p;
 }
@@ -130,7 +131,8 @@ void RadialModel::nearestRanges(std::uint32_t type_mask, std::vector<double>& ou
   for (int a = 0; a < num_angles_; ++a) {
     for (int i = 0; i < num_types_; ++i) {
       const ModelPoint& m = at(a, i);
-      if (m.valid && ((type_mask >> i) & 1u)) out[static_cast<std::size_t>(a)] = std::min(out[static_cast<std::size_t>(a)], m.range());
+      if (m.valid && ((type_mask >> i) & 1u))
+        out[static_cast<std::size_t>(a)] = std::min(out[static_cast<std::size_t>(a)], m.range());
     }
   }
 }
@@ -143,11 +145,13 @@ void RadialModel::scan(std::uint32_t type_mask, double time_s, std::vector<doubl
     bool seen_clear = true;
     for (int i = 0; i < num_types_; ++i) {
       if ((type_mask >> i) & 1u) {
-        seen_clear = seen_clear &&
-                     time_s - clear_seen_s_[static_cast<std::size_t>(a) * num_types_ + i] <= options_.too_old_s;
+        seen_clear =
+            seen_clear && time_s - clear_seen_s_[static_cast<std::size_t>(a) * num_types_ + i] <=
+                              options_.too_old_s;
       }
     }
-    r = seen_clear ? std::numeric_limits<double>::infinity() : std::numeric_limits<double>::quiet_NaN();
+    r = seen_clear ? std::numeric_limits<double>::infinity()
+                   : std::numeric_limits<double>::quiet_NaN();
   }
 }
 

@@ -97,7 +97,10 @@ TEST(RadialModel, EveryPointStaysInsideItsSliceAndTheNearestWins) {
 TEST(RadialModel, MotionAndItsInverseBringPointsBack) {
   RadialModel m({}, kAngles, kTypes);
   // Isolated points (no neighbours, so no fill-in).
-  ASSERT_TRUE(m.visionUpdate(frameSeeing(0, kAngles - 1, 0.1, 3.5, {{0, 1.0}, {9, 1.7}, {30, 2.2}, {50, 0.8}}), 0.0).ok());
+  ASSERT_TRUE(
+      m.visionUpdate(
+           frameSeeing(0, kAngles - 1, 0.1, 3.5, {{0, 1.0}, {9, 1.7}, {30, 2.2}, {50, 0.8}}), 0.0)
+          .ok());
   const RadialModel before = m;
   const Eigen::Isometry2d mv = motion(0.07, -0.02, 0.01);
   m.motionUpdate(mv, 0.1);
@@ -112,7 +115,8 @@ TEST(RadialModel, MotionAndItsInverseBringPointsBack) {
 
 TEST(RadialModel, TwoSmallMotionsAreTheirComposition) {
   RadialModel a({}, kAngles, kTypes), b({}, kAngles, kTypes);
-  const VisionFrame f = frameSeeing(0, kAngles - 1, 0.1, 3.5, {{3, 1.2}, {20, 2.0}, {44, 1.5}, {60, 0.9}});
+  const VisionFrame f =
+      frameSeeing(0, kAngles - 1, 0.1, 3.5, {{3, 1.2}, {20, 2.0}, {44, 1.5}, {60, 0.9}});
   ASSERT_TRUE(a.visionUpdate(f, 0.0).ok());
   ASSERT_TRUE(b.visionUpdate(f, 0.0).ok());
   const Eigen::Isometry2d m1 = motion(0.03, 0.01, 0.02), m2 = motion(0.02, -0.01, -0.01);

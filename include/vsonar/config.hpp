@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "vsonar/behavior.hpp"
 #include "vsonar/camera.hpp"
 #include "vsonar/model_options.hpp"
 #include "vsonar/result.hpp"
@@ -119,6 +120,7 @@ struct Config {
   ObjectOptions objects;
   ScanOptions scan;
   ModelOptions model;
+  BehaviorOptions behavior;
 };
 
 // Checks what the structs alone can: finite pose, unique non-empty class names

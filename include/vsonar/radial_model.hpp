@@ -20,7 +20,6 @@
 
 namespace vsonar {
 
-
 struct ModelPoint {
   bool valid = false;
   double x_m = 0.0;
@@ -78,7 +77,7 @@ class RadialModel {
   int num_types_;
   double increment_;
   std::vector<ModelPoint> points_;
-  std::vector<ModelPoint> scratch_;  // the motion update's m_new
+  std::vector<ModelPoint> scratch_;   // the motion update's m_new
   std::vector<double> clear_seen_s_;  // per (slice, type): last time seen without it, -inf never
 };
 

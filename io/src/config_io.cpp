@@ -126,12 +126,24 @@ void fields(V& v, ModelOptions& o) {
 }
 
 template <class V>
+void fields(V& v, BehaviorOptions& o) {
+  v.field("max_avoid_dist_m", o.max_avoid_dist_m);
+  v.field("stop_avoid_dist_m", o.stop_avoid_dist_m);
+  v.field("ahead_sigma_deg", o.ahead_sigma_deg);
+  v.field("max_speed_mps", o.max_speed_mps);
+  v.field("backup_speed_mps", o.backup_speed_mps);
+  v.field("max_turn_rad_s", o.max_turn_rad_s);
+  v.field("avoid_types", o.avoid_types);
+}
+
+template <class V>
 void fields(V& v, Config& o) {
   v.field("camera", o.camera);
   v.field("colors", o.colors);
   v.field("objects", o.objects);
   v.field("scan", o.scan);
   v.field("model", o.model);
+  v.field("behavior", o.behavior);
 }
 
 // ---------------------------------------------------------------------------

@@ -4,11 +4,13 @@
 namespace vsonar::bench {
 void registerColorTableBenchmarks();
 void registerPipelineBenchmarks();
+void registerModelBenchmarks();
 }  // namespace vsonar::bench
 
 int main(int argc, char** argv) {
   vsonar::bench::registerColorTableBenchmarks();
   vsonar::bench::registerPipelineBenchmarks();
+  vsonar::bench::registerModelBenchmarks();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -26,7 +26,52 @@ RadialModel::RadialModel(const ModelOptions& options, int num_angles, int num_ty
       increment_(2.0 * kPi / num_angles),
       points_(static_cast<std::size_t>(num_angles) * num_types),
       scratch_(points_.size()),
-      clear_seen_s_(points_.size(), kNever) {}
+      clear_seen_s_(points_.size(), kNever) {
+  for (int k = 0; k < num_angles; ++k) {
+    const double c = k * increment_, lo = c - 0.5 * increment_, hi = c + 0.5 * increment_;
+    centre_x_.push_back(std::cos(c));
+    centre_y_.push_back(std::sin(c));
+    lower_x_.push_back(std::cos(lo));
+    lower_y_.push_back(std::sin(lo));
+    upper_x_.push_back(std::cos(hi));
+    upper_y_.push_back(std::sin(hi));
+  }
+}
+
+namespace {
+
+// atan2 to about 1e-3 rad (a rational approximation on the octant); the slice
+// it suggests is then checked exactly against the slice's boundaries.
+inline double fastAtan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double mx = std::max(ax, ay), mn = std::min(ax, ay);
+  if (mx == 0.0) return 0.0;
+  const double a = mn / mx;
+  double r = a * (0.97239411 - 0.19194795 * a * a);  // atan on [0, 1]
+  if (ay > ax) r = 0.5 * kPi - r;
+  if (x < 0) r = kPi - r;
+  return y < 0 ? -r : r;
+}
+
+}  // namespace
+
+int RadialModel::sliceOfPoint(double x, double y) const {
+  int k = static_cast<int>(std::lround(fastAtan2(y, x) / increment_)) % num_angles_;
+  if (k < 0) k += num_angles_;
+  // Exact: slice k holds the directions from its lower boundary (inclusive) to
+  // its upper one (exclusive); the estimate is off by at most one slice.
+  for (int it = 0; it < 2; ++it) {
+    const std::size_t i = static_cast<std::size_t>(k);
+    if (lower_x_[i] * y - lower_y_[i] * x < 0.0) {
+      k = (k + num_angles_ - 1) % num_angles_;
+    } else if (upper_x_[i] * y - upper_y_[i] * x >= 0.0) {
+      k = (k + 1) % num_angles_;
+    } else {
+      break;
+    }
+  }
+  return k;
+}
 
 int RadialModel::sliceOf(double angle_rad) const {
   int k = static_cast<int>(std::lround(angle_rad / increment_)) % num_angles_;
@@ -79,19 +124,19 @@ void RadialModel::motionUpdate(const Eigen::Isometry2d& new_T_old, double time_s
     m.y_m = p.y();
   }
   // Slice of each moved point: a point (nearly) on the robot keeps its slice.
-  auto sliceOfPoint = [&](const ModelPoint& p, int old_slice) {
-    return p.range() < 1e-3 ? old_slice : sliceOf(std::atan2(p.y_m, p.x_m));
+  auto sliceOfMoved = [&](const ModelPoint& p, int old_slice) {
+    return p.x_m * p.x_m + p.y_m * p.y_m < 1e-6 ? old_slice : sliceOfPoint(p.x_m, p.y_m);
   };
   for (int i = 0; i < num_types_; ++i) {
     for (int a = 0; a < num_angles_; ++a) {
       const ModelPoint& p = point(points_, a, i);
       if (!p.valid) continue;
-      const int theta = sliceOfPoint(p, a);
+      const int theta = sliceOfMoved(p, a);
       keepNearest(scratch_, theta, i, p);
       const int b = (a + 1) % num_angles_;
       const ModelPoint& q = point(points_, b, i);
       if (!q.valid) continue;
-      const int phi = sliceOfPoint(q, b);
+      const int phi = sliceOfMoved(q, b);
       if (theta == phi) continue;
       const Eigen::Vector2d pp(p.x_m, p.y_m), qq(q.x_m, q.y_m);
       if ((pp - qq).norm() > options_.max_gap_m) continue;  // not connected
@@ -106,8 +151,8 @@ void RadialModel::motionUpdate(const Eigen::Isometry2d& new_T_old, double time_s
       const Eigen::Vector2d d = qq - pp;
       for (int s = 1; s < steps; ++s) {
         const int nu = ((theta + dir * s) % num_angles_ + num_angles_) % num_angles_;
-        const double ang = nu * increment_;
-        const Eigen::Vector2d u(std::cos(ang), std::sin(ang));
+        const Eigen::Vector2d u(centre_x_[static_cast<std::size_t>(nu)],
+                                centre_y_[static_cast<std::size_t>(nu)]);
         // pp + t d = r u, r > 0:  solve the 2x2 system by Cramer's rule.
         const double den = d.x() * u.y() - d.y() * u.x();
         if (std::abs(den) < 1e-12) continue;

@@ -94,6 +94,21 @@ TEST(RadialModel, EveryPointStaysInsideItsSliceAndTheNearestWins) {
   }
 }
 
+TEST(RadialModel, SliceOfPointAgreesWithAtan2) {
+  for (int n : {72, 360, 8}) {
+    const RadialModel m({}, n, 1);
+    std::mt19937 rng(n);
+    std::uniform_real_distribution<double> c(-3.0, 3.0);
+    for (int i = 0; i < 20000; ++i) {
+      const double x = c(rng), y = c(rng);
+      const int want = m.sliceOf(std::atan2(y, x));
+      const double frac = std::atan2(y, x) / (2 * M_PI / n);
+      if (std::abs(frac - std::floor(frac) - 0.5) < 1e-9) continue;  // exactly on a boundary
+      ASSERT_EQ(m.sliceOfPoint(x, y), want) << x << "," << y << " n " << n;
+    }
+  }
+}
+
 TEST(RadialModel, MotionAndItsInverseBringPointsBack) {
   RadialModel m({}, kAngles, kTypes);
   // Isolated points (no neighbours, so no fill-in).

@@ -23,7 +23,7 @@ struct BehaviorOptions {
   double stop_avoid_dist_m = 0.25;
   // Width of the Gaussian weighting around straight ahead.
   double ahead_sigma_deg = 30.0;
-  double max_speed_mps = 0.2;       // the paper's AIBO walks ~0.2 m/s
+  double max_speed_mps = 0.2;  // the paper's AIBO walks ~0.2 m/s
   double backup_speed_mps = 0.08;
   double max_turn_rad_s = 1.0;
   // Object types the robot avoids (others, e.g. stripes and the ball, it walks over or through).
@@ -33,8 +33,8 @@ struct BehaviorOptions {
 };
 
 struct WanderCommand {
-  double forward_mps = 0.0;  // > 0 forward, < 0 backing up
-  double turn_rad_s = 0.0;   // > 0 turns left (counter-clockwise)
+  double forward_mps = 0.0;     // > 0 forward, < 0 backing up
+  double turn_rad_s = 0.0;      // > 0 turns left (counter-clockwise)
   double speed_fraction = 0.0;  // (avg − stop) / (max − stop), before clamping to [0, 1]
   bool backing_up = false;
 };

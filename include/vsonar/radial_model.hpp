@@ -38,6 +38,8 @@ class RadialModel {
   double angleIncrementRad() const { return increment_; }
   // Slice of a ground angle (rad), in 0 .. numAngles() - 1.
   int sliceOf(double angle_rad) const;
+  // Slice of the direction of point (x, y) ≠ 0, exactly (no atan2 per point).
+  int sliceOfPoint(double x, double y) const;
 
   const ModelPoint& at(int slice, int type) const {
     return points_[static_cast<std::size_t>(slice) * num_types_ + type];
@@ -77,7 +79,9 @@ class RadialModel {
   int num_types_;
   double increment_;
   std::vector<ModelPoint> points_;
-  std::vector<ModelPoint> scratch_;   // the motion update's m_new
+  std::vector<ModelPoint> scratch_;  // the motion update's m_new
+  // Unit vectors of each slice's centre (bisector) and boundaries.
+  std::vector<double> centre_x_, centre_y_, lower_x_, lower_y_, upper_x_, upper_y_;
   std::vector<double> clear_seen_s_;  // per (slice, type): last time seen without it, -inf never
 };
 

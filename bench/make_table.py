@@ -77,7 +77,26 @@ def tables(doc):
             f"{fmt(g('classify_plain'))} | {fmt(g('read'))} | {fmt(g('memcpy'))} | "
             f"{ratio(g('classify'), g('read'))} | {ratio(g('classify_plain'), g('classify'))} |")
     lines += pipeline_tables(m, sizes)
+    lines += model_tables(m)
     return "\n".join(lines) + "\n"
+
+
+def model_tables(m):
+    """The radial model beside occupancy grids of the same rays (issue 4)."""
+    if "model_vision/72x8" not in m:
+        return []
+    out = ["", "### Radial model against an occupancy grid (µs per update)", "",
+           "| | model vision | model motion | model total | grid 10 m, 8 layers: trace + shift "
+           "| grid ÷ model | grid 10 m, 1 layer: trace + shift |",
+           "|---|---:|---:|---:|---:|---:|---:|"]
+    for a in ("72", "360"):
+        v, mo = m.get(f"model_vision/{a}x8"), m.get(f"model_motion/{a}x8")
+        g8 = (m.get(f"grid_raytrace/{a}x8/r5") or 0) + (m.get("grid_shift/8/r5") or 0)
+        g1 = (m.get(f"grid_raytrace/{a}x1/r5") or 0) + (m.get("grid_shift/1/r5") or 0)
+        total = (v or 0) + (mo or 0)
+        out.append(f"| {a} slices × 8 types | {fmt(v)} | {fmt(mo)} | {fmt(total)} | {fmt(g8)} | "
+                   f"{ratio(g8, total)} | {fmt(g1)} |")
+    return out
 
 
 def pipeline_tables(m, sizes):

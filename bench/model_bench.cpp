@@ -66,7 +66,8 @@ std::size_t modelBytes(int angles, int types) {
 
 void BM_ModelVision(benchmark::State& state, int angles, int types) {
   RadialModel m = fullModel(angles, types);
-  const VisionFrame frames[2] = {makeFrame(angles, types, 0.0, 10), makeFrame(angles, types, 0.2, 11)};
+  const VisionFrame frames[2] = {makeFrame(angles, types, 0.0, 10),
+                                 makeFrame(angles, types, 0.2, 11)};
   double t = 1.0;
   for (auto _ : state) {
     (void)m.visionUpdate(frames[static_cast<int>(t) & 1], t);
@@ -150,7 +151,8 @@ struct Grid {
       const int w = n - std::abs(cx);
       for (int y = std::max(0, -cy); y < std::min(n, n - cy); ++y) {
         std::memcpy(dst + static_cast<std::size_t>(y) * n + std::max(0, -cx),
-                    src + static_cast<std::size_t>(y + cy) * n + std::max(0, cx), static_cast<std::size_t>(w));
+                    src + static_cast<std::size_t>(y + cy) * n + std::max(0, cx),
+                    static_cast<std::size_t>(w));
       }
     }
     cells.swap(scratch);
@@ -159,7 +161,8 @@ struct Grid {
 
 void BM_GridRaytrace(benchmark::State& state, int angles, int types, double side_m) {
   Grid g(side_m, types);
-  const VisionFrame frames[2] = {makeFrame(angles, types, 0.0, 10), makeFrame(angles, types, 0.2, 11)};
+  const VisionFrame frames[2] = {makeFrame(angles, types, 0.0, 10),
+                                 makeFrame(angles, types, 0.2, 11)};
   int i = 0;
   for (auto _ : state) {
     g.update(frames[i++ & 1]);
@@ -188,7 +191,8 @@ void registerModelBenchmarks() {
     benchmark::RegisterBenchmark(("model_motion/" + shape).c_str(), BM_ModelMotion, angles, 8);
     for (double side : {5.0, 10.0, 20.0}) {
       const std::string r = "/r" + std::to_string(static_cast<int>(side / 2));
-      benchmark::RegisterBenchmark(("grid_raytrace/" + shape + r).c_str(), BM_GridRaytrace, angles, 8, side);
+      benchmark::RegisterBenchmark(("grid_raytrace/" + shape + r).c_str(), BM_GridRaytrace, angles,
+                                   8, side);
     }
     // A plain occupancy grid (one layer, types not kept apart), for comparison.
     benchmark::RegisterBenchmark(("grid_raytrace/" + std::to_string(angles) + "x1/r5").c_str(),

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "cv_image.hpp"
 #include "vsonar/io/file_util.hpp"
 
 namespace vsonar::io {
@@ -98,13 +99,7 @@ Result<RgbImage> readRgbImage(const std::string& path) {
     return Error{path + ": cannot decode image (" + e.msg + ")"};
   }
   if (bgr.empty()) return Error{path + ": not an image file OpenCV can decode"};
-  RgbImage out;
-  out.width = bgr.cols;
-  out.height = bgr.rows;
-  out.rgb.resize(static_cast<std::size_t>(out.width) * out.height * 3);
-  cv::Mat rgb(out.height, out.width, CV_8UC3, out.rgb.data());
-  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-  return out;
+  return internal::rgbFromBgr(bgr);
 }
 
 YuvImage rgbToYuvImage(const RgbImage& image) {

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 
+#include "cv_image.hpp"
+
 namespace vsonar::io {
 namespace {
 
@@ -148,13 +150,7 @@ RgbImage drawOverlay(const RgbImage& image, const ScanGeometry& geometry, const 
                 cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
     y += 17;
   }
-  RgbImage out;
-  out.width = canvas.cols;
-  out.height = canvas.rows;
-  out.rgb.resize(static_cast<std::size_t>(out.width) * out.height * 3);
-  cv::Mat dst(out.height, out.width, CV_8UC3, out.rgb.data());
-  cv::cvtColor(canvas, dst, cv::COLOR_BGR2RGB);
-  return out;
+  return internal::rgbFromBgr(canvas);
 }
 
 }  // namespace vsonar::io

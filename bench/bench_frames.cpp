@@ -18,11 +18,7 @@ Config benchConfig(int width, int height, double step_deg) {
       io::loadConfig(std::string(VSONAR_SOURCE_DIR) + "/config/robocup_aibo.yaml", {});
   if (!loaded) throw std::runtime_error(loaded.error());
   Config c = loaded->config;
-  const double f = 0.5 * width / std::tan(30.0 * M_PI / 180.0);
-  c.camera.camera_info.image_width = width;
-  c.camera.camera_info.image_height = height;
-  c.camera.camera_info.camera_matrix.data = {f, 0, 0.5 * (width - 1), 0, f, 0.5 * (height - 1), 0,
-                                             0, 1};
+  c.camera.camera_info = toCameraInfo(pinholeIntrinsics(width, height, 60.0));
   c.camera.pose.xyz = {0.0, 0.0, 0.25};
   c.camera.pose.rpy = {0.0, 20.0 * M_PI / 180.0, 0.0};
   c.scan.angle_increment_deg = step_deg;

@@ -64,6 +64,28 @@ Result<CameraIntrinsics> toIntrinsics(const CameraInfo& info) {
   return in;
 }
 
+CameraInfo toCameraInfo(const CameraIntrinsics& k) {
+  CameraInfo info;
+  info.image_width = k.width;
+  info.image_height = k.height;
+  info.camera_matrix = {3, 3, {k.fx, k.skew, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0}};
+  switch (k.distortion) {
+    case DistortionModel::kNone:
+      info.distortion_model = "none";
+      break;
+    case DistortionModel::kPlumbBob:
+      info.distortion_model = "plumb_bob";
+      break;
+    case DistortionModel::kEquidistant:
+      info.distortion_model = "equidistant";
+      break;
+  }
+  info.distortion_coefficients = {1, static_cast<int>(k.coefficients.size()), k.coefficients};
+  info.projection_matrix = {
+      3, 4, {k.fx, k.skew, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0}};
+  return info;
+}
+
 int unknownClassId(const ColorOptions& colors) {
   return colors.unknown_class.empty() ? 0 : classId(colors, colors.unknown_class);
 }

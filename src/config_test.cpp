@@ -81,3 +81,21 @@ TEST(ConfigClassIds, UnknownDefaultsToClassZero) {
 
 }  // namespace
 }  // namespace vsonar
+
+namespace vsonar {
+namespace {
+
+TEST(CameraInfo, ToCameraInfoInvertsToIntrinsics) {
+  CameraIntrinsics k = pinholeIntrinsics(640, 480, 70.0);
+  k.distortion = DistortionModel::kPlumbBob;
+  k.coefficients = {-0.2, 0.05, 0.001, 0.0, 0.0};
+  const CameraIntrinsics back = toIntrinsics(toCameraInfo(k)).value();
+  EXPECT_EQ(back.width, 640);
+  EXPECT_DOUBLE_EQ(back.fx, k.fx);
+  EXPECT_DOUBLE_EQ(back.cy, k.cy);
+  EXPECT_EQ(back.distortion, DistortionModel::kPlumbBob);
+  EXPECT_EQ(back.coefficients, k.coefficients);
+}
+
+}  // namespace
+}  // namespace vsonar

@@ -34,8 +34,7 @@ Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
 }
 
 bool ObjectIdentifier::passes(const Rule& rule, const ScanGeometry& g, const ScanRay& ray,
-                              const Run* runs, std::uint32_t num_runs, Candidate c,
-                              int floor_after) const {
+                              const Run* runs, Candidate c, int floor_after) const {
   int best = 0, other = 0;
   for (std::uint32_t j = c.first_run; j <= c.last_run; ++j) {
     if (!rule.ok[runs[j].class_id]) return false;
@@ -52,8 +51,8 @@ bool ObjectIdentifier::passes(const Rule& rule, const ScanGeometry& g, const Sca
   if (rule.min_best_to_floor_after > 0.0 && best < rule.min_best_to_floor_after * floor_after) {
     return false;
   }
-  if (rule.unless >= 0 && passes(rules_[static_cast<std::size_t>(rule.unless)], g, ray, runs,
-                                 num_runs, c, floor_after)) {
+  if (rule.unless >= 0 &&
+      passes(rules_[static_cast<std::size_t>(rule.unless)], g, ray, runs, c, floor_after)) {
     return false;
   }
   return true;
@@ -95,7 +94,7 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan,
         for (std::uint32_t q = j; q <= last; ++q)
           floor_through += floor_[runs[q].class_id] ? runs[q].count : 0;
         const Candidate c{j, last};
-        if (passes(rule, g, ray, runs, n, c, floor_total - floor_through)) {
+        if (passes(rule, g, ray, runs, c, floor_total - floor_through)) {
           Detection& d = out.at(static_cast<int>(k), t);
           d = Detection{};
           d.valid = true;

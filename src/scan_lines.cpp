@@ -284,7 +284,6 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
       auto visible = [&](double s) { return inImage(camera.pointToPixel(ground(s)), w, h); };
       const double ratio = std::pow(hi / lo, 1.0 / (kSamples - 1));
       double prev = lo, s0 = -1, s1 = -1;
-      bool prev_visible = false;
       for (int i = 0; i < kSamples; ++i) {
         const double s = i == kSamples - 1 ? hi : lo * std::pow(ratio, i);
         const bool vis = visible(s);
@@ -302,9 +301,7 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
         }
         if (vis && i == kSamples - 1) s1 = s;
         prev = s;
-        prev_visible = vis;
       }
-      (void)prev_visible;
       if (s0 < 0 || s1 < s0) continue;
       exact_near = s0;
       exact_far = s1;
@@ -362,6 +359,13 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
     ray.far_m = exact_far >= 0 && !masked ? exact_far : out.rangeAt(ray, ray.num_pixels - 1);
   }
   return okStatus();
+}
+
+void ScanRuns::prepare(const ScanGeometry& geometry) {
+  if (runs_.capacity() < geometry.numPixels()) runs_.reserve(geometry.numPixels());
+  runs_.clear();
+  first_.resize(geometry.rays().size());
+  count_.resize(geometry.rays().size());
 }
 
 void ScanRuns::reserve(const ScanGeometry& geometry) {
@@ -461,10 +465,7 @@ Status runLengthEncodeLabels(const ScanGeometry& geometry, const std::uint8_t* l
   if (labels == nullptr || labels_stride < geometry.layout().width) {
     return Error{"label image is missing or its stride is below the width"};
   }
-  if (out.runs_.capacity() < geometry.numPixels()) out.runs_.reserve(geometry.numPixels());
-  out.runs_.clear();
-  out.first_.resize(geometry.rays().size());
-  out.count_.resize(geometry.rays().size());
+  out.prepare(geometry);
   encodeAll(
       geometry,
       [&](const ScanPixel* px, std::uint32_t i, const ScanRay&) {
@@ -480,12 +481,7 @@ Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
   if (!(ImageLayout::of(image) == geometry.layout())) {
     return Error{"image layout (size, stride or format) differs from the scan geometry's"};
   }
-  std::size_t total = 0;
-  for (const ScanRay& r : geometry.rays()) total += r.num_pixels;
-  if (out.runs_.capacity() < total) out.runs_.reserve(total);  // only before warm-up
-  out.runs_.clear();
-  out.first_.resize(geometry.rays().size());
-  out.count_.resize(geometry.rays().size());
+  out.prepare(geometry);
   const std::uint8_t* lut = table.data();
   switch (image.format) {
     case PixelFormat::kYuyv:

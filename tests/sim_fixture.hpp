@@ -20,11 +20,7 @@ inline Config robocupConfig(int width = 320, int height = 240, double hfov_deg =
   Config c = io::loadConfig(std::string(VSONAR_SOURCE_DIR) + "/config/robocup_aibo.yaml", {})
                  .value()
                  .config;
-  const double f = 0.5 * width / std::tan(0.5 * hfov_deg * kDeg);
-  c.camera.camera_info.image_width = width;
-  c.camera.camera_info.image_height = height;
-  c.camera.camera_info.camera_matrix.data = {f, 0, 0.5 * (width - 1), 0, f, 0.5 * (height - 1), 0,
-                                             0, 1};
+  c.camera.camera_info = toCameraInfo(pinholeIntrinsics(width, height, hfov_deg));
   return c;
 }
 

@@ -54,6 +54,10 @@ struct CameraInfo {
 // needs 5 coefficients, got 4").
 Result<CameraIntrinsics> toIntrinsics(const CameraInfo& info);
 
+// The camera_info of `intrinsics` (the inverse of toIntrinsics; projection
+// matrix [K | 0], identity rectification).
+CameraInfo toCameraInfo(const CameraIntrinsics& intrinsics);
+
 struct CameraOptions {
   CameraInfo camera_info;
   CameraPoseOptions pose;

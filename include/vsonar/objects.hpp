@@ -93,7 +93,7 @@ class ObjectIdentifier {
     std::uint32_t first_run, last_run;  // inclusive
   };
   bool passes(const Rule& rule, const ScanGeometry& g, const ScanRay& ray, const Run* runs,
-              std::uint32_t num_runs, Candidate c, int floor_after) const;
+              Candidate c, int floor_after) const;
 
   std::vector<Rule> rules_;
   std::vector<std::string> names_;

@@ -165,6 +165,9 @@ class ScanRuns {
                                   ScanRuns&, bool);
   friend Status runLengthEncodeLabels(const ScanGeometry&, const std::uint8_t*, std::ptrdiff_t,
                                       ScanRuns&);
+  // Empties the runs and sizes the per-ray index for `geometry` (allocates only
+  // before warm-up).
+  void prepare(const ScanGeometry& geometry);
   std::vector<Run> runs_;
   std::vector<std::uint32_t> first_;
   std::vector<std::uint32_t> count_;

@@ -59,11 +59,6 @@ RadialModel fullModel(int angles, int types) {
   return m;
 }
 
-std::size_t modelBytes(int angles, int types) {
-  // points + the motion update's scratch copy + per (slice, type) clear times
-  return static_cast<std::size_t>(angles) * types * (2 * sizeof(ModelPoint) + sizeof(double));
-}
-
 void BM_ModelVision(benchmark::State& state, int angles, int types) {
   RadialModel m = fullModel(angles, types);
   const VisionFrame frames[2] = {makeFrame(angles, types, 0.0, 10),
@@ -74,7 +69,7 @@ void BM_ModelVision(benchmark::State& state, int angles, int types) {
     t += 1.0 / 25;
     benchmark::DoNotOptimize(m.at(0, 0));
   }
-  state.counters["bytes"] = static_cast<double>(modelBytes(angles, types));
+  state.counters["bytes"] = static_cast<double>(m.memoryBytes());
 }
 
 void BM_ModelMotion(benchmark::State& state, int angles, int types) {
@@ -88,7 +83,7 @@ void BM_ModelMotion(benchmark::State& state, int angles, int types) {
     m.motionUpdate((i++ & 1) ? back : step, 0.5);  // back and forth: the model stays full
     benchmark::DoNotOptimize(m.at(0, 0));
   }
-  state.counters["bytes"] = static_cast<double>(modelBytes(angles, types));
+  state.counters["bytes"] = static_cast<double>(m.memoryBytes());
 }
 
 // A robot-centred occupancy grid: side `side_m`, 5 cm cells, one byte a cell
@@ -197,6 +192,16 @@ void registerModelBenchmarks() {
     // A plain occupancy grid (one layer, types not kept apart), for comparison.
     benchmark::RegisterBenchmark(("grid_raytrace/" + std::to_string(angles) + "x1/r5").c_str(),
                                  BM_GridRaytrace, angles, 1, 10.0);
+  }
+  // The model at the grid's resolution: as many slices as 5 cm cells around
+  // the covered radius (2πr / 5 cm), so its cost grows with r where the grid's
+  // grows with r².
+  for (double side : {5.0, 10.0, 20.0}) {
+    const int angles = static_cast<int>(std::lround(kPi * side / Grid::kRes));
+    const std::string name =
+        std::to_string(angles) + "x8/r" + std::to_string(static_cast<int>(side / 2));
+    benchmark::RegisterBenchmark(("model_vision/" + name).c_str(), BM_ModelVision, angles, 8);
+    benchmark::RegisterBenchmark(("model_motion/" + name).c_str(), BM_ModelMotion, angles, 8);
   }
   for (double side : {5.0, 10.0, 20.0}) {
     const std::string r = "/r" + std::to_string(static_cast<int>(side / 2));

@@ -7,7 +7,6 @@ namespace vsonar {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kNever = -std::numeric_limits<double>::infinity();
 
 }  // namespace
 
@@ -25,17 +24,53 @@ RadialModel::RadialModel(const ModelOptions& options, int num_angles, int num_ty
       num_types_(num_types),
       increment_(2.0 * kPi / num_angles),
       points_(static_cast<std::size_t>(num_angles) * num_types),
-      scratch_(points_.size()),
-      clear_seen_s_(points_.size(), kNever) {
+      scratch_(static_cast<std::size_t>(num_angles)),
+      moved_slice_(static_cast<std::size_t>(num_angles)),
+      clear_seen_(points_.size(), -std::numeric_limits<float>::infinity()) {
   for (int k = 0; k < num_angles; ++k) {
-    const double c = k * increment_, lo = c - 0.5 * increment_, hi = c + 0.5 * increment_;
+    const double c = k * increment_, lo = c - 0.5 * increment_;
     centre_x_.push_back(std::cos(c));
     centre_y_.push_back(std::sin(c));
     lower_x_.push_back(std::cos(lo));
     lower_y_.push_back(std::sin(lo));
-    upper_x_.push_back(std::cos(hi));
-    upper_y_.push_back(std::sin(hi));
   }
+}
+
+ModelPoint RadialModel::at(int slice, int type) const {
+  const Stored& s = point(slice, type);
+  ModelPoint p;
+  p.valid = s.valid();
+  if (p.valid) {
+    p.x_m = s.x;
+    p.y_m = s.y;
+    p.last_seen_s = epoch_s_ + s.t;
+  }
+  return p;
+}
+
+std::size_t RadialModel::memoryBytes() const {
+  return sizeof(*this) + points_.capacity() * sizeof(Stored) +
+         scratch_.capacity() * sizeof(Stored) + moved_slice_.capacity() * sizeof(int) +
+         clear_seen_.capacity() * sizeof(float) +
+         (centre_x_.capacity() + centre_y_.capacity() + lower_x_.capacity() + lower_y_.capacity()) *
+             sizeof(double);
+}
+
+float RadialModel::relativeTime(double time_s) {
+  // Stored times are float seconds after the epoch. Every point that matters is
+  // younger than too_old_s, so moving the epoch up to now every ~17 minutes
+  // keeps their resolution below 0.1 ms however long the robot runs.
+  constexpr double kRebaseAfterS = 1024.0;
+  if (!has_epoch_) {
+    has_epoch_ = true;
+    epoch_s_ = time_s;
+  } else if (std::abs(time_s - epoch_s_) > kRebaseAfterS) {
+    const float shift = static_cast<float>(time_s - epoch_s_);
+    for (Stored& s : points_) s.t -= shift;
+    for (float& c : clear_seen_) c -= shift;  // -inf (never) stays -inf
+    epoch_s_ = time_s;
+  }
+  return static_cast<float>(time_s - epoch_s_);
 }
 
 namespace {
@@ -62,9 +97,10 @@ int RadialModel::sliceOfPoint(double x, double y) const {
   // its upper one (exclusive); the estimate is off by at most one slice.
   for (int it = 0; it < 2; ++it) {
     const std::size_t i = static_cast<std::size_t>(k);
+    const std::size_t j = static_cast<std::size_t>((k + 1) % num_angles_);
     if (lower_x_[i] * y - lower_y_[i] * x < 0.0) {
       k = (k + num_angles_ - 1) % num_angles_;
-    } else if (upper_x_[i] * y - upper_y_[i] * x >= 0.0) {
+    } else if (lower_x_[j] * y - lower_y_[j] * x >= 0.0) {
       k = (k + 1) % num_angles_;
     } else {
       break;
@@ -79,6 +115,16 @@ int RadialModel::sliceOf(double angle_rad) const {
   return k;
 }
 
+namespace {
+
+inline double squaredRange(float x, float y) {
+  const double dx = x, dy = y;
+  return dx * dx + dy * dy;
+}
+inline double rangeOf(float x, float y) { return std::sqrt(squaredRange(x, y)); }
+
+}  // namespace
+
 Status RadialModel::visionUpdate(const VisionFrame& frame, double time_s) {
   if (frame.numRays() != num_angles_ || frame.numTypes() != num_types_) {
     return Error{"vision frame has " + std::to_string(frame.numRays()) + " rays and " +
@@ -86,98 +132,104 @@ Status RadialModel::visionUpdate(const VisionFrame& frame, double time_s) {
                  std::to_string(num_angles_) + " and " + std::to_string(num_types_)};
   }
   if (!std::isfinite(time_s)) return Error{"vision update: time is not finite"};
+  const float now = relativeTime(time_s);
   for (int a = 0; a < num_angles_; ++a) {
     const RayResult& ray = frame.ray(a);
     if (!ray.in_view) continue;  // ¬SeeAngle(v, α)
     const double start = ray.visible_start_m, end = ray.visible_end_m;
     for (int i = 0; i < num_types_; ++i) {
-      ModelPoint& m = point(points_, a, i);
+      Stored& m = point(a, i);
       const Detection& v = frame.at(a, i);
-      if (!v.valid) clear_seen_s_[static_cast<std::size_t>(a) * num_types_ + i] = time_s;
-      if (m.valid && m.range() < start) continue;  // too close to be seen: keep
-      if (m.valid && start <= m.range() && m.range() < end) m.valid = false;  // not seen again
-      if (v.valid && (!m.valid || v.range_m <= m.range())) {
-        m.valid = true;
-        m.x_m = v.x_m;
-        m.y_m = v.y_m;
-        m.last_seen_s = time_s;
+      if (!v.valid) clearSeen(a, i) = now;
+      const double range = m.valid() ? rangeOf(m.x, m.y) : 0.0;
+      if (m.valid() && range < start) continue;  // too close to be seen: keep
+      if (m.valid() && range < end)
+        m.x = std::numeric_limits<float>::quiet_NaN();  // not seen again
+      if (v.valid && (!m.valid() || v.range_m <= range)) {
+        m.x = static_cast<float>(v.x_m);
+        m.y = static_cast<float>(v.y_m);
+        m.t = now;
       }
     }
   }
   return okStatus();
 }
 
-void RadialModel::keepNearest(std::vector<ModelPoint>& v, int slice, int type,
-                              const ModelPoint& p) {
-  ModelPoint& m = point(v, slice, type);
-  if (!m.valid || p.range() <= m.range()) m = p;
+void RadialModel::motionUpdate(const Eigen::Isometry2d& new_T_old, double time_s) {
+  const float now = relativeTime(time_s);
+  for (int i = 0; i < num_types_; ++i) motionUpdateType(i, new_T_old, now);
 }
 
-void RadialModel::motionUpdate(const Eigen::Isometry2d& new_T_old, double time_s) {
-  for (ModelPoint& m : scratch_) m.valid = false;
-  // Age out and move every point (m_old).
-  for (ModelPoint& m : points_) {
-    m.valid = m.valid && time_s - m.last_seen_s <= options_.too_old_s;
-    if (!m.valid) continue;
-    const Eigen::Vector2d p = new_T_old * Eigen::Vector2d(m.x_m, m.y_m);
-    m.x_m = p.x();
-    m.y_m = p.y();
+void RadialModel::motionUpdateType(int type, const Eigen::Isometry2d& new_T_old, float now) {
+  Stored* const row = &points_[static_cast<std::size_t>(type) * num_angles_];
+  const double too_old = options_.too_old_s;
+  // Age out and move every point (m_old). Each moved point is rounded to what
+  // is stored before its slice is found, so a stored point always lies inside
+  // its slice. A point (nearly) on the robot keeps its slice.
+  for (int a = 0; a < num_angles_; ++a) {
+    Stored& m = row[a];
+    if (!m.valid()) continue;
+    if (double{now} - m.t > too_old) {
+      m.x = std::numeric_limits<float>::quiet_NaN();
+      continue;
+    }
+    const Eigen::Vector2d p = new_T_old * Eigen::Vector2d(m.x, m.y);
+    m.x = static_cast<float>(p.x());
+    m.y = static_cast<float>(p.y());
+    const double x = m.x, y = m.y;
+    moved_slice_[static_cast<std::size_t>(a)] = x * x + y * y < 1e-6 ? a : sliceOfPoint(x, y);
   }
-  // Slice of each moved point: a point (nearly) on the robot keeps its slice.
-  auto sliceOfMoved = [&](const ModelPoint& p, int old_slice) {
-    return p.x_m * p.x_m + p.y_m * p.y_m < 1e-6 ? old_slice : sliceOfPoint(p.x_m, p.y_m);
+  auto keepNearest = [&](int slice, float x, float y, float t) {
+    Stored& s = scratch_[static_cast<std::size_t>(slice)];
+    if (!s.valid() || squaredRange(x, y) <= squaredRange(s.x, s.y)) s = Stored{x, y, t};
   };
-  for (int i = 0; i < num_types_; ++i) {
-    for (int a = 0; a < num_angles_; ++a) {
-      const ModelPoint& p = point(points_, a, i);
-      if (!p.valid) continue;
-      const int theta = sliceOfMoved(p, a);
-      keepNearest(scratch_, theta, i, p);
-      const int b = (a + 1) % num_angles_;
-      const ModelPoint& q = point(points_, b, i);
-      if (!q.valid) continue;
-      const int phi = sliceOfMoved(q, b);
-      if (theta == phi) continue;
-      const Eigen::Vector2d pp(p.x_m, p.y_m), qq(q.x_m, q.y_m);
-      if ((pp - qq).norm() > options_.max_gap_m) continue;  // not connected
-      // FillInMissing, the short way round from theta to phi.
-      int steps = (phi - theta + num_angles_) % num_angles_;
-      int dir = 1;
-      if (steps > num_angles_ / 2) {
-        steps = num_angles_ - steps;
-        dir = -1;
-      }
-      const double last_seen = std::min(p.last_seen_s, q.last_seen_s);
-      const Eigen::Vector2d d = qq - pp;
-      for (int s = 1; s < steps; ++s) {
-        const int nu = ((theta + dir * s) % num_angles_ + num_angles_) % num_angles_;
-        const Eigen::Vector2d u(centre_x_[static_cast<std::size_t>(nu)],
-                                centre_y_[static_cast<std::size_t>(nu)]);
-        // pp + t d = r u, r > 0:  solve the 2x2 system by Cramer's rule.
-        const double den = d.x() * u.y() - d.y() * u.x();
-        if (std::abs(den) < 1e-12) continue;
-        const double t = (pp.y() * u.x() - pp.x() * u.y()) / den;
-        const Eigen::Vector2d x = pp + t * d;
-        if (t < -1e-9 || t > 1 + 1e-9 || x.dot(u) <= 0) continue;  // Intersects(line, ν)
-        ModelPoint f;
-        f.valid = true;
-        f.x_m = x.x();
-        f.y_m = x.y();
-        f.last_seen_s = last_seen;
-        keepNearest(scratch_, nu, i, f);
-      }
+  for (Stored& s : scratch_) s.x = std::numeric_limits<float>::quiet_NaN();
+  for (int a = 0; a < num_angles_; ++a) {
+    const Stored& p = row[a];
+    if (!p.valid()) continue;
+    const int theta = moved_slice_[static_cast<std::size_t>(a)];
+    keepNearest(theta, p.x, p.y, p.t);
+    const int b = (a + 1) % num_angles_;
+    const Stored& q = row[b];
+    if (!q.valid()) continue;
+    const int phi = moved_slice_[static_cast<std::size_t>(b)];
+    if (theta == phi) continue;
+    const Eigen::Vector2d pp(p.x, p.y), qq(q.x, q.y);
+    const Eigen::Vector2d d = qq - pp;
+    if (d.norm() > options_.max_gap_m) continue;  // not connected
+    // FillInMissing, the short way round from theta to phi.
+    int steps = (phi - theta + num_angles_) % num_angles_;
+    int dir = 1;
+    if (steps > num_angles_ / 2) {
+      steps = num_angles_ - steps;
+      dir = -1;
+    }
+    const float last_seen = std::min(p.t, q.t);
+    for (int s = 1; s < steps; ++s) {
+      const int nu = ((theta + dir * s) % num_angles_ + num_angles_) % num_angles_;
+      const Eigen::Vector2d u(centre_x_[static_cast<std::size_t>(nu)],
+                              centre_y_[static_cast<std::size_t>(nu)]);
+      // pp + t d = r u, r > 0:  solve the 2x2 system by Cramer's rule.
+      const double den = d.x() * u.y() - d.y() * u.x();
+      if (std::abs(den) < 1e-12) continue;
+      const double t = (pp.y() * u.x() - pp.x() * u.y()) / den;
+      const Eigen::Vector2d x = pp + t * d;
+      if (t < -1e-9 || t > 1 + 1e-9 || x.dot(u) <= 0) continue;  // Intersects(line, ν)
+      keepNearest(nu, static_cast<float>(x.x()), static_cast<float>(x.y()), last_seen);
     }
   }
-  points_.swap(scratch_);
+  std::copy(scratch_.begin(), scratch_.end(), row);
 }
 
 void RadialModel::nearestRanges(std::uint32_t type_mask, std::vector<double>& out) const {
   out.assign(static_cast<std::size_t>(num_angles_), std::numeric_limits<double>::infinity());
-  for (int a = 0; a < num_angles_; ++a) {
-    for (int i = 0; i < num_types_; ++i) {
-      const ModelPoint& m = at(a, i);
-      if (m.valid && ((type_mask >> i) & 1u))
-        out[static_cast<std::size_t>(a)] = std::min(out[static_cast<std::size_t>(a)], m.range());
+  for (int i = 0; i < num_types_; ++i) {
+    if (!((type_mask >> i) & 1u)) continue;
+    for (int a = 0; a < num_angles_; ++a) {
+      const Stored& m = point(a, i);
+      if (m.valid())
+        out[static_cast<std::size_t>(a)] =
+            std::min(out[static_cast<std::size_t>(a)], rangeOf(m.x, m.y));
     }
   }
 }
@@ -190,9 +242,7 @@ void RadialModel::scan(std::uint32_t type_mask, double time_s, std::vector<doubl
     bool seen_clear = true;
     for (int i = 0; i < num_types_; ++i) {
       if ((type_mask >> i) & 1u) {
-        seen_clear =
-            seen_clear && time_s - clear_seen_s_[static_cast<std::size_t>(a) * num_types_ + i] <=
-                              options_.too_old_s;
+        seen_clear = seen_clear && time_s - (epoch_s_ + clearSeen(a, i)) <= options_.too_old_s;
       }
     }
     r = seen_clear ? std::numeric_limits<double>::infinity()

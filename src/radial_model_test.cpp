@@ -51,11 +51,11 @@ TEST(RadialModel, VisionUpdateIsFigureThree) {
   RadialModel m({}, kAngles, kTypes);
   ASSERT_TRUE(m.visionUpdate(frameSeeing(-3, 3, 0.3, 3.0, {{0, 1.5}, {1, 2.0}}), 1.0).ok());
   EXPECT_TRUE(m.at(0, 0).valid);
-  EXPECT_NEAR(m.at(0, 0).range(), 1.5, 1e-12);
+  EXPECT_NEAR(m.at(0, 0).range(), 1.5, 1e-6);
   EXPECT_EQ(m.at(0, 0).last_seen_s, 1.0);
   // A nearer point replaces it; a farther one does not.
   ASSERT_TRUE(m.visionUpdate(frameSeeing(-3, 3, 0.3, 3.0, {{0, 1.0}, {1, 2.0}}), 2.0).ok());
-  EXPECT_NEAR(m.at(0, 0).range(), 1.0, 1e-12);
+  EXPECT_NEAR(m.at(0, 0).range(), 1.0, 1e-6);
   // Seen again without it: dropped (it lies in the visible part).
   ASSERT_TRUE(m.visionUpdate(frameSeeing(-3, 3, 0.3, 3.0, {{1, 2.0}}), 3.0).ok());
   EXPECT_FALSE(m.at(0, 0).valid);
@@ -84,7 +84,7 @@ TEST(RadialModel, EveryPointStaysInsideItsSliceAndTheNearestWins) {
     m.motionUpdate(motion(small(rng), small(rng), small(rng)), step * 0.1 + 0.05);
     for (int k = 0; k < kAngles; ++k) {
       for (int t = 0; t < kTypes; ++t) {
-        const ModelPoint& p = m.at(k, t);
+        const ModelPoint p = m.at(k, t);
         if (!p.valid) continue;
         const double angle = std::atan2(p.y_m, p.x_m);
         const double diff = std::remainder(angle - k * 5 * kDeg, 2 * M_PI);
@@ -123,8 +123,8 @@ TEST(RadialModel, MotionAndItsInverseBringPointsBack) {
   for (int k = 0; k < kAngles; ++k) {
     ASSERT_EQ(m.at(k, 0).valid, before.at(k, 0).valid) << k;
     if (!m.at(k, 0).valid) continue;
-    EXPECT_NEAR(m.at(k, 0).x_m, before.at(k, 0).x_m, 1e-9);
-    EXPECT_NEAR(m.at(k, 0).y_m, before.at(k, 0).y_m, 1e-9);
+    EXPECT_NEAR(m.at(k, 0).x_m, before.at(k, 0).x_m, 1e-6);
+    EXPECT_NEAR(m.at(k, 0).y_m, before.at(k, 0).y_m, 1e-6);
   }
 }
 
@@ -141,8 +141,8 @@ TEST(RadialModel, TwoSmallMotionsAreTheirComposition) {
   for (int k = 0; k < kAngles; ++k) {
     ASSERT_EQ(a.at(k, 0).valid, b.at(k, 0).valid) << k;
     if (!a.at(k, 0).valid) continue;
-    EXPECT_NEAR(a.at(k, 0).x_m, b.at(k, 0).x_m, 1e-9);
-    EXPECT_NEAR(a.at(k, 0).y_m, b.at(k, 0).y_m, 1e-9);
+    EXPECT_NEAR(a.at(k, 0).x_m, b.at(k, 0).x_m, 1e-6);
+    EXPECT_NEAR(a.at(k, 0).y_m, b.at(k, 0).y_m, 1e-6);
   }
 }
 
@@ -196,7 +196,7 @@ TEST(RadialModel, AStraightWallStaysConnectedAsTheRobotApproaches) {
     EXPECT_GE(hi * 5, end_deg - 5.0) << "step " << step;
     EXPECT_LE(lo * 5, -(end_deg - 5.0)) << "step " << step;
     for (int k = lo; k <= hi; ++k) {
-      const ModelPoint& p = m.at((k + kAngles) % kAngles, 0);
+      const ModelPoint p = m.at((k + kAngles) % kAngles, 0);
       ASSERT_TRUE(p.valid);
       EXPECT_NEAR(p.x_m, x, 0.02) << "on the wall, slice " << k;
     }
@@ -224,14 +224,33 @@ TEST(RadialModel, Rep117Scan) {
   ASSERT_TRUE(m.visionUpdate(frameSeeing(10, 10, 0.2, 3.0, {{10, 2.0}}, 1), 0.0).ok());
   std::vector<double> s;
   m.scan(1u, 0.5, s);  // avoid type 0 only
-  EXPECT_DOUBLE_EQ(s[0], 1.0);
+  EXPECT_NEAR(s[0], 1.0, 1e-6);
   EXPECT_TRUE(std::isinf(s[1]) && s[1] > 0);  // seen free
   EXPECT_TRUE(std::isnan(s[40]));             // never seen
   EXPECT_TRUE(std::isinf(s[10]));             // a type-1 object only: free for type 0
   m.scan(3u, 0.5, s);
-  EXPECT_DOUBLE_EQ(s[10], 2.0);
+  EXPECT_NEAR(s[10], 2.0, 1e-6);
   m.scan(1u, 10.0, s);  // long after: no information any more
   EXPECT_TRUE(std::isnan(s[1]));
+}
+
+// Stamps are what the caller has, e.g. Unix time (1.7e9 s): stored times are
+// relative to an epoch that moves along, so ageing stays exact to well below a
+// frame period however long the robot runs.
+TEST(RadialModel, UnixStampsKeepTheirResolution) {
+  ModelOptions o;
+  o.too_old_s = 0.5;
+  RadialModel m(o, kAngles, kTypes);
+  const double t0 = 1.7e9;
+  for (int step = 0; step < 3000; ++step) {  // 3000 s: the epoch moves twice
+    const double t = t0 + step;
+    ASSERT_TRUE(m.visionUpdate(frameSeeing(0, 0, 0.2, 3.0, {{0, 1.0}}), t + 0.001).ok());
+    EXPECT_NEAR(m.at(0, 0).last_seen_s, t + 0.001, 1e-4) << step;
+    m.motionUpdate(Eigen::Isometry2d::Identity(), t + 0.499);
+    ASSERT_TRUE(m.at(0, 0).valid) << step;  // 0.498 s old: kept
+    m.motionUpdate(Eigen::Isometry2d::Identity(), t + 0.502);
+    ASSERT_FALSE(m.at(0, 0).valid) << step;  // 0.501 s old: gone
+  }
 }
 
 TEST(RadialModel, RejectsFramesOfAnotherShape) {

@@ -10,6 +10,8 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -20,6 +22,7 @@
 
 namespace vsonar {
 
+// One remembered point, as the queries hand it out.
 struct ModelPoint {
   bool valid = false;
   double x_m = 0.0;
@@ -41,9 +44,7 @@ class RadialModel {
   // Slice of the direction of point (x, y) ≠ 0, exactly (no atan2 per point).
   int sliceOfPoint(double x, double y) const;
 
-  const ModelPoint& at(int slice, int type) const {
-    return points_[static_cast<std::size_t>(slice) * num_types_ + type];
-  }
+  ModelPoint at(int slice, int type) const;
 
   // Figure 3: replace the visible part of the model with what the frame saw at
   // `time_s`. Points closer than the ray's visible start are kept (too close to
@@ -68,21 +69,48 @@ class RadialModel {
   // mask in a vision update no older than too_old_s, NaN = no information.
   void scan(std::uint32_t type_mask, double time_s, std::vector<double>& out) const;
 
+  // Bytes the model holds (its points, clear times, scratch and slice tables).
+  std::size_t memoryBytes() const;
+
  private:
-  ModelPoint& point(std::vector<ModelPoint>& v, int slice, int type) {
-    return v[static_cast<std::size_t>(slice) * num_types_ + type];
+  // A point as stored: 12 bytes. Coordinates in float (sub-micrometre at the
+  // ranges a camera sees), time in float seconds after epoch_s_ (rebased as time
+  // goes on, so the resolution stays below 0.1 ms), x = NaN for "no point".
+  struct Stored {
+    float x = std::numeric_limits<float>::quiet_NaN();
+    float y = 0.0f;
+    float t = 0.0f;
+    bool valid() const { return x == x; }
+  };
+  Stored& point(int slice, int type) {
+    return points_[static_cast<std::size_t>(type) * num_angles_ + slice];
   }
-  void keepNearest(std::vector<ModelPoint>& v, int slice, int type, const ModelPoint& p);
+  const Stored& point(int slice, int type) const {
+    return points_[static_cast<std::size_t>(type) * num_angles_ + slice];
+  }
+  float& clearSeen(int slice, int type) {
+    return clear_seen_[static_cast<std::size_t>(type) * num_angles_ + slice];
+  }
+  float clearSeen(int slice, int type) const {
+    return clear_seen_[static_cast<std::size_t>(type) * num_angles_ + slice];
+  }
+  // Seconds after the epoch as stored; moves the epoch first when needed.
+  float relativeTime(double time_s);
+  void motionUpdateType(int type, const Eigen::Isometry2d& new_T_old, float now);
 
   ModelOptions options_;
   int num_angles_;
   int num_types_;
   double increment_;
-  std::vector<ModelPoint> points_;
-  std::vector<ModelPoint> scratch_;  // the motion update's m_new
-  // Unit vectors of each slice's centre (bisector) and boundaries.
-  std::vector<double> centre_x_, centre_y_, lower_x_, lower_y_, upper_x_, upper_y_;
-  std::vector<double> clear_seen_s_;  // per (slice, type): last time seen without it, -inf never
+  bool has_epoch_ = false;
+  double epoch_s_ = 0.0;
+  std::vector<Stored> points_;     // type-major: [type][slice]
+  std::vector<Stored> scratch_;    // the motion update's m_new, one type at a time
+  std::vector<int> moved_slice_;   // the motion update: slice of each moved point
+  std::vector<float> clear_seen_;  // per (type, slice): last seen without it, -inf never
+  // Unit vectors of each slice's centre (bisector) and lower boundary; the
+  // upper boundary of slice k is the lower one of k + 1.
+  std::vector<double> centre_x_, centre_y_, lower_x_, lower_y_;
 };
 
 }  // namespace vsonar

@@ -40,6 +40,7 @@ add_library(vsonar
   src/labels.cpp
   src/objects.cpp
   src/radial_model.cpp
+  src/odometry.cpp
   src/scan_lines.cpp
   src/training.cpp
   src/vision.cpp)
@@ -65,7 +66,7 @@ list(APPEND vsonar_install_targets vsonar_sim)
 # --- io: YAML, OpenCV, file formats ------------------------------------------
 if(VSONAR_BUILD_IO)
   find_package(yaml-cpp REQUIRED)
-  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
   find_package(CLI11 REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
 
@@ -73,6 +74,8 @@ if(VSONAR_BUILD_IO)
     io/src/config_io.cpp
     io/src/file_util.cpp
     io/src/image_io.cpp
+    io/src/run_io.cpp
+    io/src/stream_io.cpp
     io/src/tm_file.cpp
     io/src/vision_io.cpp)
   add_library(vsonar::io ALIAS vsonar_io)
@@ -81,7 +84,8 @@ if(VSONAR_BUILD_IO)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   # yaml-cpp and OpenCV stay out of the public headers.
   target_link_libraries(vsonar_io PUBLIC vsonar
-    PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json
+    PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
+    nlohmann_json::nlohmann_json
     $<BUILD_INTERFACE:vsonar_warnings>)
   set_target_properties(vsonar_io PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME io)
   list(APPEND vsonar_install_targets vsonar_io)
@@ -92,7 +96,8 @@ if(VSONAR_BUILD_IO)
     tools/train_main.cpp
     tools/classify_main.cpp
     tools/detect_main.cpp
-    tools/print_config_main.cpp)
+    tools/print_config_main.cpp
+    tools/run_main.cpp)
   set_target_properties(vsonar_cli PROPERTIES OUTPUT_NAME vsonar)
   target_compile_definitions(vsonar_cli PRIVATE VSONAR_VERSION="${PROJECT_VERSION}")
   target_link_libraries(vsonar_cli PRIVATE vsonar_io CLI11::CLI11 opencv_core vsonar_warnings)
@@ -108,6 +113,7 @@ endif()
 if(VSONAR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
+  find_package(Threads REQUIRED)
   include(GoogleTest)
   set(VSONAR_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
       "Folder of real robot images used by tests that skip when it is absent")
@@ -119,6 +125,7 @@ if(VSONAR_BUILD_TESTS)
     src/config_test.cpp
     src/image_test.cpp
     src/labels_test.cpp
+    src/odometry_test.cpp
     src/radial_model_test.cpp
     src/scan_lines_test.cpp
     src/training_test.cpp)
@@ -157,6 +164,16 @@ if(VSONAR_BUILD_TESTS)
                           nlohmann_json::nlohmann_json vsonar_warnings)
     add_dependencies(vsonar_cli_tests vsonar_cli)
     gtest_discover_tests(vsonar_cli_tests DISCOVERY_TIMEOUT 60)
+
+    add_executable(vsonar_run_tests tests/run_test.cpp)
+    target_compile_definitions(vsonar_run_tests PRIVATE
+      VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VSONAR_DATA_DIR="${VSONAR_DATA_DIR}"
+      VSONAR_CLI="$<TARGET_FILE:vsonar_cli>")
+    target_link_libraries(vsonar_run_tests PRIVATE vsonar_io vsonar_sim GTest::gtest_main
+                          nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs
+                          opencv_videoio Threads::Threads vsonar_warnings)
+    add_dependencies(vsonar_run_tests vsonar_cli)
+    gtest_discover_tests(vsonar_run_tests DISCOVERY_TIMEOUT 60)
   endif()
 endif()
 

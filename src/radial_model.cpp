@@ -15,6 +15,8 @@ Status ModelOptions::validate() const {
     return Error{"model.too_old_s must be a positive number of seconds"};
   }
   if (!(max_gap_m > 0.0)) return Error{"model.max_gap_m must be > 0"};
+  if (!(max_odometry_step_m > 0.0)) return Error{"model.max_odometry_step_m must be > 0"};
+  if (!(max_odometry_step_rad > 0.0)) return Error{"model.max_odometry_step_rad must be > 0"};
   return okStatus();
 }
 
@@ -34,6 +36,11 @@ RadialModel::RadialModel(const ModelOptions& options, int num_angles, int num_ty
     lower_x_.push_back(std::cos(lo));
     lower_y_.push_back(std::sin(lo));
   }
+}
+
+void RadialModel::clear() {
+  for (Stored& s : points_) s.x = std::numeric_limits<float>::quiet_NaN();
+  std::fill(clear_seen_.begin(), clear_seen_.end(), -std::numeric_limits<float>::infinity());
 }
 
 ModelPoint RadialModel::at(int slice, int type) const {

@@ -36,16 +36,22 @@ io::LoadedConfig loadConfigOrThrow(const ConfigArgs& args) {
   return std::move(loaded).value();
 }
 
-io::YuvImage readImageOrThrow(const std::string& path, const ImageArgs& args) {
+ParsedImageArgs parseImageArgs(const ImageArgs& args) {
   Result<io::ImageFileFormat> format = io::parseImageFileFormat(args.format);
   if (!format) throw UsageError("--format: " + format.error());
-  std::optional<io::ImageSize> size;
+  ParsedImageArgs out;
+  out.format = *format;
   if (!args.size.empty()) {
     Result<io::ImageSize> parsed = io::parseImageSize(args.size);
     if (!parsed) throw UsageError("--size: " + parsed.error());
-    size = *parsed;
+    out.size = *parsed;
   }
-  return orThrow(io::readImage(path, *format, size));
+  return out;
+}
+
+io::YuvImage readImageOrThrow(const std::string& path, const ImageArgs& args) {
+  const ParsedImageArgs parsed = parseImageArgs(args);
+  return orThrow(io::readImage(path, parsed.format, parsed.size));
 }
 
 ColorTable loadTableOrThrow(const Config& config) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -36,6 +37,13 @@ struct ImageArgs {
 };
 void addImageOptions(CLI::App& command, ImageArgs& args);
 
+struct ParsedImageArgs {
+  io::ImageFileFormat format = io::ImageFileFormat::kAuto;
+  std::optional<io::ImageSize> size;
+};
+// --format and --size checked, or a UsageError.
+ParsedImageArgs parseImageArgs(const ImageArgs& args);
+
 // The effective config, or a UsageError / RuntimeError.
 io::LoadedConfig loadConfigOrThrow(const ConfigArgs& args);
 
@@ -63,5 +71,6 @@ void addTrainCommand(CLI::App& app);
 void addClassifyCommand(CLI::App& app);
 void addDetectCommand(CLI::App& app);
 void addPrintConfigCommand(CLI::App& app);
+void addRunCommand(CLI::App& app);
 
 }  // namespace vsonar::tools

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   addTrainCommand(app);
   addClassifyCommand(app);
   addDetectCommand(app);
+  addRunCommand(app);
   addPrintConfigCommand(app);
 
   try {

@@ -60,6 +60,9 @@ class RadialModel {
   // through them with each slice's bisector (last seen: the older of the two).
   void motionUpdate(const Eigen::Isometry2d& new_T_old, double time_s);
 
+  // Forgets everything (after an odometry jump: nothing remembered is where it was).
+  void clear();
+
   // Nearest range per slice over the types with mask bit set (type t: bit t),
   // +inf where none is known.
   void nearestRanges(std::uint32_t type_mask, std::vector<double>& out) const;

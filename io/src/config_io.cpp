@@ -123,6 +123,8 @@ template <class V>
 void fields(V& v, ModelOptions& o) {
   v.field("too_old_s", o.too_old_s);
   v.field("max_gap_m", o.max_gap_m);
+  v.field("max_odometry_step_m", o.max_odometry_step_m);
+  v.field("max_odometry_step_rad", o.max_odometry_step_rad);
 }
 
 template <class V>

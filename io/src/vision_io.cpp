@@ -7,25 +7,15 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cv_image.hpp"
+#include "json_util.hpp"
 
 namespace vsonar::io {
 namespace {
 
-using Json = nlohmann::ordered_json;
-
-Json number(double v) {
-  if (std::isnan(v)) return nullptr;
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return v;
-}
-
-// Rounded to 0.1 mm / 1e-6 rad: enough for ranges, stable text.
-double round6(double v) { return std::round(v * 1e6) / 1e6; }
-double round4(double v) { return std::round(v * 1e4) / 1e4; }
-
-cv::Scalar bgr(const std::array<std::uint8_t, 3>& rgb) {
-  return cv::Scalar(rgb[2], rgb[1], rgb[0]);
-}
+using internal::Json;
+using internal::number;
+using internal::round4;
+using internal::round6;
 
 }  // namespace
 
@@ -131,25 +121,18 @@ RgbImage drawOverlay(const RgbImage& image, const ScanGeometry& geometry, const 
       const Detection& d = frame.at(k, t);
       if (!d.valid) continue;
       type_seen[static_cast<std::size_t>(t)] = true;
-      const cv::Scalar c = bgr(objects.types[static_cast<std::size_t>(t)].display_rgb);
+      const cv::Scalar c = internal::bgr(objects.types[static_cast<std::size_t>(t)].display_rgb);
       cv::circle(canvas, centre(d.u, d.v), std::max(3, scale + 1), cv::Scalar(0, 0, 0), cv::FILLED,
                  cv::LINE_AA);
       cv::circle(canvas, centre(d.u, d.v), std::max(2, scale), c, cv::FILLED, cv::LINE_AA);
     }
   }
   // Legend: the types found in this frame.
-  int y = 18;
+  std::vector<std::pair<std::string, std::array<std::uint8_t, 3>>> legend;
   for (std::size_t t = 0; t < objects.types.size(); ++t) {
-    if (!type_seen[t]) continue;
-    cv::rectangle(canvas, cv::Rect(6, y - 11, 12, 12), bgr(objects.types[t].display_rgb),
-                  cv::FILLED);
-    cv::rectangle(canvas, cv::Rect(6, y - 11, 12, 12), cv::Scalar(0, 0, 0), 1);
-    cv::putText(canvas, objects.types[t].name, cv::Point(24, y), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
-    cv::putText(canvas, objects.types[t].name, cv::Point(24, y), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-    y += 17;
+    if (type_seen[t]) legend.emplace_back(objects.types[t].name, objects.types[t].display_rgb);
   }
+  internal::drawLegend(canvas, legend);
   return internal::rgbFromBgr(canvas);
 }
 

@@ -1,0 +1,170 @@
+#include "vsonar/io/run_io.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "cv_image.hpp"
+#include "json_util.hpp"
+
+namespace vsonar::io {
+
+using internal::Json;
+using internal::number;
+using internal::round4;
+using internal::round6;
+
+std::string runJsonLine(const RunRecord& r, const ObjectOptions& objects) {
+  Json j;
+  j["frame"] = r.frame;
+  j["t"] = round6(r.t);
+  j["name"] = r.name;
+  j["vision"] = r.vision;
+  j["rays_in_view"] = r.rays_in_view;
+  j["detections"] = r.detections;
+  if (r.has_odometry) {
+    j["odometry"] = {{"x_m", round4(r.odom_x_m)},
+                     {"y_m", round4(r.odom_y_m)},
+                     {"theta_rad", round6(r.odom_theta_rad)}};
+  } else {
+    j["odometry"] = nullptr;
+  }
+  const double inc = r.model ? r.model->angleIncrementRad() : 0.0;
+  Json ranges = Json::array();
+  if (r.scan) {
+    for (double v : *r.scan) ranges.push_back(number(std::isfinite(v) ? round4(v) : v));
+  }
+  j["scan"] = {{"angle_min_rad", 0.0}, {"angle_increment_rad", round6(inc)}, {"ranges", ranges}};
+  j["command"] = {{"forward_mps", round4(r.command.forward_mps)},
+                  {"turn_rad_s", round4(r.command.turn_rad_s)},
+                  {"speed_fraction", round4(r.command.speed_fraction)},
+                  {"backing_up", r.command.backing_up}};
+  Json model = Json::object();
+  if (r.model) {
+    for (int t = 0; t < r.model->numTypes(); ++t) {
+      Json points = Json::array();
+      for (int k = 0; k < r.model->numAngles(); ++k) {
+        const ModelPoint p = r.model->at(k, t);
+        if (!p.valid) continue;
+        points.push_back({round6(k * inc), round4(p.x_m), round4(p.y_m), round6(p.last_seen_s)});
+      }
+      if (!points.empty()) model[objects.types[static_cast<std::size_t>(t)].name] = points;
+    }
+  }
+  j["model"] = model;
+  if (!r.warnings.empty()) j["warnings"] = r.warnings;
+  return j.dump();
+}
+
+RgbImage drawModel(const RadialModel& model, const ObjectOptions& objects, double time_s,
+                   double too_old_s, const VisionFrame* last_frame,
+                   const ModelPictureOptions& o) {
+  const int size = std::max(200, o.size_px);
+  double radius = o.radius_m;
+  if (!(radius > 0.0)) {
+    radius = 1.0;
+    for (int t = 0; t < model.numTypes(); ++t) {
+      for (int k = 0; k < model.numAngles(); ++k) {
+        const ModelPoint p = model.at(k, t);
+        if (p.valid) radius = std::max(radius, p.range());
+      }
+    }
+    if (last_frame) {
+      for (int k = 0; k < last_frame->numRays(); ++k) {
+        const RayResult& ray = last_frame->ray(k);
+        if (ray.in_view && std::isfinite(ray.visible_end_m))
+          radius = std::max(radius, ray.visible_end_m);
+      }
+    }
+    radius = std::ceil(radius / 0.5 + 0.05) * 0.5;
+  }
+  const cv::Scalar background(38, 38, 38), ring(95, 95, 95), view(60, 110, 120);
+  cv::Mat canvas(size, size, CV_8UC3, background);
+  const double scale = (size / 2.0 - 12.0) / radius;  // pixels per metre
+  const cv::Point2d centre(size / 2.0, size / 2.0);
+  // Robot frame (x forward, y left) to pixels: forward up, left to the left.
+  auto px = [&](double x, double y) { return cv::Point2d(centre.x - y * scale, centre.y - x * scale); };
+  auto ipx = [&](double x, double y) {
+    const cv::Point2d p = px(x, y);
+    return cv::Point(static_cast<int>(std::lround(p.x * 16)), static_cast<int>(std::lround(p.y * 16)));
+  };
+  const int kShift = 4;  // sub-pixel drawing: coordinates carry 4 fractional bits
+
+  // What the camera sees now: the visible part of every ray in view.
+  const double inc = model.angleIncrementRad();
+  if (last_frame) {
+    cv::Mat shade = canvas.clone();
+    for (int k = 0; k < last_frame->numRays(); ++k) {
+      const RayResult& ray = last_frame->ray(k);
+      if (!ray.in_view || !std::isfinite(ray.visible_start_m)) continue;
+      const double a = ray.angle_rad, s = ray.visible_start_m;
+      const double e = std::isfinite(ray.visible_end_m) ? ray.visible_end_m : radius;
+      std::vector<cv::Point> wedge;
+      for (double b : {a - inc / 2, a + inc / 2}) wedge.push_back(ipx(s * std::cos(b), s * std::sin(b)));
+      for (double b : {a + inc / 2, a - inc / 2}) wedge.push_back(ipx(e * std::cos(b), e * std::sin(b)));
+      cv::fillConvexPoly(shade, wedge, view, cv::LINE_AA, kShift);
+    }
+    cv::addWeighted(shade, 0.55, canvas, 0.45, 0.0, canvas);
+    // The field of view's edges: where rays in view meet rays out of view.
+    const int n = last_frame->numRays();
+    for (int k = 0; k < n; ++k) {
+      if (!last_frame->ray(k).in_view) continue;
+      const double a = last_frame->ray(k).angle_rad;
+      for (int side : {-1, 1}) {
+        if (last_frame->ray(((k + side) % n + n) % n).in_view) continue;
+        const double b = a + side * inc / 2;
+        cv::line(canvas, ipx(0, 0), ipx(radius * std::cos(b), radius * std::sin(b)),
+                 cv::Scalar(120, 200, 220), 1, cv::LINE_AA, kShift);
+      }
+    }
+  }
+  // Rings every 0.5 m, labelled every metre.
+  for (double r = 0.5; r <= radius + 1e-9; r += 0.5) {
+    cv::circle(canvas, ipx(0, 0), static_cast<int>(std::lround(r * scale * 16)), ring, 1,
+               cv::LINE_AA, kShift);
+    if (std::abs(r - std::round(r)) < 1e-9) {
+      char label[16];
+      std::snprintf(label, sizeof label, "%.0f m", r);
+      const cv::Point2d at = px(r * std::cos(-M_PI / 4), r * std::sin(-M_PI / 4));
+      cv::putText(canvas, label, cv::Point(static_cast<int>(at.x) + 3, static_cast<int>(at.y) - 3),
+                  cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(150, 150, 150), 1, cv::LINE_AA);
+    }
+  }
+  cv::line(canvas, ipx(radius, 0), ipx(-radius, 0), ring, 1, cv::LINE_AA, kShift);
+  cv::line(canvas, ipx(0, radius), ipx(0, -radius), ring, 1, cv::LINE_AA, kShift);
+  // The robot: its box, and an arrow forward.
+  const double hl = o.robot_length_m / 2, hw = o.robot_width_m / 2;
+  std::vector<cv::Point> body = {ipx(hl, hw), ipx(hl, -hw), ipx(-hl, -hw), ipx(-hl, hw)};
+  cv::fillConvexPoly(canvas, body, cv::Scalar(150, 150, 150), cv::LINE_AA, kShift);
+  cv::polylines(canvas, body, true, cv::Scalar(230, 230, 230), 1, cv::LINE_AA, kShift);
+  std::vector<cv::Point> nose = {ipx(hl + 0.06, 0), ipx(hl, 0.04), ipx(hl, -0.04)};
+  cv::fillConvexPoly(canvas, nose, cv::Scalar(230, 230, 230), cv::LINE_AA, kShift);
+  // The remembered points, fading with age.
+  std::vector<bool> drawn(static_cast<std::size_t>(model.numTypes()), false);
+  const int dot = std::max(3, size / 160);
+  for (int t = 0; t < model.numTypes(); ++t) {
+    const cv::Scalar c = internal::bgr(objects.types[static_cast<std::size_t>(t)].display_rgb);
+    for (int k = 0; k < model.numAngles(); ++k) {
+      const ModelPoint p = model.at(k, t);
+      if (!p.valid) continue;
+      drawn[static_cast<std::size_t>(t)] = true;
+      const double age = std::clamp((time_s - p.last_seen_s) / too_old_s, 0.0, 1.0);
+      const double keep = 1.0 - 0.7 * age;
+      const cv::Scalar faded = c * keep + background * (1.0 - keep);
+      cv::circle(canvas, ipx(p.x_m, p.y_m), (dot + 1) * 16, cv::Scalar(0, 0, 0), cv::FILLED,
+                 cv::LINE_AA, kShift);
+      cv::circle(canvas, ipx(p.x_m, p.y_m), dot * 16, faded, cv::FILLED, cv::LINE_AA, kShift);
+    }
+  }
+  std::vector<std::pair<std::string, std::array<std::uint8_t, 3>>> legend;
+  for (std::size_t t = 0; t < objects.types.size() && t < drawn.size(); ++t) {
+    if (drawn[t]) legend.emplace_back(objects.types[t].name, objects.types[t].display_rgb);
+  }
+  internal::drawLegend(canvas, legend);
+  char caption[64];
+  std::snprintf(caption, sizeof caption, "t = %.2f s   rings 0.5 m", time_s);
+  internal::drawLabel(canvas, caption, cv::Point(8, size - 10));
+  return internal::rgbFromBgr(canvas);
+}
+
+}  // namespace vsonar::io

@@ -1,0 +1,345 @@
+// vsonar run: a stream of frames through vision, the radial model and the
+// wander behaviour (SPEC §4). Vision updates happen at the frames' stamps,
+// motion updates at the odometry's; one JSON line per frame, and model.png
+// (the paper's Figure 6) at the end.
+//
+// The JSON lines are a stream: each line is written whole and flushed, so a
+// Ctrl-C, a camera that disappears or a crash keeps every line written so far.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <opencv2/core/utils/logger.hpp>
+
+#include "command.hpp"
+#include "vsonar/behavior.hpp"
+#include "vsonar/io/run_io.hpp"
+#include "vsonar/io/stream_io.hpp"
+#include "vsonar/odometry.hpp"
+#include "vsonar/radial_model.hpp"
+#include "vsonar/vision.hpp"
+
+namespace vsonar::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunArgs {
+  ConfigArgs config;
+  ImageArgs image;
+  std::string input;
+  std::string poses;
+  std::string odometry;
+  std::string output;
+  std::string model_png;
+  double fps = 0.0;
+  double pose_tolerance_s = 0.02;
+  int max_frames = 0;
+};
+
+std::atomic<bool> g_stop{false};
+extern "C" void onSignal(int) { g_stop = true; }
+
+// SIGINT / SIGTERM ask the loop to stop after the current frame; the previous
+// handlers come back when the run ends.
+class StopOnSignal {
+ public:
+  StopOnSignal() {
+    g_stop = false;
+    struct sigaction sa {};
+    sa.sa_handler = onSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopOnSignal() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// Warnings go to stderr (the first few of each kind; all of them are in the
+// JSON lines), clearing the progress line first.
+class Reporter {
+ public:
+  explicit Reporter(bool tty) : tty_(tty) {}
+
+  void warn(const std::string& kind, const std::string& message) {
+    const int n = ++counts_[kind];
+    if (n > kShown) return;
+    clearProgress();
+    std::cerr << "vsonar: warning: " << message;
+    if (n == kShown) std::cerr << " (further '" << kind << "' warnings only in the output)";
+    std::cerr << "\n";
+  }
+  int total() const {
+    int n = 0;
+    for (const auto& [kind, count] : counts_) n += count;
+    return n;
+  }
+
+  void progress(int done, int total, double t) {
+    if (!tty_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (done > 1 && now - last_ < std::chrono::milliseconds(100) && done != total) return;
+    last_ = now;
+    const double secs = std::chrono::duration<double>(now - start_).count();
+    const double rate = secs > 0 ? done / secs : 0.0;
+    char line[160];
+    if (total > 0) {
+      const int width = 30, filled = static_cast<int>(width * static_cast<double>(done) / total);
+      std::string bar(static_cast<std::size_t>(filled), '=');
+      bar.resize(width, ' ');
+      std::snprintf(line, sizeof line, "\rvsonar run: [%s] %d/%d frames %3.0f%%  t = %.2f s  %.0f fps",
+                    bar.c_str(), done, total, 100.0 * done / total, t, rate);
+    } else {
+      std::snprintf(line, sizeof line, "\rvsonar run: %d frames  t = %.2f s  %.0f fps", done, t, rate);
+    }
+    std::cerr << line << std::flush;
+    shown_ = true;
+  }
+  void clearProgress() {
+    if (!shown_) return;
+    std::cerr << "\r\033[K" << std::flush;
+    shown_ = false;
+  }
+
+ private:
+  static constexpr int kShown = 5;
+  bool tty_;
+  bool shown_ = false;
+  std::map<std::string, int> counts_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_{};
+};
+
+std::uint32_t avoidMask(const Config& config) {
+  std::uint32_t mask = 0;
+  for (const std::string& name : config.behavior.avoid_types) {
+    const int id = objectTypeId(config.objects, name);
+    if (id >= 0) mask |= 1u << id;
+  }
+  return mask;
+}
+
+void runRun(const RunArgs& args) {
+  // OpenCV and FFmpeg print their own diagnostics; vsonar reports in one line.
+  ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);  // AV_LOG_QUIET
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  if (args.max_frames < 0) throw UsageError("--max-frames must be >= 0");
+  if (!(args.pose_tolerance_s >= 0.0)) throw UsageError("--pose-tolerance must be >= 0");
+  const ParsedImageArgs image_args = parseImageArgs(args.image);
+
+  // Everything that can fail before the stream starts fails before the output exists.
+  const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
+  const Config& config = loaded.config;
+  const ColorTable table = loadTableOrThrow(config);
+  Result<VisionPipeline> created = VisionPipeline::create(config, table);
+  if (!created) throw RuntimeError(created.error());
+  VisionPipeline& pipeline = *created;
+  std::vector<io::PoseSample> poses;
+  std::vector<std::string> skipped_poses;
+  if (!args.poses.empty()) {
+    poses = io::usablePoses(orThrow(io::readPosesJsonl(args.poses)), args.poses, skipped_poses);
+  }
+  std::vector<io::OdometrySample> odometry;
+  if (!args.odometry.empty()) odometry = orThrow(io::readOdometryCsv(args.odometry));
+  io::FrameSourceOptions source_options;
+  source_options.fps = args.fps;
+  source_options.format = image_args.format;
+  source_options.size = image_args.size;
+  std::unique_ptr<io::FrameSource> source = orThrow(io::FrameSource::open(args.input, source_options));
+
+  std::string model_png = args.model_png;
+  if (model_png.empty()) model_png = (fs::path(args.output).parent_path() / "model.png").string();
+  if (model_png == "none") model_png.clear();
+
+  std::FILE* out = std::fopen(args.output.c_str(), "w");
+  if (!out) throw RuntimeError(args.output + ": cannot open for writing");
+  struct Closer {
+    std::FILE* f;
+    ~Closer() {
+      if (f) std::fclose(f);
+    }
+  } closer{out};
+
+  const int num_angles = static_cast<int>(std::lround(2.0 * M_PI / config.scan.angleIncrementRad()));
+  const int num_types = pipeline.objects().numTypes();
+  RadialModel model(config.model, num_angles, num_types);
+  OdometryTracker tracker(config.model);
+  const std::uint32_t avoid = avoidMask(config);
+  Reporter report(stderrIsTty());
+  StopOnSignal stop_on_signal;
+  for (const std::string& m : skipped_poses) report.warn("pose file", m);
+
+  VisionFrame vision, last_vision;
+  bool have_last_vision = false;
+  std::vector<double> scan, ranges;
+  io::Frame frame;
+  std::size_t next_odometry = 0;
+  int written = 0, with_vision = 0;
+  double last_t = 0.0;
+  std::string lost;
+  bool interrupted = false;
+
+  while (true) {
+    if (g_stop) {
+      interrupted = true;
+      break;
+    }
+    if (args.max_frames > 0 && written >= args.max_frames) break;
+    std::string message;
+    const io::FrameRead read = source->next(frame, message);
+    if (read == io::FrameRead::kEnd) {
+      if (!message.empty()) report.warn("video", message);
+      break;
+    }
+    if (read == io::FrameRead::kLost) {
+      lost = message;
+      break;
+    }
+    io::RunRecord record;
+    record.frame = frame.index;
+    record.t = frame.t;
+    record.name = frame.name;
+    auto warn = [&](const std::string& kind, const std::string& text) {
+      report.warn(kind, text);
+      record.warnings.push_back(text);
+    };
+    if (read == io::FrameRead::kBadFrame) warn("frame", frame.name + ": " + message);
+
+    // Motion updates at the odometry's own stamps, up to this frame's.
+    while (next_odometry < odometry.size() && !(odometry[next_odometry].t > frame.t)) {
+      const io::OdometrySample& s = odometry[next_odometry++];
+      Eigen::Isometry2d new_T_old;
+      const OdometryEvent e = tracker.update(s.t, s.x, s.y, s.theta, new_T_old);
+      if (e == OdometryEvent::kMoved) {
+        model.motionUpdate(new_T_old, s.t);
+      } else if (e == OdometryEvent::kJump) {
+        model.clear();
+      }
+      if (e != OdometryEvent::kMoved && e != OdometryEvent::kFirst) {
+        warn("odometry", args.odometry + ":" + std::to_string(s.line) + ": t = " +
+                             std::to_string(s.t) + ": " + describe(e));
+      }
+    }
+    // Without odometry the robot stands still: the motion update only ages.
+    if (odometry.empty() && args.odometry.empty()) {
+      model.motionUpdate(Eigen::Isometry2d::Identity(), frame.t);
+    }
+
+    if (read == io::FrameRead::kFrame) {
+      std::optional<Eigen::Isometry3d> pose = pipeline.configuredPose();
+      if (!args.poses.empty()) {
+        pose = io::poseAt(poses, frame.t, args.pose_tolerance_s);
+        if (!pose) {
+          warn("pose", frame.name + ": no camera pose within " +
+                           std::to_string(args.pose_tolerance_s) + " s of its stamp " +
+                           std::to_string(frame.t) + " s; vision skipped");
+        }
+      }
+      if (pose) {
+        if (Status s = pipeline.process(frame.image.view(), *pose, vision); !s) {
+          warn("frame", frame.name + ": " + s.error());
+        } else if (Status u = model.visionUpdate(vision, frame.t); !u) {
+          warn("frame", frame.name + ": " + u.error());
+        } else {
+          record.vision = true;
+          ++with_vision;
+          std::swap(vision, last_vision);
+          have_last_vision = true;
+          for (int k = 0; k < last_vision.numRays(); ++k) {
+            record.rays_in_view += last_vision.ray(k).in_view;
+            for (int t = 0; t < num_types; ++t) record.detections += last_vision.at(k, t).valid;
+          }
+        }
+      }
+    }
+
+    model.scan(avoid, frame.t, scan);
+    model.nearestRanges(avoid, ranges);
+    record.command = wander(ranges, config.behavior);
+    record.model = &model;
+    record.scan = &scan;
+    record.has_odometry = tracker.started();
+    record.odom_x_m = tracker.lastX();
+    record.odom_y_m = tracker.lastY();
+    record.odom_theta_rad = tracker.lastTheta();
+    const std::string line = io::runJsonLine(record, config.objects) + "\n";
+    if (std::fwrite(line.data(), 1, line.size(), out) != line.size() || std::fflush(out) != 0) {
+      throw RuntimeError(args.output + ": write failed after " + std::to_string(written) +
+                         " lines");
+    }
+    ++written;
+    last_t = frame.t;
+    report.progress(written, source->frameCount(), frame.t);
+  }
+  report.clearProgress();
+  if (std::fclose(out) != 0) {
+    closer.f = nullptr;
+    throw RuntimeError(args.output + ": write failed");
+  }
+  closer.f = nullptr;
+
+  if (!model_png.empty()) {
+    const io::RgbImage picture = io::drawModel(model, config.objects, last_t, config.model.too_old_s,
+                                               have_last_vision ? &last_vision : nullptr);
+    orThrow(io::writePng(model_png, picture));
+  }
+  std::cout << "wrote " << args.output << " (" << written << " frames, " << with_vision
+            << " with vision, " << report.total() << " warnings)\n";
+  if (!model_png.empty()) std::cout << "wrote " << model_png << "\n";
+  if (interrupted) std::cout << "stopped by a signal after " << written << " frames\n";
+  if (!lost.empty()) {
+    throw RuntimeError(lost + "; the " + std::to_string(written) + " frames before are in " +
+                       args.output);
+  }
+}
+
+}  // namespace
+
+void addRunCommand(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "run",
+      "Run a stream (video file, image folder, V4L2 camera or FIFO) through vision, the radial "
+      "model and the wander behaviour: one JSON line per frame with the model, the REP-117 scan "
+      "of the avoid set and the command; model.png (the paper's Figure 6) at the end. Ctrl-C "
+      "stops cleanly, keeping every line written");
+  addConfigOptions(*cmd, args->config);
+  addImageOptions(*cmd, args->image);
+  cmd->add_option("--input", args->input,
+                  "A video file, a folder of images (sorted by name), /dev/videoN, or a FIFO")
+      ->required();
+  cmd->add_option("--poses", args->poses,
+                  "Camera pose per frame: JSON lines {\"t\": s, \"xyz\": [..], \"rpy\": [..]} "
+                  "(default: camera.pose of the config)");
+  cmd->add_option("--odometry", args->odometry,
+                  "Robot odometry: CSV t,x,y,theta (s, m, m, rad); without it the robot stands still");
+  cmd->add_option("-o,--output", args->output, "The JSON lines, one per frame")->required();
+  cmd->add_option("--model-png", args->model_png,
+                  "Where to write the final model picture (default: model.png beside the "
+                  "output; 'none' for no picture)");
+  cmd->add_option("--fps", args->fps,
+                  "Frame rate giving the stamps of a folder's frames (default 25) and of videos "
+                  "without time stamps (default: the video's)");
+  cmd->add_option("--pose-tolerance", args->pose_tolerance_s,
+                  "A frame uses the pose with the nearest stamp within this many seconds")
+      ->capture_default_str();
+  cmd->add_option("--max-frames", args->max_frames, "Stop after this many frames (0: all)");
+  cmd->callback([args] { runRun(*args); });
+}
+
+}  // namespace vsonar::tools

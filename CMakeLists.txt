@@ -137,6 +137,8 @@ if(VSONAR_BUILD_TESTS)
       io/src/config_io_test.cpp
       io/src/file_util_test.cpp
       io/src/image_io_test.cpp
+      io/src/run_io_test.cpp
+      io/src/stream_io_test.cpp
       io/src/tm_file_test.cpp)
     target_compile_definitions(vsonar_io_tests PRIVATE
       VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VSONAR_DATA_DIR="${VSONAR_DATA_DIR}")

@@ -22,6 +22,19 @@ def to_us(entry):
     return entry["real_time"] * scale
 
 
+def counter(doc, key):
+    """name -> the value of a user counter (e.g. "bytes"), from any run of it."""
+    out = {}
+    for b in doc["benchmarks"]:
+        if key in b and b.get("aggregate_name", "median") == "median":
+            out[b.get("run_name", b["name"])] = b[key]
+    return out
+
+
+def kb(n):
+    return "–" if n is None else f"{n / 1000:,.1f} KB" if n < 100_000 else f"{n / 1000:,.0f} KB"
+
+
 def medians(doc):
     """name -> median real time in microseconds."""
     out, runs = {}, defaultdict(list)
@@ -77,11 +90,11 @@ def tables(doc):
             f"{fmt(g('classify_plain'))} | {fmt(g('read'))} | {fmt(g('memcpy'))} | "
             f"{ratio(g('classify'), g('read'))} | {ratio(g('classify_plain'), g('classify'))} |")
     lines += pipeline_tables(m, sizes)
-    lines += model_tables(m)
+    lines += model_tables(m, counter(doc, "bytes"))
     return "\n".join(lines) + "\n"
 
 
-def model_tables(m):
+def model_tables(m, nbytes):
     """The radial model beside occupancy grids of the same rays (issue 4)."""
     if "model_vision/72x8" not in m:
         return []
@@ -96,6 +109,33 @@ def model_tables(m):
         total = (v or 0) + (mo or 0)
         out.append(f"| {a} slices × 8 types | {fmt(v)} | {fmt(mo)} | {fmt(total)} | {fmt(g8)} | "
                    f"{ratio(g8, total)} | {fmt(g1)} |")
+    # Growth with the covered radius: the model at 72 slices (the camera's rays),
+    # the model at the grid's resolution (2πr / 5 cm slices), the 8-layer grid.
+    out += ["", "### How both grow with the covered radius r (8 types)", "",
+            "| r | model 72 slices: µs, memory | model at 5 cm (2πr/5 cm slices): slices, µs, memory "
+            "| grid 5 cm, 8 layers (72 rays): µs, memory | grid ÷ model-at-5 cm memory |",
+            "|---|---|---|---|---:|"]
+    equal = {}
+    for n in m:
+        mt = re.match(r"^model_vision/(\d+)x8/r(\d+)$", n)
+        if mt:
+            equal[mt.group(2)] = mt.group(1)
+    m72 = (m.get("model_vision/72x8") or 0) + (m.get("model_motion/72x8") or 0)
+    for r, label in (("2", "2.5 m"), ("5", "5 m"), ("10", "10 m")):
+        a = equal.get(r)
+        me = None if a is None else (m.get(f"model_vision/{a}x8/r{r}") or 0) + (m.get(f"model_motion/{a}x8/r{r}") or 0)
+        mb = None if a is None else nbytes.get(f"model_vision/{a}x8/r{r}")
+        g = (m.get(f"grid_raytrace/72x8/r{r}") or 0) + (m.get(f"grid_shift/8/r{r}") or 0)
+        gb = nbytes.get(f"grid_raytrace/72x8/r{r}")
+        out.append(f"| {label} | {fmt(m72)}, {kb(nbytes.get('model_vision/72x8'))} | {a or '–'}, {fmt(me)}, {kb(mb)} "
+                   f"| {fmt(g)}, {kb(gb)} | {ratio(gb, mb)} |")
+    g8 = (m.get("grid_raytrace/72x8/r5") or 0) + (m.get("grid_shift/8/r5") or 0)
+    mb, gb = nbytes.get("model_vision/72x8"), nbytes.get("grid_raytrace/72x8/r5")
+    out += ["", "Targets (72 slices × 8 types against the 10 m × 10 m, 8-layer grid):", ""]
+    for label, value, goal in (("grid ÷ model time, vision + motion", g8 / m72 if m72 else None, 5),
+                               ("grid ÷ model memory", gb / mb if mb and gb else None, 20)):
+        verdict = "–" if value is None else "met" if value >= goal else f"**missed** (by {goal / value:.2f}×)"
+        out.append(f"- {label}: {value:.1f}× (target ≥ {goal}×) — {verdict}" if value else f"- {label}: not measured")
     return out
 
 

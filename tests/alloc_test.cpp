@@ -7,6 +7,10 @@
 #include <cstdlib>
 #include <new>
 
+#include "vsonar/behavior.hpp"
+#include "vsonar/odometry.hpp"
+#include "vsonar/radial_model.hpp"
+
 #include "sim_fixture.hpp"
 #include "vsonar/vision.hpp"
 
@@ -58,6 +62,41 @@ TEST(Allocation, VisionPipelineAllocatesNothingPerFrame) {
     EXPECT_EQ(g_allocations.load() - before, 0) << "at " << step_deg << " degree steps";
     EXPECT_GT(detections, 64);  // the frames were really processed
   }
+}
+
+// The per-frame work after vision: odometry, the model's motion and vision
+// updates, its queries and the wander command.
+TEST(Allocation, ModelOdometryAndBehaviourAllocateNothingPerFrame) {
+  Config config = testing::robocupConfig(320, 240, 60.0);
+  const ColorTable table = testing::trainOnArena(config);
+  VisionPipeline pipeline = VisionPipeline::create(config, table).value();
+  const sim::Scene scene = testing::arena();
+  const Eigen::Isometry3d pose = poseFromXyzRpy({0, 0, 0.25}, {0, 25 * kDeg, 0}).value();
+  const testing::Frame frame = testing::render(scene, pipeline.camera(), pose, config, 1);
+  VisionFrame vision;
+  ASSERT_TRUE(pipeline.process(frame.view(320, 240), pose, vision).ok());
+  RadialModel model(config.model, vision.numRays(), vision.numTypes());
+  OdometryTracker odometry(config.model);
+  std::vector<double> scan, ranges;
+  Eigen::Isometry2d step;
+  odometry.update(0.0, 0.0, 0.0, 0.0, step);
+  ASSERT_TRUE(model.visionUpdate(vision, 0.0).ok());  // warm-up: sizes the outputs
+  model.scan(~0u, 0.0, scan);
+  model.nearestRanges(~0u, ranges);
+
+  const long before = g_allocations.load();
+  double forward = 0.0;
+  for (int i = 1; i <= 200; ++i) {
+    const double t = i * 0.032;
+    if (odometry.update(t, 0.006 * i, 0.0, 0.01 * i, step) == OdometryEvent::kMoved)
+      model.motionUpdate(step, t);
+    ASSERT_TRUE(model.visionUpdate(vision, t).ok());
+    model.scan(~0u, t, scan);
+    model.nearestRanges(~0u, ranges);
+    forward += wander(ranges, config.behavior).forward_mps;
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(forward, 0.0);
 }
 
 }  // namespace

@@ -37,9 +37,9 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::ScratchDir;
 
-constexpr int kFrames = 100;        // 4 s at 25 Hz
+constexpr int kFrames = 100;  // 4 s at 25 Hz
 constexpr double kFramePeriod = 0.04;
-constexpr double kOdomPeriod = 0.032;  // 31.25 Hz, the AIBO's motion updates
+constexpr double kOdomPeriod = 0.032;   // 31.25 Hz, the AIBO's motion updates
 const Eigen::Vector2d kBox(0.9, -0.1);  // the arena's brown box (sim_fixture.hpp)
 
 // The robot's true pose in the arena: 2 s forward at 0.15 m/s from (-1, 0),
@@ -81,8 +81,9 @@ class RunSequence : public ::testing::Test {
     std::ofstream poses(path("poses.jsonl"));
     for (int i = 0; i < kFrames; ++i) {
       const double t = i * kFramePeriod;
-      const testing::Frame f = testing::render(scene, model, worldTRobot(robotPose(t)) * robot_T_camera,
-                                               c, 1000 + static_cast<unsigned>(i));
+      const testing::Frame f =
+          testing::render(scene, model, worldTRobot(robotPose(t)) * robot_T_camera, c,
+                          1000 + static_cast<unsigned>(i));
       io::RgbImage rgb{model.width(), model.height(), f.rgb};
       char name[32];
       std::snprintf(name, sizeof name, "frames/%04d.png", i);
@@ -93,7 +94,8 @@ class RunSequence : public ::testing::Test {
       std::vector<std::uint8_t> jpeg;
       cv::imencode(".jpg", bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, 95});
       jpegs_.push_back(jpeg);
-      poses << json{{"t", t}, {"xyz", c.camera.pose.xyz}, {"rpy", c.camera.pose.rpy}}.dump() << "\n";
+      poses << json{{"t", t}, {"xyz", c.camera.pose.xyz}, {"rpy", c.camera.pose.rpy}}.dump()
+            << "\n";
     }
     std::ofstream odo(path("odometry.csv"));
     odo << "t,x,y,theta\n";
@@ -131,7 +133,8 @@ std::string slurp(const std::string& path) {
 
 CommandRun vsonar(const ScratchDir& dir, const std::string& args) {
   const std::string out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const int status = std::system((std::string(VSONAR_CLI) + " " + args + " >" + out + " 2>" + err).c_str());
+  const int status =
+      std::system((std::string(VSONAR_CLI) + " " + args + " >" + out + " 2>" + err).c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }
 
@@ -211,7 +214,8 @@ TEST_F(RunSequence, FolderWithOdometryRemembersTheBoxItTurnedAwayFrom) {
   int k = static_cast<int>(std::lround(box_angle / (5 * M_PI / 180)));
   k = (k % 72 + 72) % 72;
   bool finite = false;
-  for (int d = -2; d <= 2; ++d) finite = finite || std::isfinite(range(last["scan"]["ranges"][(k + d + 72) % 72]));
+  for (int d = -2; d <= 2; ++d)
+    finite = finite || std::isfinite(range(last["scan"]["ranges"][(k + d + 72) % 72]));
   EXPECT_TRUE(finite);
   // Behind the robot nothing was ever seen: no information.
   EXPECT_TRUE(std::isnan(range(last["scan"]["ranges"][36])));
@@ -251,7 +255,8 @@ TEST_F(RunSequence, VideoFileGivesTheSameStream) {
   int with_vision = 0;
   for (const json& l : lines) with_vision += l["vision"].get<bool>();
   EXPECT_EQ(with_vision, kFrames);
-  EXPECT_TRUE(modelHasBox(lines.back(), (kFrames - 1) * kFramePeriod)) << lines.back()["model"].dump();
+  EXPECT_TRUE(modelHasBox(lines.back(), (kFrames - 1) * kFramePeriod))
+      << lines.back()["model"].dump();
 }
 
 TEST_F(RunSequence, BadOdometryIsSkippedOrResetsTheModelAndTheStreamGoesOn) {
@@ -261,9 +266,9 @@ TEST_F(RunSequence, BadOdometryIsSkippedOrResetsTheModelAndTheStreamGoesOn) {
   int n = 0;
   for (std::string l; std::getline(in, l); ++n) {
     out << l << "\n";
-    if (n == 20) out << "0.1,0,0,0\n";           // back in time (line 22)
-    if (n == 30) out << "0.97,nan,0,0\n";        // NaN (line 33)
-    if (n == 90) out << "2.885,5.0,3.0,1.0\n";   // a jump of several metres (line 94)
+    if (n == 20) out << "0.1,0,0,0\n";          // back in time (line 22)
+    if (n == 30) out << "0.97,nan,0,0\n";       // NaN (line 33)
+    if (n == 90) out << "2.885,5.0,3.0,1.0\n";  // a jump of several metres (line 94)
   }
   out.close();
   const CommandRun r = vsonar(dir, base() + " --input " + path("frames") + " --odometry " +
@@ -282,7 +287,8 @@ TEST_F(RunSequence, BadOdometryIsSkippedOrResetsTheModelAndTheStreamGoesOn) {
   for (const json& l : lines) {
     if (!l.contains("warnings")) continue;
     for (const json& w : l["warnings"])
-      if (w.get<std::string>().find("jumped") != std::string::npos) jump_frames.push_back(l["frame"]);
+      if (w.get<std::string>().find("jumped") != std::string::npos)
+        jump_frames.push_back(l["frame"]);
   }
   ASSERT_EQ(jump_frames, (std::vector<int>{73, 73}));
   // Right after the jump the model holds only what this frame saw: every point
@@ -367,7 +373,8 @@ TEST_F(RunSequence, InputThatCannotBeReadFailsBeforeWritingAnything) {
     EXPECT_FALSE(fs::exists(dir / "out.jsonl")) << c.args;
     EXPECT_FALSE(fs::exists(dir / "model.png")) << c.args;
   }
-  const CommandRun usage = vsonar(dir, base() + " --input " + path("frames") + " --max-frames -1 -o " + (dir / "out.jsonl"));
+  const CommandRun usage = vsonar(
+      dir, base() + " --input " + path("frames") + " --max-frames -1 -o " + (dir / "out.jsonl"));
   EXPECT_EQ(usage.code, 2) << usage.err;
 }
 
@@ -449,8 +456,8 @@ TEST_F(RunSequence, CtrlCStopsCleanlyKeepingEveryLine) {
   ScratchDir dir;
   FifoCamera camera(dir / "camera", jpegs_, 0, true);
   const std::string out = dir / "out.jsonl", so = dir / "so.txt", se = dir / "se.txt";
-  const std::string cmd = std::string(VSONAR_CLI) + " " + base() + " --input " + (dir / "camera") +
-                          " -o " + out;
+  const std::string cmd =
+      std::string(VSONAR_CLI) + " " + base() + " --input " + (dir / "camera") + " -o " + out;
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, so.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);

@@ -102,10 +102,12 @@ class Reporter {
       const int width = 30, filled = static_cast<int>(width * static_cast<double>(done) / total);
       std::string bar(static_cast<std::size_t>(filled), '=');
       bar.resize(width, ' ');
-      std::snprintf(line, sizeof line, "\rvsonar run: [%s] %d/%d frames %3.0f%%  t = %.2f s  %.0f fps",
-                    bar.c_str(), done, total, 100.0 * done / total, t, rate);
+      std::snprintf(line, sizeof line,
+                    "\rvsonar run: [%s] %d/%d frames %3.0f%%  t = %.2f s  %.0f fps", bar.c_str(),
+                    done, total, 100.0 * done / total, t, rate);
     } else {
-      std::snprintf(line, sizeof line, "\rvsonar run: %d frames  t = %.2f s  %.0f fps", done, t, rate);
+      std::snprintf(line, sizeof line, "\rvsonar run: %d frames  t = %.2f s  %.0f fps", done, t,
+                    rate);
     }
     std::cerr << line << std::flush;
     shown_ = true;
@@ -160,7 +162,8 @@ void runRun(const RunArgs& args) {
   source_options.fps = args.fps;
   source_options.format = image_args.format;
   source_options.size = image_args.size;
-  std::unique_ptr<io::FrameSource> source = orThrow(io::FrameSource::open(args.input, source_options));
+  std::unique_ptr<io::FrameSource> source =
+      orThrow(io::FrameSource::open(args.input, source_options));
 
   std::string model_png = args.model_png;
   if (model_png.empty()) model_png = (fs::path(args.output).parent_path() / "model.png").string();
@@ -175,7 +178,8 @@ void runRun(const RunArgs& args) {
     }
   } closer{out};
 
-  const int num_angles = static_cast<int>(std::lround(2.0 * M_PI / config.scan.angleIncrementRad()));
+  const int num_angles =
+      static_cast<int>(std::lround(2.0 * M_PI / config.scan.angleIncrementRad()));
   const int num_types = pipeline.objects().numTypes();
   RadialModel model(config.model, num_angles, num_types);
   OdometryTracker tracker(config.model);
@@ -231,12 +235,12 @@ void runRun(const RunArgs& args) {
         model.clear();
       }
       if (e != OdometryEvent::kMoved && e != OdometryEvent::kFirst) {
-        warn("odometry", args.odometry + ":" + std::to_string(s.line) + ": t = " +
-                             std::to_string(s.t) + ": " + describe(e));
+        warn("odometry", args.odometry + ":" + std::to_string(s.line) +
+                             ": t = " + std::to_string(s.t) + ": " + describe(e));
       }
     }
     // Without odometry the robot stands still: the motion update only ages.
-    if (odometry.empty() && args.odometry.empty()) {
+    if (args.odometry.empty()) {
       model.motionUpdate(Eigen::Isometry2d::Identity(), frame.t);
     }
 
@@ -294,8 +298,9 @@ void runRun(const RunArgs& args) {
   closer.f = nullptr;
 
   if (!model_png.empty()) {
-    const io::RgbImage picture = io::drawModel(model, config.objects, last_t, config.model.too_old_s,
-                                               have_last_vision ? &last_vision : nullptr);
+    const io::RgbImage picture =
+        io::drawModel(model, config.objects, last_t, config.model.too_old_s,
+                      have_last_vision ? &last_vision : nullptr);
     orThrow(io::writePng(model_png, picture));
   }
   std::cout << "wrote " << args.output << " (" << written << " frames, " << with_vision
@@ -326,8 +331,9 @@ void addRunCommand(CLI::App& app) {
   cmd->add_option("--poses", args->poses,
                   "Camera pose per frame: JSON lines {\"t\": s, \"xyz\": [..], \"rpy\": [..]} "
                   "(default: camera.pose of the config)");
-  cmd->add_option("--odometry", args->odometry,
-                  "Robot odometry: CSV t,x,y,theta (s, m, m, rad); without it the robot stands still");
+  cmd->add_option(
+      "--odometry", args->odometry,
+      "Robot odometry: CSV t,x,y,theta (s, m, m, rad); without it the robot stands still");
   cmd->add_option("-o,--output", args->output, "The JSON lines, one per frame")->required();
   cmd->add_option("--model-png", args->model_png,
                   "Where to write the final model picture (default: model.png beside the "

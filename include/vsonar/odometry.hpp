@@ -17,11 +17,11 @@
 namespace vsonar {
 
 enum class OdometryEvent {
-  kFirst,      // the first good sample: tracking starts, nothing moves
-  kMoved,      // new_T_old holds the motion since the previous good sample
-  kBackInTime, // skipped: the stamp is not after the previous good one
-  kNotFinite,  // skipped: t, x, y or theta is NaN or infinite
-  kJump,       // the step was too long: tracking restarts here, clear the model
+  kFirst,       // the first good sample: tracking starts, nothing moves
+  kMoved,       // new_T_old holds the motion since the previous good sample
+  kBackInTime,  // skipped: the stamp is not after the previous good one
+  kNotFinite,   // skipped: t, x, y or theta is NaN or infinite
+  kJump,        // the step was too long: tracking restarts here, clear the model
 };
 
 // A line for people: what happened and what was done about it ("" for kFirst / kMoved).

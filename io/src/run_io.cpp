@@ -57,8 +57,7 @@ std::string runJsonLine(const RunRecord& r, const ObjectOptions& objects) {
 }
 
 RgbImage drawModel(const RadialModel& model, const ObjectOptions& objects, double time_s,
-                   double too_old_s, const VisionFrame* last_frame,
-                   const ModelPictureOptions& o) {
+                   double too_old_s, const VisionFrame* last_frame, const ModelPictureOptions& o) {
   const int size = std::max(200, o.size_px);
   double radius = o.radius_m;
   if (!(radius > 0.0)) {
@@ -83,12 +82,17 @@ RgbImage drawModel(const RadialModel& model, const ObjectOptions& objects, doubl
   const double scale = (size / 2.0 - 12.0) / radius;  // pixels per metre
   const cv::Point2d centre(size / 2.0, size / 2.0);
   // Robot frame (x forward, y left) to pixels: forward up, left to the left.
-  auto px = [&](double x, double y) { return cv::Point2d(centre.x - y * scale, centre.y - x * scale); };
+  auto px = [&](double x, double y) {
+    return cv::Point2d(centre.x - y * scale, centre.y - x * scale);
+  };
+  // Sub-pixel drawing: OpenCV coordinates with kShift fractional bits.
+  constexpr int kShift = 4;
+  constexpr double kSub = 1 << kShift;
   auto ipx = [&](double x, double y) {
     const cv::Point2d p = px(x, y);
-    return cv::Point(static_cast<int>(std::lround(p.x * 16)), static_cast<int>(std::lround(p.y * 16)));
+    return cv::Point(static_cast<int>(std::lround(p.x * kSub)),
+                     static_cast<int>(std::lround(p.y * kSub)));
   };
-  const int kShift = 4;  // sub-pixel drawing: coordinates carry 4 fractional bits
 
   // What the camera sees now: the visible part of every ray in view.
   const double inc = model.angleIncrementRad();
@@ -100,8 +104,10 @@ RgbImage drawModel(const RadialModel& model, const ObjectOptions& objects, doubl
       const double a = ray.angle_rad, s = ray.visible_start_m;
       const double e = std::isfinite(ray.visible_end_m) ? ray.visible_end_m : radius;
       std::vector<cv::Point> wedge;
-      for (double b : {a - inc / 2, a + inc / 2}) wedge.push_back(ipx(s * std::cos(b), s * std::sin(b)));
-      for (double b : {a + inc / 2, a - inc / 2}) wedge.push_back(ipx(e * std::cos(b), e * std::sin(b)));
+      for (double b : {a - inc / 2, a + inc / 2})
+        wedge.push_back(ipx(s * std::cos(b), s * std::sin(b)));
+      for (double b : {a + inc / 2, a - inc / 2})
+        wedge.push_back(ipx(e * std::cos(b), e * std::sin(b)));
       cv::fillConvexPoly(shade, wedge, view, cv::LINE_AA, kShift);
     }
     cv::addWeighted(shade, 0.55, canvas, 0.45, 0.0, canvas);
@@ -120,7 +126,7 @@ RgbImage drawModel(const RadialModel& model, const ObjectOptions& objects, doubl
   }
   // Rings every 0.5 m, labelled every metre.
   for (double r = 0.5; r <= radius + 1e-9; r += 0.5) {
-    cv::circle(canvas, ipx(0, 0), static_cast<int>(std::lround(r * scale * 16)), ring, 1,
+    cv::circle(canvas, ipx(0, 0), static_cast<int>(std::lround(r * scale * kSub)), ring, 1,
                cv::LINE_AA, kShift);
     if (std::abs(r - std::round(r)) < 1e-9) {
       char label[16];
@@ -151,9 +157,10 @@ RgbImage drawModel(const RadialModel& model, const ObjectOptions& objects, doubl
       const double age = std::clamp((time_s - p.last_seen_s) / too_old_s, 0.0, 1.0);
       const double keep = 1.0 - 0.7 * age;
       const cv::Scalar faded = c * keep + background * (1.0 - keep);
-      cv::circle(canvas, ipx(p.x_m, p.y_m), (dot + 1) * 16, cv::Scalar(0, 0, 0), cv::FILLED,
+      cv::circle(canvas, ipx(p.x_m, p.y_m), (dot + 1) * static_cast<int>(kSub), cv::Scalar(0, 0, 0),
+                 cv::FILLED, cv::LINE_AA, kShift);
+      cv::circle(canvas, ipx(p.x_m, p.y_m), dot * static_cast<int>(kSub), faded, cv::FILLED,
                  cv::LINE_AA, kShift);
-      cv::circle(canvas, ipx(p.x_m, p.y_m), dot * 16, faded, cv::FILLED, cv::LINE_AA, kShift);
     }
   }
   std::vector<std::pair<std::string, std::array<std::uint8_t, 3>>> legend;

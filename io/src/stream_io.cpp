@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -162,7 +162,8 @@ namespace {
 // ---- a folder of images ----------------------------------------------------------
 bool isImageFile(const fs::path& p) {
   std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   for (const char* e : {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".ppm", ".yuyv",
                         ".yuv422", ".uyvy", ".nv12"}) {
     if (ext == e) return true;
@@ -256,9 +257,7 @@ class CaptureSource : public FrameSource {
   }
   int frameCount() const override { return count_; }
   bool live() const override { return live_; }
-  std::string description() const override {
-    return (live_ ? "camera " : "video ") + input_;
-  }
+  std::string description() const override { return (live_ ? "camera " : "video ") + input_; }
 
  private:
   std::string input_;

@@ -17,8 +17,8 @@ namespace vsonar::io {
 struct RunRecord {
   int frame = 0;
   double t = 0.0;
-  std::string name;       // file of the frame, or "frame N"
-  bool vision = false;    // the frame went through the vision update
+  std::string name;     // file of the frame, or "frame N"
+  bool vision = false;  // the frame went through the vision update
   int rays_in_view = 0;
   int detections = 0;
   bool has_odometry = false;  // odom_T_robot below is known

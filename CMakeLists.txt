@@ -54,7 +54,7 @@ set_target_properties(vsonar PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set(vsonar_install_targets vsonar)
 
 # --- sim: analytic scenes, ray-cast rendering, ground truth (core only) -----
-add_library(vsonar_sim sim/src/arena.cpp sim/src/scene.cpp)
+add_library(vsonar_sim sim/src/arena.cpp sim/src/closed_loop.cpp sim/src/scene.cpp)
 add_library(vsonar::sim ALIAS vsonar_sim)
 target_include_directories(vsonar_sim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/sim/include>
@@ -75,6 +75,7 @@ if(VSONAR_BUILD_IO)
     io/src/file_util.cpp
     io/src/image_io.cpp
     io/src/run_io.cpp
+    io/src/sim_io.cpp
     io/src/stream_io.cpp
     io/src/tm_file.cpp
     io/src/vision_io.cpp)
@@ -83,7 +84,7 @@ if(VSONAR_BUILD_IO)
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/io/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   # yaml-cpp and OpenCV stay out of the public headers.
-  target_link_libraries(vsonar_io PUBLIC vsonar
+  target_link_libraries(vsonar_io PUBLIC vsonar vsonar_sim
     PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
     nlohmann_json::nlohmann_json
     $<BUILD_INTERFACE:vsonar_warnings>)
@@ -97,9 +98,11 @@ if(VSONAR_BUILD_IO)
     tools/classify_main.cpp
     tools/detect_main.cpp
     tools/print_config_main.cpp
-    tools/run_main.cpp)
+    tools/run_main.cpp
+    tools/sim_main.cpp)
   set_target_properties(vsonar_cli PROPERTIES OUTPUT_NAME vsonar)
-  target_compile_definitions(vsonar_cli PRIVATE VSONAR_VERSION="${PROJECT_VERSION}")
+  target_compile_definitions(vsonar_cli PRIVATE VSONAR_VERSION="${PROJECT_VERSION}"
+    VSONAR_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   target_link_libraries(vsonar_cli PRIVATE vsonar_io CLI11::CLI11 opencv_core vsonar_warnings)
   list(APPEND vsonar_install_targets vsonar_cli)
 
@@ -151,6 +154,12 @@ if(VSONAR_BUILD_TESTS)
     target_link_libraries(vsonar_vision_tests PRIVATE vsonar_io vsonar_sim GTest::gtest_main
                           vsonar_warnings)
     gtest_discover_tests(vsonar_vision_tests DISCOVERY_TIMEOUT 60)
+
+    add_executable(vsonar_sim_tests tests/sim_test.cpp)
+    target_compile_definitions(vsonar_sim_tests PRIVATE VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_link_libraries(vsonar_sim_tests PRIVATE vsonar_io vsonar_sim GTest::gtest_main
+                          vsonar_warnings)
+    gtest_discover_tests(vsonar_sim_tests DISCOVERY_TIMEOUT 60)
 
     add_executable(vsonar_alloc_tests tests/alloc_test.cpp)
     target_compile_definitions(vsonar_alloc_tests PRIVATE VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -360,5 +360,31 @@ TEST(Cli, DetectBadInputIsAClearError) {
   EXPECT_TRUE(nlohmann::json::parse(io::readFileBytes(json).value())["rays"].empty());
 }
 
+// vsonar sim (issue 5, first steps): the closed loop writes what SPEC §4 names.
+TEST(Cli, SimWritesSummaryMetricsAndPictures) {
+  ScratchDir dir;
+  const CommandRun r = vsonar(dir, "sim --seconds 2 --runs 2 --seed 3 -o " + (dir / "sim"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("run 2 (seed 4)"), std::string::npos) << r.out;
+  const nlohmann::json summary = nlohmann::json::parse(slurp(dir / "sim/summary.json"));
+  ASSERT_EQ(summary["runs"].size(), 2u);
+  for (const char* key : {"seed", "collisions", "coverage", "distance_m", "mean_speed_mps",
+                          "min_clearance_m", "range_error_median_m", "range_error_p95_m"})
+    EXPECT_TRUE(summary["runs"][0].contains(key)) << key;
+  for (const char* key :
+       {"runs", "collisions_total", "runs_with_collision", "coverage_mean", "range_error_median_m"})
+    EXPECT_TRUE(summary["aggregate"].contains(key)) << key;
+  EXPECT_EQ(summary["aggregate"]["runs"], 2);
+  EXPECT_EQ(summary["runs"][1]["seed"], 4);
+  EXPECT_GT(summary["runs"][0]["distance_m"].get<double>(), 0.1);
+  for (const char* run : {"run_3", "run_4"}) {
+    for (const char* file : {"metrics.json", "path.png", "model.png", "camera.png"})
+      EXPECT_TRUE(fs::exists(dir / ("sim/" + std::string(run) + "/" + file))) << run << file;
+  }
+  const CommandRun bad = vsonar(dir, "sim --seconds 0 -o " + (dir / "bad"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_FALSE(fs::exists(dir / "bad/summary.json"));
+}
+
 }  // namespace
 }  // namespace vsonar

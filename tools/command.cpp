@@ -1,5 +1,7 @@
 #include "command.hpp"
 
+#include <filesystem>
+
 #include <unistd.h>
 
 #include "vsonar/io/tm_file.hpp"
@@ -71,6 +73,17 @@ ColorTable loadTableOrThrow(const Config& config) {
                        " classes (ids 0.." + std::to_string(colors.classes.size() - 1) + ")");
   }
   return file.table;
+}
+
+std::string defaultPresetPath() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed =
+        exe.parent_path().parent_path() / "share/vsonar/config/robocup_aibo.yaml";
+    if (std::filesystem::exists(installed)) return installed.string();
+  }
+  return std::string(VSONAR_SOURCE_CONFIG_DIR) + "/robocup_aibo.yaml";
 }
 
 bool stderrIsTty() { return ::isatty(STDERR_FILENO) == 1; }

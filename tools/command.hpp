@@ -72,5 +72,10 @@ void addClassifyCommand(CLI::App& app);
 void addDetectCommand(CLI::App& app);
 void addPrintConfigCommand(CLI::App& app);
 void addRunCommand(CLI::App& app);
+void addSimCommand(CLI::App& app);
+
+// The shipped RoboCup preset (installed share/vsonar/config, else the source tree),
+// for commands that work without --config.
+std::string defaultPresetPath();
 
 }  // namespace vsonar::tools

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   addClassifyCommand(app);
   addDetectCommand(app);
   addRunCommand(app);
+  addSimCommand(app);
   addPrintConfigCommand(app);
 
   try {

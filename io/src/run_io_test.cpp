@@ -62,9 +62,9 @@ TEST(RunJson, OneLineWithTheModelScanAndCommand) {
   EXPECT_TRUE(j["odometry"].is_null());
   ASSERT_EQ(j["scan"]["ranges"].size(), 72u);
   EXPECT_DOUBLE_EQ(j["scan"]["ranges"][0].get<double>(), 1.0);
-  EXPECT_EQ(j["scan"]["ranges"][1], "inf");  // seen free
+  EXPECT_EQ(j["scan"]["ranges"][1], "inf");        // seen free
   EXPECT_TRUE(j["scan"]["ranges"][36].is_null());  // never seen
-  EXPECT_FALSE(j["model"].contains("wall"));  // types without points are left out
+  EXPECT_FALSE(j["model"].contains("wall"));       // types without points are left out
   ASSERT_EQ(j["model"]["ball"].size(), 1u);
   EXPECT_DOUBLE_EQ(j["model"]["ball"][0][1].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(j["model"]["ball"][0][3].get<double>(), 1.0);  // last seen

@@ -14,8 +14,9 @@ using testing::ScratchDir;
 
 TEST(OdometryCsv, ReadsRowsSkippingHeaderCommentsAndBlankLines) {
   ScratchDir dir;
-  std::ofstream(dir / "o.csv") << "t,x,y,theta\n# logged by the robot\n\n0.0,1,2,0.5\n 0.032 , 1.01,2,0.5\r\n"
-                                  "0.064,nan,2,0.5\n";
+  std::ofstream(dir / "o.csv")
+      << "t,x,y,theta\n# logged by the robot\n\n0.0,1,2,0.5\n 0.032 , 1.01,2,0.5\r\n"
+         "0.064,nan,2,0.5\n";
   const auto rows = readOdometryCsv(dir / "o.csv");
   ASSERT_TRUE(rows.ok()) << rows.error();
   ASSERT_EQ(rows->size(), 3u);
@@ -27,8 +28,8 @@ TEST(OdometryCsv, ReadsRowsSkippingHeaderCommentsAndBlankLines) {
 
 TEST(OdometryCsv, MalformedLinesAreErrorsNamingTheLine) {
   ScratchDir dir;
-  for (const char* text : {"0,0,0\n", "0,0,0,0\n1,0,0,0,0\n", "t,x,y,theta\nt,x,y,theta\n",
-                           "0,0,0,zero\n"}) {
+  for (const char* text :
+       {"0,0,0\n", "0,0,0,0\n1,0,0,0,0\n", "t,x,y,theta\nt,x,y,theta\n", "0,0,0,zero\n"}) {
     std::ofstream(dir / "o.csv") << text;
     const auto rows = readOdometryCsv(dir / "o.csv");
     ASSERT_FALSE(rows.ok()) << text;
@@ -77,7 +78,7 @@ TEST(PosesJsonl, NearestUsablePoseWithinTheTolerance) {
     poses.push_back(p);
   }
   poses[2].finite = false;  // NaN
-  poses[3].t = 0.05;         // back in time
+  poses[3].t = 0.05;        // back in time
   std::vector<std::string> skipped;
   const std::vector<PoseSample> usable = usablePoses(poses, "p.jsonl", skipped);
   ASSERT_EQ(usable.size(), 3u);
@@ -95,7 +96,8 @@ TEST(FrameSource, FolderFramesInNameOrderAtTheGivenRate) {
   ScratchDir dir;
   std::filesystem::create_directories(dir / "f");
   RgbImage img{4, 2, std::vector<std::uint8_t>(24, 100)};
-  for (const char* name : {"b.png", "a.png", "c.png"}) ASSERT_TRUE(writePng(dir / ("f/" + std::string(name)), img).ok());
+  for (const char* name : {"b.png", "a.png", "c.png"})
+    ASSERT_TRUE(writePng(dir / ("f/" + std::string(name)), img).ok());
   std::ofstream(dir / "f/notes.txt") << "not a frame";
   FrameSourceOptions o;
   o.fps = 10;

@@ -26,6 +26,12 @@ bool insidePolygon(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector
 // Slab test in the box's own frame.
 bool hitBox(const Box& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double& t,
             Eigen::Vector3d& n) {
+  // Most rays miss most boxes: reject by the bounding sphere before any trigonometry.
+  const Eigen::Vector3d centre(b.centre.x(), b.centre.y(), b.z_min + 0.5 * b.size.z());
+  const Eigen::Vector3d oc = centre - o;
+  const double along = oc.dot(d), r2 = 0.25 * b.size.squaredNorm();
+  if (oc.squaredNorm() - along * along > r2) return false;
+  if (along < 0 && oc.squaredNorm() > r2) return false;  // behind the origin
   const double c = std::cos(b.yaw), s = std::sin(b.yaw);
   auto toLocal = [&](const Eigen::Vector3d& v, bool point) {
     const Eigen::Vector3d q = point ? Eigen::Vector3d(v.x() - b.centre.x(), v.y() - b.centre.y(),
@@ -195,10 +201,16 @@ std::vector<std::uint8_t> rgbToYuyv(const std::vector<std::uint8_t>& rgb, int wi
 
 std::optional<double> trueRange(const Scene& scene, const Eigen::Vector3d& cam, double angle_rad,
                                 const std::string& type, double max_range_m) {
+  return trueRangeFrom(scene, cam, Eigen::Vector2d::Zero(), angle_rad, type, max_range_m);
+}
+
+std::optional<double> trueRangeFrom(const Scene& scene, const Eigen::Vector3d& cam,
+                                    const Eigen::Vector2d& origin, double angle_rad,
+                                    const std::string& type, double max_range_m) {
   const Eigen::Vector2d dir(std::cos(angle_rad), std::sin(angle_rad));
   // Which surface hides floor point P(s) from the camera (nullptr: none).
   auto hider = [&](double s) -> const Surface* {
-    const Eigen::Vector3d p(s * dir.x(), s * dir.y(), 0.0);
+    const Eigen::Vector3d p(origin.x() + s * dir.x(), origin.y() + s * dir.y(), 0.0);
     const Eigen::Vector3d seg = p - cam;
     const double len = seg.norm();
     const Hit hit = castRay(scene, cam, seg / len);

@@ -100,4 +100,10 @@ std::vector<std::uint8_t> rgbToYuyv(const std::vector<std::uint8_t>& rgb, int wi
 std::optional<double> trueRange(const Scene& scene, const Eigen::Vector3d& camera_position,
                                 double angle_rad, const std::string& type, double max_range_m);
 
+// The same for a robot standing at `origin` of the scene's floor: the ground ray
+// starts there, `angle_rad` in the scene's frame (the robot's yaw + the ray's angle).
+std::optional<double> trueRangeFrom(const Scene& scene, const Eigen::Vector3d& camera_position,
+                                    const Eigen::Vector2d& origin, double angle_rad,
+                                    const std::string& type, double max_range_m);
+
 }  // namespace vsonar::sim

@@ -1,0 +1,173 @@
+// The closed loop (SPEC §5, issue 5): a robot in a simulated world, driven by
+// the library's own vision pipeline, radial model and wander behaviour, with
+// odometry noise and a panning head, measured against the world's exact truth.
+//
+// Time is simulated: vision at vision_hz (25 Hz, the AIBO's camera), motion
+// updates at motion_hz (31.25 Hz, its walking engine), events in time order.
+// Depends on the core library only.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "vsonar/color_table.hpp"
+#include "vsonar/config.hpp"
+#include "vsonar/odometry.hpp"
+#include "vsonar/radial_model.hpp"
+#include "vsonar/sim/scene.hpp"
+#include "vsonar/vision.hpp"
+
+namespace vsonar::sim {
+
+struct RobotOptions {
+  double length_m = 0.20;  // the AIBO's body, its footprint for collisions
+  double width_m = 0.15;
+  double height_m = 0.25;  // objects lifted above this (a table top) do not collide
+  // Odometry error: each motion step's translation and rotation are scaled by
+  // (1 + N(0, sigma)); the robot's belief drifts from its true pose.
+  double odometry_noise = 0.05;
+  // The head pans sinusoidally about the vertical through the robot's origin:
+  // pan(t) = amplitude · sin(2π t / period). 0 amplitude: looking ahead.
+  double head_pan_amplitude_deg = 30.0;
+  double head_pan_period_s = 4.0;
+};
+
+struct SimOptions {
+  double seconds = 50.0;
+  unsigned seed = 1;
+  double vision_hz = 25.0;
+  double motion_hz = 31.25;
+  RobotOptions robot;
+  // Range errors against the truth are measured on every n-th frame (the truth
+  // is costly to find: a march along every ray).
+  int truth_every_n_frames = 5;
+};
+
+// A world: the scene in its own frame (x, y on the floor), where the robot
+// starts, and the floor it may drive on (for coverage).
+struct World {
+  Scene scene;
+  Eigen::Vector3d start{0, 0, 0};  // x, y, yaw
+  std::vector<Eigen::Vector2d> free_area;  // polygon; empty: scene.floor_extent
+};
+
+struct RunMetrics {
+  unsigned seed = 0;
+  double seconds = 0.0;
+  int collisions = 0;                     // times the footprint came into contact
+  double time_to_first_collision_s = -1;  // -1: none
+  double coverage = 0.0;                  // fraction of free 10 cm cells visited
+  double distance_m = 0.0;
+  double mean_speed_mps = 0.0;
+  double min_clearance_m = 0.0;  // nearest any obstacle came to the footprint
+  double range_error_median_m = 0.0;
+  double range_error_p95_m = 0.0;
+  int range_samples = 0;
+  double vision_us_per_frame = 0.0;  // pipeline, wall clock of this machine
+  double model_us_per_frame = 0.0;   // vision + motion updates of the model
+  int frames = 0;
+  double final_odometry_error_m = 0.0;  // how far odometry drifted from the truth
+};
+
+// Footprints of what the robot must not touch: the avoid types of the config
+// (a stripe or a ball does not count) standing lower than the robot's height.
+struct Obstacle {
+  enum class Shape { kBox, kCircle } shape = Shape::kBox;
+  Eigen::Vector2d centre{0, 0};
+  Eigen::Vector2d half{0, 0};  // box half sizes along its own axes
+  double yaw = 0.0;
+  double radius = 0.0;
+  std::string type;
+};
+std::vector<Obstacle> obstaclesOf(const Scene& scene, const std::vector<std::string>& avoid_types,
+                                  double robot_height_m);
+
+// Distance from the robot's footprint (length × width at pose x, y, yaw) to the
+// obstacle: > 0 apart, <= 0 touching or overlapping.
+double clearance(const Obstacle& obstacle, const Eigen::Vector3d& pose, double length_m,
+                 double width_m);
+
+class ClosedLoop {
+ public:
+  // The table classifies the world's colours (e.g. trainOnWorld). Errors: a
+  // bad config, a start pose that overlaps an obstacle.
+  static Result<std::unique_ptr<ClosedLoop>> create(const Config& config, const ColorTable& table,
+                                                    const World& world, const SimOptions& options);
+
+  // Runs the next event (a frame or a motion step); false once `seconds` are done.
+  bool step();
+  double time() const { return t_; }
+  double seconds() const { return options_.seconds; }
+
+  // The world as it is: the true pose (x, y, yaw), the path so far.
+  const Eigen::Vector3d& truePose() const { return pose_; }
+  const std::vector<Eigen::Vector3d>& path() const { return path_; }
+  const std::vector<Eigen::Vector2d>& collisionPoints() const { return collision_points_; }
+  const World& world() const { return world_; }
+  const std::vector<Obstacle>& obstacles() const { return obstacles_; }
+
+  // What the robot knows: its model, the last frame and what vision made of it.
+  const RadialModel& model() const { return model_; }
+  const VisionPipeline& pipeline() const { return *pipeline_; }
+  const VisionFrame& lastVision() const { return vision_; }
+  const std::vector<std::uint8_t>& lastRgb() const { return rgb_; }  // the camera's frame
+  bool hasFrame() const { return frames_ > 0; }
+  const WanderCommand& command() const { return command_; }
+  const Config& config() const { return config_; }
+
+  RunMetrics metrics() const;
+
+ private:
+  ClosedLoop(const Config& config, const ColorTable& table, const World& world,
+             const SimOptions& options, VisionPipeline pipeline);
+  void visionStep(double t);
+  void motionStep(double t);
+  Eigen::Isometry3d robotTCamera(double t) const;
+  double clearanceAt(const Eigen::Vector3d& pose) const;
+  void markCoverage();
+
+  Config config_;
+  World world_;
+  SimOptions options_;
+  std::unique_ptr<VisionPipeline> pipeline_;
+  RadialModel model_;
+  OdometryTracker tracker_;
+  std::uint32_t avoid_mask_ = 0;
+  std::vector<Obstacle> obstacles_;
+  std::mt19937 rng_;
+
+  double t_ = 0.0;
+  int next_frame_ = 0, next_motion_ = 1;
+  Eigen::Vector3d pose_{0, 0, 0};      // true
+  Eigen::Vector3d odom_{0, 0, 0};      // believed (integrated noisy increments)
+  WanderCommand command_;
+  VisionFrame vision_;
+  std::vector<std::uint8_t> rgb_, yuyv_;
+  std::vector<double> ranges_;
+  std::vector<Eigen::Vector3d> path_;
+  std::vector<Eigen::Vector2d> collision_points_;
+  bool in_contact_ = false;
+
+  // Metrics.
+  int collisions_ = 0;
+  double first_collision_s_ = -1.0;
+  double distance_m_ = 0.0;
+  double min_clearance_m_ = 1e9;
+  std::vector<double> range_errors_;
+  double vision_us_ = 0.0, model_us_ = 0.0;
+  int frames_ = 0;
+  // Coverage grid over the free area's bounding box, 10 cm cells.
+  Eigen::Vector2d grid_origin_{0, 0};
+  int grid_w_ = 0, grid_h_ = 0;
+  std::vector<std::uint8_t> free_cell_, visited_cell_;
+};
+
+// A colour table trained on labelled frames of the world rendered from a few
+// poses around `start` (what `vsonar train` would learn from simulator labels).
+Result<ColorTable> trainOnWorld(const Config& config, const World& world);
+
+}  // namespace vsonar::sim

@@ -1,0 +1,126 @@
+// vsonar sim: the closed loop in the built-in simulator (SPEC §4-5). The robot
+// wanders the paper's arena with random clutter on vision alone; per run
+// metrics.json, path.png (Figure 7), model.png (Figure 6), camera.png (Figure
+// 1); summary.json over all runs.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "command.hpp"
+#include "vsonar/io/file_util.hpp"
+#include "vsonar/io/run_io.hpp"
+#include "vsonar/io/sim_io.hpp"
+#include "vsonar/io/vision_io.hpp"
+#include "vsonar/sim/arena.hpp"
+
+namespace vsonar::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SimArgs {
+  ConfigArgs config;
+  double seconds = 50.0;
+  unsigned seed = 1;
+  int runs = 1;
+  int obstacles = 8;
+  bool headless = false;
+  std::string output;
+};
+
+sim::World defaultWorld(unsigned seed, int obstacles) {
+  sim::ArenaOptions a;
+  a.robot_x = 0.0;  // the arena's own frame: the robot's pose is the world's start
+  a.robot_y = 0.0;
+  a.robot_yaw = 0.0;
+  a.clutter_seed = seed;
+  a.obstacles = obstacles;
+  sim::World w;
+  w.scene = sim::paperArena(a);
+  // Start in the arena's left third, facing along it (the arena keeps 0.45 m
+  // free around (robot_x, robot_y); start there).
+  w.start = {0.0, 0.0, 0.0};
+  w.free_area = {{-2.1, -1.35}, {2.1, -1.35}, {2.1, 1.35}, {-2.1, 1.35}};
+  return w;
+}
+
+void runSim(const SimArgs& args) {
+  if (!(args.seconds > 0)) throw UsageError("--seconds must be > 0");
+  if (args.runs < 1) throw UsageError("--runs must be >= 1");
+  if (args.obstacles < 0) throw UsageError("--obstacles must be >= 0");
+  ConfigArgs config_args = args.config;
+  if (config_args.path.empty()) config_args.path = defaultPresetPath();  // the paper's robot
+  const io::LoadedConfig loaded = loadConfigOrThrow(config_args);
+  const Config& config = loaded.config;
+  std::error_code ec;
+  fs::create_directories(args.output, ec);
+  if (ec) throw RuntimeError(args.output + ": cannot create the folder: " + ec.message());
+  const bool tty = stderrIsTty();
+  std::vector<sim::RunMetrics> all;
+  const auto wall0 = std::chrono::steady_clock::now();
+  for (int r = 0; r < args.runs; ++r) {
+    const unsigned seed = args.seed + static_cast<unsigned>(r);
+    const sim::World world = defaultWorld(seed, args.obstacles);
+    const ColorTable table = orThrow(sim::trainOnWorld(config, world));
+    sim::SimOptions options;
+    options.seconds = args.seconds;
+    options.seed = seed;
+    std::unique_ptr<sim::ClosedLoop> loop = orThrow(sim::ClosedLoop::create(config, table, world, options));
+    double shown = -1.0;
+    while (loop->step()) {
+      if (tty && loop->time() - shown >= 1.0) {
+        shown = loop->time();
+        std::fprintf(stderr, "\rvsonar sim: run %d/%d (seed %u)  t = %5.1f / %.0f s", r + 1, args.runs,
+                     seed, loop->time(), args.seconds);
+      }
+    }
+    const sim::RunMetrics m = loop->metrics();
+    all.push_back(m);
+    const std::string dir = args.runs == 1 ? args.output : args.output + "/run_" + std::to_string(seed);
+    fs::create_directories(dir, ec);
+    if (ec) throw RuntimeError(dir + ": cannot create the folder: " + ec.message());
+    orThrow(io::writeFileAtomic(dir + "/metrics.json", io::metricsJson(m)));
+    orThrow(io::writePng(dir + "/path.png", io::drawPath(*loop)));
+    orThrow(io::writePng(dir + "/model.png",
+                         io::drawModel(loop->model(), config.objects, loop->time(),
+                                       config.model.too_old_s, &loop->lastVision())));
+    if (loop->hasFrame()) {
+      const CameraModel& cam = loop->pipeline().camera();
+      io::RgbImage frame{cam.width(), cam.height(), loop->lastRgb()};
+      orThrow(io::writePng(dir + "/camera.png",
+                           io::drawOverlay(frame, loop->pipeline().geometry(), loop->lastVision(),
+                                           config.objects, io::overlayScale(cam.width()))));
+    }
+    if (tty) std::fprintf(stderr, "\r\033[K");
+    std::printf("run %d (seed %u): %.0f s, %d collisions, coverage %.0f%%, %.1f m at %.2f m/s, "
+                "min clearance %.3f m, range error median %.3f m / p95 %.3f m\n",
+                r + 1, seed, m.seconds, m.collisions, 100 * m.coverage, m.distance_m,
+                m.mean_speed_mps, m.min_clearance_m, m.range_error_median_m, m.range_error_p95_m);
+  }
+  orThrow(io::writeFileAtomic(args.output + "/summary.json", io::summaryJson(all)));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  std::printf("simulated %.0f s in %.1f s (%.0fx real time); wrote %s/summary.json\n",
+              args.seconds * args.runs, wall, args.seconds * args.runs / wall, args.output.c_str());
+}
+
+}  // namespace
+
+void addSimCommand(CLI::App& app) {
+  auto args = std::make_shared<SimArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "sim",
+      "The closed loop in the built-in simulator: a robot wanders the paper's 4.2 m x 2.7 m arena "
+      "with random clutter on vision alone. Writes DIR/summary.json and, per run, metrics.json, "
+      "path.png (the paper's Figure 7), model.png (Figure 6) and camera.png (Figure 1)");
+  addConfigOptions(*cmd, args->config);
+  cmd->add_option("--seconds", args->seconds, "Simulated seconds per run")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of the first run (clutter, noise)")->capture_default_str();
+  cmd->add_option("--runs", args->runs, "Runs, seeds seed .. seed + runs - 1")->capture_default_str();
+  cmd->add_option("--obstacles", args->obstacles, "Random obstacles in the arena")->capture_default_str();
+  cmd->add_flag("--headless", args->headless, "No window (vsonar sim never opens one yet)");
+  cmd->add_option("-o,--output", args->output, "Output folder")->required();
+  cmd->callback([args] { runSim(*args); });
+}
+
+}  // namespace vsonar::tools

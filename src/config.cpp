@@ -19,6 +19,15 @@ int objectTypeId(const ObjectOptions& objects, const std::string& name) {
   return -1;
 }
 
+std::uint32_t avoidTypeMask(const Config& config) {
+  std::uint32_t mask = 0;
+  for (const std::string& name : config.behavior.avoid_types) {
+    const int id = objectTypeId(config.objects, name);
+    if (id >= 0) mask |= 1u << id;
+  }
+  return mask;
+}
+
 Result<CameraIntrinsics> toIntrinsics(const CameraInfo& info) {
   const std::string key = "camera.camera_info";
   auto checkMatrix = [&](const RosMatrix& m, const std::string& name) -> Status {

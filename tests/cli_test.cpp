@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "../io/src/test_paths.hpp"
+#include "cli_runner.hpp"
 #include "vsonar/io/file_util.hpp"
 #include "vsonar/io/image_io.hpp"
 #include "vsonar/io/tm_file.hpp"
@@ -23,31 +24,9 @@ namespace fs = std::filesystem;
 using vsonar::testing::ScratchDir;
 using vsonar::testing::sourceDir;
 
-struct CommandRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-CommandRun vsonar(const ScratchDir& dir, const std::string& args) {
-  const std::string out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string(VSONAR_CLI) + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(cmd.c_str());
-  CommandRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
+using testing::CommandRun;
+using testing::slurp;
+using testing::vsonar;
 
 const std::string kConfig = sourceDir() + "/config/robocup_aibo.yaml";
 const std::string kData = sourceDir() + "/examples/data";

@@ -24,9 +24,11 @@
 #include <thread>
 
 #include "../io/src/test_paths.hpp"
+#include "cli_runner.hpp"
 #include "sim_fixture.hpp"
 #include "vsonar/io/image_io.hpp"
 #include "vsonar/io/tm_file.hpp"
+#include "vsonar/sim/closed_loop.hpp"
 
 extern char** environ;
 
@@ -47,13 +49,6 @@ const Eigen::Vector2d kBox(0.9, -0.1);  // the arena's brown box (sim_fixture.hp
 Eigen::Vector3d robotPose(double t) {
   const double drive = std::min(t, 2.0), turn = std::max(0.0, t - 2.0);
   return {-1.0 + 0.15 * drive, 0.0, 0.8 * turn};
-}
-
-Eigen::Isometry3d worldTRobot(const Eigen::Vector3d& p) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translate(Eigen::Vector3d(p.x(), p.y(), 0.0));
-  T.rotate(Eigen::AngleAxisd(p.z(), Eigen::Vector3d::UnitZ()));
-  return T;
 }
 
 std::string configPath() { return testing::sourceDir() + "/config/robocup_aibo.yaml"; }
@@ -82,7 +77,7 @@ class RunSequence : public ::testing::Test {
     for (int i = 0; i < kFrames; ++i) {
       const double t = i * kFramePeriod;
       const testing::Frame f =
-          testing::render(scene, model, worldTRobot(robotPose(t)) * robot_T_camera, c,
+          testing::render(scene, model, sim::worldTRobot(robotPose(t)) * robot_T_camera, c,
                           1000 + static_cast<unsigned>(i));
       io::RgbImage rgb{model.width(), model.height(), f.rgb};
       char name[32];
@@ -119,24 +114,9 @@ class RunSequence : public ::testing::Test {
 fs::path RunSequence::dir_;
 std::vector<std::vector<std::uint8_t>> RunSequence::jpegs_;
 
-struct CommandRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-CommandRun vsonar(const ScratchDir& dir, const std::string& args) {
-  const std::string out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const int status =
-      std::system((std::string(VSONAR_CLI) + " " + args + " >" + out + " 2>" + err).c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
+using testing::CommandRun;
+using testing::slurp;
+using testing::vsonar;
 
 std::vector<json> readLines(const std::string& path) {
   std::ifstream in(path);

@@ -16,7 +16,7 @@ TEST(Clearance, BoxesAndCirclesAgainstTheFootprint) {
   box.half = {0.1, 0.1};
   EXPECT_NEAR(clearance(box, {0, 0, 0}, 0.2, 0.15), 0.8, 0.006);
   EXPECT_NEAR(clearance(box, {0, 0, M_PI / 2}, 0.2, 0.15), 0.825, 0.006);  // turned: narrower ahead
-  EXPECT_LE(clearance(box, {0.85, 0, 0}, 0.2, 0.15), 0.0);                  // overlapping
+  EXPECT_LE(clearance(box, {0.85, 0, 0}, 0.2, 0.15), 0.0);                 // overlapping
   Obstacle can;
   can.shape = Obstacle::Shape::kCircle;
   can.centre = {0.0, 0.5};

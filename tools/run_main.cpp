@@ -127,15 +127,6 @@ class Reporter {
   std::chrono::steady_clock::time_point last_{};
 };
 
-std::uint32_t avoidMask(const Config& config) {
-  std::uint32_t mask = 0;
-  for (const std::string& name : config.behavior.avoid_types) {
-    const int id = objectTypeId(config.objects, name);
-    if (id >= 0) mask |= 1u << id;
-  }
-  return mask;
-}
-
 void runRun(const RunArgs& args) {
   // OpenCV and FFmpeg print their own diagnostics; vsonar reports in one line.
   ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);  // AV_LOG_QUIET
@@ -183,7 +174,7 @@ void runRun(const RunArgs& args) {
   const int num_types = pipeline.objects().numTypes();
   RadialModel model(config.model, num_angles, num_types);
   OdometryTracker tracker(config.model);
-  const std::uint32_t avoid = avoidMask(config);
+  const std::uint32_t avoid = avoidTypeMask(config);
   Reporter report(stderrIsTty());
   StopOnSignal stop_on_signal;
   for (const std::string& m : skipped_poses) report.warn("pose file", m);

@@ -66,18 +66,20 @@ void runSim(const SimArgs& args) {
     sim::SimOptions options;
     options.seconds = args.seconds;
     options.seed = seed;
-    std::unique_ptr<sim::ClosedLoop> loop = orThrow(sim::ClosedLoop::create(config, table, world, options));
+    std::unique_ptr<sim::ClosedLoop> loop =
+        orThrow(sim::ClosedLoop::create(config, table, world, options));
     double shown = -1.0;
     while (loop->step()) {
       if (tty && loop->time() - shown >= 1.0) {
         shown = loop->time();
-        std::fprintf(stderr, "\rvsonar sim: run %d/%d (seed %u)  t = %5.1f / %.0f s", r + 1, args.runs,
-                     seed, loop->time(), args.seconds);
+        std::fprintf(stderr, "\rvsonar sim: run %d/%d (seed %u)  t = %5.1f / %.0f s", r + 1,
+                     args.runs, seed, loop->time(), args.seconds);
       }
     }
     const sim::RunMetrics m = loop->metrics();
     all.push_back(m);
-    const std::string dir = args.runs == 1 ? args.output : args.output + "/run_" + std::to_string(seed);
+    const std::string dir =
+        args.runs == 1 ? args.output : args.output + "/run_" + std::to_string(seed);
     fs::create_directories(dir, ec);
     if (ec) throw RuntimeError(dir + ": cannot create the folder: " + ec.message());
     orThrow(io::writeFileAtomic(dir + "/metrics.json", io::metricsJson(m)));
@@ -93,13 +95,15 @@ void runSim(const SimArgs& args) {
                                            config.objects, io::overlayScale(cam.width()))));
     }
     if (tty) std::fprintf(stderr, "\r\033[K");
-    std::printf("run %d (seed %u): %.0f s, %d collisions, coverage %.0f%%, %.1f m at %.2f m/s, "
-                "min clearance %.3f m, range error median %.3f m / p95 %.3f m\n",
-                r + 1, seed, m.seconds, m.collisions, 100 * m.coverage, m.distance_m,
-                m.mean_speed_mps, m.min_clearance_m, m.range_error_median_m, m.range_error_p95_m);
+    std::printf(
+        "run %d (seed %u): %.0f s, %d collisions, coverage %.0f%%, %.1f m at %.2f m/s, "
+        "min clearance %.3f m, range error median %.3f m / p95 %.3f m\n",
+        r + 1, seed, m.seconds, m.collisions, 100 * m.coverage, m.distance_m, m.mean_speed_mps,
+        m.min_clearance_m, m.range_error_median_m, m.range_error_p95_m);
   }
   orThrow(io::writeFileAtomic(args.output + "/summary.json", io::summaryJson(all)));
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   std::printf("simulated %.0f s in %.1f s (%.0fx real time); wrote %s/summary.json\n",
               args.seconds * args.runs, wall, args.seconds * args.runs / wall, args.output.c_str());
 }
@@ -115,9 +119,12 @@ void addSimCommand(CLI::App& app) {
       "path.png (the paper's Figure 7), model.png (Figure 6) and camera.png (Figure 1)");
   addConfigOptions(*cmd, args->config);
   cmd->add_option("--seconds", args->seconds, "Simulated seconds per run")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Seed of the first run (clutter, noise)")->capture_default_str();
-  cmd->add_option("--runs", args->runs, "Runs, seeds seed .. seed + runs - 1")->capture_default_str();
-  cmd->add_option("--obstacles", args->obstacles, "Random obstacles in the arena")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of the first run (clutter, noise)")
+      ->capture_default_str();
+  cmd->add_option("--runs", args->runs, "Runs, seeds seed .. seed + runs - 1")
+      ->capture_default_str();
+  cmd->add_option("--obstacles", args->obstacles, "Random obstacles in the arena")
+      ->capture_default_str();
   cmd->add_flag("--headless", args->headless, "No window (vsonar sim never opens one yet)");
   cmd->add_option("-o,--output", args->output, "Output folder")->required();
   cmd->callback([args] { runSim(*args); });

@@ -135,6 +135,8 @@ Status validate(const Config& config);
 
 // Index of an object type by name, or -1.
 int objectTypeId(const ObjectOptions& objects, const std::string& name);
+// The type mask (bit t: type t) of behavior.avoid_types, as RadialModel's queries take it.
+std::uint32_t avoidTypeMask(const Config& config);
 
 // Id of a class by name, or -1.
 int classId(const ColorOptions& colors, const std::string& name);

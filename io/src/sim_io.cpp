@@ -51,8 +51,9 @@ RgbImage drawPath(const sim::ClosedLoop& loop, double ppm) {
   auto rotated = [](const Eigen::Vector2d& c, const Eigen::Vector2d& half, double yaw) {
     const double cs = std::cos(yaw), sn = std::sin(yaw);
     std::vector<Eigen::Vector2d> out;
-    for (const Eigen::Vector2d& k : {Eigen::Vector2d(half.x(), half.y()), Eigen::Vector2d(-half.x(), half.y()),
-                                     Eigen::Vector2d(-half.x(), -half.y()), Eigen::Vector2d(half.x(), -half.y())})
+    for (const Eigen::Vector2d& k :
+         {Eigen::Vector2d(half.x(), half.y()), Eigen::Vector2d(-half.x(), half.y()),
+          Eigen::Vector2d(-half.x(), -half.y()), Eigen::Vector2d(half.x(), -half.y())})
       out.push_back(c + Eigen::Vector2d(cs * k.x() - sn * k.y(), sn * k.x() + cs * k.y()));
     return out;
   };
@@ -66,8 +67,8 @@ RgbImage drawPath(const sim::ClosedLoop& loop, double ppm) {
   for (const sim::Cylinder& c : scene.cylinders) {
     cv::circle(canvas, px(c.centre), static_cast<int>(c.radius * ppm * kSub), bgrOf(c.surface.rgb),
                cv::FILLED, cv::LINE_AA, kShift);
-    cv::circle(canvas, px(c.centre), static_cast<int>(c.radius * ppm * kSub), cv::Scalar(20, 20, 20),
-               1, cv::LINE_AA, kShift);
+    cv::circle(canvas, px(c.centre), static_cast<int>(c.radius * ppm * kSub),
+               cv::Scalar(20, 20, 20), 1, cv::LINE_AA, kShift);
   }
   for (const sim::Sphere& s : scene.spheres) {
     cv::circle(canvas, px(s.centre.head<2>()), static_cast<int>(s.radius * ppm * kSub),
@@ -94,14 +95,15 @@ RgbImage drawPath(const sim::ClosedLoop& loop, double ppm) {
   for (const Eigen::Vector2d& c : loop.collisionPoints()) {
     const int r = static_cast<int>(0.06 * ppm * kSub);
     const cv::Point p = px(c);
-    cv::line(canvas, p - cv::Point(r, r), p + cv::Point(r, r), cv::Scalar(0, 0, 255), 3, cv::LINE_AA, kShift);
-    cv::line(canvas, p - cv::Point(r, -r), p + cv::Point(r, -r), cv::Scalar(0, 0, 255), 3, cv::LINE_AA,
-             kShift);
+    cv::line(canvas, p - cv::Point(r, r), p + cv::Point(r, r), cv::Scalar(0, 0, 255), 3,
+             cv::LINE_AA, kShift);
+    cv::line(canvas, p - cv::Point(r, -r), p + cv::Point(r, -r), cv::Scalar(0, 0, 255), 3,
+             cv::LINE_AA, kShift);
   }
   const sim::RunMetrics m = loop.metrics();
   char caption[160];
-  std::snprintf(caption, sizeof caption, "%.0f s  %.1f m  coverage %.0f%%  collisions %d", m.seconds,
-                m.distance_m, 100 * m.coverage, m.collisions);
+  std::snprintf(caption, sizeof caption, "%.0f s  %.1f m  coverage %.0f%%  collisions %d",
+                m.seconds, m.distance_m, 100 * m.coverage, m.collisions);
   internal::drawLabel(canvas, caption, cv::Point(8, h - 10), 0.5);
   return internal::rgbFromBgr(canvas);
 }
@@ -113,7 +115,8 @@ Json metricsObject(const sim::RunMetrics& m) {
   j["seed"] = m.seed;
   j["seconds"] = round4(m.seconds);
   j["collisions"] = m.collisions;
-  j["time_to_first_collision_s"] = m.time_to_first_collision_s < 0 ? Json(nullptr) : Json(round4(m.time_to_first_collision_s));
+  j["time_to_first_collision_s"] =
+      m.time_to_first_collision_s < 0 ? Json(nullptr) : Json(round4(m.time_to_first_collision_s));
   j["coverage"] = round4(m.coverage);
   j["distance_m"] = round4(m.distance_m);
   j["mean_speed_mps"] = round4(m.mean_speed_mps);

@@ -31,10 +31,8 @@ double boxDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& centre,
 void boundary(const Eigen::Vector2d& centre, const Eigen::Vector2d& half, double yaw, double step,
               std::vector<Eigen::Vector2d>& out) {
   out.clear();
-  const Eigen::Vector2d corners[4] = {{half.x(), half.y()},
-                                      {-half.x(), half.y()},
-                                      {-half.x(), -half.y()},
-                                      {half.x(), -half.y()}};
+  const Eigen::Vector2d corners[4] = {
+      {half.x(), half.y()}, {-half.x(), half.y()}, {-half.x(), -half.y()}, {half.x(), -half.y()}};
   for (int i = 0; i < 4; ++i) {
     const Eigen::Vector2d a = corners[i], b = corners[(i + 1) % 4];
     const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
@@ -54,14 +52,14 @@ bool insidePolygon(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector
   return in;
 }
 
+}  // namespace
+
 Eigen::Isometry3d worldTRobot(const Eigen::Vector3d& pose) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translate(Eigen::Vector3d(pose.x(), pose.y(), 0.0));
   T.rotate(Eigen::AngleAxisd(pose.z(), Eigen::Vector3d::UnitZ()));
   return T;
 }
-
-}  // namespace
 
 std::vector<Obstacle> obstaclesOf(const Scene& scene, const std::vector<std::string>& avoid,
                                   double robot_height_m) {
@@ -140,10 +138,7 @@ ClosedLoop::ClosedLoop(const Config& config, const ColorTable&, const World& wor
       rng_(options.seed),
       pose_(world.start),
       odom_(world.start) {
-  for (const std::string& name : config.behavior.avoid_types) {
-    const int id = objectTypeId(config.objects, name);
-    if (id >= 0) avoid_mask_ |= 1u << id;
-  }
+  avoid_mask_ = avoidTypeMask(config);
   if (world_.free_area.empty()) world_.free_area = world_.scene.floor_extent;
   // Coverage cells: free floor (inside the free area, clear of every obstacle).
   Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
@@ -162,8 +157,9 @@ ClosedLoop::ClosedLoop(const Config& config, const ColorTable&, const World& wor
         const Eigen::Vector2d c = lo + Eigen::Vector2d((i + 0.5) * kCell, (j + 0.5) * kCell);
         bool free = insidePolygon(world_.free_area, c);
         for (const Obstacle& o : obstacles_) {
-          const double d = o.shape == Obstacle::Shape::kCircle ? (c - o.centre).norm() - o.radius
-                                                               : boxDistance(c, o.centre, o.half, o.yaw);
+          const double d = o.shape == Obstacle::Shape::kCircle
+                               ? (c - o.centre).norm() - o.radius
+                               : boxDistance(c, o.centre, o.half, o.yaw);
           free = free && d > 0.0;
         }
         free_cell_[static_cast<std::size_t>(j) * grid_w_ + i] = free;
@@ -179,9 +175,9 @@ ClosedLoop::ClosedLoop(const Config& config, const ColorTable&, const World& wor
 
 Eigen::Isometry3d ClosedLoop::robotTCamera(double t) const {
   const RobotOptions& r = options_.robot;
-  const double pan = r.head_pan_period_s > 0
-                         ? r.head_pan_amplitude_deg * kPi / 180 * std::sin(2 * kPi * t / r.head_pan_period_s)
-                         : 0.0;
+  const double pan = r.head_pan_period_s > 0 ? r.head_pan_amplitude_deg * kPi / 180 *
+                                                   std::sin(2 * kPi * t / r.head_pan_period_s)
+                                             : 0.0;
   return Eigen::Isometry3d(Eigen::AngleAxisd(pan, Eigen::Vector3d::UnitZ())) *
          pipeline_->configuredPose();
 }
@@ -200,12 +196,15 @@ void ClosedLoop::markCoverage() {
   const Eigen::Vector2d centre = pose_.head<2>();
   const double reach = std::hypot(hl, hw);
   const int i0 = std::max(0, static_cast<int>((centre.x() - reach - grid_origin_.x()) / kCell));
-  const int i1 = std::min(grid_w_ - 1, static_cast<int>((centre.x() + reach - grid_origin_.x()) / kCell));
+  const int i1 =
+      std::min(grid_w_ - 1, static_cast<int>((centre.x() + reach - grid_origin_.x()) / kCell));
   const int j0 = std::max(0, static_cast<int>((centre.y() - reach - grid_origin_.y()) / kCell));
-  const int j1 = std::min(grid_h_ - 1, static_cast<int>((centre.y() + reach - grid_origin_.y()) / kCell));
+  const int j1 =
+      std::min(grid_h_ - 1, static_cast<int>((centre.y() + reach - grid_origin_.y()) / kCell));
   for (int j = j0; j <= j1; ++j) {
     for (int i = i0; i <= i1; ++i) {
-      const Eigen::Vector2d c = grid_origin_ + Eigen::Vector2d((i + 0.5) * kCell, (j + 0.5) * kCell);
+      const Eigen::Vector2d c =
+          grid_origin_ + Eigen::Vector2d((i + 0.5) * kCell, (j + 0.5) * kCell);
       if (boxDistance(c, centre, {hl, hw}, pose_.z()) <= 0.0)
         visited_cell_[static_cast<std::size_t>(j) * grid_w_ + i] = 1;
     }
@@ -236,7 +235,8 @@ void ClosedLoop::visionStep(double t) {
   ro.seed = options_.seed * 100003u + static_cast<unsigned>(next_frame_);
   renderRgb(world_.scene, *placed, ro, rgb_);
   yuyv_ = rgbToYuyv(rgb_, cam.width(), cam.height());
-  const ImageView view{yuyv_.data(), cam.width(), cam.height(), 2 * cam.width(), PixelFormat::kYuyv};
+  const ImageView view{yuyv_.data(), cam.width(), cam.height(), 2 * cam.width(),
+                       PixelFormat::kYuyv};
   const auto t0 = std::chrono::steady_clock::now();
   const Status s = pipeline_->process(view, robot_T_camera, vision_);
   const auto t1 = std::chrono::steady_clock::now();
@@ -365,7 +365,8 @@ Result<ColorTable> trainOnWorld(const Config& config, const World& world) {
       const std::vector<std::uint8_t> yuyv = rgbToYuyv(rgb, cam->width(), cam->height());
       const ImageView view{yuyv.data(), cam->width(), cam->height(), 2 * cam->width(),
                            PixelFormat::kYuyv};
-      if (Status s = examples.addLabelled(view, labels.data(), cam->width()); !s) return Error{s.error()};
+      if (Status s = examples.addLabelled(view, labels.data(), cam->width()); !s)
+        return Error{s.error()};
     }
   }
   std::vector<ClassTraining> params;

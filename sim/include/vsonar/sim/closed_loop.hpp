@@ -51,7 +51,7 @@ struct SimOptions {
 // starts, and the floor it may drive on (for coverage).
 struct World {
   Scene scene;
-  Eigen::Vector3d start{0, 0, 0};  // x, y, yaw
+  Eigen::Vector3d start{0, 0, 0};          // x, y, yaw
   std::vector<Eigen::Vector2d> free_area;  // polygon; empty: scene.floor_extent
 };
 
@@ -72,6 +72,9 @@ struct RunMetrics {
   int frames = 0;
   double final_odometry_error_m = 0.0;  // how far odometry drifted from the truth
 };
+
+// The robot's frame in the world for a planar pose (x, y, yaw).
+Eigen::Isometry3d worldTRobot(const Eigen::Vector3d& pose);
 
 // Footprints of what the robot must not touch: the avoid types of the config
 // (a stripe or a ball does not count) standing lower than the robot's height.
@@ -142,8 +145,8 @@ class ClosedLoop {
 
   double t_ = 0.0;
   int next_frame_ = 0, next_motion_ = 1;
-  Eigen::Vector3d pose_{0, 0, 0};      // true
-  Eigen::Vector3d odom_{0, 0, 0};      // believed (integrated noisy increments)
+  Eigen::Vector3d pose_{0, 0, 0};  // true
+  Eigen::Vector3d odom_{0, 0, 0};  // believed (integrated noisy increments)
   WanderCommand command_;
   VisionFrame vision_;
   std::vector<std::uint8_t> rgb_, yuyv_;

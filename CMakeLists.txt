@@ -78,7 +78,8 @@ if(VSONAR_BUILD_IO)
     io/src/sim_io.cpp
     io/src/stream_io.cpp
     io/src/tm_file.cpp
-    io/src/vision_io.cpp)
+    io/src/vision_io.cpp
+    io/src/world_io.cpp)
   add_library(vsonar::io ALIAS vsonar_io)
   target_include_directories(vsonar_io PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/io/include>

@@ -1,6 +1,7 @@
 # vsonar: the two commands of the README, and the rest.
 #
-#   make demo      install what is missing, build Release, run the main job
+#   make demo      install what is missing, build Release, run the main job (vision on an
+#                  example image, then a 50 s closed-loop simulation with its pictures)
 #   make test      install what is missing, build, run the whole suite
 #   make build     build into build/ (the command lands at build/bin/vsonar)
 #   make install   install library, headers, CMake package and command (PREFIX=/usr/local)
@@ -57,6 +58,8 @@ demo: build
 	  --image examples/data/field_test.png --json $(DEMO_OUT)/detect.json --overlay $(DEMO_OUT)/detect.png
 	@echo "== look at $(DEMO_OUT)/field_test_segmented.png and $(DEMO_OUT)/detect.png (scan lines and"
 	@echo "   detections, like the paper's Figure 1); ranges per ray are in $(DEMO_OUT)/detect.json"
+	@echo "== the closed loop: 50 s in the paper's arena with 8 random obstacles, on vision alone"
+	build/bin/vsonar sim --seconds 50 --seed 1 --headless -o $(DEMO_OUT)/sim
 
 install: build
 	cmake --install build --prefix $(PREFIX)

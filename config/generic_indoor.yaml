@@ -43,6 +43,9 @@ behavior:
   max_avoid_dist_m: 1.2
   stop_avoid_dist_m: 0.3
   max_speed_mps: 0.3
+  body_length_m: 0.35
+  body_width_m: 0.3
+  corridor_stop_m: 0.2        # the camera's blind zone ahead of the body (0.19 m)
   avoid_types: [obstacle]
 
 objects:

@@ -56,6 +56,11 @@ behavior:
   max_avoid_dist_m: 1.0
   stop_avoid_dist_m: 0.25
   max_speed_mps: 0.2
+  body_length_m: 0.2   # the ERS-7's body, its origin at the centre
+  body_width_m: 0.15
+  # The camera sees the floor from 0.26 m ahead of the body's centre (pitch 20,
+  # vertical half-FOV 23 degrees, 0.2 m up): 0.16 m ahead of its nose is blind.
+  corridor_stop_m: 0.16
   avoid_types: [wall, unknown_obstacle, red_robot, blue_robot, cyan_goal, yellow_goal]
 
 objects:

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace vsonar {
 
@@ -14,10 +15,101 @@ Status BehaviorOptions::validate() const {
   if (!(max_speed_mps >= 0.0) || !(backup_speed_mps >= 0.0) || !(max_turn_rad_s >= 0.0)) {
     return Error{"behavior: speeds must be >= 0"};
   }
+  if (!(body_length_m >= 0.0) || !(body_width_m >= 0.0) || !(body_margin_m >= 0.0) ||
+      !(corridor_stop_m >= 0.0)) {
+    return Error{
+        "behavior: body_length_m, body_width_m, body_margin_m and corridor_stop_m must be >= 0"};
+  }
+  if (!(release_above >= commit_below) || !(min_turn_fraction >= 0.0 && min_turn_fraction <= 1.0)) {
+    return Error{"behavior: need commit_below <= release_above and 0 <= min_turn_fraction <= 1"};
+  }
   return okStatus();
 }
 
+namespace {
+
+// Free length of the corridor the body sweeps, ahead (dir = +1) or behind (−1):
+// the least x − L/2 of the points (from the ranges) with |y| <= W/2 + margin.
+double corridorClear(const std::vector<double>& ranges, const BehaviorOptions& o, double dir) {
+  constexpr double kPi = 3.14159265358979323846;
+  const int n = static_cast<int>(ranges.size());
+  const double half_w = 0.5 * o.body_width_m + o.body_margin_m, half_l = 0.5 * o.body_length_m;
+  double clear = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k) {
+    const double r = ranges[static_cast<std::size_t>(k)];
+    if (!std::isfinite(r)) continue;
+    const double angle = 2.0 * kPi * k / n;
+    const double x = dir * r * std::cos(angle), y = r * std::sin(angle);
+    if (x > 0.0 && std::abs(y) <= half_w) clear = std::min(clear, x - half_l);
+  }
+  return clear;
+}
+
+// The least distance from the body (its footprint grown by nothing) to any
+// ranged point while the command (v, w) runs for `horizon_s`, sampled in 8
+// steps; the distance at the start too.
+struct Sweep {
+  double start = std::numeric_limits<double>::infinity();
+  double least = std::numeric_limits<double>::infinity();
+};
+
+double bodyDistance(double x, double y, double half_l, double half_w) {
+  const double dx = std::abs(x) - half_l, dy = std::abs(y) - half_w;
+  return std::hypot(std::max(dx, 0.0), std::max(dy, 0.0)) + std::min(std::max(dx, dy), 0.0);
+}
+
+Sweep sweep(const std::vector<double>& ranges, const BehaviorOptions& o, double v, double w,
+            double horizon_s) {
+  constexpr double kPi = 3.14159265358979323846;
+  constexpr int kSteps = 8;
+  const int n = static_cast<int>(ranges.size());
+  const double half_l = 0.5 * o.body_length_m, half_w = 0.5 * o.body_width_m;
+  Sweep out;
+  for (int k = 0; k < n; ++k) {
+    const double r = ranges[static_cast<std::size_t>(k)];
+    if (!std::isfinite(r) || r > o.max_avoid_dist_m) continue;
+    const double angle = 2.0 * kPi * k / n;
+    const double px = r * std::cos(angle), py = r * std::sin(angle);
+    out.start = std::min(out.start, bodyDistance(px, py, half_l, half_w));
+    for (int s = 1; s <= kSteps; ++s) {
+      const double t = horizon_s * s / kSteps, th = w * t;
+      // The pose after t of the arc (v, w), then the point in that pose's frame.
+      const double bx = std::abs(w) > 1e-9 ? v / w * std::sin(th) : v * t;
+      const double by = std::abs(w) > 1e-9 ? v / w * (1.0 - std::cos(th)) : 0.0;
+      const double c = std::cos(th), sn = std::sin(th);
+      const double qx = c * (px - bx) + sn * (py - by), qy = -sn * (px - bx) + c * (py - by);
+      out.least = std::min(out.least, bodyDistance(qx, qy, half_l, half_w));
+    }
+  }
+  return out;
+}
+
+// A command is safe when it keeps the body body_margin_m clear of every known
+// point for the horizon, or at least does not bring it closer than it is.
+bool safe(const std::vector<double>& ranges, const BehaviorOptions& o, double v, double w) {
+  const Sweep s = sweep(ranges, o, v, w, o.safety_horizon_s);
+  return s.least >= o.body_margin_m || s.least >= s.start - 1e-4;
+}
+
+WanderCommand wanderWith(const std::vector<double>& ranges, const BehaviorOptions& o,
+                         WanderState& state, bool commit);
+
+}  // namespace
+
 WanderCommand wander(const std::vector<double>& ranges, const BehaviorOptions& o) {
+  WanderState none;
+  return wanderWith(ranges, o, none, false);
+}
+
+WanderCommand wander(const std::vector<double>& ranges, const BehaviorOptions& o,
+                     WanderState& state) {
+  return wanderWith(ranges, o, state, true);
+}
+
+namespace {
+
+WanderCommand wanderWith(const std::vector<double>& ranges, const BehaviorOptions& o,
+                         WanderState& state, bool commit) {
   constexpr double kPi = 3.14159265358979323846;
   const int n = static_cast<int>(ranges.size());
   const double sigma = o.ahead_sigma_deg * kPi / 180.0;
@@ -36,17 +128,61 @@ WanderCommand wander(const std::vector<double>& ranges, const BehaviorOptions& o
   WanderCommand c;
   const double avg = weights > 0.0 ? weighted / weights : o.max_avoid_dist_m;
   c.speed_fraction = (avg - o.stop_avoid_dist_m) / (o.max_avoid_dist_m - o.stop_avoid_dist_m);
-  const double turn_dir = left + right > 0.0 ? (right - left) / (right + left) : 0.0;
+  const bool body = o.body_length_m > 0.0 || o.body_width_m > 0.0;
+  c.corridor_clear_m = std::numeric_limits<double>::infinity();
+  if (body) {
+    c.corridor_clear_m = corridorClear(ranges, o, 1.0);
+    const double span = o.max_avoid_dist_m - 0.5 * o.body_length_m - o.corridor_stop_m;
+    if (std::isfinite(c.corridor_clear_m) && span > 0.0) {
+      c.speed_fraction =
+          std::min(c.speed_fraction, (c.corridor_clear_m - o.corridor_stop_m) / span);
+    }
+  }
+  double turn_dir = left + right > 0.0 ? (right - left) / (right + left) : 0.0;
+  if (state.turn_sign != 0 && c.speed_fraction > o.release_above) state.turn_sign = 0;
+  // The paper's rule says clearly the other way (something came up on the
+  // committed side): follow it.
+  if (state.turn_sign != 0 && state.turn_sign * turn_dir < -o.switch_above)
+    state.turn_sign = -state.turn_sign;
+  if (commit && state.turn_sign == 0 && c.speed_fraction < o.commit_below) {
+    state.turn_sign = turn_dir >= 0.0 ? 1 : -1;  // a tie turns left
+  }
+  if (state.turn_sign != 0) {
+    turn_dir = state.turn_sign * std::max(std::abs(turn_dir), o.min_turn_fraction);
+  }
+  c.turn_sign = state.turn_sign;
   if (c.speed_fraction < 0.0) {  // too close: back up some, turning towards the free side
     c.backing_up = true;
-    c.forward_mps = -o.backup_speed_mps;
-    c.turn_rad_s = turn_dir * o.max_turn_rad_s;
+    const bool blocked_behind = body && corridorClear(ranges, o, -1.0) < o.body_margin_m;
+    c.forward_mps = blocked_behind ? 0.0 : -o.backup_speed_mps;
+    c.turn_rad_s = (state.turn_sign != 0 ? state.turn_sign : turn_dir) * o.max_turn_rad_s;
+  } else {
+    const double fraction = std::min(1.0, c.speed_fraction);
+    c.forward_mps = fraction * o.max_speed_mps;
+    c.turn_rad_s = turn_dir * (1.0 - fraction) * o.max_turn_rad_s;
+  }
+  if (!body || o.safety_horizon_s <= 0.0 || safe(ranges, o, c.forward_mps, c.turn_rad_s)) return c;
+  // The command would sweep the body into something it knows of (beside it,
+  // where the camera does not look): the first safe one of turning in place
+  // either way (the committed way first), backing up straight, standing still.
+  const int sign = state.turn_sign != 0 ? state.turn_sign : (turn_dir >= 0.0 ? 1 : -1);
+  const double candidates[4][2] = {{0.0, sign * o.max_turn_rad_s},
+                                   {0.0, -sign * o.max_turn_rad_s},
+                                   {-o.backup_speed_mps, 0.0},
+                                   {0.0, 0.0}};
+  for (const auto& [v, w] : candidates) {
+    if (!safe(ranges, o, v, w)) continue;
+    c.forward_mps = v;
+    c.turn_rad_s = w;
+    c.backing_up = v < 0.0;
+    if (w * sign < 0.0) state.turn_sign = -sign;
+    c.turn_sign = state.turn_sign;
+    c.guarded = true;
     return c;
   }
-  const double fraction = std::min(1.0, c.speed_fraction);
-  c.forward_mps = fraction * o.max_speed_mps;
-  c.turn_rad_s = turn_dir * (1.0 - fraction) * o.max_turn_rad_s;
   return c;
 }
+
+}  // namespace
 
 }  // namespace vsonar

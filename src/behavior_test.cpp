@@ -60,11 +60,125 @@ TEST(Wander, SpeedFollowsThePapersFraction) {
   EXPECT_DOUBLE_EQ(c.turn_rad_s, 0.0);  // straight ahead is neither side
 }
 
+// The ERS-7's footprint, as the RoboCup preset has it.
+BehaviorOptions withBody() {
+  BehaviorOptions o;
+  o.body_length_m = 0.2;
+  o.body_width_m = 0.15;
+  return o;
+}
+
+// Ranges with a point obstacle at (x, y) in the robot frame, in its slice.
+std::vector<double> withPoint(double x, double y, std::vector<double> r = {}) {
+  if (r.empty()) r.assign(kSlices, kInf);
+  double a = std::atan2(y, x) * 180.0 / M_PI;
+  if (a < 0) a += 360;
+  r[static_cast<std::size_t>(std::lround(a / 5.0)) % kSlices] = std::hypot(x, y);
+  return r;
+}
+
+TEST(Wander, ThinPoleAheadStopsTheBodyNotThePapersAverage) {
+  // A pole 0.2 m ahead fills one slice: the paper's weighted average hardly
+  // notices; the corridor the body sweeps does.
+  const std::vector<double> pole = withPoint(0.2, 0.0);
+  EXPECT_GT(wander(pole, {}).speed_fraction, 0.8);
+  const WanderCommand c = wander(pole, withBody());
+  EXPECT_NEAR(c.corridor_clear_m, 0.1, 1e-9);  // 0.2 less half the body's 0.2 m length
+  EXPECT_LT(c.speed_fraction, 0.1);
+  EXPECT_LT(c.forward_mps, 0.1 * withBody().max_speed_mps + 1e-12);
+  // Beside the corridor it is no reason to slow down.
+  EXPECT_GT(wander(withPoint(0.2, 0.2), withBody()).speed_fraction, 0.8);
+}
+
+TEST(Wander, CommitsToOneSideInACorner) {
+  // Two equal obstacles either side ahead (a corner): the paper's turn is 0 and
+  // the robot walks on; committed, it turns one way and keeps turning that way
+  // while the corner, seen from each new heading, tilts the balance a little.
+  const std::vector<double> corner = [] {
+    std::vector<double> r = withObstacle(-50, -15, 0.35);
+    const std::vector<double> l = withObstacle(15, 50, 0.35);
+    for (int k = 0; k < kSlices; ++k) r[k] = std::min(r[k], l[k]);
+    return r;
+  }();
+  EXPECT_NEAR(wander(corner, {}).turn_rad_s, 0.0, 1e-12);
+  BehaviorOptions o;
+  WanderState state;
+  const WanderCommand first = wander(corner, o, state);
+  EXPECT_EQ(first.turn_sign, 1);  // a tie turns left
+  EXPECT_GT(first.turn_rad_s, 0.0);
+  std::vector<double> tilted = corner;
+  tilted[static_cast<std::size_t>(kSlices - 4)] = 0.3;  // a little more on the right
+  tilted[4] = 0.4;
+  EXPECT_GT(wander(tilted, {}).turn_rad_s, 0.0);
+  tilted = corner;
+  tilted[4] = 0.3;  // a little more on the left: the paper would turn right now
+  EXPECT_LT(wander(tilted, {}).turn_rad_s, 0.0);
+  const WanderCommand second = wander(tilted, o, state);
+  EXPECT_EQ(second.turn_sign, 1);
+  EXPECT_GT(second.turn_rad_s, 0.0);
+  // Clear again: the commitment is released.
+  wander(std::vector<double>(kSlices, kInf), o, state);
+  EXPECT_EQ(state.turn_sign, 0);
+}
+
+TEST(Wander, CommitmentFollowsAClearlyOppositeTurn) {
+  BehaviorOptions o;
+  WanderState state;
+  state.turn_sign = 1;
+  // Crowded on the left only: the paper says right, strongly.
+  const WanderCommand c = wander(withObstacle(10, 80, 0.3), o, state);
+  EXPECT_EQ(state.turn_sign, -1);
+  EXPECT_LT(c.turn_rad_s, 0.0);
+}
+
+TEST(Wander, SweepCheckKeepsTheBodyOffWhatIsBesideIt) {
+  // A wall ahead on the right makes the paper turn left; something 5 cm off the
+  // body's left flank (known from when it was ahead) would be hit by that turn.
+  const BehaviorOptions o = withBody();
+  std::vector<double> r = withObstacle(-40, -5, 0.45);
+  const WanderCommand free_left = wander(r, o);
+  EXPECT_GT(free_left.turn_rad_s, 0.0);
+  EXPECT_FALSE(free_left.guarded);
+  r = withPoint(0.08, 0.115, r);  // the front-left corner is at (0.1, 0.075)
+  WanderState state;
+  const WanderCommand c = wander(r, o, state);
+  EXPECT_TRUE(c.guarded);
+  EXPECT_LE(c.turn_rad_s, 0.0);  // not into it
+  // Whatever it does, the body stays as clear of the point as it was.
+  const double dt = 0.6 / 8;
+  double x = 0, y = 0, th = 0, least = 1e9;
+  for (int s = 0; s < 8; ++s) {
+    th += c.turn_rad_s * dt;
+    x += c.forward_mps * dt * std::cos(th);
+    y += c.forward_mps * dt * std::sin(th);
+    const double px = std::cos(th) * (0.08 - x) + std::sin(th) * (0.115 - y);
+    const double py = -std::sin(th) * (0.08 - x) + std::cos(th) * (0.115 - y);
+    least = std::min(least, std::max(std::abs(px) - 0.1, std::abs(py) - 0.075));
+  }
+  EXPECT_GT(least, 0.03);
+}
+
+TEST(Wander, DoesNotBackIntoWhatIsBehind) {
+  const BehaviorOptions o = withBody();
+  std::vector<double> r = withObstacle(-45, 40, 0.12);  // blocked ahead
+  EXPECT_TRUE(wander(r, o).backing_up);
+  EXPECT_LT(wander(r, o).forward_mps, 0.0);
+  r = withPoint(-0.13, 0.0, r);  // and 3 cm behind the body
+  const WanderCommand c = wander(r, o);
+  EXPECT_GE(c.forward_mps, 0.0);
+}
+
 TEST(Wander, OptionsAreChecked) {
   BehaviorOptions o;
   o.stop_avoid_dist_m = 2.0;
   EXPECT_FALSE(o.validate().ok());
   EXPECT_TRUE(BehaviorOptions{}.validate().ok());
+  BehaviorOptions b;
+  b.body_width_m = -0.1;
+  EXPECT_FALSE(b.validate().ok());
+  BehaviorOptions h;
+  h.commit_below = 0.99;  // above release_above
+  EXPECT_FALSE(h.validate().ok());
 }
 
 }  // namespace

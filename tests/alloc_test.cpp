@@ -86,6 +86,7 @@ TEST(Allocation, ModelOdometryAndBehaviourAllocateNothingPerFrame) {
 
   const long before = g_allocations.load();
   double forward = 0.0;
+  WanderState state;
   for (int i = 1; i <= 200; ++i) {
     const double t = i * 0.032;
     if (odometry.update(t, 0.006 * i, 0.0, 0.01 * i, step) == OdometryEvent::kMoved)
@@ -93,7 +94,8 @@ TEST(Allocation, ModelOdometryAndBehaviourAllocateNothingPerFrame) {
     ASSERT_TRUE(model.visionUpdate(vision, t).ok());
     model.scan(~0u, t, scan);
     model.nearestRanges(~0u, ranges);
-    forward += wander(ranges, config.behavior).forward_mps;
+    forward += wander(ranges, config.behavior, state).forward_mps;
+    forward += wander(ranges, config.behavior).forward_mps;  // the stateless form too
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_GT(forward, 0.0);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -360,9 +361,38 @@ TEST(Cli, SimWritesSummaryMetricsAndPictures) {
     for (const char* file : {"metrics.json", "path.png", "model.png", "camera.png"})
       EXPECT_TRUE(fs::exists(dir / ("sim/" + std::string(run) + "/" + file))) << run << file;
   }
+  // The video of the first run only (--video 1 by default): an AVI.
+  EXPECT_EQ(slurp(dir / "sim/run_3/video.avi").substr(0, 4), "RIFF");
+  EXPECT_FALSE(fs::exists(dir / "sim/run_4/video.avi"));
+  EXPECT_FALSE(fs::exists(dir / "sim/run_3/video.avi.part.avi"));
   const CommandRun bad = vsonar(dir, "sim --seconds 0 -o " + (dir / "bad"));
   EXPECT_EQ(bad.code, 2);
   EXPECT_FALSE(fs::exists(dir / "bad/summary.json"));
+}
+
+TEST(Cli, SimWorldFilesAndTheirErrors) {
+  ScratchDir dir;
+  const std::string worlds = std::string(VSONAR_SOURCE_DIR) + "/config/worlds/";
+  const CommandRun ok = vsonar(dir, "sim --seconds 1 --video 0 --world " + worlds +
+                                        "robocup_clutter.yaml -o " + (dir / "clutter"));
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  EXPECT_TRUE(fs::exists(dir / "clutter/summary.json"));
+  EXPECT_FALSE(fs::exists(dir / "clutter/video.avi"));  // --video 0
+  // A world with a typo: a clear error naming the entry, nothing written.
+  const std::string bad_world = dir / "typo.yaml";
+  {
+    std::ofstream f(bad_world);
+    f << "base: paper_arena\ncylinders: [{centre: [1, 1], radius: 0.1, hieght: 0.3}]\n";
+  }
+  const CommandRun typo = vsonar(dir, "sim --world " + bad_world + " -o " + (dir / "typo"));
+  EXPECT_EQ(typo.code, 1);
+  EXPECT_NE(typo.err.find("cylinders[0].hieght: unknown key"), std::string::npos) << typo.err;
+  EXPECT_EQ(std::count(typo.err.begin(), typo.err.end(), '\n'), 1) << typo.err;
+  EXPECT_FALSE(fs::exists(dir / "typo/summary.json"));
+  // --obstacles is for the default world only.
+  const CommandRun both =
+      vsonar(dir, "sim --obstacles 3 --world " + bad_world + " -o " + (dir / "both"));
+  EXPECT_EQ(both.code, 2);
 }
 
 }  // namespace

@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include "sim_fixture.hpp"
+#include "vsonar/io/world_io.hpp"
 #include "vsonar/sim/arena.hpp"
+
+#include <algorithm>
 
 namespace vsonar::sim {
 namespace {
@@ -14,8 +17,8 @@ TEST(Clearance, BoxesAndCirclesAgainstTheFootprint) {
   Obstacle box;
   box.centre = {1.0, 0.0};
   box.half = {0.1, 0.1};
-  EXPECT_NEAR(clearance(box, {0, 0, 0}, 0.2, 0.15), 0.8, 0.006);
-  EXPECT_NEAR(clearance(box, {0, 0, M_PI / 2}, 0.2, 0.15), 0.825, 0.006);  // turned: narrower ahead
+  EXPECT_NEAR(clearance(box, {0, 0, 0}, 0.2, 0.15), 0.8, 1e-12);
+  EXPECT_NEAR(clearance(box, {0, 0, M_PI / 2}, 0.2, 0.15), 0.825, 1e-12);  // turned: narrower ahead
   EXPECT_LE(clearance(box, {0.85, 0, 0}, 0.2, 0.15), 0.0);                 // overlapping
   Obstacle can;
   can.shape = Obstacle::Shape::kCircle;
@@ -27,7 +30,67 @@ TEST(Clearance, BoxesAndCirclesAgainstTheFootprint) {
   diamond.centre = {0.5, 0.0};
   diamond.half = {0.1, 0.1};
   diamond.yaw = M_PI / 4;
-  EXPECT_NEAR(clearance(diamond, {0, 0, 0}, 0.2, 0.15), 0.5 - 0.1 * std::sqrt(2.0) - 0.1, 0.006);
+  EXPECT_NEAR(clearance(diamond, {0, 0, 0}, 0.2, 0.15), 0.5 - 0.1 * std::sqrt(2.0) - 0.1, 1e-12);
+  // A cross: a long thin box across the footprint, no corner of either inside
+  // the other, still overlaps.
+  Obstacle bar;
+  bar.centre = {0.0, 0.0};
+  bar.half = {0.02, 0.5};
+  EXPECT_LT(clearance(bar, {0, 0, 0}, 0.2, 0.15), 0.0);
+  EXPECT_NEAR(clearance(bar, {0.2, 0, 0}, 0.2, 0.15), 0.08, 1e-12);
+}
+
+TEST(Separation, BetweenObstacles) {
+  Obstacle a, b;
+  a.half = b.half = {0.1, 0.1};
+  b.centre = {0.5, 0.0};
+  EXPECT_NEAR(separation(a, b), 0.3, 1e-12);
+  b.yaw = M_PI / 4;  // a corner towards a
+  EXPECT_NEAR(separation(a, b), 0.5 - 0.1 * std::sqrt(2.0) - 0.1, 1e-12);
+  Obstacle c;
+  c.shape = Obstacle::Shape::kCircle;
+  c.centre = {0.0, 0.3};
+  c.radius = 0.05;
+  EXPECT_NEAR(separation(a, c), 0.15, 1e-12);
+  EXPECT_NEAR(separation(c, a), 0.15, 1e-12);
+  Obstacle d = c;
+  d.centre = {0.0, 0.38};
+  EXPECT_NEAR(separation(c, d), -0.02, 1e-12);
+}
+
+TEST(Renderer, CullsOnlyWhatIsOutOfViewAndMatchesOneRayPerPixel) {
+  // The renderer skips objects outside the camera's view pyramid; every pixel
+  // must still see what a plain cast of its ray through the whole scene sees.
+  const Config c = testing::robocupConfig(88, 72, 60.0);
+  const CameraModel model = CameraModel::create(toIntrinsics(c.camera.camera_info).value()).value();
+  ArenaOptions a;
+  a.obstacles = 8;
+  const Scene scene = paperArena(a);
+  Renderer renderer(model);
+  RenderOptions ro;
+  ro.noise_sigma = 0.0;
+  std::vector<std::uint8_t> rgb, labels;
+  const std::vector<std::string> names = testing::classNames(c);
+  int checked = 0;
+  for (double yaw : {0.0, 1.3, 2.6, -2.0}) {
+    const Eigen::Isometry3d pose =
+        poseFromXyzRpy({0.0, 0.0, 0.2}, {0.0, 20 * testing::kDeg, yaw}).value();
+    const PlacedCamera cam = PlacedCamera::create(model, pose).value();
+    renderer.render(scene, cam, ro, rgb, &labels, names);
+    for (int v = 0; v < model.height(); ++v) {
+      for (int u = 0; u < model.width(); ++u) {
+        const Eigen::Vector3d d =
+            (cam.robotTOptical().linear() * model.pixelToRay({u, v}).value()).normalized();
+        const Hit hit = castRay(scene, cam.position(), d);
+        const auto it = std::find(names.begin(), names.end(), hit.surface->color_class);
+        const int want = it == names.end() ? 255 : static_cast<int>(it - names.begin());
+        ASSERT_EQ(labels[static_cast<std::size_t>(v) * model.width() + u], want)
+            << "pixel " << u << "," << v << " yaw " << yaw;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 4 * 88 * 72);
 }
 
 TEST(Obstacles, OnlyAvoidedTypesLowerThanTheRobot) {
@@ -51,21 +114,23 @@ TEST(Obstacles, OnlyAvoidedTypesLowerThanTheRobot) {
   EXPECT_EQ(o[1].shape, Obstacle::Shape::kCircle);
 }
 
-World arenaWorld(unsigned seed) {
+World arenaWorld(unsigned seed, int moving_robots = 0) {
   ArenaOptions a;
   a.robot_x = a.robot_y = a.robot_yaw = 0.0;
   a.clutter_seed = seed;
   a.obstacles = 8;
-  World w;
-  w.scene = paperArena(a);
-  w.free_area = {{-2.1, -1.35}, {2.1, -1.35}, {2.1, 1.35}, {-2.1, 1.35}};
-  return w;
+  a.moving_robots = moving_robots;
+  return paperWorld(a);
+}
+
+Config robocup() {
+  return io::loadConfig(std::string(VSONAR_SOURCE_DIR) + "/config/robocup_aibo.yaml", {})
+      .value()
+      .config;
 }
 
 TEST(ClosedLoop, AShortRunDrivesSeesAndMeasures) {
-  const Config c = io::loadConfig(std::string(VSONAR_SOURCE_DIR) + "/config/robocup_aibo.yaml", {})
-                       .value()
-                       .config;
+  const Config c = robocup();
   const World world = arenaWorld(1);
   const ColorTable table = trainOnWorld(c, world).value();
   SimOptions o;
@@ -92,9 +157,7 @@ TEST(ClosedLoop, AShortRunDrivesSeesAndMeasures) {
 }
 
 TEST(ClosedLoop, AStartOnAnObstacleIsAnError) {
-  const Config c = io::loadConfig(std::string(VSONAR_SOURCE_DIR) + "/config/robocup_aibo.yaml", {})
-                       .value()
-                       .config;
+  const Config c = robocup();
   World world = arenaWorld(1);
   world.start = {2.3, 0.0, 0.0};  // inside the cyan goal
   const ColorTable table = trainOnWorld(c, arenaWorld(1)).value();
@@ -103,5 +166,236 @@ TEST(ClosedLoop, AStartOnAnObstacleIsAnError) {
   EXPECT_NE(loop.error().find("overlaps a cyan_goal"), std::string::npos) << loop.error();
 }
 
+// Issue 5's end-to-end check: the whole loop on vision alone, fixed seed.
+TEST(ClosedLoop, ThirtySecondsInAClutteredArenaWithoutACollision) {
+  const Config c = robocup();
+  const World world = arenaWorld(3);
+  const ColorTable table = trainOnWorld(c, world).value();
+  SimOptions o;
+  o.seconds = 30.0;
+  o.seed = 3;
+  auto loop = ClosedLoop::create(c, table, world, o).value();
+  while (loop->step()) {
+  }
+  const RunMetrics m = loop->metrics();
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_GT(m.min_clearance_m, 0.0);
+  EXPECT_GT(m.coverage, 0.05);
+  EXPECT_GT(m.distance_m, 2.0);
+  // Vision against the exact truth, over hundreds of detections.
+  EXPECT_GT(m.range_samples, 200);
+  EXPECT_LT(m.range_error_median_m, 0.02);
+  EXPECT_LT(m.range_error_p95_m, 0.2);
+}
+
+TEST(ClosedLoop, MoversWalkTheirLinesAndWaitForTheRobot) {
+  Config c = robocup();
+  c.behavior.max_speed_mps = 0.0;  // the robot stands still
+  c.behavior.backup_speed_mps = 0.0;
+  c.behavior.max_turn_rad_s = 0.0;
+  World world = arenaWorld(1);
+  world.scene.boxes.clear();  // no walls either: only the mover
+  world.scene.cylinders.clear();
+  world.scene.spheres.clear();
+  Box robot;
+  robot.size = {0.28, 0.16, 0.22};
+  robot.surface = {{200, 30, 40}, "red", "red_robot"};
+  world.scene.boxes.push_back(robot);
+  Mover m;
+  m.box = 0;
+  m.waypoints = {{-1.5, 0.5}, {-0.5, 0.5}};
+  m.speed_mps = 0.1;
+  world.movers = {m};
+  const ColorTable table = trainOnWorld(c, arenaWorld(1)).value();
+  SimOptions o;
+  o.seconds = 5.0;
+  auto loop = ClosedLoop::create(c, table, world, o).value();
+  while (loop->step()) {
+  }
+  ASSERT_EQ(loop->obstacles().size(), 1u);
+  // 5 s at 0.1 m/s along x from -1.5.
+  EXPECT_NEAR(loop->world().scene.boxes[0].centre.x(), -1.0, 0.01);
+  EXPECT_NEAR(loop->world().scene.boxes[0].centre.y(), 0.5, 1e-9);
+  EXPECT_NEAR(loop->obstacles()[0].centre.x(), -1.0, 0.01);  // its footprint moves along
+
+  // Across the robot's start: it stops 2 cm short and waits.
+  world.movers[0].waypoints = {{-1.0, 0.0}, {1.0, 0.0}};
+  o.seconds = 9.0;
+  auto blocked = ClosedLoop::create(c, table, world, o).value();
+  while (blocked->step()) {
+  }
+  const double gap = clearance(blocked->obstacles()[0], blocked->truePose(), 0.2, 0.15);
+  EXPECT_GT(gap, 0.0);
+  EXPECT_LT(gap, 0.03);
+  EXPECT_EQ(blocked->metrics().collisions, 0);
+}
+
+TEST(ClosedLoop, WalkingIntoAMoverCountsAsASeenMovingCollision) {
+  Config c = robocup();
+  // Careless: obstacles matter only closer than 1 cm, the body is a point.
+  c.behavior.max_avoid_dist_m = 0.01;
+  c.behavior.stop_avoid_dist_m = 0.005;
+  c.behavior.body_length_m = c.behavior.body_width_m = 0.0;
+  World world = arenaWorld(1);
+  world.scene.boxes.resize(6);  // the walls and goals only
+  world.scene.cylinders.clear();
+  world.scene.spheres.clear();
+  Box robot;
+  robot.size = {0.28, 0.16, 0.22};
+  robot.surface = {{40, 60, 180}, "blue", "blue_robot"};
+  world.scene.boxes.push_back(robot);
+  Mover m;
+  m.box = static_cast<int>(world.scene.boxes.size()) - 1;
+  m.waypoints = {{0.8, 0.3}, {0.8, -0.3}};  // to and fro across the robot's way, in view
+  m.speed_mps = 0.05;
+  world.movers = {m};
+  const ColorTable table = trainOnWorld(c, arenaWorld(1)).value();
+  SimOptions o;
+  o.seconds = 8.0;
+  auto loop = ClosedLoop::create(c, table, world, o).value();
+  while (loop->step()) {
+  }
+  const RunMetrics r = loop->metrics();
+  EXPECT_GT(r.distance_m, 0.5);
+  EXPECT_GE(r.collisions, 1);
+  EXPECT_GE(r.collisions_moving, 1);
+  EXPECT_EQ(r.collisions_moving_unseen, 0);  // it was in view all along
+}
+
+TEST(ClosedLoop, ACameraThatSeesNoFloorIsAnError) {
+  Config c = robocup();
+  const World world = arenaWorld(1);
+  const ColorTable table = trainOnWorld(c, world).value();
+  c.camera.pose.rpy = {0.0, -40 * testing::kDeg, 0.0};  // looking up at the ceiling
+  const auto loop = ClosedLoop::create(c, table, world, {});
+  ASSERT_FALSE(loop.ok());
+  EXPECT_NE(loop.error().find("sees no floor"), std::string::npos) << loop.error();
+}
+
 }  // namespace
 }  // namespace vsonar::sim
+
+namespace vsonar::io {
+namespace {
+
+std::string worldPath(const char* name) {
+  return std::string(VSONAR_SOURCE_DIR) + "/config/worlds/" + name;
+}
+
+// A bad world names what is wrong and where.
+void expectWorldError(const std::string& yaml, const std::string& words) {
+  const Result<LoadedWorld> w = parseWorld(yaml, "w.yaml", 1);
+  ASSERT_FALSE(w.ok()) << yaml;
+  EXPECT_NE(w.error().find(words), std::string::npos) << w.error();
+  EXPECT_EQ(w.error().rfind("w.yaml: ", 0), 0u) << w.error();
+}
+
+const char* kRoom = R"(
+base: none
+floor_extent: [[-2, -2], [2, -2], [2, 2], [-2, 2]]
+)";
+
+TEST(WorldFiles, TheShippedWorldsLoad) {
+  for (const char* name : {"paper_arena.yaml", "robocup_clutter.yaml", "living_room.yaml"}) {
+    const Result<LoadedWorld> w = loadWorld(worldPath(name), 1);
+    ASSERT_TRUE(w.ok()) << name << ": " << w.error();
+    EXPECT_FALSE(w->world.scene.boxes.empty()) << name;
+    EXPECT_GE(w->world.free_area.size() + w->world.scene.floor_extent.size(), 3u) << name;
+  }
+  const LoadedWorld clutter = loadWorld(worldPath("robocup_clutter.yaml"), 1).value();
+  EXPECT_EQ(clutter.world.movers.size(), 2u);
+  EXPECT_NEAR(clutter.world.start.x(), -1.4, 1e-12);
+}
+
+TEST(WorldFiles, PaperArenaFileIsTheDefaultWorld) {
+  // `vsonar sim` without --world and with config/worlds/paper_arena.yaml build
+  // the same world from the same seed.
+  for (unsigned seed : {1u, 7u}) {
+    const sim::World file = loadWorld(worldPath("paper_arena.yaml"), seed).value().world;
+    sim::ArenaOptions a;
+    a.robot_x = a.robot_y = a.robot_yaw = 0.0;
+    a.clutter_seed = seed;
+    a.obstacles = 8;
+    const sim::World code = sim::paperWorld(a);
+    ASSERT_EQ(file.scene.boxes.size(), code.scene.boxes.size());
+    ASSERT_EQ(file.scene.cylinders.size(), code.scene.cylinders.size());
+    for (std::size_t i = 0; i < code.scene.boxes.size(); ++i)
+      EXPECT_TRUE(file.scene.boxes[i].centre.isApprox(code.scene.boxes[i].centre)) << i;
+  }
+}
+
+TEST(WorldFiles, ObjectsOfEveryKind) {
+  const LoadedWorld w = parseWorld(std::string(kRoom) + R"(
+start: {x: -1, y: 0, yaw_deg: 90}
+regions: [{polygon: [[0, 0], [1, 0], [1, 0.05], [0, 0.05]], rgb: [40, 40, 44], class: unknown, type: tape}]
+boxes: [{centre: [1.5, 1.5], size: [0.2, 0.3, 0.4], yaw_deg: 30}]
+cylinders: [{centre: [1.0, -1.0], radius: 0.012, height: 0.5}]
+balls: [{centre: [0.5, -0.5]}]
+tables: [{centre: [0.5, 1.0], size: [0.6, 0.4], height: 0.4}]
+movers: [{waypoints: [[-1.5, -1.5], [1.5, -1.5]], speed_mps: 0.1}]
+)",
+                                   "w.yaml", 1)
+                            .value();
+  const sim::Scene& s = w.world.scene;
+  EXPECT_NEAR(w.world.start.z(), M_PI / 2, 1e-12);
+  ASSERT_EQ(s.regions.size(), 1u);
+  EXPECT_EQ(s.regions[0].surface.object_type, "tape");
+  ASSERT_EQ(s.boxes.size(), 3u);  // the box, the table's top, the mover
+  EXPECT_NEAR(s.boxes[0].yaw, M_PI / 6, 1e-12);
+  EXPECT_NEAR(s.boxes[1].z_min, 0.37, 1e-12);  // the top: 3 cm thick by default
+  EXPECT_EQ(s.cylinders.size(), 5u);           // the pole and four legs
+  EXPECT_EQ(s.spheres.size(), 1u);
+  ASSERT_EQ(w.world.movers.size(), 1u);
+  EXPECT_EQ(w.world.movers[0].box, 2);
+  // What the robot must not touch: the box, the pole, the legs and the mover;
+  // the table top is above it, the tape is flat, the ball is walked through.
+  const std::vector<sim::Obstacle> o =
+      sim::obstaclesOf(s, {"unknown_obstacle", "red_robot"}, sim::RobotOptions{}.height_m);
+  EXPECT_EQ(o.size(), 1u + 1u + 4u + 1u);
+}
+
+TEST(WorldFiles, BadWorldsAreClearErrors) {
+  const std::string room(kRoom);
+  expectWorldError(room + "boxes: [{centre: [1, 1], size: [0.2, 0.2, 0.2], hieght: 1}]",
+                   "boxes[0].hieght: unknown key");
+  expectWorldError(room + "obstacles: 3", "obstacles: unknown key");
+  expectWorldError(room + "boxes: [{centre: [1, 1], size: [0.2, 0, 0.2]}]",
+                   "boxes[0].size: sizes must be > 0");
+  expectWorldError(room + "cylinders: [{centre: [1, 1], radius: -0.1}]",
+                   "cylinders[0].radius: must be > 0");
+  expectWorldError(room + "regions: [{polygon: [[0, 0], [1, 1]]}]",
+                   "regions[0].polygon: needs at least 3 points");
+  expectWorldError(room + "regions: [{polygon: [[0, 0], [1, 1], [2, 2]]}]", "has no area");
+  expectWorldError(room + R"(
+boxes: [{centre: [1, 1], size: [0.4, 0.4, 0.2]}]
+cylinders: [{centre: [1.25, 1], radius: 0.1}])",
+                   "boxes[0]: overlaps cylinders[0]");
+  expectWorldError(room + "cylinders: [{centre: [0.05, 0], radius: 0.05}]",
+                   "cylinders[0]: overlaps the robot's start (0, 0)");
+  expectWorldError(room + R"(
+boxes: [{centre: [0, 1], size: [0.3, 0.3, 0.2]}]
+movers: [{waypoints: [[-1.5, 1], [1.5, 1]]}])",
+                   "movers[0]: walks through boxes[0]");
+  expectWorldError(room + "start: {x: 3, y: 0}", "start: is outside the floor");
+  expectWorldError(room + "clutter: {obstacles: 3}", "clutter: random clutter needs base");
+  expectWorldError("base: none\n", "floor_extent: missing");
+  expectWorldError("base: paper_arena\ncylinders: [{centre: [2.15, 0.9], radius: 0.05}]",
+                   "cylinders[0]: overlaps the arena's wall");
+  expectWorldError("base: moon\n", "base: expected paper_arena or none");
+  expectWorldError("boxes: [unclosed", "not valid YAML");
+  expectWorldError("", "empty world file");
+  const Result<LoadedWorld> missing = loadWorld("/nonexistent/world.yaml", 1);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().find("/nonexistent/world.yaml"), std::string::npos);
+}
+
+TEST(WorldFiles, TooLittleRoomForWalkersIsAWarning) {
+  const Result<LoadedWorld> w =
+      parseWorld("base: paper_arena\nclutter: {obstacles: 40, moving_robots: 6}\n", "w.yaml", 1);
+  ASSERT_TRUE(w.ok()) << w.error();
+  ASSERT_EQ(w->warnings.size(), 1u);
+  EXPECT_NE(w->warnings[0].find("walking robots found a free line"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vsonar::io

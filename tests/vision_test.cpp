@@ -197,6 +197,41 @@ TEST_F(VisionAccuracy, RangesUnderTiltPanAndRollWithinOnePixel) {
   EXPECT_GT(total.truths, 200);
 }
 
+// The renderer casts each pixel's ray through the camera model, distortion
+// included, so frames are as a real lens would bend them; the pipeline undoes
+// the same model. Ranges must still match the scene's truth.
+TEST(DistortedLens, RangesOfARenderedBarrelLensMatchTheTruth) {
+  Config c = robocupConfig(320, 240, 80.0);
+  c.camera.camera_info.distortion_model = "plumb_bob";
+  c.camera.camera_info.distortion_coefficients = {1, 5, {-0.28, 0.07, 0.0, 0.0, 0.0}};
+  const ColorTable table = testing::trainOnArena(c);
+  VisionPipeline pipeline = VisionPipeline::create(c, table).value();
+  ASSERT_FALSE(pipeline.camera().isPinhole());
+  // The lens bends: a straight wall's image is curved (its rows differ from a
+  // pinhole's by several pixels at the image corners).
+  const CameraModel pinhole =
+      CameraModel::create(toIntrinsics(robocupConfig(320, 240, 80.0).camera.camera_info).value())
+          .value();
+  const Eigen::Vector3d corner_ray = pinhole.pixelToRay({5.0, 5.0}).value();
+  const Eigen::Vector2d bent = pipeline.camera().rayToPixel(corner_ray).value();
+  EXPECT_GT((bent - Eigen::Vector2d(5.0, 5.0)).norm(), 5.0);
+  const sim::Scene scene = arena();
+  Counts total;
+  unsigned seed = 500;
+  for (double tilt : {15.0, 30.0}) {
+    for (double pan : {-40.0, 0.0, 30.0}) {
+      const Eigen::Isometry3d pose =
+          poseFromXyzRpy({0.0, 0.0, 0.25}, {0.0, tilt * kDeg, pan * kDeg}).value();
+      const Counts k = checkPose(c, pipeline, scene, pose, seed++);
+      total.detections += k.detections;
+      total.truths += k.truths;
+      total.rays += k.rays;
+    }
+  }
+  EXPECT_GT(total.detections, 40);
+  EXPECT_GT(total.truths, 30);
+}
+
 TEST_F(VisionAccuracy, NothingOnBareFloor) {
   VisionPipeline pipeline = VisionPipeline::create(*config_, *table_).value();
   sim::Scene bare;  // infinite green floor

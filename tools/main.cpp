@@ -2,6 +2,9 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include <iostream>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "command.hpp"
 
@@ -12,6 +15,13 @@
 int main(int argc, char** argv) {
   using namespace vsonar::tools;
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+#ifdef __GLIBC__
+  // Pictures and video frames are a few MB each: glibc would mmap and unmap
+  // every one, and the page faults cost 4x the drawing (measured on vsonar sim's
+  // video frames: 23 ms -> 5 ms). Keep such blocks in the heap for reuse.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
 
   CLI::App app{
       "vsonar: visual sonar, a camera-only range sensor with memory (Lenser & Veloso).\n"

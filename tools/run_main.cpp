@@ -182,6 +182,7 @@ void runRun(const RunArgs& args) {
   VisionFrame vision, last_vision;
   bool have_last_vision = false;
   std::vector<double> scan, ranges;
+  WanderState wander_state;
   io::Frame frame;
   std::size_t next_odometry = 0;
   int written = 0, with_vision = 0;
@@ -265,7 +266,7 @@ void runRun(const RunArgs& args) {
 
     model.scan(avoid, frame.t, scan);
     model.nearestRanges(avoid, ranges);
-    record.command = wander(ranges, config.behavior);
+    record.command = wander(ranges, config.behavior, wander_state);
     record.model = &model;
     record.scan = &scan;
     record.has_odometry = tracker.started();

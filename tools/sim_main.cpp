@@ -12,6 +12,7 @@
 #include "vsonar/io/run_io.hpp"
 #include "vsonar/io/sim_io.hpp"
 #include "vsonar/io/vision_io.hpp"
+#include "vsonar/io/world_io.hpp"
 #include "vsonar/sim/arena.hpp"
 
 namespace vsonar::tools {
@@ -25,30 +26,32 @@ struct SimArgs {
   unsigned seed = 1;
   int runs = 1;
   int obstacles = 8;
+  int moving_robots = 0;
+  std::string world;
+  sim::RobotOptions robot;
   bool headless = false;
+  int videos = 1;
   std::string output;
 };
 
-sim::World defaultWorld(unsigned seed, int obstacles) {
+// The default world: the paper's arena, the robot starting at its centre
+// facing along it, random clutter from the seed.
+sim::World defaultWorld(unsigned seed, int obstacles, int moving_robots) {
   sim::ArenaOptions a;
-  a.robot_x = 0.0;  // the arena's own frame: the robot's pose is the world's start
+  a.robot_x = 0.0;
   a.robot_y = 0.0;
   a.robot_yaw = 0.0;
   a.clutter_seed = seed;
   a.obstacles = obstacles;
-  sim::World w;
-  w.scene = sim::paperArena(a);
-  // Start in the arena's left third, facing along it (the arena keeps 0.45 m
-  // free around (robot_x, robot_y); start there).
-  w.start = {0.0, 0.0, 0.0};
-  w.free_area = {{-2.1, -1.35}, {2.1, -1.35}, {2.1, 1.35}, {-2.1, 1.35}};
-  return w;
+  a.moving_robots = moving_robots;
+  return sim::paperWorld(a);
 }
 
 void runSim(const SimArgs& args) {
   if (!(args.seconds > 0)) throw UsageError("--seconds must be > 0");
   if (args.runs < 1) throw UsageError("--runs must be >= 1");
   if (args.obstacles < 0) throw UsageError("--obstacles must be >= 0");
+  if (args.moving_robots < 0) throw UsageError("--moving-robots must be >= 0");
   ConfigArgs config_args = args.config;
   if (config_args.path.empty()) config_args.path = defaultPresetPath();  // the paper's robot
   const io::LoadedConfig loaded = loadConfigOrThrow(config_args);
@@ -61,15 +64,38 @@ void runSim(const SimArgs& args) {
   const auto wall0 = std::chrono::steady_clock::now();
   for (int r = 0; r < args.runs; ++r) {
     const unsigned seed = args.seed + static_cast<unsigned>(r);
-    const sim::World world = defaultWorld(seed, args.obstacles);
+    sim::World world;
+    if (args.world.empty()) {
+      world = defaultWorld(seed, args.obstacles, args.moving_robots);
+    } else {
+      io::LoadedWorld loaded_world = orThrow(io::loadWorld(args.world, seed));
+      if (r == 0)
+        for (const std::string& w : loaded_world.warnings)
+          std::fprintf(stderr, "vsonar: warning: %s: %s\n", args.world.c_str(), w.c_str());
+      world = std::move(loaded_world.world);
+    }
     const ColorTable table = orThrow(sim::trainOnWorld(config, world));
     sim::SimOptions options;
     options.seconds = args.seconds;
     options.seed = seed;
+    options.robot = args.robot;
     std::unique_ptr<sim::ClosedLoop> loop =
         orThrow(sim::ClosedLoop::create(config, table, world, options));
+    const std::string dir =
+        args.runs == 1 ? args.output : args.output + "/run_" + std::to_string(seed);
+    fs::create_directories(dir, ec);
+    if (ec) throw RuntimeError(dir + ": cannot create the folder: " + ec.message());
+    // The video: every 5th camera frame, played at 25 fps (5x real time).
+    io::SimVideo video;
+    const bool with_video = r < args.videos;
+    if (with_video) orThrow(video.open(dir + "/video.avi", 25.0));
+    int frames_seen = 0;
     double shown = -1.0;
     while (loop->step()) {
+      if (with_video && loop->frames() != frames_seen) {
+        frames_seen = loop->frames();
+        if (frames_seen % 5 == 1) orThrow(video.add(*loop));
+      }
       if (tty && loop->time() - shown >= 1.0) {
         shown = loop->time();
         std::fprintf(stderr, "\rvsonar sim: run %d/%d (seed %u)  t = %5.1f / %.0f s", r + 1,
@@ -78,10 +104,7 @@ void runSim(const SimArgs& args) {
     }
     const sim::RunMetrics m = loop->metrics();
     all.push_back(m);
-    const std::string dir =
-        args.runs == 1 ? args.output : args.output + "/run_" + std::to_string(seed);
-    fs::create_directories(dir, ec);
-    if (ec) throw RuntimeError(dir + ": cannot create the folder: " + ec.message());
+    if (with_video) orThrow(video.close());
     orThrow(io::writeFileAtomic(dir + "/metrics.json", io::metricsJson(m)));
     orThrow(io::writePng(dir + "/path.png", io::drawPath(*loop)));
     orThrow(io::writePng(dir + "/model.png",
@@ -106,6 +129,12 @@ void runSim(const SimArgs& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   std::printf("simulated %.0f s in %.1f s (%.0fx real time); wrote %s/summary.json\n",
               args.seconds * args.runs, wall, args.seconds * args.runs / wall, args.output.c_str());
+  const std::string first =
+      args.runs == 1 ? args.output : args.output + "/run_" + std::to_string(args.seed);
+  std::printf(
+      "look at %s/path.png (the path, Figure 7), model.png (the radial model, Figure 6), "
+      "camera.png (the last frame, Figure 1)%s\n",
+      first.c_str(), args.videos > 0 ? " and video.avi" : "");
 }
 
 }  // namespace
@@ -123,7 +152,30 @@ void addSimCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--runs", args->runs, "Runs, seeds seed .. seed + runs - 1")
       ->capture_default_str();
-  cmd->add_option("--obstacles", args->obstacles, "Random obstacles in the arena")
+  CLI::Option* world =
+      cmd->add_option("--world", args->world,
+                      "A world file (config/worlds/*.yaml, docs/worlds.md); default: the paper's "
+                      "arena with random clutter from the seed");
+  cmd->add_option("--obstacles", args->obstacles, "Random obstacles in the default arena")
+      ->capture_default_str()
+      ->excludes(world);
+  cmd->add_option("--moving-robots", args->moving_robots,
+                  "Robots walking to and fro in the default arena")
+      ->capture_default_str()
+      ->excludes(world);
+  cmd->add_option("--video", args->videos,
+                  "Write video.avi (camera with scan lines | world from above | radial model, 5x "
+                  "real time) for the first N runs; 0: none")
+      ->capture_default_str();
+  cmd->add_option("--head-pan-deg", args->robot.head_pan_amplitude_deg,
+                  "The head's scan pattern: it pans +-this many degrees ...")
+      ->capture_default_str();
+  cmd->add_option("--head-period-s", args->robot.head_pan_period_s,
+                  "... once left and right in this many seconds (0: looks straight ahead)")
+      ->capture_default_str();
+  cmd->add_option(
+         "--odometry-noise", args->robot.odometry_noise,
+         "Odometry error: each step's translation and rotation are scaled by 1 + N(0, this)")
       ->capture_default_str();
   cmd->add_flag("--headless", args->headless, "No window (vsonar sim never opens one yet)");
   cmd->add_option("-o,--output", args->output, "Output folder")->required();

@@ -11,15 +11,17 @@
 #include <stdexcept>
 
 #include "vsonar/io/tm_file.hpp"
+#include "yaml_util.hpp"
 
 namespace vsonar::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct ConfigError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using ConfigError = internal::YamlError;
+using internal::describe;
+using internal::fail;
+using internal::scalarAs;
 
 // A string field that holds a file path, resolved against the file's folder.
 struct PathField {
@@ -135,6 +137,15 @@ void fields(V& v, BehaviorOptions& o) {
   v.field("max_speed_mps", o.max_speed_mps);
   v.field("backup_speed_mps", o.backup_speed_mps);
   v.field("max_turn_rad_s", o.max_turn_rad_s);
+  v.field("body_length_m", o.body_length_m);
+  v.field("body_width_m", o.body_width_m);
+  v.field("body_margin_m", o.body_margin_m);
+  v.field("corridor_stop_m", o.corridor_stop_m);
+  v.field("commit_below", o.commit_below);
+  v.field("release_above", o.release_above);
+  v.field("min_turn_fraction", o.min_turn_fraction);
+  v.field("switch_above", o.switch_above);
+  v.field("safety_horizon_s", o.safety_horizon_s);
   v.field("avoid_types", o.avoid_types);
 }
 
@@ -150,27 +161,6 @@ void fields(V& v, Config& o) {
 
 // ---------------------------------------------------------------------------
 // Decoding.
-
-std::string describe(const YAML::Node& node) {
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
-  if (node.IsSequence()) return "a sequence";
-  if (node.IsMap()) return "a mapping";
-  return "nothing";
-}
-
-[[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw ConfigError(path + ": " + what);
-}
-
-template <class T>
-T scalarAs(const YAML::Node& node, const std::string& path, const char* expected) {
-  if (!node.IsScalar()) fail(path, std::string("expected ") + expected + ", got " + describe(node));
-  try {
-    return node.as<T>();
-  } catch (const YAML::Exception&) {
-    fail(path, std::string("expected ") + expected + ", got " + describe(node));
-  }
-}
 
 struct Decoder;
 

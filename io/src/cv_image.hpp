@@ -24,6 +24,15 @@ inline RgbImage rgbFromBgr(const cv::Mat& bgr) {
   return out;
 }
 
+// An RgbImage as a BGR Mat (a copy).
+inline cv::Mat bgrFromRgb(const RgbImage& image) {
+  const cv::Mat rgb(image.height, image.width, CV_8UC3,
+                    const_cast<std::uint8_t*>(image.rgb.data()));
+  cv::Mat out;
+  cv::cvtColor(rgb, out, cv::COLOR_RGB2BGR);
+  return out;
+}
+
 inline cv::Scalar bgr(const std::array<std::uint8_t, 3>& rgb) {
   return cv::Scalar(rgb[2], rgb[1], rgb[0]);
 }

@@ -156,10 +156,7 @@ Result<YuvImage> readImage(const std::string& path, ImageFileFormat format,
 }
 
 Status writePng(const std::string& path, const RgbImage& image) {
-  cv::Mat bgr;
-  const cv::Mat rgb(image.height, image.width, CV_8UC3,
-                    const_cast<std::uint8_t*>(image.rgb.data()));
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  const cv::Mat bgr = internal::bgrFromRgb(image);
   std::vector<std::uint8_t> encoded;
   try {
     if (!cv::imencode(".png", bgr, encoded)) return Error{path + ": PNG encoding failed"};

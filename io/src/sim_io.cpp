@@ -2,6 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "vsonar/io/run_io.hpp"
+#include "vsonar/io/vision_io.hpp"
 
 #include "cv_image.hpp"
 #include "json_util.hpp"
@@ -87,6 +93,12 @@ RgbImage drawPath(const sim::ClosedLoop& loop, double ppm) {
     const Eigen::Vector2d tip = e.head<2>() + 0.15 * d;
     std::vector<cv::Point> arrow = {px(tip), px(e.head<2>() - 0.05 * d + 0.07 * n),
                                     px(e.head<2>() - 0.05 * d - 0.07 * n)};
+    std::vector<cv::Point> body;  // the footprint where the robot is now
+    const sim::RobotOptions& robot = loop.options().robot;
+    for (const Eigen::Vector2d& k :
+         rotated(e.head<2>(), {robot.length_m / 2, robot.width_m / 2}, e.z()))
+      body.push_back(px(k));
+    cv::polylines(canvas, body, true, cv::Scalar(30, 30, 200), 2, cv::LINE_AA, kShift);
     cv::fillConvexPoly(canvas, arrow, cv::Scalar(30, 30, 200), cv::LINE_AA, kShift);
     const Eigen::Vector2d s = path.front().head<2>();
     cv::circle(canvas, px(s), static_cast<int>(0.04 * ppm * kSub), cv::Scalar(30, 30, 200), 2,
@@ -106,6 +118,89 @@ RgbImage drawPath(const sim::ClosedLoop& loop, double ppm) {
                 m.seconds, m.distance_m, 100 * m.coverage, m.collisions);
   internal::drawLabel(canvas, caption, cv::Point(8, h - 10), 0.5);
   return internal::rgbFromBgr(canvas);
+}
+
+RgbImage drawVideoFrame(const sim::ClosedLoop& loop, int height) {
+  const Config& config = loop.config();
+  std::vector<cv::Mat> panels;
+  if (loop.hasFrame()) {
+    const CameraModel& cam = loop.pipeline().camera();
+    const RgbImage frame{cam.width(), cam.height(), loop.lastRgb()};
+    panels.push_back(
+        internal::bgrFromRgb(drawOverlay(frame, loop.pipeline().geometry(), loop.lastVision(),
+                                         config.objects, overlayScale(cam.width()))));
+  }
+  panels.push_back(internal::bgrFromRgb(drawPath(loop, 100.0)));
+  panels.push_back(internal::bgrFromRgb(drawModel(loop.model(), config.objects, loop.time(),
+                                                  config.model.too_old_s, &loop.lastVision())));
+  std::vector<cv::Mat> scaled;
+  for (const cv::Mat& p : panels) {
+    cv::Mat s;
+    const int w = std::max(2, static_cast<int>(std::lround(p.cols * double(height) / p.rows)) & ~1);
+    cv::resize(p, s, cv::Size(w, height), 0, 0, cv::INTER_LINEAR);
+    scaled.push_back(s);
+  }
+  cv::Mat out;
+  cv::hconcat(scaled, out);
+  return internal::rgbFromBgr(out);
+}
+
+struct SimVideo::Impl {
+  cv::VideoWriter writer;
+  std::string path, temp;
+  double fps = 25;
+  cv::Size size;
+};
+
+SimVideo::SimVideo() : impl_(std::make_unique<Impl>()) {}
+
+SimVideo::~SimVideo() {
+  if (impl_->writer.isOpened()) {
+    impl_->writer.release();
+    std::error_code ec;
+    std::filesystem::remove(impl_->temp, ec);  // never closed: not a whole video
+  }
+}
+
+Status SimVideo::open(const std::string& path, double fps) {
+  impl_->path = path;
+  // Keep the extension: OpenCV picks the container by it.
+  impl_->temp = path + ".part.avi";
+  impl_->fps = fps;
+  frames_ = 0;
+  return okStatus();
+}
+
+Status SimVideo::add(const sim::ClosedLoop& loop) {
+  const cv::Mat frame = internal::bgrFromRgb(drawVideoFrame(loop));
+  if (!impl_->writer.isOpened()) {
+    impl_->size = frame.size();
+    // FFmpeg's MJPEG where OpenCV has it (half the size of OpenCV's own
+    // encoder, measured), else OpenCV's own.
+    const int fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+    if (!impl_->writer.open(impl_->temp, cv::CAP_FFMPEG, fourcc, impl_->fps, impl_->size) &&
+        !impl_->writer.open(impl_->temp, cv::CAP_OPENCV_MJPEG, fourcc, impl_->fps, impl_->size)) {
+      return Error{impl_->path + ": cannot write the video"};
+    }
+  }
+  if (frame.size() != impl_->size) {
+    cv::Mat resized;
+    cv::resize(frame, resized, impl_->size);
+    impl_->writer.write(resized);
+  } else {
+    impl_->writer.write(frame);
+  }
+  ++frames_;
+  return okStatus();
+}
+
+Status SimVideo::close() {
+  if (!impl_->writer.isOpened()) return Error{impl_->path + ": no video frames were written"};
+  impl_->writer.release();
+  std::error_code ec;
+  std::filesystem::rename(impl_->temp, impl_->path, ec);
+  if (ec) return Error{impl_->path + ": cannot write the video: " + ec.message()};
+  return okStatus();
 }
 
 namespace {

@@ -1,5 +1,6 @@
 #include "vsonar/sim/arena.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -14,7 +15,16 @@ Surface surf(Eigen::Vector3d rgb, const char* color_class, const char* type) {
 
 }  // namespace
 
-Scene paperArena(const ArenaOptions& o) {
+namespace {
+
+double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+  return (a + t * ab - p).norm();
+}
+
+Scene buildArena(const ArenaOptions& o, std::vector<Mover>* movers) {
   // Arena → robot frame.
   const double c = std::cos(o.robot_yaw), s = std::sin(o.robot_yaw);
   auto toRobot = [&](double x, double y) {
@@ -67,22 +77,51 @@ Scene paperArena(const ArenaOptions& o) {
         p = {ux(rng), uy(rng)};
       }
       bool clear = std::hypot(p.x() - o.robot_x, p.y() - o.robot_y) > 0.45;
+      for (const Eigen::Vector3d& k : o.keep_clear)
+        clear = clear && std::hypot(p.x() - k.x(), p.y() - k.y()) > k.z();
       for (const Eigen::Vector2d& q : placed) clear = clear && (p - q).norm() > 0.35;
       if (clear) break;
     }
     placed.push_back(p);
   };
   Eigen::Vector2d p;
-  freeSpot(p);
-  box(p.x(), p.y(), 0.28, 0.16, 0.22, uyaw(rng), surf({200, 30, 40}, "red", "red_robot"));
-  freeSpot(p);
-  box(p.x(), p.y(), 0.28, 0.16, 0.22, uyaw(rng), surf({40, 60, 180}, "blue", "blue_robot"));
-  freeSpot(p);
-  Sphere ball;
-  ball.centre = {toRobot(p.x(), p.y()).x(), toRobot(p.x(), p.y()).y(), 0.04};
-  ball.radius = 0.04;
-  ball.surface = surf({250, 120, 30}, "orange", "ball");
-  scene.spheres.push_back(ball);
+  if (o.robots_and_ball) {
+    freeSpot(p);
+    box(p.x(), p.y(), 0.28, 0.16, 0.22, uyaw(rng), surf({200, 30, 40}, "red", "red_robot"));
+    freeSpot(p);
+    box(p.x(), p.y(), 0.28, 0.16, 0.22, uyaw(rng), surf({40, 60, 180}, "blue", "blue_robot"));
+    freeSpot(p);
+    Sphere ball;
+    ball.centre = {toRobot(p.x(), p.y()).x(), toRobot(p.x(), p.y()).y(), 0.04};
+    ball.radius = 0.04;
+    ball.surface = surf({250, 120, 30}, "orange", "ball");
+    scene.spheres.push_back(ball);
+  }
+  // Robots walking to and fro on a straight line clear of everything placed.
+  for (int i = 0; movers != nullptr && i < o.moving_robots; ++i) {
+    std::uniform_real_distribution<double> mx(-hl + 0.35, hl - 0.35), my(-hw + 0.35, hw - 0.35);
+    Eigen::Vector2d a, b;
+    bool found = false;
+    for (int tries = 0; tries < 500 && !found; ++tries) {
+      a = {mx(rng), my(rng)};
+      b = {mx(rng), my(rng)};
+      if ((b - a).norm() < 0.8) continue;
+      found = segmentDistance({o.robot_x, o.robot_y}, a, b) > 0.7;
+      for (const Eigen::Vector3d& k : o.keep_clear)
+        found = found && segmentDistance(k.head<2>(), a, b) > k.z();
+      for (const Eigen::Vector2d& q : placed) found = found && segmentDistance(q, a, b) > 0.45;
+    }
+    if (!found) break;
+    for (int k = 0; k <= 10; ++k) placed.push_back(a + (b - a) * (k / 10.0));
+    Mover m;
+    m.box = static_cast<int>(scene.boxes.size());
+    m.waypoints = {toRobot(a.x(), a.y()), toRobot(b.x(), b.y())};
+    m.speed_mps = 0.1;
+    box(a.x(), a.y(), 0.28, 0.16, 0.22, 0,
+        i % 2 == 0 ? surf({200, 30, 40}, "red", "red_robot")
+                   : surf({40, 60, 180}, "blue", "blue_robot"));
+    movers->push_back(m);
+  }
   const Eigen::Vector3d unknown_colours[] = {
       {120, 82, 52}, {110, 60, 140}, {60, 60, 66}, {150, 120, 100}};
   for (int i = 0; i < o.obstacles; ++i) {
@@ -101,6 +140,25 @@ Scene paperArena(const ArenaOptions& o) {
     }
   }
   return scene;
+}
+
+}  // namespace
+
+Scene paperArena(const ArenaOptions& options) { return buildArena(options, nullptr); }
+
+World paperWorld(const ArenaOptions& options) {
+  World w;
+  w.scene = buildArena(options, &w.movers);
+  // The arena in the robot's frame: the start is its origin.
+  w.start = {0.0, 0.0, 0.0};
+  const double hl = kLength / 2, hw = kWidth / 2;
+  const double c = std::cos(options.robot_yaw), s = std::sin(options.robot_yaw);
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(-hl, -hw), Eigen::Vector2d(hl, -hw),
+                                   Eigen::Vector2d(hl, hw), Eigen::Vector2d(-hl, hw)}) {
+    const double dx = p.x() - options.robot_x, dy = p.y() - options.robot_y;
+    w.free_area.emplace_back(c * dx + s * dy, -s * dx + c * dy);
+  }
+  return w;
 }
 
 }  // namespace vsonar::sim

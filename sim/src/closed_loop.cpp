@@ -1,6 +1,7 @@
 #include "vsonar/sim/closed_loop.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -27,17 +28,43 @@ double boxDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& centre,
   return outside + std::min(std::max(d.x(), d.y()), 0.0);
 }
 
-// Points along the boundary of an oriented rectangle, every `step` metres.
-void boundary(const Eigen::Vector2d& centre, const Eigen::Vector2d& half, double yaw, double step,
-              std::vector<Eigen::Vector2d>& out) {
-  out.clear();
-  const Eigen::Vector2d corners[4] = {
-      {half.x(), half.y()}, {-half.x(), half.y()}, {-half.x(), -half.y()}, {half.x(), -half.y()}};
-  for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector2d a = corners[i], b = corners[(i + 1) % 4];
-    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
-    for (int k = 0; k < n; ++k) out.push_back(centre + rotate(a + (b - a) * (double(k) / n), yaw));
+// An oriented rectangle's corners.
+std::array<Eigen::Vector2d, 4> corners(const Eigen::Vector2d& centre, const Eigen::Vector2d& half,
+                                       double yaw) {
+  return {centre + rotate({half.x(), half.y()}, yaw), centre + rotate({-half.x(), half.y()}, yaw),
+          centre + rotate({-half.x(), -half.y()}, yaw),
+          centre + rotate({half.x(), -half.y()}, yaw)};
+}
+
+// Signed distance between two oriented rectangles: apart, the distance of their
+// closest points (for convex polygons one of them is a corner); overlapping,
+// minus the least penetration over the separating axes (the edge normals).
+double rectDistance(const Eigen::Vector2d& ca, const Eigen::Vector2d& ha, double ya,
+                    const Eigen::Vector2d& cb, const Eigen::Vector2d& hb, double yb) {
+  const std::array<Eigen::Vector2d, 4> a = corners(ca, ha, ya), b = corners(cb, hb, yb);
+  const Eigen::Vector2d axes[4] = {rotate({1, 0}, ya), rotate({0, 1}, ya), rotate({1, 0}, yb),
+                                   rotate({0, 1}, yb)};
+  double penetration = 1e9;
+  bool apart = false;
+  for (const Eigen::Vector2d& axis : axes) {
+    double a0 = 1e9, a1 = -1e9, b0 = 1e9, b1 = -1e9;
+    for (int k = 0; k < 4; ++k) {
+      a0 = std::min(a0, a[k].dot(axis));
+      a1 = std::max(a1, a[k].dot(axis));
+      b0 = std::min(b0, b[k].dot(axis));
+      b1 = std::max(b1, b[k].dot(axis));
+    }
+    const double overlap = std::min(a1, b1) - std::max(a0, b0);
+    if (overlap <= 0) apart = true;
+    penetration = std::min(penetration, overlap);
   }
+  if (!apart) return -penetration;
+  double d = 1e9;
+  for (int k = 0; k < 4; ++k) {
+    d = std::min(d, boxDistance(a[k], cb, hb, yb));
+    d = std::min(d, boxDistance(b[k], ca, ha, ya));
+  }
+  return d;
 }
 
 bool insidePolygon(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
@@ -70,6 +97,7 @@ std::vector<Obstacle> obstaclesOf(const Scene& scene, const std::vector<std::str
   for (const Box& b : scene.boxes) {
     if (!avoided(b.surface) || b.z_min >= robot_height_m) continue;
     Obstacle o;
+    o.box = static_cast<int>(&b - scene.boxes.data());
     o.shape = Obstacle::Shape::kBox;
     o.centre = b.centre;
     o.half = b.size.head<2>() / 2;
@@ -94,16 +122,16 @@ double clearance(const Obstacle& o, const Eigen::Vector3d& pose, double length_m
   if (o.shape == Obstacle::Shape::kCircle) {
     return boxDistance(o.centre, centre, half, pose.z()) - o.radius;
   }
-  // Two convex rectangles: the smallest signed distance of either's boundary
-  // points to the other (sampled every 5 mm: exact to that for overlaps that
-  // cross without a corner inside).
-  thread_local std::vector<Eigen::Vector2d> pts;
-  double d = 1e9;
-  boundary(centre, half, pose.z(), 0.005, pts);
-  for (const Eigen::Vector2d& p : pts) d = std::min(d, boxDistance(p, o.centre, o.half, o.yaw));
-  boundary(o.centre, o.half, o.yaw, 0.005, pts);
-  for (const Eigen::Vector2d& p : pts) d = std::min(d, boxDistance(p, centre, half, pose.z()));
-  return d;
+  return rectDistance(centre, half, pose.z(), o.centre, o.half, o.yaw);
+}
+
+double separation(const Obstacle& a, const Obstacle& b) {
+  using Shape = Obstacle::Shape;
+  if (a.shape == Shape::kCircle && b.shape == Shape::kCircle)
+    return (a.centre - b.centre).norm() - a.radius - b.radius;
+  if (a.shape == Shape::kCircle) return boxDistance(a.centre, b.centre, b.half, b.yaw) - a.radius;
+  if (b.shape == Shape::kCircle) return boxDistance(b.centre, a.centre, a.half, a.yaw) - b.radius;
+  return rectDistance(a.centre, a.half, a.yaw, b.centre, b.half, b.yaw);
 }
 
 Result<std::unique_ptr<ClosedLoop>> ClosedLoop::create(const Config& config,
@@ -112,8 +140,33 @@ Result<std::unique_ptr<ClosedLoop>> ClosedLoop::create(const Config& config,
   if (!(options.seconds > 0) || !(options.vision_hz > 0) || !(options.motion_hz > 0)) {
     return Error{"sim: seconds, vision_hz and motion_hz must be > 0"};
   }
+  for (std::size_t i = 0; i < world.movers.size(); ++i) {
+    const Mover& m = world.movers[i];
+    const std::string name = "mover " + std::to_string(i) + ": ";
+    if (m.box < 0 || m.box >= static_cast<int>(world.scene.boxes.size()))
+      return Error{name + "its box " + std::to_string(m.box) + " is not in the scene"};
+    if (m.waypoints.size() < 2) return Error{name + "needs at least 2 waypoints"};
+    if (!(m.speed_mps > 0.0) || !std::isfinite(m.speed_mps))
+      return Error{name + "speed_mps must be > 0"};
+  }
   Result<VisionPipeline> pipeline = VisionPipeline::create(config, table);
   if (!pipeline) return Error{pipeline.error()};
+  {
+    // The scan geometry of the configured pose (found by processing a blank frame).
+    const CameraModel& cam = pipeline->camera();
+    const std::vector<std::uint8_t> blank(static_cast<std::size_t>(cam.width()) * cam.height() * 2,
+                                          128);
+    VisionFrame frame;
+    const ImageView view{blank.data(), cam.width(), cam.height(), 2 * cam.width(),
+                         PixelFormat::kYuyv};
+    if (Status s = pipeline->process(view, pipeline->configuredPose(), frame); !s)
+      return Error{s.error()};
+  }
+  if (pipeline->geometry().raysInView() == 0) {
+    return Error{
+        "the camera sees no floor: no scan ray of its pose meets the ground inside the image "
+        "(tilt it down with camera.pose.rpy_deg, or lower scan.min_range_m)"};
+  }
   std::unique_ptr<ClosedLoop> loop(
       new ClosedLoop(config, table, world, options, std::move(pipeline).value()));
   for (const Obstacle& o : loop->obstacles_) {
@@ -131,6 +184,7 @@ ClosedLoop::ClosedLoop(const Config& config, const ColorTable&, const World& wor
       world_(world),
       options_(options),
       pipeline_(std::make_unique<VisionPipeline>(std::move(pipeline))),
+      renderer_(pipeline_->camera()),
       model_(config.model, static_cast<int>(std::lround(2 * kPi / config.scan.angleIncrementRad())),
              pipeline_->objects().numTypes()),
       tracker_(config.model),
@@ -140,6 +194,23 @@ ClosedLoop::ClosedLoop(const Config& config, const ColorTable&, const World& wor
       odom_(world.start) {
   avoid_mask_ = avoidTypeMask(config);
   if (world_.free_area.empty()) world_.free_area = world_.scene.floor_extent;
+  // The movers start at their first waypoint, facing the second.
+  std::vector<bool> moving(obstacles_.size(), false);
+  for (const Mover& m : world_.movers) {
+    MoverState st;
+    Box& b = world_.scene.boxes[static_cast<std::size_t>(m.box)];
+    b.centre = m.waypoints[0];
+    const Eigen::Vector2d d = m.waypoints[1] - m.waypoints[0];
+    b.yaw = std::atan2(d.y(), d.x());
+    for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+      if (obstacles_[k].box != m.box) continue;
+      st.obstacle = static_cast<int>(k);
+      obstacles_[k].centre = b.centre;
+      obstacles_[k].yaw = b.yaw;
+      moving[k] = true;
+    }
+    movers_.push_back(st);
+  }
   // Coverage cells: free floor (inside the free area, clear of every obstacle).
   Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
   for (const Eigen::Vector2d& p : world_.free_area) {
@@ -156,7 +227,9 @@ ClosedLoop::ClosedLoop(const Config& config, const ColorTable&, const World& wor
       for (int i = 0; i < grid_w_; ++i) {
         const Eigen::Vector2d c = lo + Eigen::Vector2d((i + 0.5) * kCell, (j + 0.5) * kCell);
         bool free = insidePolygon(world_.free_area, c);
-        for (const Obstacle& o : obstacles_) {
+        for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+          if (moving[k]) continue;  // where a mover walks is free floor
+          const Obstacle& o = obstacles_[k];
           const double d = o.shape == Obstacle::Shape::kCircle
                                ? (c - o.centre).norm() - o.radius
                                : boxDistance(c, o.centre, o.half, o.yaw);
@@ -194,7 +267,7 @@ void ClosedLoop::markCoverage() {
   if (grid_w_ == 0) return;
   const double hl = options_.robot.length_m / 2, hw = options_.robot.width_m / 2;
   const Eigen::Vector2d centre = pose_.head<2>();
-  const double reach = std::hypot(hl, hw);
+  const double reach = std::hypot(hl, hw) + kCell;
   const int i0 = std::max(0, static_cast<int>((centre.x() - reach - grid_origin_.x()) / kCell));
   const int i1 =
       std::min(grid_w_ - 1, static_cast<int>((centre.x() + reach - grid_origin_.x()) / kCell));
@@ -205,7 +278,8 @@ void ClosedLoop::markCoverage() {
     for (int i = i0; i <= i1; ++i) {
       const Eigen::Vector2d c =
           grid_origin_ + Eigen::Vector2d((i + 0.5) * kCell, (j + 0.5) * kCell);
-      if (boxDistance(c, centre, {hl, hw}, pose_.z()) <= 0.0)
+      // Visited: some of the cell is under the footprint.
+      if (rectDistance(c, {0.5 * kCell, 0.5 * kCell}, 0.0, centre, {hl, hw}, pose_.z()) < 0.0)
         visited_cell_[static_cast<std::size_t>(j) * grid_w_ + i] = 1;
     }
   }
@@ -233,8 +307,9 @@ void ClosedLoop::visionStep(double t) {
   if (!placed) return;
   RenderOptions ro;
   ro.seed = options_.seed * 100003u + static_cast<unsigned>(next_frame_);
-  renderRgb(world_.scene, *placed, ro, rgb_);
-  yuyv_ = rgbToYuyv(rgb_, cam.width(), cam.height());
+  renderer_.render(world_.scene, *placed, ro, rgb_);
+  markMoversSeen(*placed);
+  rgbToYuyv(rgb_, cam.width(), cam.height(), yuyv_);
   const ImageView view{yuyv_.data(), cam.width(), cam.height(), 2 * cam.width(),
                        PixelFormat::kYuyv};
   const auto t0 = std::chrono::steady_clock::now();
@@ -264,34 +339,104 @@ void ClosedLoop::visionStep(double t) {
   }
 }
 
+void ClosedLoop::moveMovers(double dt) {
+  const RobotOptions& r = options_.robot;
+  for (std::size_t i = 0; i < movers_.size(); ++i) {
+    const Mover& m = world_.movers[i];
+    MoverState& st = movers_[i];
+    if (st.obstacle < 0) continue;
+    Obstacle o = obstacles_[static_cast<std::size_t>(st.obstacle)];
+    const Eigen::Vector2d target = m.waypoints[static_cast<std::size_t>(st.next)];
+    const Eigen::Vector2d to = target - o.centre;
+    const double dist = to.norm(), step = m.speed_mps * dt;
+    const bool arrives = dist <= step;
+    o.centre = arrives ? target : Eigen::Vector2d(o.centre + to * (step / dist));
+    if (dist > 1e-9) o.yaw = std::atan2(to.y(), to.x());
+    // Polite: it waits rather than walk into the robot (2 cm kept free).
+    const double now =
+        clearance(obstacles_[static_cast<std::size_t>(st.obstacle)], pose_, r.length_m, r.width_m);
+    const double next = clearance(o, pose_, r.length_m, r.width_m);
+    if (next < 0.02 && next < now) continue;
+    if (arrives) st.next = (st.next + 1) % static_cast<int>(m.waypoints.size());
+    obstacles_[static_cast<std::size_t>(st.obstacle)] = o;
+    Box& b = world_.scene.boxes[static_cast<std::size_t>(m.box)];
+    b.centre = o.centre;
+    b.yaw = o.yaw;
+  }
+}
+
+void ClosedLoop::markMoversSeen(const PlacedCamera& camera) {
+  for (std::size_t i = 0; i < movers_.size(); ++i) {
+    const Box& b = world_.scene.boxes[static_cast<std::size_t>(world_.movers[i].box)];
+    const Eigen::Vector3d centre(b.centre.x(), b.centre.y(), b.z_min + 0.5 * b.size.z());
+    const std::optional<Eigen::Vector2d> uv = camera.pointToPixel(centre);
+    if (uv && uv->x() >= 0 && uv->y() >= 0 && uv->x() < camera.model().width() &&
+        uv->y() < camera.model().height())
+      movers_[i].last_seen_s = t_;
+  }
+}
+
 void ClosedLoop::motionStep(double t) {
   const double dt = 1.0 / options_.motion_hz;
+  moveMovers(dt);
   // The behaviour's command from what the robot knows.
   model_.nearestRanges(avoid_mask_, ranges_);
-  command_ = wander(ranges_, config_.behavior);
+  command_ = wander(ranges_, config_.behavior, wander_state_);
   const double v = command_.forward_mps, w = command_.turn_rad_s;
+  // The step the legs try; against an obstacle, the body cannot move further
+  // into what it touches but may move away from it: if the whole step is
+  // refused, its translation alone, then its rotation alone (the body slides).
+  auto stepped = [&](double vv, double ww) {
+    Eigen::Vector3d next = pose_;
+    next.z() += ww * dt;
+    const double mid = pose_.z() + 0.5 * ww * dt;
+    next.x() += vv * dt * std::cos(mid);
+    next.y() += vv * dt * std::sin(mid);
+    return next;
+  };
+  const double now = clearanceAt(pose_);
   Eigen::Vector3d next = pose_;
-  next.z() += w * dt;
-  const double mid = pose_.z() + 0.5 * w * dt;
-  next.x() += v * dt * std::cos(mid);
-  next.y() += v * dt * std::sin(mid);
-  const double c = clearanceAt(next);
-  bool moved = true;
-  // Touching: the body cannot move further into what it touches, but may move
-  // away from it (backing up, turning free).
-  if (c <= 0.0 && c < clearanceAt(pose_)) {
-    // Contact: the body stops against the obstacle (the step is not taken).
+  bool moved = false;
+  double c = now;
+  for (const auto& [vv, ww] : {std::pair{v, w}, std::pair{v, 0.0}, std::pair{0.0, w}}) {
+    const Eigen::Vector3d candidate = stepped(vv, ww);
+    const double cc = clearanceAt(candidate);
+    if (cc > 0.0 || cc >= now) {
+      next = candidate;
+      c = cc;
+      moved = true;
+      break;
+    }
+  }
+  if (!moved || c <= 0.0) {
+    // Contact: counted once per touch, where the body was going.
     if (!in_contact_) {
       ++collisions_;
       if (first_collision_s_ < 0) first_collision_s_ = t;
-      collision_points_.push_back(next.head<2>());
+      const Eigen::Vector3d into = stepped(v, w);
+      collision_points_.push_back(into.head<2>());
+      // What it touched: a mover?
+      int nearest = -1;
+      double least = 1e9;
+      for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+        const double d =
+            clearance(obstacles_[k], into, options_.robot.length_m, options_.robot.width_m);
+        if (d < least) {
+          least = d;
+          nearest = static_cast<int>(k);
+        }
+      }
+      for (const MoverState& m : movers_) {
+        if (m.obstacle != nearest) continue;
+        ++collisions_moving_;
+        if (t - m.last_seen_s > config_.model.too_old_s) ++collisions_moving_unseen_;
+      }
     }
     in_contact_ = true;
-    moved = false;
   } else {
-    in_contact_ = c <= 0.0;
-    min_clearance_m_ = std::min(min_clearance_m_, c);
+    in_contact_ = false;
   }
+  min_clearance_m_ = std::min(min_clearance_m_, moved ? c : now);
   // Odometry: what the legs report, with noise on each step's increments (a
   // blocked robot's legs still report the step: that is how walking robots err).
   std::normal_distribution<double> noise(0.0, options_.robot.odometry_noise);
@@ -315,6 +460,8 @@ RunMetrics ClosedLoop::metrics() const {
   m.seed = options_.seed;
   m.seconds = t_;
   m.collisions = collisions_;
+  m.collisions_moving = collisions_moving_;
+  m.collisions_moving_unseen = collisions_moving_unseen_;
   m.time_to_first_collision_s = first_collision_s_;
   int free = 0, visited = 0;
   for (std::size_t i = 0; i < free_cell_.size(); ++i) {
@@ -350,6 +497,7 @@ Result<ColorTable> trainOnWorld(const Config& config, const World& world) {
   Result<Eigen::Isometry3d> mount = poseFromXyzRpy(config.camera.pose.xyz, config.camera.pose.rpy);
   if (!mount) return Error{mount.error()};
   unsigned seed = 7;
+  Renderer renderer(*cam);
   std::vector<std::uint8_t> rgb, labels;
   for (double yaw_deg = 0; yaw_deg < 360; yaw_deg += 45) {
     for (double tilt_deg : {0.0, 10.0}) {
@@ -361,7 +509,7 @@ Result<ColorTable> trainOnWorld(const Config& config, const World& world) {
       if (!placed) continue;
       RenderOptions ro;
       ro.seed = seed++;
-      renderRgb(world.scene, *placed, ro, rgb, &labels, names);
+      renderer.render(world.scene, *placed, ro, rgb, &labels, names);
       const std::vector<std::uint8_t> yuyv = rgbToYuyv(rgb, cam->width(), cam->height());
       const ImageView view{yuyv.data(), cam->width(), cam->height(), 2 * cam->width(),
                            PixelFormat::kYuyv};

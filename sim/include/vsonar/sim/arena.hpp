@@ -5,6 +5,7 @@
 // (x, y, yaw) in the arena (arena origin at its centre, x along its length).
 #pragma once
 
+#include "vsonar/sim/closed_loop.hpp"
 #include "vsonar/sim/scene.hpp"
 
 namespace vsonar::sim {
@@ -15,6 +16,13 @@ struct ArenaOptions {
   double robot_yaw = 0.0;
   unsigned clutter_seed = 1;
   int obstacles = 4;
+  bool robots_and_ball = true;  // the red and the blue robot standing, the ball
+  // Robots (red, blue, ...) walking to and fro on lines clear of the rest
+  // (paperWorld only: a Scene cannot move).
+  int moving_robots = 0;
+  // Circles (x, y, radius in the arena's frame) that random objects' centres
+  // and walking robots' lines keep out of.
+  std::vector<Eigen::Vector3d> keep_clear;
   // false: walls, goals and the stripe only (place your own objects).
   bool clutter = true;
   // Place the robots, the ball and the obstacles in the sector in front of the
@@ -27,5 +35,10 @@ struct ArenaOptions {
 };
 
 Scene paperArena(const ArenaOptions& options);
+
+// The arena as a world for the closed loop: the robot starts at the origin of
+// the frame (robot_x, robot_y, robot_yaw of the arena), free area = the carpet,
+// and the moving robots.
+World paperWorld(const ArenaOptions& options);
 
 }  // namespace vsonar::sim

@@ -32,7 +32,7 @@ struct RobotOptions {
   double odometry_noise = 0.05;
   // The head pans sinusoidally about the vertical through the robot's origin:
   // pan(t) = amplitude · sin(2π t / period). 0 amplitude: looking ahead.
-  double head_pan_amplitude_deg = 30.0;
+  double head_pan_amplitude_deg = 45.0;
   double head_pan_period_s = 4.0;
 };
 
@@ -47,18 +47,33 @@ struct SimOptions {
   int truth_every_n_frames = 5;
 };
 
+// Another robot walking: scene.boxes[box] goes round its waypoints (back to
+// the first after the last) at speed_mps, facing where it walks. It waits
+// while its next step would touch the robot (the other robots are polite).
+struct Mover {
+  int box = -1;
+  std::vector<Eigen::Vector2d> waypoints;
+  double speed_mps = 0.1;
+};
+
 // A world: the scene in its own frame (x, y on the floor), where the robot
-// starts, and the floor it may drive on (for coverage).
+// starts, the floor it may drive on (for coverage), who else walks there.
 struct World {
   Scene scene;
   Eigen::Vector3d start{0, 0, 0};          // x, y, yaw
   std::vector<Eigen::Vector2d> free_area;  // polygon; empty: scene.floor_extent
+  std::vector<Mover> movers;
 };
 
 struct RunMetrics {
   unsigned seed = 0;
   double seconds = 0.0;
-  int collisions = 0;                     // times the footprint came into contact
+  int collisions = 0;  // times the footprint came into contact
+  // Of those, with a moving robot; and with one that was never in the camera's
+  // view while within behavior.max_avoid_dist_m of the body before the contact
+  // (it came from behind or the side: no camera-only robot could have known).
+  int collisions_moving = 0;
+  int collisions_moving_unseen = 0;
   double time_to_first_collision_s = -1;  // -1: none
   double coverage = 0.0;                  // fraction of free 10 cm cells visited
   double distance_m = 0.0;
@@ -85,6 +100,7 @@ struct Obstacle {
   double yaw = 0.0;
   double radius = 0.0;
   std::string type;
+  int box = -1;  // its index in scene.boxes (-1: not a box)
 };
 std::vector<Obstacle> obstaclesOf(const Scene& scene, const std::vector<std::string>& avoid_types,
                                   double robot_height_m);
@@ -93,6 +109,9 @@ std::vector<Obstacle> obstaclesOf(const Scene& scene, const std::vector<std::str
 // obstacle: > 0 apart, <= 0 touching or overlapping.
 double clearance(const Obstacle& obstacle, const Eigen::Vector3d& pose, double length_m,
                  double width_m);
+
+// Distance between two obstacles' footprints: > 0 apart, <= 0 touching or overlapping.
+double separation(const Obstacle& a, const Obstacle& b);
 
 class ClosedLoop {
  public:
@@ -105,6 +124,7 @@ class ClosedLoop {
   bool step();
   double time() const { return t_; }
   double seconds() const { return options_.seconds; }
+  const SimOptions& options() const { return options_; }
 
   // The world as it is: the true pose (x, y, yaw), the path so far.
   const Eigen::Vector3d& truePose() const { return pose_; }
@@ -119,6 +139,7 @@ class ClosedLoop {
   const VisionFrame& lastVision() const { return vision_; }
   const std::vector<std::uint8_t>& lastRgb() const { return rgb_; }  // the camera's frame
   bool hasFrame() const { return frames_ > 0; }
+  int frames() const { return frames_; }
   const WanderCommand& command() const { return command_; }
   const Config& config() const { return config_; }
 
@@ -132,11 +153,14 @@ class ClosedLoop {
   Eigen::Isometry3d robotTCamera(double t) const;
   double clearanceAt(const Eigen::Vector3d& pose) const;
   void markCoverage();
+  void moveMovers(double dt);
+  void markMoversSeen(const PlacedCamera& camera);
 
   Config config_;
   World world_;
   SimOptions options_;
   std::unique_ptr<VisionPipeline> pipeline_;
+  Renderer renderer_;
   RadialModel model_;
   OdometryTracker tracker_;
   std::uint32_t avoid_mask_ = 0;
@@ -148,15 +172,22 @@ class ClosedLoop {
   Eigen::Vector3d pose_{0, 0, 0};  // true
   Eigen::Vector3d odom_{0, 0, 0};  // believed (integrated noisy increments)
   WanderCommand command_;
+  WanderState wander_state_;
   VisionFrame vision_;
   std::vector<std::uint8_t> rgb_, yuyv_;
   std::vector<double> ranges_;
   std::vector<Eigen::Vector3d> path_;
   std::vector<Eigen::Vector2d> collision_points_;
   bool in_contact_ = false;
+  struct MoverState {
+    int obstacle = -1;          // its entry in obstacles_
+    int next = 1;               // the waypoint it walks to
+    double last_seen_s = -1e9;  // the last frame that had it in view
+  };
+  std::vector<MoverState> movers_;
 
   // Metrics.
-  int collisions_ = 0;
+  int collisions_ = 0, collisions_moving_ = 0, collisions_moving_unseen_ = 0;
   double first_collision_s_ = -1.0;
   double distance_m_ = 0.0;
   double min_clearance_m_ = 1e9;

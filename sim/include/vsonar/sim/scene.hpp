@@ -63,6 +63,10 @@ struct Scene {
   std::vector<Cylinder> cylinders;
   std::vector<Sphere> spheres;
   Eigen::Vector3d light_dir{0.5, 0.2, -0.85};  // from above, behind the robot
+  // Lighting varies over the floor: brightness × (1 − falloff · d²), d the
+  // distance (m) from the floor point under the lamp.
+  Eigen::Vector2d lamp_xy{0, 0};
+  double lamp_falloff = 0.03;
 };
 
 struct Hit {
@@ -89,8 +93,26 @@ void renderRgb(const Scene& scene, const PlacedCamera& camera, const RenderOptio
                std::vector<std::uint8_t>& rgb, std::vector<std::uint8_t>* labels = nullptr,
                const std::vector<std::string>& class_names = {});
 
+// Renders frames of one camera model: each pixel's ray (through the model's
+// distortion, so frames are distorted as the model says) is found once.
+class Renderer {
+ public:
+  explicit Renderer(const CameraModel& model);
+  // As renderRgb; `camera` must use a model of the same size.
+  void render(const Scene& scene, const PlacedCamera& camera, const RenderOptions& options,
+              std::vector<std::uint8_t>& rgb, std::vector<std::uint8_t>* labels = nullptr,
+              const std::vector<std::string>& class_names = {});
+
+ private:
+  int width_ = 0, height_ = 0;
+  std::vector<Eigen::Vector3d> rays_;  // unit, optical frame; zero where the model has none
+  double tan_x_ = 0, tan_y_ = 0;       // the widest |x/z|, |y/z| of any ray: the view's pyramid
+};
+
 // RGB → YUYV with vsonar::rgbToYuv (chroma averaged over each pixel pair).
 std::vector<std::uint8_t> rgbToYuyv(const std::vector<std::uint8_t>& rgb, int width, int height);
+void rgbToYuyv(const std::vector<std::uint8_t>& rgb, int width, int height,
+               std::vector<std::uint8_t>& out);
 
 // True range along the ground ray at `angle_rad` of the first floor point whose
 // line of sight from the camera is blocked first by a surface whose object_type

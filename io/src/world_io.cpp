@@ -1,0 +1,467 @@
+#include "vsonar/io/world_io.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "vsonar/io/file_util.hpp"
+#include "vsonar/sim/arena.hpp"
+#include "yaml_util.hpp"
+
+namespace vsonar::io {
+namespace {
+
+using internal::describe;
+using internal::fail;
+using internal::scalarAs;
+using internal::YamlError;
+
+constexpr double kPi = 3.14159265358979323846;
+
+bool absent(const YAML::Node& n) { return !n || n.IsNull(); }
+
+// One mapping of the file: its keys read once each, the rest rejected by done().
+class Map {
+ public:
+  Map(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {
+    if (!node_.IsMap()) fail(path_, "expected a mapping, got " + describe(node_));
+  }
+  const std::string& path() const { return path_; }
+  std::string child(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
+  YAML::Node take(const std::string& key) {
+    known_.insert(key);
+    return node_[key];
+  }
+  bool has(const std::string& key) const { return node_[key] && !node_[key].IsNull(); }
+
+  double number(const std::string& key, double fallback) {
+    const YAML::Node n = take(key);
+    if (absent(n)) return fallback;
+    const double v = scalarAs<double>(n, child(key), "a number");
+    if (!std::isfinite(v)) fail(child(key), "expected a finite number");
+    return v;
+  }
+  // A size: > 0 (a shape of size 0 is degenerate).
+  double positive(const std::string& key, double fallback) {
+    const double v = number(key, fallback);
+    if (!(v > 0.0)) fail(child(key), "must be > 0 (a degenerate shape), got " + fmt(v));
+    return v;
+  }
+  int count(const std::string& key, int fallback) {
+    const YAML::Node n = take(key);
+    if (absent(n)) return fallback;
+    const int v = scalarAs<int>(n, child(key), "an integer");
+    if (v < 0) fail(child(key), "must be >= 0");
+    return v;
+  }
+  bool flag(const std::string& key, bool fallback) {
+    const YAML::Node n = take(key);
+    return !absent(n) ? scalarAs<bool>(n, child(key), "true or false") : fallback;
+  }
+  std::string text(const std::string& key, const std::string& fallback) {
+    const YAML::Node n = take(key);
+    return !absent(n) ? scalarAs<std::string>(n, child(key), "a string") : fallback;
+  }
+  std::vector<double> numbers(const std::string& key, std::size_t size, bool required) {
+    const YAML::Node n = take(key);
+    if (absent(n)) {
+      if (required) fail(child(key), "missing (" + std::to_string(size) + " numbers)");
+      return {};
+    }
+    if (!n.IsSequence() || n.size() != size)
+      fail(child(key), "expected " + std::to_string(size) + " numbers, got " + describe(n));
+    std::vector<double> out;
+    for (std::size_t i = 0; i < size; ++i) {
+      out.push_back(scalarAs<double>(n[i], child(key) + "[" + std::to_string(i) + "]", "a number"));
+      if (!std::isfinite(out.back())) fail(child(key), "expected finite numbers");
+    }
+    return out;
+  }
+  Eigen::Vector2d xy(const std::string& key) {
+    const std::vector<double> v = numbers(key, 2, true);
+    return {v[0], v[1]};
+  }
+  Eigen::Vector3d rgb(const std::string& key, const Eigen::Vector3d& fallback) {
+    const std::vector<double> v = numbers(key, 3, false);
+    if (v.empty()) return fallback;
+    for (double c : v)
+      if (c < 0 || c > 255) fail(child(key), "expected 3 numbers 0..255 (r, g, b)");
+    return {v[0], v[1], v[2]};
+  }
+  std::vector<Eigen::Vector2d> points(const std::string& key, std::size_t min_points) {
+    const YAML::Node n = take(key);
+    if (absent(n)) fail(child(key), "missing (a list of [x, y])");
+    if (!n.IsSequence()) fail(child(key), "expected a list of [x, y], got " + describe(n));
+    std::vector<Eigen::Vector2d> out;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string p = child(key) + "[" + std::to_string(i) + "]";
+      if (!n[i].IsSequence() || n[i].size() != 2) fail(p, "expected [x, y], got " + describe(n[i]));
+      out.emplace_back(scalarAs<double>(n[i][0], p, "a number"),
+                       scalarAs<double>(n[i][1], p, "a number"));
+      if (!out.back().allFinite()) fail(p, "expected finite numbers");
+    }
+    if (out.size() < min_points)
+      fail(child(key), "needs at least " + std::to_string(min_points) + " points, got " +
+                           std::to_string(out.size()));
+    return out;
+  }
+  void done() const {
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (known_.count(key) == 0) {
+        std::string hint;
+        for (const std::string& k : known_) hint += (hint.empty() ? "" : ", ") + k;
+        fail(child(key), "unknown key (known here: " + hint + ")");
+      }
+    }
+  }
+  static std::string fmt(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+
+ private:
+  YAML::Node node_;
+  std::string path_;
+  std::set<std::string> known_;
+};
+
+// Each entry of a list under `key`, as a Map named key[i].
+template <class F>
+void eachOf(Map& parent, const std::string& key, F&& f) {
+  const YAML::Node n = parent.take(key);
+  if (absent(n)) return;
+  if (!n.IsSequence()) fail(parent.child(key), "expected a list, got " + describe(n));
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    Map m(n[i], parent.child(key) + "[" + std::to_string(i) + "]");
+    f(m);
+    m.done();
+  }
+}
+
+double polygonArea(const std::vector<Eigen::Vector2d>& p) {
+  double a = 0;
+  for (std::size_t i = 0, j = p.size() - 1; i < p.size(); j = i++)
+    a += p[j].x() * p[i].y() - p[i].x() * p[j].y();
+  return 0.5 * std::abs(a);
+}
+
+sim::Surface surfaceOf(Map& m, const Eigen::Vector3d& rgb, const std::string& color_class,
+                       const std::string& type) {
+  sim::Surface s;
+  s.rgb = m.rgb("rgb", rgb);
+  s.color_class = m.text("class", color_class);
+  s.object_type = m.text("type", type);
+  return s;
+}
+
+// A solid footprint on the floor and the entry it came from, for the checks.
+struct Solid {
+  sim::Obstacle shape;
+  std::string name;
+};
+
+sim::Obstacle boxFootprint(const Eigen::Vector2d& c, const Eigen::Vector2d& size, double yaw) {
+  sim::Obstacle o;
+  o.shape = sim::Obstacle::Shape::kBox;
+  o.centre = c;
+  o.half = size / 2;
+  o.yaw = yaw;
+  return o;
+}
+
+sim::Obstacle circleFootprint(const Eigen::Vector2d& c, double radius) {
+  sim::Obstacle o;
+  o.shape = sim::Obstacle::Shape::kCircle;
+  o.centre = c;
+  o.radius = radius;
+  return o;
+}
+
+LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions& robot) {
+  LoadedWorld out;
+  sim::World& w = out.world;
+  Map top(root, "");
+  const std::string base = top.text("base", "none");
+  if (base != "none" && base != "paper_arena")
+    fail("base", "expected paper_arena or none, got '" + base + "'");
+  // The start first: the random clutter keeps clear of it.
+  if (top.has("start")) {
+    Map s(top.take("start"), "start");
+    w.start = {s.number("x", 0.0), s.number("y", 0.0), s.number("yaw_deg", 0.0) * kPi / 180};
+    s.done();
+  } else {
+    top.take("start");
+  }
+  std::vector<Solid> solids;  // the file's own, checked against each other
+  sim::Scene scene;
+  std::vector<sim::Mover> movers;
+  std::vector<Eigen::Vector3d> keep_clear{{w.start.x(), w.start.y(), 0.45}};
+
+  if (top.has("floor")) {
+    Map f(top.take("floor"), "floor");
+    scene.floor.rgb = f.rgb("rgb", scene.floor.rgb);
+    scene.floor.color_class = f.text("class", scene.floor.color_class);
+    f.done();
+  } else {
+    top.take("floor");
+  }
+  if (top.has("floor_extent")) scene.floor_extent = top.points("floor_extent", 3);
+  else top.take("floor_extent");
+  if (top.has("lamp")) {
+    Map l(top.take("lamp"), "lamp");
+    scene.lamp_xy = {l.number("x", 0.0), l.number("y", 0.0)};
+    scene.lamp_falloff = l.number("falloff", scene.lamp_falloff);
+    if (scene.lamp_falloff < 0) fail("lamp.falloff", "must be >= 0");
+    l.done();
+  } else {
+    top.take("lamp");
+  }
+  eachOf(top, "regions", [&](Map& m) {
+    sim::FloorRegion r;
+    r.polygon = m.points("polygon", 3);
+    if (polygonArea(r.polygon) < 1e-6) fail(m.child("polygon"), "has no area (a degenerate shape)");
+    r.surface = surfaceOf(m, {236, 236, 236}, "white", "");
+    scene.regions.push_back(r);
+  });
+  eachOf(top, "boxes", [&](Map& m) {
+    sim::Box b;
+    b.centre = m.xy("centre");
+    const std::vector<double> size = m.numbers("size", 3, true);
+    for (double v : size)
+      if (!(v > 0)) fail(m.child("size"), "sizes must be > 0 (a degenerate shape)");
+    b.size = {size[0], size[1], size[2]};
+    b.yaw = m.number("yaw_deg", 0.0) * kPi / 180;
+    b.z_min = m.number("z_min", 0.0);
+    if (b.z_min < 0) fail(m.child("z_min"), "must be >= 0 (the floor is z = 0)");
+    b.surface = surfaceOf(m, {110, 60, 140}, "unknown", "unknown_obstacle");
+    if (b.z_min < robot.height_m)
+      solids.push_back({boxFootprint(b.centre, b.size.head<2>(), b.yaw), m.path()});
+    scene.boxes.push_back(b);
+  });
+  eachOf(top, "cylinders", [&](Map& m) {
+    sim::Cylinder c;
+    c.centre = m.xy("centre");
+    c.radius = m.positive("radius", 0.05);
+    c.height = m.positive("height", 0.2);
+    c.surface = surfaceOf(m, {60, 60, 66}, "unknown", "unknown_obstacle");
+    solids.push_back({circleFootprint(c.centre, c.radius), m.path()});
+    scene.cylinders.push_back(c);
+  });
+  eachOf(top, "balls", [&](Map& m) {
+    sim::Sphere s;
+    const Eigen::Vector2d c = m.xy("centre");
+    s.radius = m.positive("radius", 0.04);
+    s.centre = {c.x(), c.y(), s.radius};
+    s.surface = surfaceOf(m, {250, 120, 30}, "orange", "ball");
+    solids.push_back({circleFootprint(c, s.radius), m.path()});
+    scene.spheres.push_back(s);
+  });
+  eachOf(top, "tables", [&](Map& m) {
+    // A top on four legs at its corners: the robot walks under the top if it is
+    // higher than the robot; the legs are thin poles.
+    const Eigen::Vector2d c = m.xy("centre");
+    const std::vector<double> size = m.numbers("size", 2, true);
+    if (!(size[0] > 0 && size[1] > 0)) fail(m.child("size"), "sizes must be > 0");
+    const double height = m.positive("height", 0.35);
+    const double top_thickness = m.positive("top_thickness", 0.03);
+    const double leg = m.positive("leg_radius", 0.012);
+    const double yaw = m.number("yaw_deg", 0.0) * kPi / 180;
+    if (top_thickness >= height) fail(m.child("top_thickness"), "must be less than the height");
+    if (2 * leg >= std::min(size[0], size[1])) fail(m.child("leg_radius"), "legs wider than the top");
+    const sim::Surface s = surfaceOf(m, {150, 120, 100}, "unknown", "unknown_obstacle");
+    sim::Box top_box;
+    top_box.centre = c;
+    top_box.size = {size[0], size[1], top_thickness};
+    top_box.yaw = yaw;
+    top_box.z_min = height - top_thickness;
+    top_box.surface = s;
+    scene.boxes.push_back(top_box);
+    if (top_box.z_min < robot.height_m)
+      solids.push_back({boxFootprint(c, {size[0], size[1]}, yaw), m.path() + " (its top)"});
+    const double cs = std::cos(yaw), sn = std::sin(yaw);
+    for (const Eigen::Vector2d& k : {Eigen::Vector2d(1, 1), Eigen::Vector2d(-1, 1),
+                                     Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1)}) {
+      const Eigen::Vector2d local(k.x() * (size[0] / 2 - leg), k.y() * (size[1] / 2 - leg));
+      sim::Cylinder l;
+      l.centre = c + Eigen::Vector2d(cs * local.x() - sn * local.y(), sn * local.x() + cs * local.y());
+      l.radius = leg;
+      l.height = height - top_thickness;
+      l.surface = s;
+      solids.push_back({circleFootprint(l.centre, leg), m.path() + " (a leg)"});
+      scene.cylinders.push_back(l);
+    }
+  });
+  std::vector<std::pair<std::vector<Eigen::Vector2d>, std::string>> mover_paths;
+  eachOf(top, "movers", [&](Map& m) {
+    sim::Box b;
+    const std::vector<double> size = m.numbers("size", 3, false);
+    b.size = size.empty() ? Eigen::Vector3d(0.28, 0.16, 0.22)
+                          : Eigen::Vector3d(size[0], size[1], size[2]);
+    if (!(b.size.minCoeff() > 0)) fail(m.child("size"), "sizes must be > 0 (a degenerate shape)");
+    sim::Mover mv;
+    mv.waypoints = m.points("waypoints", 2);
+    mv.speed_mps = m.positive("speed_mps", 0.1);
+    b.centre = mv.waypoints[0];
+    b.surface = surfaceOf(m, {200, 30, 40}, "red", "red_robot");
+    mv.box = static_cast<int>(scene.boxes.size());
+    scene.boxes.push_back(b);
+    movers.push_back(mv);
+    mover_paths.emplace_back(mv.waypoints, m.path());
+    for (const Eigen::Vector2d& p : mv.waypoints) keep_clear.emplace_back(p.x(), p.y(), 0.5);
+  });
+  sim::ArenaOptions arena;
+  arena.robot_x = arena.robot_y = arena.robot_yaw = 0.0;  // the world's frame is the arena's
+  arena.clutter_seed = seed;
+  arena.clutter = false;
+  arena.obstacles = 0;
+  if (top.has("clutter")) {
+    Map c(top.take("clutter"), "clutter");
+    if (base != "paper_arena") fail("clutter", "random clutter needs base: paper_arena");
+    arena.clutter = true;
+    arena.obstacles = c.count("obstacles", 8);
+    arena.moving_robots = c.count("moving_robots", 0);
+    arena.robots_and_ball = c.flag("robots_and_ball", true);
+    c.done();
+  } else {
+    top.take("clutter");
+  }
+  top.done();
+
+  // The base world, then the file's objects added to it.
+  std::vector<Solid> base_solids;
+  if (base == "paper_arena") {
+    if (!scene.floor_extent.empty())
+      fail("floor_extent", "the paper_arena base has its own (4.2 m x 2.7 m); remove it");
+    for (const Solid& s : solids) {
+      const double r = s.shape.shape == sim::Obstacle::Shape::kCircle ? s.shape.radius
+                                                                      : s.shape.half.norm();
+      // Random objects are up to ~0.2 m from centre to corner.
+      keep_clear.emplace_back(s.shape.centre.x(), s.shape.centre.y(), r + 0.3);
+    }
+    arena.keep_clear = keep_clear;
+    sim::World a = sim::paperWorld(arena);
+    for (const sim::Box& b : a.scene.boxes) {
+      if (b.z_min < robot.height_m && b.surface.object_type == "wall")
+        base_solids.push_back({boxFootprint(b.centre, b.size.head<2>(), b.yaw), "the arena's wall"});
+      if (b.z_min < robot.height_m && (b.surface.object_type == "cyan_goal" ||
+                                       b.surface.object_type == "yellow_goal"))
+        base_solids.push_back({boxFootprint(b.centre, b.size.head<2>(), b.yaw), "a goal"});
+    }
+    const int offset = static_cast<int>(a.scene.boxes.size());
+    w.free_area = a.free_area;
+    for (sim::Mover& m : movers) m.box += offset;
+    a.scene.boxes.insert(a.scene.boxes.end(), scene.boxes.begin(), scene.boxes.end());
+    a.scene.cylinders.insert(a.scene.cylinders.end(), scene.cylinders.begin(),
+                             scene.cylinders.end());
+    a.scene.spheres.insert(a.scene.spheres.end(), scene.spheres.begin(), scene.spheres.end());
+    a.scene.regions.insert(a.scene.regions.end(), scene.regions.begin(), scene.regions.end());
+    if (root["floor"]) a.scene.floor = scene.floor;
+    if (root["lamp"]) {
+      a.scene.lamp_xy = scene.lamp_xy;
+      a.scene.lamp_falloff = scene.lamp_falloff;
+    }
+    w.scene = a.scene;
+    w.movers = a.movers;
+    w.movers.insert(w.movers.end(), movers.begin(), movers.end());
+  } else {
+    if (scene.floor_extent.empty())
+      fail("floor_extent", "missing: a world without a base needs its floor's polygon");
+    if (polygonArea(scene.floor_extent) < 1e-6) fail("floor_extent", "has no area");
+    w.scene = scene;
+    w.movers = movers;
+  }
+
+  // The checks: shapes that overlap, an object on the start, a walk through something.
+  for (std::size_t i = 0; i < solids.size(); ++i) {
+    for (std::size_t j = i + 1; j < solids.size(); ++j) {
+      if (solids[i].name.substr(0, solids[i].name.find(' ')) ==
+          solids[j].name.substr(0, solids[j].name.find(' ')))
+        continue;  // one table's top and legs
+      // Touching is fine (walls joined at a corner); overlapping is a mistake.
+      if (sim::separation(solids[i].shape, solids[j].shape) < -1e-9)
+        fail(solids[i].name, "overlaps " + solids[j].name);
+    }
+    for (const Solid& b : base_solids) {
+      if (sim::separation(solids[i].shape, b.shape) < -1e-9)
+        fail(solids[i].name, "overlaps " + b.name);
+    }
+  }
+  std::vector<Solid> all = solids;
+  all.insert(all.end(), base_solids.begin(), base_solids.end());
+  for (const Solid& s : all) {
+    if (sim::clearance(s.shape, w.start, robot.length_m, robot.width_m) <= 0.0)
+      fail(s.name, "overlaps the robot's start (" + Map::fmt(w.start.x()) + ", " +
+                       Map::fmt(w.start.y()) + "): move it or the start");
+  }
+  for (const auto& [path, name] : mover_paths) {
+    const sim::Obstacle body = boxFootprint(path[0], {0.28, 0.16}, 0.0);
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      const Eigen::Vector2d a = path[k], b = path[(k + 1) % path.size()];
+      const int steps = std::max(1, static_cast<int>((b - a).norm() / 0.05));
+      for (int s = 0; s <= steps; ++s) {
+        sim::Obstacle at = body;
+        at.centre = a + (b - a) * (double(s) / steps);
+        at.yaw = std::atan2((b - a).y(), (b - a).x());
+        at.half = 0.5 * Eigen::Vector2d(0.28, 0.16);
+        for (const Solid& o : all) {
+          if (sim::separation(at, o.shape) <= 0.0)
+            fail(name, "walks through " + o.name + " near (" + Map::fmt(at.centre.x()) + ", " +
+                           Map::fmt(at.centre.y()) + ")");
+        }
+      }
+    }
+  }
+  if (!w.scene.floor_extent.empty()) {
+    // Outside the floor the robot cannot start.
+    bool inside = false;
+    const std::vector<Eigen::Vector2d>& p = w.free_area.empty() ? w.scene.floor_extent : w.free_area;
+    for (std::size_t i = 0, j = p.size() - 1; i < p.size(); j = i++) {
+      if ((p[i].y() > w.start.y()) != (p[j].y() > w.start.y()) &&
+          w.start.x() < (p[j].x() - p[i].x()) * (w.start.y() - p[i].y()) / (p[j].y() - p[i].y()) +
+                            p[i].x())
+        inside = !inside;
+    }
+    if (!inside) fail("start", "is outside the floor");
+  }
+  if (base == "paper_arena" && arena.clutter &&
+      static_cast<int>(w.movers.size()) - static_cast<int>(movers.size()) < arena.moving_robots) {
+    out.warnings.push_back("clutter.moving_robots: only " +
+                           std::to_string(w.movers.size() - movers.size()) + " of " +
+                           std::to_string(arena.moving_robots) +
+                           " walking robots found a free line; placed those");
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<LoadedWorld> parseWorld(const std::string& yaml, const std::string& origin, unsigned seed,
+                               const sim::RobotOptions& robot) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    return Error{origin + ": not valid YAML: " + e.msg};
+  }
+  if (!root || root.IsNull()) return Error{origin + ": empty world file"};
+  try {
+    return build(root, seed, robot);
+  } catch (const YamlError& e) {
+    return Error{origin + ": " + e.what()};
+  }
+}
+
+Result<LoadedWorld> loadWorld(const std::string& path, unsigned seed,
+                              const sim::RobotOptions& robot) {
+  Result<std::string> text = readFileBytes(path);
+  if (!text) return Error{text.error()};
+  return parseWorld(*text, path, seed, robot);
+}
+
+}  // namespace vsonar::io

@@ -193,7 +193,7 @@ endif()
 if(VSONAR_BUILD_BENCH AND VSONAR_BUILD_IO)
   find_package(benchmark REQUIRED)
   add_executable(vsonar_bench bench/bench_main.cpp bench/bench_frames.cpp
-    bench/color_table_bench.cpp bench/model_bench.cpp bench/pipeline_bench.cpp)
+    bench/color_table_bench.cpp bench/model_bench.cpp bench/pipeline_bench.cpp bench/sim_bench.cpp)
   target_compile_definitions(vsonar_bench PRIVATE VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(vsonar_bench PRIVATE vsonar_io vsonar_sim benchmark::benchmark opencv_core
                         opencv_imgproc vsonar_warnings)

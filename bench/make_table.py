@@ -91,7 +91,25 @@ def tables(doc):
             f"{ratio(g('classify'), g('read'))} | {ratio(g('classify_plain'), g('classify'))} |")
     lines += pipeline_tables(m, sizes)
     lines += model_tables(m, counter(doc, "bytes"))
+    lines += sim_tables(m, counter(doc, "x_real_time"))
     return "\n".join(lines) + "\n"
+
+
+def sim_tables(m, rates):
+    """The simulator's closed loop against real time (issue 5)."""
+    if "sim_second/176x144" not in m:
+        return []
+    x = rates.get("sim_second/176x144")
+    out = ["", "### Simulator: one simulated second of the closed loop at 176×144", "",
+           "| | ms per simulated second | × real time | one frame's render, µs |",
+           "|---|---:|---:|---:|",
+           f"| paper arena, 8 obstacles, 25 frames + 31 motion steps | {m['sim_second/176x144'] / 1000:.1f} "
+           f"| {x:.1f}× | {fmt(m.get('sim_render/176x144'))} |" if x else "| – | – | – | – |",
+           ""]
+    verdict = "–" if not x else "met" if x >= 20 else f"**missed** (by {20 / x:.2f}×)"
+    out.append(f"- simulation ÷ real time, headless: {x:.1f}× (target ≥ 20×) — {verdict}" if x
+               else "- simulation ÷ real time: not measured")
+    return out
 
 
 def model_tables(m, nbytes):

@@ -361,6 +361,13 @@ TEST(Cli, SimWritesSummaryMetricsAndPictures) {
     for (const char* file : {"metrics.json", "path.png", "model.png", "camera.png"})
       EXPECT_TRUE(fs::exists(dir / ("sim/" + std::string(run) + "/" + file))) << run << file;
   }
+  // The last frame and its labels train a colour table.
+  const CommandRun train = vsonar(
+      dir, "train --config " + std::string(VSONAR_SOURCE_DIR) +
+               "/config/robocup_aibo.yaml --image " + (dir / "sim/run_3/frame.png") + " --labels " +
+               (dir / "sim/run_3/frame_labels.png") + " -o " + (dir / "sim.tm"));
+  ASSERT_EQ(train.code, 0) << train.err;
+  EXPECT_NE(train.out.find("floor_green"), std::string::npos) << train.out;
   // The video of the first run only (--video 1 by default): an AVI.
   EXPECT_EQ(slurp(dir / "sim/run_3/video.avi").substr(0, 4), "RIFF");
   EXPECT_FALSE(fs::exists(dir / "sim/run_4/video.avi"));

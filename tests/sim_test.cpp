@@ -218,15 +218,15 @@ TEST(ClosedLoop, MoversWalkTheirLinesAndWaitForTheRobot) {
   EXPECT_NEAR(loop->world().scene.boxes[0].centre.y(), 0.5, 1e-9);
   EXPECT_NEAR(loop->obstacles()[0].centre.x(), -1.0, 0.01);  // its footprint moves along
 
-  // Across the robot's start: it stops 2 cm short and waits.
+  // Across the robot's start: it stops 10 cm short and waits.
   world.movers[0].waypoints = {{-1.0, 0.0}, {1.0, 0.0}};
   o.seconds = 9.0;
   auto blocked = ClosedLoop::create(c, table, world, o).value();
   while (blocked->step()) {
   }
   const double gap = clearance(blocked->obstacles()[0], blocked->truePose(), 0.2, 0.15);
-  EXPECT_GT(gap, 0.0);
-  EXPECT_LT(gap, 0.03);
+  EXPECT_GT(gap, 0.09);
+  EXPECT_LT(gap, 0.11);
   EXPECT_EQ(blocked->metrics().collisions, 0);
 }
 

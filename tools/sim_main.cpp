@@ -59,6 +59,10 @@ void runSim(const SimArgs& args) {
   std::error_code ec;
   fs::create_directories(args.output, ec);
   if (ec) throw RuntimeError(args.output + ": cannot create the folder: " + ec.message());
+  // The body the config's behaviour plans with is the body that collides.
+  sim::RobotOptions robot = args.robot;
+  if (config.behavior.body_length_m > 0) robot.length_m = config.behavior.body_length_m;
+  if (config.behavior.body_width_m > 0) robot.width_m = config.behavior.body_width_m;
   const bool tty = stderrIsTty();
   std::vector<sim::RunMetrics> all;
   const auto wall0 = std::chrono::steady_clock::now();
@@ -68,7 +72,7 @@ void runSim(const SimArgs& args) {
     if (args.world.empty()) {
       world = defaultWorld(seed, args.obstacles, args.moving_robots);
     } else {
-      io::LoadedWorld loaded_world = orThrow(io::loadWorld(args.world, seed));
+      io::LoadedWorld loaded_world = orThrow(io::loadWorld(args.world, seed, robot));
       if (r == 0)
         for (const std::string& w : loaded_world.warnings)
           std::fprintf(stderr, "vsonar: warning: %s: %s\n", args.world.c_str(), w.c_str());
@@ -78,7 +82,7 @@ void runSim(const SimArgs& args) {
     sim::SimOptions options;
     options.seconds = args.seconds;
     options.seed = seed;
-    options.robot = args.robot;
+    options.robot = robot;
     std::unique_ptr<sim::ClosedLoop> loop =
         orThrow(sim::ClosedLoop::create(config, table, world, options));
     const std::string dir =
@@ -113,6 +117,19 @@ void runSim(const SimArgs& args) {
     if (loop->hasFrame()) {
       const CameraModel& cam = loop->pipeline().camera();
       io::RgbImage frame{cam.width(), cam.height(), loop->lastRgb()};
+      // The last frame and its exact labels (classes' display_rgb; black: no
+      // class), ready for `vsonar train --image frame.png --labels frame_labels.png`.
+      orThrow(io::writePng(dir + "/frame.png", frame));
+      {
+        std::vector<std::string> names;
+        for (const ColorClass& k : config.colors.classes) names.push_back(k.name);
+        const PlacedCamera placed = orThrow(PlacedCamera::create(cam, loop->lastWorldTCamera()));
+        std::vector<std::uint8_t> rgb, labels;
+        sim::renderRgb(loop->world().scene, placed, {}, rgb, &labels, names);
+        orThrow(io::writePng(
+            dir + "/frame_labels.png",
+            io::renderLabels(labels, cam.width(), cam.height(), config.colors.classes)));
+      }
       orThrow(io::writePng(dir + "/camera.png",
                            io::drawOverlay(frame, loop->pipeline().geometry(), loop->lastVision(),
                                            config.objects, io::overlayScale(cam.width()))));
@@ -143,9 +160,13 @@ void addSimCommand(CLI::App& app) {
   auto args = std::make_shared<SimArgs>();
   CLI::App* cmd = app.add_subcommand(
       "sim",
-      "The closed loop in the built-in simulator: a robot wanders the paper's 4.2 m x 2.7 m arena "
-      "with random clutter on vision alone. Writes DIR/summary.json and, per run, metrics.json, "
-      "path.png (the paper's Figure 7), model.png (Figure 6) and camera.png (Figure 1)");
+      "The closed loop in the built-in simulator: a robot wanders a world (default: the paper's "
+      "4.2 m x 2.7 m arena with random clutter from the seed) on vision alone, with the config's "
+      "camera, model and wander behaviour (default config: config/robocup_aibo.yaml). Writes "
+      "DIR/summary.json and, per run (DIR itself for one run, DIR/run_SEED for several), "
+      "metrics.json, path.png (the paper's Figure 7), model.png (Figure 6), camera.png (Figure 1), "
+      "video.avi, and the last frame with its exact labels (frame.png, frame_labels.png: what "
+      "vsonar train --image --labels takes). Never opens a window");
   addConfigOptions(*cmd, args->config);
   cmd->add_option("--seconds", args->seconds, "Simulated seconds per run")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the first run (clutter, noise)")
@@ -177,7 +198,7 @@ void addSimCommand(CLI::App& app) {
          "--odometry-noise", args->robot.odometry_noise,
          "Odometry error: each step's translation and rotation are scaled by 1 + N(0, this)")
       ->capture_default_str();
-  cmd->add_flag("--headless", args->headless, "No window (vsonar sim never opens one yet)");
+  cmd->add_flag("--headless", args->headless, "No window (accepted for SPEC; there is none)");
   cmd->add_option("-o,--output", args->output, "Output folder")->required();
   cmd->callback([args] { runSim(*args); });
 }

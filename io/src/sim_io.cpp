@@ -65,9 +65,13 @@ RgbImage drawPath(const sim::ClosedLoop& loop, double ppm) {
   };
   for (const sim::Box& b : scene.boxes) {
     const std::vector<Eigen::Vector2d> pts = rotated(b.centre, b.size.head<2>() / 2, b.yaw);
-    poly(pts, bgrOf(b.surface.rgb));
     std::vector<cv::Point> q;
     for (const Eigen::Vector2d& p : pts) q.push_back(px(p));
+    if (b.z_min > 0.0) {  // lifted (a table top): its outline, the floor shows through
+      cv::polylines(canvas, q, true, bgrOf(b.surface.rgb), 2, cv::LINE_AA, kShift);
+      continue;
+    }
+    poly(pts, bgrOf(b.surface.rgb));
     cv::polylines(canvas, q, true, cv::Scalar(20, 20, 20), 1, cv::LINE_AA, kShift);
   }
   for (const sim::Cylinder& c : scene.cylinders) {
@@ -210,6 +214,8 @@ Json metricsObject(const sim::RunMetrics& m) {
   j["seed"] = m.seed;
   j["seconds"] = round4(m.seconds);
   j["collisions"] = m.collisions;
+  j["collisions_moving"] = m.collisions_moving;
+  j["collisions_moving_unseen"] = m.collisions_moving_unseen;
   j["time_to_first_collision_s"] =
       m.time_to_first_collision_s < 0 ? Json(nullptr) : Json(round4(m.time_to_first_collision_s));
   j["coverage"] = round4(m.coverage);
@@ -233,13 +239,16 @@ std::string metricsJson(const sim::RunMetrics& m) { return metricsObject(m).dump
 std::string summaryJson(const std::vector<sim::RunMetrics>& runs) {
   Json root;
   Json list = Json::array();
-  int collisions = 0, with_collision = 0;
+  int collisions = 0, with_collision = 0, moving = 0, unseen = 0, with_seen = 0;
   double coverage = 0.0;
   std::vector<double> medians;
   for (const sim::RunMetrics& m : runs) {
     list.push_back(metricsObject(m));
     collisions += m.collisions;
     with_collision += m.collisions > 0;
+    moving += m.collisions_moving;
+    unseen += m.collisions_moving_unseen;
+    with_seen += m.collisions - m.collisions_moving_unseen > 0;
     coverage += m.coverage;
     if (m.range_samples > 0) medians.push_back(m.range_error_median_m);
   }
@@ -249,6 +258,11 @@ std::string summaryJson(const std::vector<sim::RunMetrics>& runs) {
   a["runs"] = runs.size();
   a["collisions_total"] = collisions;
   a["runs_with_collision"] = with_collision;
+  // Contacts with walking robots; those never in view within too_old_s before
+  // contact (from behind or the side) no camera-only robot could avoid.
+  a["collisions_moving"] = moving;
+  a["collisions_moving_unseen"] = unseen;
+  a["runs_with_avoidable_collision"] = with_seen;
   a["coverage_mean"] = runs.empty() ? 0.0 : round4(coverage / runs.size());
   a["range_error_median_m"] = medians.empty() ? 0.0 : round4(medians[medians.size() / 2]);
   root["aggregate"] = a;

@@ -211,8 +211,10 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
   } else {
     top.take("floor");
   }
-  if (top.has("floor_extent")) scene.floor_extent = top.points("floor_extent", 3);
-  else top.take("floor_extent");
+  if (top.has("floor_extent"))
+    scene.floor_extent = top.points("floor_extent", 3);
+  else
+    top.take("floor_extent");
   if (top.has("lamp")) {
     Map l(top.take("lamp"), "lamp");
     scene.lamp_xy = {l.number("x", 0.0), l.number("y", 0.0)};
@@ -273,7 +275,8 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     const double leg = m.positive("leg_radius", 0.012);
     const double yaw = m.number("yaw_deg", 0.0) * kPi / 180;
     if (top_thickness >= height) fail(m.child("top_thickness"), "must be less than the height");
-    if (2 * leg >= std::min(size[0], size[1])) fail(m.child("leg_radius"), "legs wider than the top");
+    if (2 * leg >= std::min(size[0], size[1]))
+      fail(m.child("leg_radius"), "legs wider than the top");
     const sim::Surface s = surfaceOf(m, {150, 120, 100}, "unknown", "unknown_obstacle");
     sim::Box top_box;
     top_box.centre = c;
@@ -289,7 +292,8 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
                                      Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1)}) {
       const Eigen::Vector2d local(k.x() * (size[0] / 2 - leg), k.y() * (size[1] / 2 - leg));
       sim::Cylinder l;
-      l.centre = c + Eigen::Vector2d(cs * local.x() - sn * local.y(), sn * local.x() + cs * local.y());
+      l.centre =
+          c + Eigen::Vector2d(cs * local.x() - sn * local.y(), sn * local.x() + cs * local.y());
       l.radius = leg;
       l.height = height - top_thickness;
       l.surface = s;
@@ -339,8 +343,8 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     if (!scene.floor_extent.empty())
       fail("floor_extent", "the paper_arena base has its own (4.2 m x 2.7 m); remove it");
     for (const Solid& s : solids) {
-      const double r = s.shape.shape == sim::Obstacle::Shape::kCircle ? s.shape.radius
-                                                                      : s.shape.half.norm();
+      const double r =
+          s.shape.shape == sim::Obstacle::Shape::kCircle ? s.shape.radius : s.shape.half.norm();
       // Random objects are up to ~0.2 m from centre to corner.
       keep_clear.emplace_back(s.shape.centre.x(), s.shape.centre.y(), r + 0.3);
     }
@@ -348,9 +352,10 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     sim::World a = sim::paperWorld(arena);
     for (const sim::Box& b : a.scene.boxes) {
       if (b.z_min < robot.height_m && b.surface.object_type == "wall")
-        base_solids.push_back({boxFootprint(b.centre, b.size.head<2>(), b.yaw), "the arena's wall"});
-      if (b.z_min < robot.height_m && (b.surface.object_type == "cyan_goal" ||
-                                       b.surface.object_type == "yellow_goal"))
+        base_solids.push_back(
+            {boxFootprint(b.centre, b.size.head<2>(), b.yaw), "the arena's wall"});
+      if (b.z_min < robot.height_m &&
+          (b.surface.object_type == "cyan_goal" || b.surface.object_type == "yellow_goal"))
         base_solids.push_back({boxFootprint(b.centre, b.size.head<2>(), b.yaw), "a goal"});
     }
     const int offset = static_cast<int>(a.scene.boxes.size());
@@ -420,21 +425,21 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
   if (!w.scene.floor_extent.empty()) {
     // Outside the floor the robot cannot start.
     bool inside = false;
-    const std::vector<Eigen::Vector2d>& p = w.free_area.empty() ? w.scene.floor_extent : w.free_area;
+    const std::vector<Eigen::Vector2d>& p =
+        w.free_area.empty() ? w.scene.floor_extent : w.free_area;
     for (std::size_t i = 0, j = p.size() - 1; i < p.size(); j = i++) {
       if ((p[i].y() > w.start.y()) != (p[j].y() > w.start.y()) &&
-          w.start.x() < (p[j].x() - p[i].x()) * (w.start.y() - p[i].y()) / (p[j].y() - p[i].y()) +
-                            p[i].x())
+          w.start.x() <
+              (p[j].x() - p[i].x()) * (w.start.y() - p[i].y()) / (p[j].y() - p[i].y()) + p[i].x())
         inside = !inside;
     }
     if (!inside) fail("start", "is outside the floor");
   }
   if (base == "paper_arena" && arena.clutter &&
       static_cast<int>(w.movers.size()) - static_cast<int>(movers.size()) < arena.moving_robots) {
-    out.warnings.push_back("clutter.moving_robots: only " +
-                           std::to_string(w.movers.size() - movers.size()) + " of " +
-                           std::to_string(arena.moving_robots) +
-                           " walking robots found a free line; placed those");
+    out.warnings.push_back(
+        "clutter.moving_robots: only " + std::to_string(w.movers.size() - movers.size()) + " of " +
+        std::to_string(arena.moving_robots) + " walking robots found a free line; placed those");
   }
   return out;
 }

@@ -12,7 +12,8 @@ namespace vsonar::sim {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kCell = 0.1;  // coverage cells (m)
+constexpr double kCell = 0.1;      // coverage cells (m)
+constexpr double kMoverGap = 0.1;  // movers stop this short of the robot (m)
 
 Eigen::Vector2d rotate(const Eigen::Vector2d& v, double a) {
   const double c = std::cos(a), s = std::sin(a);
@@ -303,8 +304,10 @@ bool ClosedLoop::step() {
 void ClosedLoop::visionStep(double t) {
   const Eigen::Isometry3d robot_T_camera = robotTCamera(t);
   const CameraModel& cam = pipeline_->camera();
-  Result<PlacedCamera> placed = PlacedCamera::create(cam, worldTRobot(pose_) * robot_T_camera);
+  const Eigen::Isometry3d world_T_camera = worldTRobot(pose_) * robot_T_camera;
+  Result<PlacedCamera> placed = PlacedCamera::create(cam, world_T_camera);
   if (!placed) return;
+  world_T_camera_ = world_T_camera;
   RenderOptions ro;
   ro.seed = options_.seed * 100003u + static_cast<unsigned>(next_frame_);
   renderer_.render(world_.scene, *placed, ro, rgb_);
@@ -352,11 +355,17 @@ void ClosedLoop::moveMovers(double dt) {
     const bool arrives = dist <= step;
     o.centre = arrives ? target : Eigen::Vector2d(o.centre + to * (step / dist));
     if (dist > 1e-9) o.yaw = std::atan2(to.y(), to.x());
-    // Polite: it waits rather than walk into the robot (2 cm kept free).
+    // Polite: it waits rather than come within 10 cm of the robot.
     const double now =
         clearance(obstacles_[static_cast<std::size_t>(st.obstacle)], pose_, r.length_m, r.width_m);
     const double next = clearance(o, pose_, r.length_m, r.width_m);
-    if (next < 0.02 && next < now) continue;
+    // Within reach: was it seen shortly before it got there?
+    constexpr double kReach = 0.3;
+    if (!st.in_reach && now <= kReach) {
+      st.seen_before_reach = t_ - st.last_seen_s <= config_.model.too_old_s;
+    }
+    st.in_reach = now <= kReach;
+    if (next < kMoverGap && next < now) continue;
     if (arrives) st.next = (st.next + 1) % static_cast<int>(m.waypoints.size());
     obstacles_[static_cast<std::size_t>(st.obstacle)] = o;
     Box& b = world_.scene.boxes[static_cast<std::size_t>(m.box)];
@@ -429,7 +438,7 @@ void ClosedLoop::motionStep(double t) {
       for (const MoverState& m : movers_) {
         if (m.obstacle != nearest) continue;
         ++collisions_moving_;
-        if (t - m.last_seen_s > config_.model.too_old_s) ++collisions_moving_unseen_;
+        if (!m.seen_before_reach) ++collisions_moving_unseen_;
       }
     }
     in_contact_ = true;

@@ -49,7 +49,8 @@ struct SimOptions {
 
 // Another robot walking: scene.boxes[box] goes round its waypoints (back to
 // the first after the last) at speed_mps, facing where it walks. It waits
-// while its next step would touch the robot (the other robots are polite).
+// while its next step would bring it within 10 cm of the robot (robots in the
+// paper's league stop short of each other, they do not walk into them).
 struct Mover {
   int box = -1;
   std::vector<Eigen::Vector2d> waypoints;
@@ -69,9 +70,10 @@ struct RunMetrics {
   unsigned seed = 0;
   double seconds = 0.0;
   int collisions = 0;  // times the footprint came into contact
-  // Of those, with a moving robot; and with one that was never in the camera's
-  // view while within behavior.max_avoid_dist_m of the body before the contact
-  // (it came from behind or the side: no camera-only robot could have known).
+  // Of those, with a moving robot; and with one that was not in the camera's
+  // view in the too_old_s before it came within reach (0.3 m of the body) on
+  // this approach: it came from behind or the side, where a camera-only robot
+  // cannot know of it.
   int collisions_moving = 0;
   int collisions_moving_unseen = 0;
   double time_to_first_collision_s = -1;  // -1: none
@@ -138,6 +140,8 @@ class ClosedLoop {
   const VisionPipeline& pipeline() const { return *pipeline_; }
   const VisionFrame& lastVision() const { return vision_; }
   const std::vector<std::uint8_t>& lastRgb() const { return rgb_; }  // the camera's frame
+  // Where the camera was for that frame (world frame).
+  const Eigen::Isometry3d& lastWorldTCamera() const { return world_T_camera_; }
   bool hasFrame() const { return frames_ > 0; }
   int frames() const { return frames_; }
   const WanderCommand& command() const { return command_; }
@@ -175,14 +179,17 @@ class ClosedLoop {
   WanderState wander_state_;
   VisionFrame vision_;
   std::vector<std::uint8_t> rgb_, yuyv_;
+  Eigen::Isometry3d world_T_camera_ = Eigen::Isometry3d::Identity();
   std::vector<double> ranges_;
   std::vector<Eigen::Vector3d> path_;
   std::vector<Eigen::Vector2d> collision_points_;
   bool in_contact_ = false;
   struct MoverState {
-    int obstacle = -1;          // its entry in obstacles_
-    int next = 1;               // the waypoint it walks to
-    double last_seen_s = -1e9;  // the last frame that had it in view
+    int obstacle = -1;               // its entry in obstacles_
+    int next = 1;                    // the waypoint it walks to
+    double last_seen_s = -1e9;       // the last frame that had it in view
+    bool in_reach = false;           // within reach of the body now
+    bool seen_before_reach = false;  // on this approach
   };
   std::vector<MoverState> movers_;
 

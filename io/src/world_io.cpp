@@ -424,15 +424,9 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
   }
   if (!w.scene.floor_extent.empty()) {
     // Outside the floor the robot cannot start.
-    bool inside = false;
     const std::vector<Eigen::Vector2d>& p =
         w.free_area.empty() ? w.scene.floor_extent : w.free_area;
-    for (std::size_t i = 0, j = p.size() - 1; i < p.size(); j = i++) {
-      if ((p[i].y() > w.start.y()) != (p[j].y() > w.start.y()) &&
-          w.start.x() <
-              (p[j].x() - p[i].x()) * (w.start.y() - p[i].y()) / (p[j].y() - p[i].y()) + p[i].x())
-        inside = !inside;
-    }
+    const bool inside = sim::insidePolygon(p, w.start.head<2>());
     if (!inside) fail("start", "is outside the floor");
   }
   if (base == "paper_arena" && arena.clutter &&

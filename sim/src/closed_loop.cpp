@@ -68,18 +68,6 @@ double rectDistance(const Eigen::Vector2d& ca, const Eigen::Vector2d& ha, double
   return d;
 }
 
-bool insidePolygon(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    if ((poly[i].y() > p.y()) != (poly[j].y() > p.y()) &&
-        p.x() < (poly[j].x() - poly[i].x()) * (p.y() - poly[i].y()) / (poly[j].y() - poly[i].y()) +
-                    poly[i].x()) {
-      in = !in;
-    }
-  }
-  return in;
-}
-
 }  // namespace
 
 Eigen::Isometry3d worldTRobot(const Eigen::Vector3d& pose) {

@@ -33,7 +33,7 @@ struct RobotOptions {
   // The head pans sinusoidally about the vertical through the robot's origin:
   // pan(t) = amplitude · sin(2π t / period). 0 amplitude: looking ahead.
   double head_pan_amplitude_deg = 45.0;
-  double head_pan_period_s = 4.0;
+  double head_pan_period_s = 3.0;
 };
 
 struct SimOptions {

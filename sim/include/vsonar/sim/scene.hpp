@@ -69,6 +69,9 @@ struct Scene {
   double lamp_falloff = 0.03;
 };
 
+// Whether p lies inside the polygon (even-odd rule).
+bool insidePolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p);
+
 struct Hit {
   double t = 0.0;  // distance along the (unit) ray
   const Surface* surface = nullptr;

@@ -468,5 +468,24 @@ TEST_F(RunSequence, CtrlCStopsCleanlyKeepingEveryLine) {
   EXPECT_TRUE(fs::exists(dir / "model.png"));
 }
 
+// vsonar sim's video plays back: OpenCV reads its frames (camera | world |
+// model side by side), one for every 5th camera frame.
+TEST(SimVideo, IsAVideoOpenCvReadsBack) {
+  ScratchDir dir;
+  const CommandRun r = vsonar(dir, "sim --seconds 4 --seed 2 -o " + (dir / "sim"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  cv::VideoCapture video(dir / "sim/video.avi");
+  ASSERT_TRUE(video.isOpened());
+  cv::Mat frame;
+  int frames = 0;
+  while (video.read(frame)) {
+    ++frames;
+    EXPECT_EQ(frame.rows, 320);
+    EXPECT_GT(frame.cols, 3 * 300);  // three panels
+  }
+  EXPECT_EQ(frames, 21);  // camera frames 1, 6, ..., 101 of 0 .. 4 s at 25 Hz
+  EXPECT_NEAR(video.get(cv::CAP_PROP_FPS), 25.0, 1e-6);
+}
+
 }  // namespace
 }  // namespace vsonar

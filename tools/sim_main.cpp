@@ -168,6 +168,8 @@ void addSimCommand(CLI::App& app) {
       "video.avi, and the last frame with its exact labels (frame.png, frame_labels.png: what "
       "vsonar train --image --labels takes). Never opens a window");
   addConfigOptions(*cmd, args->config);
+  cmd->get_option("--config")
+      ->description("Robot config YAML (default: config/robocup_aibo.yaml, the paper's AIBO)");
   cmd->add_option("--seconds", args->seconds, "Simulated seconds per run")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the first run (clutter, noise)")
       ->capture_default_str();

@@ -14,11 +14,12 @@ regions:
      rgb: [200, 180, 140], class: floor_beige}
   - {polygon: [[-2.3, 1.2], [1.8, 1.2], [1.8, 1.25], [-2.3, 1.25]],
      rgb: [235, 210, 40], class: tape, type: tape}
-boxes:                              # the walls, then furniture
-  - {centre: [0, 2.05], size: [5.0, 0.1, 0.6], rgb: [225, 222, 215], class: obstacle, type: obstacle}
-  - {centre: [0, -2.05], size: [5.0, 0.1, 0.6], rgb: [225, 222, 215], class: obstacle, type: obstacle}
-  - {centre: [2.55, 0], size: [0.1, 4.2, 0.6], rgb: [225, 222, 215], class: obstacle, type: obstacle}
-  - {centre: [-2.55, 0], size: [0.1, 4.2, 0.6], rgb: [225, 222, 215], class: obstacle, type: obstacle}
+boxes:                              # the walls (blue-grey: a neutral one would shade to the
+                                    # floor tiles grey and vanish), then furniture
+  - {centre: [0, 2.05], size: [5.0, 0.1, 0.6], rgb: [70, 110, 165], class: obstacle, type: obstacle}
+  - {centre: [0, -2.05], size: [5.0, 0.1, 0.6], rgb: [70, 110, 165], class: obstacle, type: obstacle}
+  - {centre: [2.55, 0], size: [0.1, 4.2, 0.6], rgb: [70, 110, 165], class: obstacle, type: obstacle}
+  - {centre: [-2.55, 0], size: [0.1, 4.2, 0.6], rgb: [70, 110, 165], class: obstacle, type: obstacle}
   - {centre: [1.7, -1.3], size: [0.6, 0.4, 0.45], yaw_deg: 15, rgb: [120, 60, 40], class: obstacle, type: obstacle}
   - {centre: [-1.5, 1.4], size: [0.5, 0.5, 0.4], rgb: [70, 90, 150], class: obstacle, type: obstacle}
 cylinders:

@@ -91,23 +91,7 @@ bool safe(const std::vector<double>& ranges, const BehaviorOptions& o, double v,
   return s.least >= o.body_margin_m || s.least >= s.start - 1e-4;
 }
 
-WanderCommand wanderWith(const std::vector<double>& ranges, const BehaviorOptions& o,
-                         WanderState& state, bool commit);
-
-}  // namespace
-
-WanderCommand wander(const std::vector<double>& ranges, const BehaviorOptions& o) {
-  WanderState none;
-  return wanderWith(ranges, o, none, false);
-}
-
-WanderCommand wander(const std::vector<double>& ranges, const BehaviorOptions& o,
-                     WanderState& state) {
-  return wanderWith(ranges, o, state, true);
-}
-
-namespace {
-
+// The paper's rule and vsonar's additions; `commit` false: no commitment.
 WanderCommand wanderWith(const std::vector<double>& ranges, const BehaviorOptions& o,
                          WanderState& state, bool commit) {
   constexpr double kPi = 3.14159265358979323846;
@@ -184,5 +168,15 @@ WanderCommand wanderWith(const std::vector<double>& ranges, const BehaviorOption
 }
 
 }  // namespace
+
+WanderCommand wander(const std::vector<double>& ranges, const BehaviorOptions& o) {
+  WanderState none;
+  return wanderWith(ranges, o, none, false);
+}
+
+WanderCommand wander(const std::vector<double>& ranges, const BehaviorOptions& o,
+                     WanderState& state) {
+  return wanderWith(ranges, o, state, true);
+}
 
 }  // namespace vsonar

@@ -123,6 +123,15 @@ World arenaWorld(unsigned seed, int moving_robots = 0) {
   return paperWorld(a);
 }
 
+// A closed loop run through to its end.
+std::unique_ptr<ClosedLoop> runToEnd(const Config& c, const ColorTable& table, const World& world,
+                                     const SimOptions& o) {
+  auto loop = ClosedLoop::create(c, table, world, o).value();
+  while (loop->step()) {
+  }
+  return loop;
+}
+
 Config robocup() {
   return io::loadConfig(std::string(VSONAR_SOURCE_DIR) + "/config/robocup_aibo.yaml", {})
       .value()
@@ -136,9 +145,7 @@ TEST(ClosedLoop, AShortRunDrivesSeesAndMeasures) {
   SimOptions o;
   o.seconds = 4.0;
   o.robot.odometry_noise = 0.0;  // exact odometry: belief equals truth
-  auto loop = ClosedLoop::create(c, table, world, o).value();
-  while (loop->step()) {
-  }
+  auto loop = runToEnd(c, table, world, o);
   const RunMetrics m = loop->metrics();
   EXPECT_EQ(m.frames, 101);  // 0 .. 4 s at 25 Hz
   EXPECT_GT(m.distance_m, 0.3);
@@ -150,9 +157,7 @@ TEST(ClosedLoop, AShortRunDrivesSeesAndMeasures) {
 
   // Odometry noise makes the belief drift.
   o.robot.odometry_noise = 0.2;
-  auto noisy = ClosedLoop::create(c, table, world, o).value();
-  while (noisy->step()) {
-  }
+  auto noisy = runToEnd(c, table, world, o);
   EXPECT_GT(noisy->metrics().final_odometry_error_m, 1e-4);
 }
 
@@ -174,9 +179,7 @@ TEST(ClosedLoop, ThirtySecondsInAClutteredArenaWithoutACollision) {
   SimOptions o;
   o.seconds = 30.0;
   o.seed = 3;
-  auto loop = ClosedLoop::create(c, table, world, o).value();
-  while (loop->step()) {
-  }
+  auto loop = runToEnd(c, table, world, o);
   const RunMetrics m = loop->metrics();
   EXPECT_EQ(m.collisions, 0);
   EXPECT_GT(m.min_clearance_m, 0.0);
@@ -209,9 +212,7 @@ TEST(ClosedLoop, MoversWalkTheirLinesAndWaitForTheRobot) {
   const ColorTable table = trainOnWorld(c, arenaWorld(1)).value();
   SimOptions o;
   o.seconds = 5.0;
-  auto loop = ClosedLoop::create(c, table, world, o).value();
-  while (loop->step()) {
-  }
+  auto loop = runToEnd(c, table, world, o);
   ASSERT_EQ(loop->obstacles().size(), 1u);
   // 5 s at 0.1 m/s along x from -1.5.
   EXPECT_NEAR(loop->world().scene.boxes[0].centre.x(), -1.0, 0.01);
@@ -221,9 +222,7 @@ TEST(ClosedLoop, MoversWalkTheirLinesAndWaitForTheRobot) {
   // Across the robot's start: it stops 10 cm short and waits.
   world.movers[0].waypoints = {{-1.0, 0.0}, {1.0, 0.0}};
   o.seconds = 9.0;
-  auto blocked = ClosedLoop::create(c, table, world, o).value();
-  while (blocked->step()) {
-  }
+  auto blocked = runToEnd(c, table, world, o);
   const double gap = clearance(blocked->obstacles()[0], blocked->truePose(), 0.2, 0.15);
   EXPECT_GT(gap, 0.09);
   EXPECT_LT(gap, 0.11);
@@ -252,9 +251,7 @@ TEST(ClosedLoop, WalkingIntoAMoverCountsAsASeenMovingCollision) {
   const ColorTable table = trainOnWorld(c, arenaWorld(1)).value();
   SimOptions o;
   o.seconds = 8.0;
-  auto loop = ClosedLoop::create(c, table, world, o).value();
-  while (loop->step()) {
-  }
+  auto loop = runToEnd(c, table, world, o);
   const RunMetrics r = loop->metrics();
   EXPECT_GT(r.distance_m, 0.5);
   EXPECT_GE(r.collisions, 1);

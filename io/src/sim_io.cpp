@@ -116,10 +116,9 @@ RgbImage drawPath(const sim::ClosedLoop& loop, double ppm) {
     cv::line(canvas, p - cv::Point(r, -r), p + cv::Point(r, -r), cv::Scalar(0, 0, 255), 3,
              cv::LINE_AA, kShift);
   }
-  const sim::RunMetrics m = loop.metrics();
-  char caption[160];
+  char caption[160];  // drawn for every video frame: not metrics(), which sorts
   std::snprintf(caption, sizeof caption, "%.0f s  %.1f m  coverage %.0f%%  collisions %d",
-                m.seconds, m.distance_m, 100 * m.coverage, m.collisions);
+                loop.time(), loop.distance(), 100 * loop.coverage(), loop.collisions());
   internal::drawLabel(canvas, caption, cv::Point(8, h - 10), 0.5);
   return internal::rgbFromBgr(canvas);
 }

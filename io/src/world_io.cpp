@@ -164,6 +164,7 @@ sim::Surface surfaceOf(Map& m, const Eigen::Vector3d& rgb, const std::string& co
 struct Solid {
   sim::Obstacle shape;
   std::string name;
+  std::string entry;  // the file entry it belongs to ("tables[0]" for a top and its legs)
 };
 
 sim::Obstacle boxFootprint(const Eigen::Vector2d& c, const Eigen::Vector2d& size, double yaw) {
@@ -243,7 +244,7 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     if (b.z_min < 0) fail(m.child("z_min"), "must be >= 0 (the floor is z = 0)");
     b.surface = surfaceOf(m, {110, 60, 140}, "unknown", "unknown_obstacle");
     if (b.z_min < robot.height_m)
-      solids.push_back({boxFootprint(b.centre, b.size.head<2>(), b.yaw), m.path()});
+      solids.push_back({boxFootprint(b.centre, b.size.head<2>(), b.yaw), m.path(), m.path()});
     scene.boxes.push_back(b);
   });
   eachOf(top, "cylinders", [&](Map& m) {
@@ -252,7 +253,7 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     c.radius = m.positive("radius", 0.05);
     c.height = m.positive("height", 0.2);
     c.surface = surfaceOf(m, {60, 60, 66}, "unknown", "unknown_obstacle");
-    solids.push_back({circleFootprint(c.centre, c.radius), m.path()});
+    solids.push_back({circleFootprint(c.centre, c.radius), m.path(), m.path()});
     scene.cylinders.push_back(c);
   });
   eachOf(top, "balls", [&](Map& m) {
@@ -261,7 +262,7 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     s.radius = m.positive("radius", 0.04);
     s.centre = {c.x(), c.y(), s.radius};
     s.surface = surfaceOf(m, {250, 120, 30}, "orange", "ball");
-    solids.push_back({circleFootprint(c, s.radius), m.path()});
+    solids.push_back({circleFootprint(c, s.radius), m.path(), m.path()});
     scene.spheres.push_back(s);
   });
   eachOf(top, "tables", [&](Map& m) {
@@ -286,7 +287,8 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     top_box.surface = s;
     scene.boxes.push_back(top_box);
     if (top_box.z_min < robot.height_m)
-      solids.push_back({boxFootprint(c, {size[0], size[1]}, yaw), m.path() + " (its top)"});
+      solids.push_back(
+          {boxFootprint(c, {size[0], size[1]}, yaw), m.path() + " (its top)", m.path()});
     const double cs = std::cos(yaw), sn = std::sin(yaw);
     for (const Eigen::Vector2d& k : {Eigen::Vector2d(1, 1), Eigen::Vector2d(-1, 1),
                                      Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1)}) {
@@ -297,11 +299,16 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
       l.radius = leg;
       l.height = height - top_thickness;
       l.surface = s;
-      solids.push_back({circleFootprint(l.centre, leg), m.path() + " (a leg)"});
+      solids.push_back({circleFootprint(l.centre, leg), m.path() + " (a leg)", m.path()});
       scene.cylinders.push_back(l);
     }
   });
-  std::vector<std::pair<std::vector<Eigen::Vector2d>, std::string>> mover_paths;
+  struct MoverPath {
+    std::vector<Eigen::Vector2d> waypoints;
+    Eigen::Vector2d size;  // its footprint
+    std::string name;
+  };
+  std::vector<MoverPath> mover_paths;
   eachOf(top, "movers", [&](Map& m) {
     sim::Box b;
     const std::vector<double> size = m.numbers("size", 3, false);
@@ -316,7 +323,7 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     mv.box = static_cast<int>(scene.boxes.size());
     scene.boxes.push_back(b);
     movers.push_back(mv);
-    mover_paths.emplace_back(mv.waypoints, m.path());
+    mover_paths.push_back({mv.waypoints, b.size.head<2>(), m.path()});
     for (const Eigen::Vector2d& p : mv.waypoints) keep_clear.emplace_back(p.x(), p.y(), 0.5);
   });
   sim::ArenaOptions arena;
@@ -353,10 +360,10 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     for (const sim::Box& b : a.scene.boxes) {
       if (b.z_min < robot.height_m && b.surface.object_type == "wall")
         base_solids.push_back(
-            {boxFootprint(b.centre, b.size.head<2>(), b.yaw), "the arena's wall"});
+            {boxFootprint(b.centre, b.size.head<2>(), b.yaw), "the arena's wall", "base"});
       if (b.z_min < robot.height_m &&
           (b.surface.object_type == "cyan_goal" || b.surface.object_type == "yellow_goal"))
-        base_solids.push_back({boxFootprint(b.centre, b.size.head<2>(), b.yaw), "a goal"});
+        base_solids.push_back({boxFootprint(b.centre, b.size.head<2>(), b.yaw), "a goal", "base"});
     }
     const int offset = static_cast<int>(a.scene.boxes.size());
     w.free_area = a.free_area;
@@ -385,9 +392,7 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
   // The checks: shapes that overlap, an object on the start, a walk through something.
   for (std::size_t i = 0; i < solids.size(); ++i) {
     for (std::size_t j = i + 1; j < solids.size(); ++j) {
-      if (solids[i].name.substr(0, solids[i].name.find(' ')) ==
-          solids[j].name.substr(0, solids[j].name.find(' ')))
-        continue;  // one table's top and legs
+      if (solids[i].entry == solids[j].entry) continue;  // one table's top and legs
       // Touching is fine (walls joined at a corner); overlapping is a mistake.
       if (sim::separation(solids[i].shape, solids[j].shape) < -1e-9)
         fail(solids[i].name, "overlaps " + solids[j].name);
@@ -404,16 +409,13 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
       fail(s.name, "overlaps the robot's start (" + Map::fmt(w.start.x()) + ", " +
                        Map::fmt(w.start.y()) + "): move it or the start");
   }
-  for (const auto& [path, name] : mover_paths) {
-    const sim::Obstacle body = boxFootprint(path[0], {0.28, 0.16}, 0.0);
+  for (const auto& [path, size, name] : mover_paths) {
     for (std::size_t k = 0; k < path.size(); ++k) {
       const Eigen::Vector2d a = path[k], b = path[(k + 1) % path.size()];
       const int steps = std::max(1, static_cast<int>((b - a).norm() / 0.05));
       for (int s = 0; s <= steps; ++s) {
-        sim::Obstacle at = body;
-        at.centre = a + (b - a) * (double(s) / steps);
-        at.yaw = std::atan2((b - a).y(), (b - a).x());
-        at.half = 0.5 * Eigen::Vector2d(0.28, 0.16);
+        const sim::Obstacle at = boxFootprint(a + (b - a) * (double(s) / steps), size,
+                                              std::atan2((b - a).y(), (b - a).x()));
         for (const Solid& o : all) {
           if (sim::separation(at, o.shape) <= 0.0)
             fail(name, "walks through " + o.name + " near (" + Map::fmt(at.centre.x()) + ", " +

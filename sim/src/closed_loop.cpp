@@ -452,6 +452,15 @@ void ClosedLoop::motionStep(double t) {
   }
 }
 
+double ClosedLoop::coverage() const {
+  int free = 0, visited = 0;
+  for (std::size_t i = 0; i < free_cell_.size(); ++i) {
+    free += free_cell_[i];
+    visited += free_cell_[i] && visited_cell_[i];
+  }
+  return free > 0 ? static_cast<double>(visited) / free : 0.0;
+}
+
 RunMetrics ClosedLoop::metrics() const {
   RunMetrics m;
   m.seed = options_.seed;
@@ -460,12 +469,7 @@ RunMetrics ClosedLoop::metrics() const {
   m.collisions_moving = collisions_moving_;
   m.collisions_moving_unseen = collisions_moving_unseen_;
   m.time_to_first_collision_s = first_collision_s_;
-  int free = 0, visited = 0;
-  for (std::size_t i = 0; i < free_cell_.size(); ++i) {
-    free += free_cell_[i];
-    visited += free_cell_[i] && visited_cell_[i];
-  }
-  m.coverage = free > 0 ? static_cast<double>(visited) / free : 0.0;
+  m.coverage = coverage();
   m.distance_m = distance_m_;
   m.mean_speed_mps = t_ > 0 ? distance_m_ / t_ : 0.0;
   m.min_clearance_m = min_clearance_m_;

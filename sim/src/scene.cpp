@@ -21,11 +21,18 @@ struct PreparedBox {
   const Surface* surface = nullptr;
 };
 
-// Which objects can be hit at all: everything, or (for one camera) only what
-// its view can see.
-struct Visible {
-  virtual ~Visible() = default;
-  virtual bool operator()(const Eigen::Vector3d& centre, double radius) const = 0;
+// Whether a bounding sphere can be in a camera's view: the pyramid
+// |x| <= tan_x z, |y| <= tan_y z of the optical frame that holds every pixel's ray.
+struct InView {
+  const PlacedCamera* camera;
+  double tan_x, tan_y;
+  bool operator()(const Eigen::Vector3d& centre, double radius) const {
+    const Eigen::Vector3d p = camera->opticalTRobot() * centre;
+    if (p.z() < -radius) return false;
+    const double nx = std::sqrt(1 + tan_x * tan_x), ny = std::sqrt(1 + tan_y * tan_y);
+    return std::abs(p.x()) - tan_x * p.z() <= radius * nx &&
+           std::abs(p.y()) - tan_y * p.z() <= radius * ny;
+  }
 };
 
 struct Prepared {
@@ -34,7 +41,8 @@ struct Prepared {
   std::vector<const Cylinder*> cylinders;
   std::vector<const Sphere*> spheres;
 
-  void prepare(const Scene& sc, const Visible* visible = nullptr) {
+  // Every object, or (`visible` given) only those the camera can see.
+  void prepare(const Scene& sc, const InView* visible = nullptr) {
     scene = &sc;
     boxes.clear();
     cylinders.clear();
@@ -239,24 +247,6 @@ Renderer::Renderer(const CameraModel& model) : width_(model.width()), height_(mo
   }
 }
 
-namespace {
-
-// A bounding sphere against the camera's view: the pyramid |x| <= tan_x z,
-// |y| <= tan_y z of the optical frame that holds every pixel's ray.
-struct InView final : Visible {
-  const PlacedCamera* camera;
-  double tan_x, tan_y;
-  bool operator()(const Eigen::Vector3d& centre, double radius) const override {
-    const Eigen::Vector3d p = camera->opticalTRobot() * centre;
-    if (p.z() < -radius) return false;
-    const double nx = std::sqrt(1 + tan_x * tan_x), ny = std::sqrt(1 + tan_y * tan_y);
-    return std::abs(p.x()) - tan_x * p.z() <= radius * nx &&
-           std::abs(p.y()) - tan_y * p.z() <= radius * ny;
-  }
-};
-
-}  // namespace
-
 void Renderer::render(const Scene& scene, const PlacedCamera& camera, const RenderOptions& options,
                       std::vector<std::uint8_t>& rgb, std::vector<std::uint8_t>* labels,
                       const std::vector<std::string>& class_names) {
@@ -264,10 +254,7 @@ void Renderer::render(const Scene& scene, const PlacedCamera& camera, const Rend
   rgb.resize(static_cast<std::size_t>(w) * h * 3);
   if (labels != nullptr) labels->assign(static_cast<std::size_t>(w) * h, 255);
   thread_local Prepared prepared;
-  InView in_view;
-  in_view.camera = &camera;
-  in_view.tan_x = tan_x_;
-  in_view.tan_y = tan_y_;
+  const InView in_view{&camera, tan_x_, tan_y_};
   prepared.prepare(scene, &in_view);
   // The label of each surface, found once (not a string search per pixel).
   std::vector<std::pair<const Surface*, std::uint8_t>> label_of;

@@ -147,7 +147,11 @@ class ClosedLoop {
   const WanderCommand& command() const { return command_; }
   const Config& config() const { return config_; }
 
-  RunMetrics metrics() const;
+  RunMetrics metrics() const;  // sorts the range errors: at the end of a run, not per frame
+  // The cheap parts of it, for pictures drawn during a run.
+  int collisions() const { return collisions_; }
+  double distance() const { return distance_m_; }
+  double coverage() const;
 
  private:
   ClosedLoop(const Config& config, const ColorTable& table, const World& world,

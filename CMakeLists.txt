@@ -9,6 +9,10 @@ option(VSONAR_BUILD_IO "Build vsonar_io (YAML config, images, .tm files) and the
 option(VSONAR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VSONAR_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(VSONAR_WERROR "Treat the important warnings as errors" ON)
+# Static libraries unless asked otherwise. Said here, as a cache entry, because
+# catkin (ros/) would otherwise define it ON for the whole build.
+option(BUILD_SHARED_LIBS "Build shared libraries" OFF)
+option(VSONAR_BUILD_ROS "Build the ROS 1 package ros/vsonar_ros when ROS is found" ON)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -197,6 +201,11 @@ if(VSONAR_BUILD_BENCH AND VSONAR_BUILD_IO)
   target_compile_definitions(vsonar_bench PRIVATE VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(vsonar_bench PRIVATE vsonar_io vsonar_sim benchmark::benchmark opencv_core
                         opencv_imgproc vsonar_warnings)
+endif()
+
+# --- ROS 1 package: built when ROS is found, skipped with a note when not ---
+if(VSONAR_BUILD_ROS AND VSONAR_BUILD_IO)
+  add_subdirectory(ros/vsonar_ros)
 endif()
 
 # --- install + CMake package -------------------------------------------------

@@ -15,11 +15,18 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 BUILD_TYPE ?= Release
 CMAKE_FLAGS ?=
 
+# ROS 1 as Debian packages it (ros/vsonar_ros, its rostests, roscore, rostopic).
+ROS_PACKAGES := ros-base-dev libimage-transport-dev libtf2-ros-dev libtf2-eigen-dev \
+  libtf2-geometry-msgs-dev libsensor-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev \
+  libnav-msgs-dev libnodeletlib-dev libnodeletlib-tools python3-rostest librostest-dev \
+  python3-roslaunch python3-rostopic python3-rosnode python3-rospy python3-sensor-msgs \
+  python3-geometry-msgs
+
 # Every Debian package the build, tests and benchmarks need.
 APT_PACKAGES := build-essential cmake pkg-config python3 \
   libeigen3-dev libopencv-dev libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev \
-  nlohmann-json3-dev
-
+  nlohmann-json3-dev \
+  $(ROS_PACKAGES)
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps build test demo install bench asan format clean
@@ -72,7 +79,7 @@ bench: build
 	python3 bench/make_table.py build/bench/results.json
 
 asan: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVSONAR_BUILD_BENCH=OFF \
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVSONAR_BUILD_BENCH=OFF -DVSONAR_BUILD_ROS=OFF \
 	  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
 	  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
 	cmake --build build-asan -j $(JOBS)

@@ -65,14 +65,7 @@ ColorTable loadTableOrThrow(const Config& config) {
   if (colors.classes.empty()) {
     throw UsageError("no colour classes: define colors.classes or colors.col in the config");
   }
-  io::TmFile file = orThrow(io::readTmFile(colors.table));
-  const int max_id = file.table.maxClassId();
-  if (max_id >= static_cast<int>(colors.classes.size())) {
-    throw RuntimeError(colors.table + ": table holds class id " + std::to_string(max_id) +
-                       " but the config defines only " + std::to_string(colors.classes.size()) +
-                       " classes (ids 0.." + std::to_string(colors.classes.size() - 1) + ")");
-  }
-  return file.table;
+  return orThrow(io::loadColorTable(config));
 }
 
 std::string defaultPresetPath() {

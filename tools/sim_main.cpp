@@ -34,19 +34,6 @@ struct SimArgs {
   std::string output;
 };
 
-// The default world: the paper's arena, the robot starting at its centre
-// facing along it, random clutter from the seed.
-sim::World defaultWorld(unsigned seed, int obstacles, int moving_robots) {
-  sim::ArenaOptions a;
-  a.robot_x = 0.0;
-  a.robot_y = 0.0;
-  a.robot_yaw = 0.0;
-  a.clutter_seed = seed;
-  a.obstacles = obstacles;
-  a.moving_robots = moving_robots;
-  return sim::paperWorld(a);
-}
-
 void runSim(const SimArgs& args) {
   if (!(args.seconds > 0)) throw UsageError("--seconds must be > 0");
   if (args.runs < 1) throw UsageError("--runs must be >= 1");
@@ -70,7 +57,7 @@ void runSim(const SimArgs& args) {
     const unsigned seed = args.seed + static_cast<unsigned>(r);
     sim::World world;
     if (args.world.empty()) {
-      world = defaultWorld(seed, args.obstacles, args.moving_robots);
+      world = sim::defaultWorld(seed, args.obstacles, args.moving_robots);
     } else {
       io::LoadedWorld loaded_world = orThrow(io::loadWorld(args.world, seed, robot));
       if (r == 0)

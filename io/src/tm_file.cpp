@@ -199,4 +199,23 @@ std::vector<ColEntry> colEntries(const std::vector<ColorClass>& classes) {
   return entries;
 }
 
+Result<ColorTable> loadColorTable(const Config& config) {
+  const ColorOptions& colors = config.colors;
+  if (colors.table.empty()) {
+    return Error{"no colour table: set colors.table in the config"};
+  }
+  if (colors.classes.empty()) {
+    return Error{"no colour classes: define colors.classes or colors.col in the config"};
+  }
+  Result<TmFile> file = readTmFile(colors.table);
+  if (!file) return Error{file.error()};
+  const int max_id = file->table.maxClassId();
+  if (max_id >= static_cast<int>(colors.classes.size())) {
+    return Error{colors.table + ": table holds class id " + std::to_string(max_id) +
+                 " but the config defines only " + std::to_string(colors.classes.size()) +
+                 " classes (ids 0.." + std::to_string(colors.classes.size() - 1) + ")"};
+  }
+  return std::move(file->table);
+}
+
 }  // namespace vsonar::io

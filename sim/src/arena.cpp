@@ -161,4 +161,15 @@ World paperWorld(const ArenaOptions& options) {
   return w;
 }
 
+World defaultWorld(unsigned seed, int obstacles, int moving_robots) {
+  ArenaOptions a;
+  a.robot_x = 0.0;
+  a.robot_y = 0.0;
+  a.robot_yaw = 0.0;
+  a.clutter_seed = seed;
+  a.obstacles = obstacles;
+  a.moving_robots = moving_robots;
+  return paperWorld(a);
+}
+
 }  // namespace vsonar::sim

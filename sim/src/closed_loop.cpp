@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "vsonar/behavior.hpp"
 #include "vsonar/training.hpp"
@@ -296,10 +297,16 @@ void ClosedLoop::visionStep(double t) {
   Result<PlacedCamera> placed = PlacedCamera::create(cam, world_T_camera);
   if (!placed) return;
   world_T_camera_ = world_T_camera;
+  robot_T_camera_ = robot_T_camera;
+  last_frame_s_ = t;
   RenderOptions ro;
   ro.seed = options_.seed * 100003u + static_cast<unsigned>(next_frame_);
   renderer_.render(world_.scene, *placed, ro, rgb_);
   markMoversSeen(*placed);
+  if (options_.external_drive) {
+    ++frames_;
+    return;
+  }
   rgbToYuyv(rgb_, cam.width(), cam.height(), yuyv_);
   const ImageView view{yuyv_.data(), cam.width(), cam.height(), 2 * cam.width(),
                        PixelFormat::kYuyv};
@@ -328,6 +335,27 @@ void ClosedLoop::visionStep(double t) {
       }
     }
   }
+}
+
+void ClosedLoop::trueScan(std::vector<double>& out) const {
+  const int n = model_.numAngles();
+  out.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
+  const Eigen::Vector3d cam_pos = world_T_camera_.translation();
+  for (int k = 0; k < n; ++k) {
+    const double angle = pose_.z() + k * model_.angleIncrementRad();
+    for (const std::string& type : config_.behavior.avoid_types) {
+      const std::optional<double> r = trueRangeFrom(world_.scene, cam_pos, pose_.head<2>(), angle,
+                                                    type, config_.scan.max_range_m);
+      if (r && *r < out[static_cast<std::size_t>(k)]) out[static_cast<std::size_t>(k)] = *r;
+    }
+  }
+}
+
+void ClosedLoop::setCommand(double forward_mps, double turn_rad_s) {
+  command_ = WanderCommand{};
+  command_.forward_mps = forward_mps;
+  command_.turn_rad_s = turn_rad_s;
+  command_.backing_up = forward_mps < 0.0;
 }
 
 void ClosedLoop::moveMovers(double dt) {
@@ -377,8 +405,10 @@ void ClosedLoop::motionStep(double t) {
   const double dt = 1.0 / options_.motion_hz;
   moveMovers(dt);
   // The behaviour's command from what the robot knows.
-  model_.nearestRanges(avoid_mask_, ranges_);
-  command_ = wander(ranges_, config_.behavior, wander_state_);
+  if (!options_.external_drive) {
+    model_.nearestRanges(avoid_mask_, ranges_);
+    command_ = wander(ranges_, config_.behavior, wander_state_);
+  }
   const double v = command_.forward_mps, w = command_.turn_rad_s;
   // The step the legs try; against an obstacle, the body cannot move further
   // into what it touches but may move away from it: if the whole step is

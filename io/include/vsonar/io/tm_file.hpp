@@ -44,6 +44,11 @@ Result<TmFile> readTmFile(const std::string& path);
 // Writes whole or not at all (temp file + rename).
 Status writeTmFile(const std::string& path, const TmFile& file);
 
+// The colour table a config names (colors.table), checked against its classes:
+// an error when none is set, the config has no classes, the file is unreadable,
+// or the table holds a class id the config does not define.
+Result<ColorTable> loadColorTable(const Config& config);
+
 struct ColEntry {
   int index = 0;
   std::array<std::uint8_t, 3> rgb{};

@@ -41,4 +41,10 @@ Scene paperArena(const ArenaOptions& options);
 // and the moving robots.
 World paperWorld(const ArenaOptions& options);
 
+// The simulator's default world (`vsonar sim` without --world, the ROS
+// sim_node without ~world): the paper's arena, the robot starting at its
+// centre facing along it, `obstacles` random objects and `moving_robots`
+// walkers placed from `seed`.
+World defaultWorld(unsigned seed, int obstacles, int moving_robots);
+
 }  // namespace vsonar::sim

@@ -45,6 +45,10 @@ struct SimOptions {
   // Range errors against the truth are measured on every n-th frame (the truth
   // is costly to find: a march along every ray).
   int truth_every_n_frames = 5;
+  // The robot follows setCommand() (a ROS cmd_vel, say) instead of its own
+  // vision and wander: step() renders the camera's frames and moves the robot
+  // but runs no pipeline, so the range-error and timing metrics stay empty.
+  bool external_drive = false;
 };
 
 // Another robot walking: scene.boxes[box] goes round its waypoints (back to
@@ -145,6 +149,21 @@ class ClosedLoop {
   bool hasFrame() const { return frames_ > 0; }
   int frames() const { return frames_; }
   const WanderCommand& command() const { return command_; }
+  // Under external_drive: the velocity the robot walks at from now on
+  // (m/s forward, rad/s counter-clockwise); its own behaviour otherwise.
+  void setCommand(double forward_mps, double turn_rad_s);
+  // The odometry's belief of the pose (x, y, yaw in the world; drifts from
+  // truePose() by the odometry noise), as a robot's odom frame reports it.
+  const Eigen::Vector3d& odometryPose() const { return odom_; }
+  // The camera's pose on the robot (the panning head) at the last frame, and
+  // that frame's time.
+  const Eigen::Isometry3d& lastRobotTCamera() const { return robot_T_camera_; }
+  double lastFrameTime() const { return last_frame_s_; }
+  // Ground truth of what the scan should hold now: per slice of the model's
+  // grid (angle k · scan.angle_increment in the robot frame), the true range
+  // of the nearest object of the avoid set as the last frame's camera would
+  // measure it (trueRangeFrom), +inf where none lies within scan.max_range_m.
+  void trueScan(std::vector<double>& out) const;
   const Config& config() const { return config_; }
 
   RunMetrics metrics() const;  // sorts the range errors: at the end of a run, not per frame
@@ -184,6 +203,8 @@ class ClosedLoop {
   VisionFrame vision_;
   std::vector<std::uint8_t> rgb_, yuyv_;
   Eigen::Isometry3d world_T_camera_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d robot_T_camera_ = Eigen::Isometry3d::Identity();
+  double last_frame_s_ = 0.0;
   std::vector<double> ranges_;
   std::vector<Eigen::Vector3d> path_;
   std::vector<Eigen::Vector2d> collision_points_;

@@ -1,0 +1,254 @@
+#include "vsonar_ros/sim_node.hpp"
+
+#include <nav_msgs/Odometry.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_msgs/Int32.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "vsonar/camera.hpp"
+#include "vsonar/io/config_io.hpp"
+#include "vsonar/io/tm_file.hpp"
+#include "vsonar/io/world_io.hpp"
+#include "vsonar/sim/arena.hpp"
+#include "vsonar_ros/conversions.hpp"
+#include "vsonar_ros/params.hpp"
+
+namespace vsonar_ros {
+
+namespace {
+
+template <typename T>
+T orThrow(vsonar::Result<T> r, const std::string& what) {
+  if (!r) throw std::runtime_error(what + r.error());
+  return std::move(r).value();
+}
+
+geometry_msgs::TransformStamped stamped(const Eigen::Isometry3d& parent_T_child,
+                                        const std::string& parent, const std::string& child,
+                                        const ros::Time& stamp) {
+  geometry_msgs::TransformStamped t = tf2::eigenToTransform(parent_T_child);
+  t.header.stamp = stamp;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  return t;
+}
+
+void setColor(visualization_msgs::Marker& m, const Eigen::Vector3d& rgb) {
+  m.color.r = static_cast<float>(rgb.x() / 255.0);
+  m.color.g = static_cast<float>(rgb.y() / 255.0);
+  m.color.b = static_cast<float>(rgb.z() / 255.0);
+  m.color.a = 0.8f;
+}
+
+}  // namespace
+
+SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), it_(nh) {
+  std::string config_path, world_path, table_out;
+  std::vector<std::string> sets;
+  if (vsonar::Status s = readConfigParams(pnh_, config_path, sets); !s) {
+    throw std::runtime_error(s.error());
+  }
+  const vsonar::Config config = orThrow(vsonar::io::loadConfig(config_path, sets), "").config;
+  int seed = 1, obstacles = 8, moving_robots = 0;
+  vsonar::sim::SimOptions options;
+  options.external_drive = true;
+  options.seconds = 1e9;
+  pnh_.param("world", world_path, world_path);
+  pnh_.param("seed", seed, seed);
+  pnh_.param("obstacles", obstacles, obstacles);
+  pnh_.param("moving_robots", moving_robots, moving_robots);
+  pnh_.param("table_out", table_out, table_out);
+  pnh_.param("encoding", encoding_, encoding_);
+  pnh_.param("rate", rate_, rate_);
+  pnh_.param("cmd_vel_timeout_s", cmd_vel_timeout_s_, cmd_vel_timeout_s_);
+  pnh_.param("head_pan_deg", options.robot.head_pan_amplitude_deg,
+             options.robot.head_pan_amplitude_deg);
+  pnh_.param("head_period_s", options.robot.head_pan_period_s, options.robot.head_pan_period_s);
+  pnh_.param("odometry_noise", options.robot.odometry_noise, options.robot.odometry_noise);
+  pnh_.param("world_frame", world_frame_, world_frame_);
+  pnh_.param("odom_frame", odom_frame_, odom_frame_);
+  pnh_.param("base_frame", base_frame_, base_frame_);
+  pnh_.param("camera_frame", camera_frame_, camera_frame_);
+  pnh_.param("optical_frame", optical_frame_, optical_frame_);
+  if (!isSupportedEncoding(encoding_)) {
+    throw std::runtime_error("~encoding: '" + encoding_ +
+                             "' is not one of yuv422, yuv422_yuy2, rgb8, bgr8");
+  }
+  if (seed < 0 || obstacles < 0 || moving_robots < 0) {
+    throw std::runtime_error("~seed, ~obstacles and ~moving_robots must be >= 0");
+  }
+  if (!(rate_ > 0.0)) throw std::runtime_error("~rate must be > 0");
+  if (!(cmd_vel_timeout_s_ > 0.0)) throw std::runtime_error("~cmd_vel_timeout_s must be > 0");
+  options.seed = static_cast<unsigned>(seed);
+  // The body the config's behaviour plans with is the body that collides.
+  if (config.behavior.body_length_m > 0) options.robot.length_m = config.behavior.body_length_m;
+  if (config.behavior.body_width_m > 0) options.robot.width_m = config.behavior.body_width_m;
+
+  vsonar::sim::World world;
+  if (world_path.empty()) {
+    world = vsonar::sim::defaultWorld(options.seed, obstacles, moving_robots);
+  } else {
+    vsonar::io::LoadedWorld loaded =
+        orThrow(vsonar::io::loadWorld(world_path, options.seed, options.robot), "");
+    for (const std::string& w : loaded.warnings) ROS_WARN_STREAM(world_path << ": " << w);
+    world = std::move(loaded.world);
+  }
+  // The colour table a robot would have been trained with, written before the
+  // first frame so that a vsonar node reading it finds it.
+  const vsonar::ColorTable table = orThrow(vsonar::sim::trainOnWorld(config, world), "");
+  if (!table_out.empty()) {
+    vsonar::io::TmFile file;
+    file.table = table;
+    if (vsonar::Status s = vsonar::io::writeTmFile(table_out, file); !s) {
+      throw std::runtime_error("~table_out: " + s.error());
+    }
+  }
+  loop_ = orThrow(vsonar::sim::ClosedLoop::create(config, table, world, options), "");
+
+  camera_pub_ = it_.advertiseCamera("camera/image_raw", 2);
+  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
+  true_scan_pub_ = pnh_.advertise<sensor_msgs::LaserScan>("true_scan", 5);
+  markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("world_markers", 1, true);
+  collisions_pub_ = pnh_.advertise<std_msgs::Int32>("collisions", 5);
+  cmd_sub_ = nh_.subscribe("cmd_vel", 5, &SimNode::onCmdVel, this);
+
+  // The optical frame on the camera body: fixed.
+  static_tf_.sendTransform(stamped(vsonar::robotTOptical(Eigen::Isometry3d::Identity()),
+                                   camera_frame_, optical_frame_, ros::Time::now()));
+  start_stamp_ = ros::Time::now();
+  start_wall_ = ros::WallTime::now();
+  publishOdometry(start_stamp_);
+  publishWorldMarkers();
+  timer_ = nh_.createWallTimer(ros::WallDuration(0.005), &SimNode::onTimer, this);
+  ROS_INFO_STREAM("vsonar sim: " << (world_path.empty() ? "the paper's arena" : world_path)
+                                 << ", seed " << seed << ", camera " << encoding_ << " "
+                                 << loop_->pipeline().camera().width() << "x"
+                                 << loop_->pipeline().camera().height()
+                                 << (table_out.empty() ? "" : ", colour table in " + table_out));
+}
+
+void SimNode::onCmdVel(const geometry_msgs::TwistConstPtr& msg) {
+  const double v = msg->linear.x, w = msg->angular.z;
+  if (!std::isfinite(v) || !std::isfinite(w)) {
+    ROS_WARN_THROTTLE(5.0, "vsonar sim: cmd_vel with NaN or inf ignored");
+    return;
+  }
+  loop_->setCommand(v, w);
+  last_cmd_wall_ = ros::WallTime::now();
+  have_cmd_ = true;
+}
+
+void SimNode::onTimer(const ros::WallTimerEvent&) {
+  if (have_cmd_ && (ros::WallTime::now() - last_cmd_wall_).toSec() > cmd_vel_timeout_s_) {
+    loop_->setCommand(0.0, 0.0);  // a robot without commands stops
+    have_cmd_ = false;
+  }
+  const double target = (ros::WallTime::now() - start_wall_).toSec() * rate_;
+  while (loop_->time() < target) {
+    if (!loop_->step()) break;
+    if (loop_->frames() != frames_published_) {
+      frames_published_ = loop_->frames();
+      publishFrame();
+    } else {
+      publishOdometry(start_stamp_ + ros::Duration(loop_->time()));
+    }
+  }
+}
+
+void SimNode::publishOdometry(const ros::Time& stamp) {
+  if (stamp == last_odom_stamp_) return;  // tf2 refuses a repeated stamp
+  last_odom_stamp_ = stamp;
+  const Eigen::Vector3d odom = loop_->odometryPose();
+  const Eigen::Isometry3d odom_T_base = vsonar::sim::worldTRobot(odom);
+  const Eigen::Isometry3d world_T_base = vsonar::sim::worldTRobot(loop_->truePose());
+  tf_.sendTransform(
+      stamped(world_T_base * odom_T_base.inverse(), world_frame_, odom_frame_, stamp));
+  tf_.sendTransform(stamped(odom_T_base, odom_frame_, base_frame_, stamp));
+  nav_msgs::Odometry msg;
+  msg.header.stamp = stamp;
+  msg.header.frame_id = odom_frame_;
+  msg.child_frame_id = base_frame_;
+  msg.pose.pose = tf2::toMsg(odom_T_base);
+  const vsonar::WanderCommand& c = loop_->command();
+  msg.twist.twist = toTwist(c);
+  odom_pub_.publish(msg);
+}
+
+void SimNode::publishFrame() {
+  const ros::Time stamp = start_stamp_ + ros::Duration(loop_->lastFrameTime());
+  // The transforms of the frame first, so that they are there when it arrives.
+  publishOdometry(stamp);
+  tf_.sendTransform(stamped(loop_->lastRobotTCamera(), base_frame_, camera_frame_, stamp));
+  const vsonar::CameraModel& cam = loop_->pipeline().camera();
+  sensor_msgs::ImagePtr image(new sensor_msgs::Image);
+  if (vsonar::Status s = fromRgb(loop_->lastRgb(), cam.width(), cam.height(), encoding_, *image);
+      !s) {
+    ROS_ERROR_STREAM_THROTTLE(5.0, "vsonar sim: " << s.error());
+    return;
+  }
+  image->header.stamp = stamp;
+  image->header.frame_id = optical_frame_;
+  sensor_msgs::CameraInfoPtr info(
+      new sensor_msgs::CameraInfo(toCameraInfoMsg(loop_->config().camera.camera_info)));
+  info->header = image->header;
+  camera_pub_.publish(image, info);
+
+  if (true_scan_pub_.getNumSubscribers() > 0) {
+    loop_->trueScan(truth_);
+    sensor_msgs::LaserScan scan;
+    toLaserScan(truth_, loop_->model().angleIncrementRad(), loop_->config().scan.min_range_m,
+                loop_->config().scan.max_range_m, scan);
+    scan.header.stamp = stamp;
+    scan.header.frame_id = base_frame_;
+    true_scan_pub_.publish(scan);
+  }
+  std_msgs::Int32 collisions;
+  collisions.data = loop_->collisions();
+  collisions_pub_.publish(collisions);
+  if (!loop_->world().movers.empty() && frames_published_ % 12 == 0) publishWorldMarkers();
+}
+
+void SimNode::publishWorldMarkers() {
+  const vsonar::sim::Scene& scene = loop_->world().scene;
+  visualization_msgs::MarkerArray array;
+  int id = 0;
+  auto add = [&](int type, const Eigen::Vector3d& centre, double yaw, const Eigen::Vector3d& size,
+                 const vsonar::sim::Surface& surface) {
+    visualization_msgs::Marker m;
+    m.header.frame_id = world_frame_;
+    m.header.stamp = ros::Time();
+    m.ns = "world";
+    m.id = id++;
+    m.type = type;
+    m.action = visualization_msgs::Marker::ADD;
+    m.pose.position.x = centre.x();
+    m.pose.position.y = centre.y();
+    m.pose.position.z = centre.z();
+    m.pose.orientation.z = std::sin(yaw / 2);
+    m.pose.orientation.w = std::cos(yaw / 2);
+    m.scale.x = size.x();
+    m.scale.y = size.y();
+    m.scale.z = size.z();
+    setColor(m, surface.rgb);
+    array.markers.push_back(m);
+  };
+  for (const vsonar::sim::Box& b : scene.boxes) {
+    add(visualization_msgs::Marker::CUBE, {b.centre.x(), b.centre.y(), b.z_min + 0.5 * b.size.z()},
+        b.yaw, b.size, b.surface);
+  }
+  for (const vsonar::sim::Cylinder& c : scene.cylinders) {
+    add(visualization_msgs::Marker::CYLINDER, {c.centre.x(), c.centre.y(), 0.5 * c.height}, 0.0,
+        {2 * c.radius, 2 * c.radius, c.height}, c.surface);
+  }
+  for (const vsonar::sim::Sphere& s : scene.spheres) {
+    add(visualization_msgs::Marker::SPHERE, s.centre, 0.0, Eigen::Vector3d::Constant(2 * s.radius),
+        s.surface);
+  }
+  markers_pub_.publish(array);
+}
+
+}  // namespace vsonar_ros

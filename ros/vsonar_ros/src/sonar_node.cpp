@@ -1,0 +1,310 @@
+#include "vsonar_ros/sonar_node.hpp"
+
+#include <tf2_eigen/tf2_eigen.h>
+
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "vsonar/behavior.hpp"
+#include "vsonar/io/config_io.hpp"
+#include "vsonar/io/image_io.hpp"
+#include "vsonar/io/tm_file.hpp"
+#include "vsonar/io/vision_io.hpp"
+#include "vsonar_ros/conversions.hpp"
+#include "vsonar_ros/params.hpp"
+
+namespace vsonar_ros {
+
+vsonar::Result<SonarNodeOptions> readSonarOptions(const ros::NodeHandle& pnh) {
+  SonarNodeOptions o;
+  pnh.param("base_frame", o.base_frame, o.base_frame);
+  pnh.param("odom_frame", o.odom_frame, o.odom_frame);
+  pnh.param("tf_timeout_s", o.tf_timeout_s, o.tf_timeout_s);
+  pnh.param("publish_cmd_vel", o.publish_cmd_vel, o.publish_cmd_vel);
+  pnh.param("cmd_vel_timeout_s", o.cmd_vel_timeout_s, o.cmd_vel_timeout_s);
+  pnh.param("max_frame_gap_s", o.max_frame_gap_s, o.max_frame_gap_s);
+  pnh.param("warn_period_s", o.warn_period_s, o.warn_period_s);
+  pnh.param("type_scans", o.type_scans, o.type_scans);
+  if (o.base_frame.empty()) return vsonar::Error{"~base_frame must not be empty"};
+  if (!(o.tf_timeout_s >= 0.0)) return vsonar::Error{"~tf_timeout_s must be >= 0"};
+  if (!(o.cmd_vel_timeout_s > 0.0)) return vsonar::Error{"~cmd_vel_timeout_s must be > 0"};
+  if (!(o.max_frame_gap_s > 0.0)) return vsonar::Error{"~max_frame_gap_s must be > 0"};
+  if (vsonar::Status s = readConfigParams(pnh, o.config_path, o.config_sets); !s) {
+    return vsonar::Error{s.error()};
+  }
+  return o;
+}
+
+SonarNode::SonarNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_), it_(nh) {
+  vsonar::Result<SonarNodeOptions> options = readSonarOptions(pnh_);
+  if (!options) throw std::runtime_error(options.error());
+  options_ = *options;
+  vsonar::Result<vsonar::io::LoadedConfig> loaded =
+      vsonar::io::loadConfig(options_.config_path, options_.config_sets);
+  if (!loaded) throw std::runtime_error(loaded.error());
+  config_ = loaded->config;
+  avoid_mask_ = vsonar::avoidTypeMask(config_);
+  for (const std::string& name : options_.type_scans) {
+    const int id = vsonar::objectTypeId(config_.objects, name);
+    if (id < 0) throw std::runtime_error("~type_scans: '" + name + "' is not an object type");
+    type_masks_.push_back(1u << id);
+  }
+  // The table may not exist yet (the simulator writes the one it trains):
+  // then each image tries again until it does.
+  std::string error;
+  if (!ensureTable(error)) {
+    ROS_INFO_STREAM("vsonar: no colour table yet (" << error << "); trying again with each image");
+  }
+
+  const int num_angles = config_.scan.numAngles();
+  model_ = std::make_unique<vsonar::RadialModel>(config_.model, num_angles,
+                                                 static_cast<int>(config_.objects.types.size()));
+  tracker_ = vsonar::OdometryTracker(config_.model);
+
+  auto connect = [this](const auto&) { updateSubscription(); };
+  ros::SubscriberStatusCallback on_sub = connect;
+  image_transport::SubscriberStatusCallback on_image_sub = connect;
+  scan_pub_ = nh_.advertise<sensor_msgs::LaserScan>("scan", 5, on_sub, on_sub);
+  for (const std::string& name : options_.type_scans) {
+    type_pubs_.push_back(nh_.advertise<sensor_msgs::LaserScan>("scan/" + name, 5, on_sub, on_sub));
+  }
+  markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 2, on_sub, on_sub);
+  image_transport::ImageTransport private_it(pnh_);
+  debug_pub_ = private_it.advertise("debug_image", 2, on_image_sub, on_image_sub);
+  if (options_.publish_cmd_vel) {
+    cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 5);
+    watchdog_ = nh_.createTimer(ros::Duration(options_.cmd_vel_timeout_s / 2),
+                                &SonarNode::onWatchdog, this);
+  }
+  updateSubscription();
+  ROS_INFO_STREAM(
+      "vsonar: " << (options_.config_path.empty() ? "default config" : options_.config_path) << " ("
+                 << options_.config_sets.size() << " overrides), " << num_angles
+                 << " slices, avoid set of " << config_.behavior.avoid_types.size() << " types"
+                 << (options_.publish_cmd_vel ? ", publishing cmd_vel" : ""));
+}
+
+bool SonarNode::wanted() const {
+  if (options_.publish_cmd_vel) return true;
+  if (scan_pub_.getNumSubscribers() > 0 || markers_pub_.getNumSubscribers() > 0 ||
+      debug_pub_.getNumSubscribers() > 0)
+    return true;
+  for (const ros::Publisher& p : type_pubs_) {
+    if (p.getNumSubscribers() > 0) return true;
+  }
+  return false;
+}
+
+void SonarNode::updateSubscription() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (wanted() && !camera_sub_) {
+    camera_sub_ = it_.subscribeCamera("image", 2, &SonarNode::onImage, this);
+    resubscribed_ = true;  // a gap while nobody listened is no dropped frame
+  } else if (!wanted() && camera_sub_) {
+    camera_sub_.shutdown();
+  }
+}
+
+void SonarNode::warn(const std::string& kind, const std::string& text) {
+  Throttle& t = throttles_[kind];
+  const ros::WallTime now = ros::WallTime::now();
+  if (!t.last.isZero() && (now - t.last).toSec() < options_.warn_period_s) {
+    ++t.suppressed;
+    return;
+  }
+  if (t.suppressed > 0) {
+    ROS_WARN_STREAM("vsonar: " << text << " (and " << t.suppressed << " more '" << kind
+                               << "' warnings in the last " << (now - t.last).toSec() << " s)");
+  } else {
+    ROS_WARN_STREAM("vsonar: " << text);
+  }
+  t.last = now;
+  t.suppressed = 0;
+}
+
+bool SonarNode::ensureTable(std::string& error) {
+  if (table_) return true;
+  vsonar::Result<vsonar::ColorTable> table = vsonar::io::loadColorTable(config_);
+  if (!table) {
+    error = table.error();
+    return false;
+  }
+  table_ = std::move(table).value();
+  return true;
+}
+
+bool SonarNode::ensurePipeline(const sensor_msgs::CameraInfo& info, std::string& error) {
+  if (pipeline_ && info.width == pipeline_info_.width && info.height == pipeline_info_.height &&
+      info.K == pipeline_info_.K && info.D == pipeline_info_.D &&
+      info.distortion_model == pipeline_info_.distortion_model)
+    return true;
+  vsonar::Config config = config_;
+  config.camera.camera_info = fromCameraInfoMsg(info);
+  if (vsonar::Status s = vsonar::validate(config); !s) {
+    error = "camera_info: " + s.error();
+    return false;
+  }
+  vsonar::Result<vsonar::VisionPipeline> created = vsonar::VisionPipeline::create(config, *table_);
+  if (!created) {
+    error = "camera_info: " + created.error();
+    return false;
+  }
+  pipeline_ = std::make_unique<vsonar::VisionPipeline>(std::move(created).value());
+  pipeline_info_ = info;
+  ROS_INFO_STREAM("vsonar: camera " << info.width << "x" << info.height << ", "
+                                    << config.camera.camera_info.distortion_model);
+  return true;
+}
+
+std::optional<Eigen::Isometry3d> SonarNode::lookup(const std::string& target,
+                                                   const std::string& source,
+                                                   const ros::Time& stamp, std::string& error) {
+  try {
+    const geometry_msgs::TransformStamped t =
+        tf_buffer_.lookupTransform(target, source, stamp, ros::Duration(options_.tf_timeout_s));
+    return tf2::transformToEigen(t);
+  } catch (const tf2::TransformException& e) {
+    error = e.what();
+    return std::nullopt;
+  }
+}
+
+void SonarNode::onImage(const sensor_msgs::ImageConstPtr& image,
+                        const sensor_msgs::CameraInfoConstPtr& info) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const ros::Time stamp = image->header.stamp;
+  const double t = stamp.toSec();
+  if (have_stamp_ && !(stamp > last_stamp_)) {
+    warn("stamp", "image stamp " + std::to_string(t) + " s is not after the previous " +
+                      std::to_string(last_stamp_.toSec()) + " s (out of order): skipped");
+    return;
+  }
+  std::string error;
+  if (!ensureTable(error)) {
+    warn("table", error + ": image skipped");
+    return;
+  }
+  if (vsonar::Status s = checkCameraInfo(*info, *image); !s) {
+    warn("camera_info", s.error() + ": image skipped");
+    return;
+  }
+  if (!ensurePipeline(*info, error)) {
+    warn("camera_info", error + ": image skipped");
+    return;
+  }
+  vsonar::Result<vsonar::ImageView> view = imageView(*image, scratch_);
+  if (!view) {
+    warn("encoding", "image: " + view.error() + ": skipped");
+    return;
+  }
+  const std::string& camera_frame =
+      image->header.frame_id.empty() ? info->header.frame_id : image->header.frame_id;
+  const std::optional<Eigen::Isometry3d> robot_T_optical =
+      lookup(options_.base_frame, camera_frame, stamp, error);
+  if (!robot_T_optical) {
+    warn("tf " + camera_frame, "no camera pose (" + options_.base_frame + " <- " + camera_frame +
+                                   ") at " + std::to_string(t) + " s: " + error +
+                                   ": image skipped");
+    return;
+  }
+  std::optional<Eigen::Isometry3d> odom_T_robot;
+  if (!options_.odom_frame.empty()) {
+    odom_T_robot = lookup(options_.odom_frame, options_.base_frame, stamp, error);
+    if (!odom_T_robot) {
+      warn("odometry tf", "no odometry (" + options_.odom_frame + " <- " + options_.base_frame +
+                              ") at " + std::to_string(t) + " s: " + error + ": image skipped");
+      return;
+    }
+  }
+  if (have_stamp_ && !resubscribed_ && (stamp - last_stamp_).toSec() > options_.max_frame_gap_s) {
+    warn("gap", std::to_string((stamp - last_stamp_).toSec()) +
+                    " s since the previous image (frames dropped?): the model aged meanwhile");
+  }
+  have_stamp_ = true;
+  resubscribed_ = false;
+  last_stamp_ = stamp;
+  last_frame_wall_ = ros::WallTime::now();
+
+  // Motion update to this image's stamp, then its vision update (Figures 4, 3).
+  if (odom_T_robot) {
+    const Eigen::Vector3d p = planarPose(*odom_T_robot);
+    Eigen::Isometry2d new_T_old;
+    const vsonar::OdometryEvent e = tracker_.update(t, p.x(), p.y(), p.z(), new_T_old);
+    if (e == vsonar::OdometryEvent::kMoved) {
+      model_->motionUpdate(new_T_old, t);
+    } else if (e == vsonar::OdometryEvent::kJump) {
+      model_->clear();
+    }
+    if (e != vsonar::OdometryEvent::kMoved && e != vsonar::OdometryEvent::kFirst) {
+      warn("odometry",
+           std::string("odometry at ") + std::to_string(t) + " s: " + vsonar::describe(e));
+    }
+  } else {
+    model_->motionUpdate(Eigen::Isometry2d::Identity(), t);
+  }
+  const Eigen::Isometry3d robot_T_camera = cameraFromOptical(*robot_T_optical);
+  if (vsonar::Status s = pipeline_->process(*view, robot_T_camera, vision_); !s) {
+    warn("vision", "image at " + std::to_string(t) + " s: " + s.error());
+  } else if (vsonar::Status u = model_->visionUpdate(vision_, t); !u) {
+    warn("vision", "image at " + std::to_string(t) + " s: " + u.error());
+  }
+  std_msgs::Header header;
+  header.stamp = stamp;
+  header.frame_id = options_.base_frame;
+  publish(header, t, *view, camera_frame);
+}
+
+void SonarNode::publish(const std_msgs::Header& header, double t, const vsonar::ImageView& view,
+                        const std::string& camera_frame) {
+  const double inc = model_->angleIncrementRad();
+  if (scan_pub_.getNumSubscribers() > 0) {
+    model_->scan(avoid_mask_, t, ranges_);
+    toLaserScan(ranges_, inc, config_.scan.min_range_m, config_.scan.max_range_m, scan_msg_);
+    scan_msg_.header = header;
+    scan_pub_.publish(scan_msg_);
+  }
+  for (std::size_t i = 0; i < type_pubs_.size(); ++i) {
+    if (type_pubs_[i].getNumSubscribers() == 0) continue;
+    model_->scan(type_masks_[i], t, ranges_);
+    toLaserScan(ranges_, inc, config_.scan.min_range_m, config_.scan.max_range_m, scan_msg_);
+    scan_msg_.header = header;
+    type_pubs_[i].publish(scan_msg_);
+  }
+  if (markers_pub_.getNumSubscribers() > 0) {
+    toMarkers(*model_, config_.objects, t, config_.model.too_old_s, markers_msg_);
+    for (visualization_msgs::Marker& m : markers_msg_.markers) m.header = header;
+    markers_pub_.publish(markers_msg_);
+  }
+  if (debug_pub_.getNumSubscribers() > 0) {
+    vsonar::io::RgbImage rgb;
+    rgb.width = view.width;
+    rgb.height = view.height;
+    toRgb(view, rgb.rgb);
+    const vsonar::io::RgbImage overlay = vsonar::io::drawOverlay(
+        rgb, pipeline_->geometry(), vision_, config_.objects, vsonar::io::overlayScale(view.width));
+    sensor_msgs::Image msg;
+    msg.header = header;
+    msg.header.frame_id = camera_frame;  // an image of the camera, not of the robot
+    if (fromRgb(overlay.rgb, overlay.width, overlay.height, "rgb8", msg)) debug_pub_.publish(msg);
+  }
+  if (options_.publish_cmd_vel) {
+    model_->nearestRanges(avoid_mask_, nearest_);
+    const vsonar::WanderCommand command = vsonar::wander(nearest_, config_.behavior, wander_state_);
+    cmd_pub_.publish(toTwist(command));
+    moving_ = true;
+  }
+}
+
+void SonarNode::onWatchdog(const ros::TimerEvent&) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!moving_) return;
+  const double idle = (ros::WallTime::now() - last_frame_wall_).toSec();
+  if (idle < options_.cmd_vel_timeout_s) return;
+  cmd_pub_.publish(geometry_msgs::Twist());
+  moving_ = false;
+  warn("watchdog", "no usable image for " + std::to_string(idle) + " s: cmd_vel set to zero");
+}
+
+}  // namespace vsonar_ros

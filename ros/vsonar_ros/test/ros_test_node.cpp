@@ -1,0 +1,531 @@
+// rostests of vsonar_node (SPEC §6): each .test file starts a clean roscore
+// (rostest), the nodes under test, and this binary with a --gtest_filter.
+//
+//   scan_truth.test   sim_node + vsonar_node wandering: scan vs the simulator's exact truth
+//   turned_away.test  an obstacle turned away from stays in the scan (the paper's Figure 5)
+//   bad_input.test    vsonar_node alone, fed by this node: REP-117 values against an
+//                     analytic scene in all four encodings, and bad input of every kind
+//                     (a throttled warning, the message skipped, the node alive)
+//   whole_loop.test   vsonar.launch sim:=true nodelet:=true: the loop drives, no collision
+#include <geometry_msgs/Twist.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_msgs/Int32.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "vsonar/camera.hpp"
+#include "vsonar/io/config_io.hpp"
+#include "vsonar/io/tm_file.hpp"
+#include "vsonar/io/world_io.hpp"
+#include "vsonar/sim/closed_loop.hpp"
+#include "vsonar/sim/scene.hpp"
+#include "vsonar/vision.hpp"
+#include "vsonar_ros/conversions.hpp"
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+// Spins the callbacks until `done` or `timeout_s` of wall time.
+bool spinUntil(const std::function<bool()>& done, double timeout_s) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+  while (ros::ok() && ros::WallTime::now() < end) {
+    ros::spinOnce();
+    if (done()) return true;
+    ros::WallDuration(0.002).sleep();
+  }
+  return done();
+}
+
+void spinFor(double seconds) {
+  spinUntil([] { return false; }, seconds);
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(p * (v.size() - 1))];
+}
+
+std::uint64_t key(const ros::Time& t) { return t.toNSec(); }
+
+void expectScanLayout(const sensor_msgs::LaserScan& s) {
+  EXPECT_EQ(s.header.frame_id, "base_footprint");
+  EXPECT_EQ(s.ranges.size(), 72u);
+  EXPECT_FLOAT_EQ(s.angle_min, 0.0f);
+  EXPECT_NEAR(s.angle_increment, 5 * kDeg, 1e-6);
+  EXPECT_NEAR(s.angle_max, 355 * kDeg, 1e-5);
+  EXPECT_FLOAT_EQ(s.range_max, 3.0f);
+}
+
+// Scans and the simulator's truth, matched by stamp.
+struct ScanPairs {
+  std::map<std::uint64_t, sensor_msgs::LaserScan> truth;
+  std::vector<std::pair<sensor_msgs::LaserScan, sensor_msgs::LaserScan>> pairs;  // scan, truth
+  std::vector<sensor_msgs::LaserScan> pending;
+  sensor_msgs::LaserScan last_scan;
+  bool have_scan = false;
+
+  void onTruth(const sensor_msgs::LaserScanConstPtr& t) {
+    truth[key(t->header.stamp)] = *t;
+    match();
+  }
+  void onScan(const sensor_msgs::LaserScanConstPtr& s) {
+    last_scan = *s;
+    have_scan = true;
+    pending.push_back(*s);
+    match();
+  }
+  void match() {
+    for (auto it = pending.begin(); it != pending.end();) {
+      auto t = truth.find(key(it->header.stamp));
+      if (t == truth.end()) {
+        ++it;
+        continue;
+      }
+      pairs.emplace_back(*it, t->second);
+      it = pending.erase(it);
+    }
+  }
+};
+
+// --- scan_truth.test ---------------------------------------------------------
+
+TEST(SimScan, MatchesTheSimulatorsTruthWhileWandering) {
+  ros::NodeHandle nh;
+  ScanPairs p;
+  ros::Subscriber s1 = nh.subscribe("/scan", 50, &ScanPairs::onScan, &p);
+  ros::Subscriber s2 = nh.subscribe("/vsonar_sim/true_scan", 50, &ScanPairs::onTruth, &p);
+  ASSERT_TRUE(spinUntil([&] { return p.have_scan; }, 30.0)) << "no /scan within 30 s";
+  spinFor(2.0);  // the head has swept its range, the model holds what it saw
+  p.pairs.clear();
+  ASSERT_TRUE(spinUntil([&] { return p.pairs.size() >= 150; }, 30.0))
+      << "only " << p.pairs.size() << " scans matched a true scan by stamp";
+
+  std::vector<double> errors;
+  int missed_near = 0, phantom = 0, behind_not_nan = 0, samples = 0;
+  for (const auto& [scan, truth] : p.pairs) {
+    expectScanLayout(scan);
+    ASSERT_EQ(truth.ranges.size(), scan.ranges.size());
+    for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
+      const double s = scan.ranges[k], t = truth.ranges[k];
+      ++samples;
+      if (std::isfinite(s) && std::isfinite(t)) errors.push_back(std::abs(s - t));
+      if (s == std::numeric_limits<float>::infinity() && t < 1.0) ++missed_near;
+      if (std::isfinite(s) && !std::isfinite(t)) ++phantom;
+    }
+    // Straight behind: never in view of a camera panning ±45° (±73° with its field).
+    if (!std::isnan(scan.ranges[36])) ++behind_not_nan;
+  }
+  ASSERT_GT(errors.size(), 1000u);
+  const double median = percentile(errors, 0.5), p95 = percentile(errors, 0.95);
+  RecordProperty("median_error_mm", static_cast<int>(median * 1000));
+  RecordProperty("p95_error_mm", static_cast<int>(p95 * 1000));
+  std::printf(
+      "scan vs truth: %zu ranges, median %.1f mm, p95 %.1f mm; missed near %d, "
+      "phantom %d of %d\n",
+      errors.size(), median * 1000, p95 * 1000, missed_near, phantom, samples);
+  EXPECT_LT(median, 0.03);
+  EXPECT_LT(p95, 0.15);
+  EXPECT_LE(missed_near, samples / 100) << "+inf where an obstacle stood within 1 m";
+  EXPECT_LE(phantom, samples / 100) << "a finite range where nothing stands";
+  EXPECT_EQ(behind_not_nan, 0) << "the unseen slice behind must be NaN (REP 117)";
+}
+
+// --- turned_away.test --------------------------------------------------------
+
+TEST(SimScan, AnObstacleTurnedAwayFromStaysInTheScan) {
+  ros::NodeHandle nh;
+  ScanPairs p;
+  ros::Subscriber s1 = nh.subscribe("/scan", 50, &ScanPairs::onScan, &p);
+  ros::Subscriber s2 = nh.subscribe("/vsonar_sim/true_scan", 50, &ScanPairs::onTruth, &p);
+  ros::Publisher cmd = nh.advertise<geometry_msgs::Twist>("/cmd_vel", 5);
+  // The box of one_box.yaml: at (0.9, 0.3), 18° to the left, in view.
+  auto boxSlice = [](const sensor_msgs::LaserScan& truth) {
+    int best = -1;
+    for (std::size_t k = 0; k < truth.ranges.size(); ++k)
+      if (truth.ranges[k] < 2.0f && (best < 0 || truth.ranges[k] < truth.ranges[best]))
+        best = static_cast<int>(k);
+    return best;
+  };
+  auto seenNear = [&](int slice, double tolerance_m) {
+    if (p.pairs.empty()) return false;
+    const auto& [scan, truth] = p.pairs.back();
+    for (int d = -1; d <= 1; ++d) {
+      const std::size_t k = static_cast<std::size_t>((slice + d + 72) % 72);
+      if (std::isfinite(scan.ranges[k]) && std::isfinite(truth.ranges[k]) &&
+          std::abs(scan.ranges[k] - truth.ranges[k]) < tolerance_m)
+        return true;
+    }
+    return false;
+  };
+  ASSERT_TRUE(spinUntil([&] { return !p.pairs.empty(); }, 30.0)) << "no /scan within 30 s";
+  ASSERT_TRUE(spinUntil([&] { return seenNear(boxSlice(p.pairs.back().second), 0.05); }, 10.0))
+      << "the box ahead is not in the scan";
+  const int before = boxSlice(p.pairs.back().second);
+  EXPECT_NEAR(before * 5.0, 18.4, 5.0);
+  // Turn right until the box is 80° further left (out of the ±28° view).
+  geometry_msgs::Twist turn;
+  turn.angular.z = -0.8;
+  const bool turned = spinUntil(
+      [&] {
+        cmd.publish(turn);
+        ros::WallDuration(0.04).sleep();
+        return !p.pairs.empty() && boxSlice(p.pairs.back().second) * 5 >= 95;
+      },
+      15.0);
+  cmd.publish(geometry_msgs::Twist());
+  ASSERT_TRUE(turned) << "the robot did not turn (cmd_vel to sim_node)";
+  spinFor(0.5);
+  const int after = boxSlice(p.pairs.back().second);
+  EXPECT_GE(after * 5, 95) << "the box should be far out of view now";
+  EXPECT_TRUE(seenNear(after, 0.12))
+      << "the box, out of view, is no longer in the scan at " << after * 5 << "°";
+  // Where the robot looks now the floor is free (+inf); straight behind unseen (NaN).
+  const sensor_msgs::LaserScan& scan = p.pairs.back().first;
+  EXPECT_EQ(scan.ranges[0], std::numeric_limits<float>::infinity());
+  EXPECT_TRUE(std::isnan(scan.ranges[36]));
+}
+
+// --- bad_input.test ------------------------------------------------------------
+
+// Feeds vsonar_node rendered frames of one_box.yaml with tf, and listens to
+// its scans and its warnings on /rosout.
+class Feeder {
+ public:
+  Feeder() : pnh_("~") {
+    std::string config_path, world_path;
+    pnh_.getParam("config", config_path);
+    pnh_.getParam("world", world_path);
+    pnh_.getParam("table", table_path_);
+    vsonar::Result<vsonar::io::LoadedConfig> loaded = vsonar::io::loadConfig(config_path, {});
+    if (!loaded) throw std::runtime_error(loaded.error());
+    config_ = loaded->config;
+    vsonar::Result<vsonar::io::LoadedWorld> world = vsonar::io::loadWorld(world_path, 1);
+    if (!world) throw std::runtime_error(world.error());
+    world_ = world->world;
+    vsonar::Result<vsonar::ColorTable> table = vsonar::sim::trainOnWorld(config_, world_);
+    if (!table) throw std::runtime_error(table.error());
+    vsonar::io::TmFile file;
+    file.table = *table;
+    if (vsonar::Status s = vsonar::io::writeTmFile(table_path_, file); !s)
+      throw std::runtime_error(s.error());
+    vsonar::Result<vsonar::VisionPipeline> pipeline =
+        vsonar::VisionPipeline::create(config_, *table);
+    if (!pipeline) throw std::runtime_error(pipeline.error());
+    robot_T_camera_ = pipeline->configuredPose();
+    vsonar::Result<vsonar::PlacedCamera> placed =
+        vsonar::PlacedCamera::create(pipeline->camera(), robot_T_camera_);
+    if (!placed) throw std::runtime_error(placed.error());
+    camera_position_ = placed->position();
+    vsonar::sim::Renderer renderer(pipeline->camera());
+    renderer.render(world_.scene, *placed, vsonar::sim::RenderOptions{}, rgb_);
+    width_ = pipeline->camera().width();
+    height_ = pipeline->camera().height();
+
+    image_pub_ = nh_.advertise<sensor_msgs::Image>("/camera/image_raw", 20);
+    info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("/camera/camera_info", 20);
+    scan_sub_ = nh_.subscribe("/scan", 100, &Feeder::onScan, this);
+    log_sub_ = nh_.subscribe("/rosout", 200, &Feeder::onLog, this);
+  }
+
+  // True range of the avoid set along slice k (the robot stands at the start).
+  double truth(int k) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (const std::string& type : config_.behavior.avoid_types) {
+      const std::optional<double> r =
+          vsonar::sim::trueRangeFrom(world_.scene, camera_position_, world_.start.head<2>(),
+                                     k * 5 * kDeg, type, config_.scan.max_range_m);
+      if (r) best = std::min(best, *r);
+    }
+    return best;
+  }
+
+  struct Frame {
+    std::string encoding = "yuv422_yuy2";
+    std::string frame_id = "camera_optical_frame";
+    int info_width = 0;  // 0: the image's
+    bool with_tf = true;
+    double odom_x = 0.0;
+  };
+
+  void publish(const ros::Time& stamp, const Frame& f) {
+    if (f.with_tf) {
+      const Eigen::Isometry3d odom_T_base(Eigen::Translation3d(f.odom_x, 0, 0));
+      tf_.sendTransform(stamped(odom_T_base, "odom", "base_footprint", stamp));
+      tf_.sendTransform(stamped(robot_T_camera_, "base_footprint", "camera_link", stamp));
+      tf_.sendTransform(stamped(vsonar::robotTOptical(Eigen::Isometry3d::Identity()), "camera_link",
+                                "camera_optical_frame", stamp));
+    }
+    sensor_msgs::Image image;
+    if (f.encoding == "mono8") {
+      image.encoding = "mono8";
+      image.width = static_cast<std::uint32_t>(width_);
+      image.height = static_cast<std::uint32_t>(height_);
+      image.step = image.width;
+      image.data.assign(image.step * image.height, 100);
+    } else {
+      EXPECT_TRUE(vsonar_ros::fromRgb(rgb_, width_, height_, f.encoding, image));
+    }
+    image.header.stamp = stamp;
+    image.header.frame_id = f.frame_id;
+    sensor_msgs::CameraInfo info = vsonar_ros::toCameraInfoMsg(config_.camera.camera_info);
+    info.header = image.header;
+    if (f.info_width > 0) info.width = static_cast<std::uint32_t>(f.info_width);
+    info_pub_.publish(info);
+    image_pub_.publish(image);
+  }
+
+  // Publishes `n` frames at 25 Hz from `t0`; returns the stamps.
+  std::vector<ros::Time> feed(ros::Time& t, int n, const Frame& f) {
+    std::vector<ros::Time> stamps;
+    for (int i = 0; i < n; ++i) {
+      t += ros::Duration(0.04);
+      publish(t, f);
+      stamps.push_back(t);
+      spinFor(0.04);
+    }
+    return stamps;
+  }
+
+  bool scanned(const ros::Time& t) const { return scans_.count(key(t)) > 0; }
+  const sensor_msgs::LaserScan& scanAt(const ros::Time& t) const { return scans_.at(key(t)); }
+  int warningsWith(const std::string& text) const {
+    int n = 0;
+    for (const std::string& w : warnings_) n += w.find(text) != std::string::npos;
+    return n;
+  }
+  void waitForSubscribers() {
+    spinUntil(
+        [&] { return image_pub_.getNumSubscribers() > 0 && info_pub_.getNumSubscribers() > 0; },
+        20.0);
+    spinFor(0.5);
+  }
+  std::size_t scanCount() const { return scans_.size(); }
+
+ private:
+  static geometry_msgs::TransformStamped stamped(const Eigen::Isometry3d& pose,
+                                                 const std::string& parent,
+                                                 const std::string& child, const ros::Time& t) {
+    geometry_msgs::TransformStamped s = tf2::eigenToTransform(pose);
+    s.header.stamp = t;
+    s.header.frame_id = parent;
+    s.child_frame_id = child;
+    return s;
+  }
+  void onScan(const sensor_msgs::LaserScanConstPtr& s) { scans_[key(s->header.stamp)] = *s; }
+  void onLog(const rosgraph_msgs::LogConstPtr& log) {
+    if (log->name == "/vsonar" && log->level == rosgraph_msgs::Log::WARN)
+      warnings_.push_back(log->msg);
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  std::string table_path_;
+  vsonar::Config config_;
+  vsonar::sim::World world_;
+  Eigen::Isometry3d robot_T_camera_ = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d camera_position_{0, 0, 0};
+  std::vector<std::uint8_t> rgb_;
+  int width_ = 0, height_ = 0;
+  ros::Publisher image_pub_, info_pub_;
+  ros::Subscriber scan_sub_, log_sub_;
+  tf2_ros::TransformBroadcaster tf_;
+  std::map<std::uint64_t, sensor_msgs::LaserScan> scans_;
+  std::vector<std::string> warnings_;
+};
+
+TEST(BadInput, Rep117ValuesInEveryEncodingAgainstAnAnalyticScene) {
+  Feeder feeder;
+  feeder.waitForSubscribers();
+  ros::Time t = ros::Time::now();
+  const double box_truth = feeder.truth(4);  // 20°: the box
+  ASSERT_TRUE(std::isfinite(box_truth));
+  ASSERT_FALSE(std::isfinite(feeder.truth(0)));  // straight ahead: nothing within 3 m
+  for (const char* encoding : {"yuv422_yuy2", "yuv422", "rgb8", "bgr8"}) {
+    Feeder::Frame f;
+    f.encoding = encoding;
+    const std::vector<ros::Time> stamps = feeder.feed(t, 5, f);
+    ASSERT_TRUE(spinUntil([&] { return feeder.scanned(stamps.back()); }, 5.0))
+        << encoding << ": no scan";
+    const sensor_msgs::LaserScan& scan = feeder.scanAt(stamps.back());
+    expectScanLayout(scan);
+    EXPECT_EQ(scan.header.stamp, stamps.back()) << "the scan carries the image's stamp";
+    EXPECT_NEAR(scan.ranges[4], box_truth, 0.05) << encoding;
+    EXPECT_EQ(scan.ranges[0], std::numeric_limits<float>::infinity())
+        << encoding << ": free floor ahead is +inf";
+    EXPECT_TRUE(std::isnan(scan.ranges[36])) << encoding << ": behind, unseen, is NaN";
+    EXPECT_TRUE(std::isnan(scan.ranges[18])) << encoding << ": 90° left, unseen, is NaN";
+  }
+}
+
+TEST(BadInput, EachKindSkipsTheMessageWithAThrottledWarning) {
+  Feeder feeder;
+  feeder.waitForSubscribers();
+  ros::Time t = ros::Time::now();
+  Feeder::Frame good;
+  std::vector<ros::Time> ok = feeder.feed(t, 5, good);
+  ASSERT_TRUE(spinUntil([&] { return feeder.scanned(ok.back()); }, 5.0)) << "no scan";
+
+  struct Case {
+    const char* name;
+    Feeder::Frame frame;
+    const char* warning;
+    // tf2 drops a NaN transform itself (TF_NAN_INPUT); an image whose stamp
+    // lies between two good odometry samples is then served by interpolation.
+    bool all_skipped = true;
+    // tf arriving later fills in (interpolates) an image's pose: a pause
+    // before the good frames makes the bad ones wait their whole tf timeout.
+    double pause_s = 0.0;
+  };
+  std::vector<Case> cases;
+  {
+    Case c{"unsupported encoding", good, "unsupported encoding 'mono8'"};
+    c.frame.encoding = "mono8";
+    cases.push_back(c);
+  }
+  {
+    Case c{"camera_info of another size", good, "camera_info is 320x144 but the image is 176x144"};
+    c.frame.info_width = 320;
+    cases.push_back(c);
+  }
+  {
+    Case c{"an unknown camera frame", good, "no camera pose (base_footprint <- nowhere_optical)"};
+    c.frame.frame_id = "nowhere_optical";
+    cases.push_back(c);
+  }
+  {
+    Case c{"no tf at the stamp", good, "no camera pose"};
+    c.frame.with_tf = false;
+    c.pause_s = 2.0;
+    cases.push_back(c);
+  }
+  {
+    Case c{"NaN odometry", good, "no odometry (odom <- base_footprint)"};
+    c.frame.odom_x = std::numeric_limits<double>::quiet_NaN();
+    c.all_skipped = false;
+    cases.push_back(c);
+  }
+  for (const Case& c : cases) {
+    const int warned_before = feeder.warningsWith(c.warning);
+    const std::vector<ros::Time> bad = feeder.feed(t, 12, c.frame);
+    spinFor(c.pause_s);
+    // The node goes on: good frames after the bad ones are scanned.
+    ok = feeder.feed(t, 3, good);
+    ASSERT_TRUE(spinUntil([&] { return feeder.scanned(ok.back()); }, 5.0))
+        << c.name << ": no scan after it (the node died or stopped?)";
+    for (const ros::Time& s : bad) {
+      if (c.all_skipped) {
+        EXPECT_FALSE(feeder.scanned(s)) << c.name << ": not skipped";
+      } else if (feeder.scanned(s)) {
+        EXPECT_NEAR(feeder.scanAt(s).ranges[4], feeder.truth(4), 0.05) << c.name;
+      }
+    }
+    const int warned = feeder.warningsWith(c.warning) - warned_before;
+    EXPECT_GE(warned, 1) << c.name << ": no warning containing '" << c.warning << "'";
+    EXPECT_LE(warned, 2) << c.name << ": 12 bad messages, " << warned << " warnings (throttled?)";
+  }
+
+  // Out of order: an image older than the last one is skipped.
+  {
+    ros::Time old = ok.front() - ros::Duration(0.02);
+    feeder.publish(old, good);
+    ok = feeder.feed(t, 3, good);
+    ASSERT_TRUE(spinUntil([&] { return feeder.scanned(ok.back()); }, 5.0));
+    EXPECT_FALSE(feeder.scanned(old));
+    EXPECT_GE(feeder.warningsWith("(out of order): skipped"), 1);
+  }
+  // Dropped frames: a 2 s gap warns, and that frame is still used.
+  {
+    t += ros::Duration(2.0);
+    ok = feeder.feed(t, 3, good);
+    ASSERT_TRUE(spinUntil([&] { return feeder.scanned(ok.back()); }, 5.0));
+    EXPECT_TRUE(feeder.scanned(ok.front()));
+    EXPECT_GE(feeder.warningsWith("since the previous image (frames dropped?)"), 1);
+  }
+  // The scan after all of it is still right.
+  const sensor_msgs::LaserScan& scan = feeder.scanAt(ok.back());
+  EXPECT_NEAR(scan.ranges[4], feeder.truth(4), 0.05);
+}
+
+// --- whole_loop.test -----------------------------------------------------------
+
+TEST(WholeLoop, TheLaunchFileDrivesTheSimulatedRobotWithoutCollisions) {
+  ros::NodeHandle nh;
+  int scans = 0, finite = 0, inf = 0, nan = 0, commands = 0, forward = 0, marker_points = 0;
+  int collisions = -1, debug_images = 0;
+  double path_m = 0.0;
+  std::optional<Eigen::Vector2d> last_xy;
+  ros::Subscriber s1 = nh.subscribe<sensor_msgs::LaserScan>(
+      "/scan", 50, [&](const sensor_msgs::LaserScanConstPtr& s) {
+        ++scans;
+        for (float r : s->ranges) {
+          finite += std::isfinite(r);
+          inf += std::isinf(r) && r > 0;
+          nan += std::isnan(r);
+        }
+      });
+  ros::Subscriber s2 = nh.subscribe<geometry_msgs::Twist>(
+      "/cmd_vel", 50, [&](const geometry_msgs::TwistConstPtr& c) {
+        ++commands;
+        forward += c->linear.x > 0.05;
+      });
+  ros::Subscriber s3 =
+      nh.subscribe<nav_msgs::Odometry>("/odom", 50, [&](const nav_msgs::OdometryConstPtr& o) {
+        const Eigen::Vector2d xy(o->pose.pose.position.x, o->pose.pose.position.y);
+        if (last_xy) path_m += (xy - *last_xy).norm();
+        last_xy = xy;
+      });
+  ros::Subscriber s4 = nh.subscribe<std_msgs::Int32>(
+      "/vsonar_sim/collisions", 50,
+      [&](const std_msgs::Int32ConstPtr& c) { collisions = c->data; });
+  ros::Subscriber s5 = nh.subscribe<visualization_msgs::MarkerArray>(
+      "/vsonar/markers", 5, [&](const visualization_msgs::MarkerArrayConstPtr& m) {
+        int n = 0;
+        for (const auto& marker : m->markers) n += static_cast<int>(marker.points.size());
+        marker_points = std::max(marker_points, n);
+      });
+  ros::Subscriber s6 = nh.subscribe<sensor_msgs::Image>(
+      "/vsonar/debug_image", 2, [&](const sensor_msgs::ImageConstPtr& i) {
+        debug_images += i->width > 176 && i->encoding == "rgb8";
+      });
+  ASSERT_TRUE(spinUntil([&] { return scans > 0; }, 40.0)) << "no /scan from vsonar.launch";
+  const ros::WallTime start = ros::WallTime::now();
+  const int scans0 = scans;
+  spinFor(20.0);
+  const double rate = (scans - scans0) / (ros::WallTime::now() - start).toSec();
+  std::printf("whole loop: %.1f scans/s, %d commands (%d forward), path %.2f m, %d collisions\n",
+              rate, commands, forward, path_m, collisions);
+  EXPECT_GT(rate, 15.0) << "the camera runs at 25 Hz";
+  EXPECT_GT(commands, 200);
+  EXPECT_GT(forward, commands / 3) << "the wander mostly walks";
+  EXPECT_GT(path_m, 1.0) << "the robot should have walked";
+  EXPECT_EQ(collisions, 0);
+  EXPECT_GT(finite, 0);
+  (void)inf;  // the arena's walls are all within range: +inf is tested with one_box.yaml
+  EXPECT_GT(nan, 0) << "REP 117: the unseen part of the scan is NaN";
+  EXPECT_GT(marker_points, 10);
+  EXPECT_GT(debug_images, 0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "vsonar_ros_test");
+  ros::NodeHandle nh;  // keeps the node up between the tests
+  return RUN_ALL_TESTS();
+}

@@ -92,7 +92,14 @@ install(TARGETS vsonar_ros vsonar_ros_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS vsonar_node sim_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/vsonar_ros DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY launch rviz config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# config/presets links to the repository's config/: installed as the files themselves.
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION} PATTERN presets EXCLUDE)
+get_filename_component(VSONAR_ROS_PRESETS ${CMAKE_CURRENT_SOURCE_DIR}/config/presets REALPATH)
+if(IS_DIRECTORY ${VSONAR_ROS_PRESETS})
+  install(DIRECTORY ${VSONAR_ROS_PRESETS}/
+          DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config/presets)
+endif()
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # rostests: each starts its own roscore (rostest), run by ctest and so by `make test`.
@@ -103,6 +110,10 @@ if(CATKIN_ENABLE_TESTING OR NOT DEFINED CATKIN_ENABLE_TESTING)
     target_link_libraries(vsonar_ros_test_node PRIVATE vsonar_ros GTest::gtest)
     set_target_properties(vsonar_ros_test_node PROPERTIES
       RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+    add_executable(vsonar_ros_conversions_test test/conversions_test.cpp)
+    target_link_libraries(vsonar_ros_conversions_test PRIVATE vsonar_ros GTest::gtest_main)
+    include(GoogleTest)
+    gtest_discover_tests(vsonar_ros_conversions_test DISCOVERY_TIMEOUT 60)
     foreach(t scan_truth turned_away bad_input whole_loop)
       add_test(NAME rostest_${t}
         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/run_rostest ${CATKIN_DEVEL_PREFIX}

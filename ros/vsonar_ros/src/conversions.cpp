@@ -235,6 +235,8 @@ void toMarkers(const vsonar::RadialModel& model, const vsonar::ObjectOptions& ob
       q.y = p.y_m;
       m.points.push_back(q);
     }
+    // rviz refuses an empty POINTS marker: an empty type deletes its marker.
+    if (m.points.empty()) m.action = visualization_msgs::Marker::DELETE;
   }
 }
 

@@ -63,13 +63,13 @@ double percentile(std::vector<double> v, double p) {
 
 std::uint64_t key(const ros::Time& t) { return t.toNSec(); }
 
-void expectScanLayout(const sensor_msgs::LaserScan& s) {
+void expectScanLayout(const sensor_msgs::LaserScan& s, float range_max = 3.0f) {
   EXPECT_EQ(s.header.frame_id, "base_footprint");
   EXPECT_EQ(s.ranges.size(), 72u);
   EXPECT_FLOAT_EQ(s.angle_min, 0.0f);
   EXPECT_NEAR(s.angle_increment, 5 * kDeg, 1e-6);
   EXPECT_NEAR(s.angle_max, 355 * kDeg, 1e-5);
-  EXPECT_FLOAT_EQ(s.range_max, 3.0f);
+  EXPECT_FLOAT_EQ(s.range_max, range_max);
 }
 
 // Scans and the simulator's truth, matched by stamp.
@@ -202,6 +202,22 @@ TEST(SimScan, AnObstacleTurnedAwayFromStaysInTheScan) {
 }
 
 // --- bad_input.test ------------------------------------------------------------
+
+// Lazy: no output wanted, no image taken (image_transport subscribes on demand).
+TEST(BadInput, ALazyNodeTakesImagesOnlyWhileSomethingListens) {
+  ros::NodeHandle nh;
+  ros::Publisher images = nh.advertise<sensor_msgs::Image>("/camera/image_raw", 2);
+  spinFor(2.0);
+  EXPECT_EQ(images.getNumSubscribers(), 0u) << "vsonar takes images nobody wants";
+  {
+    ros::Subscriber scan = nh.subscribe<sensor_msgs::LaserScan>(
+        "/scan", 1, [&](const sensor_msgs::LaserScanConstPtr&) { (void)images; });
+    EXPECT_TRUE(spinUntil([&] { return images.getNumSubscribers() > 0; }, 10.0))
+        << "a /scan subscriber should make vsonar take images";
+  }
+  EXPECT_TRUE(spinUntil([&] { return images.getNumSubscribers() == 0; }, 10.0))
+      << "the last /scan subscriber gone, vsonar should let the images go";
+}
 
 // Feeds vsonar_node rendered frames of one_box.yaml with tf, and listens to
 // its scans and its warnings on /rosout.
@@ -362,7 +378,7 @@ TEST(BadInput, Rep117ValuesInEveryEncodingAgainstAnAnalyticScene) {
     ASSERT_TRUE(spinUntil([&] { return feeder.scanned(stamps.back()); }, 5.0))
         << encoding << ": no scan";
     const sensor_msgs::LaserScan& scan = feeder.scanAt(stamps.back());
-    expectScanLayout(scan);
+    expectScanLayout(scan, 2.5f);  // bad_input.test overrides scan/max_range_m
     EXPECT_EQ(scan.header.stamp, stamps.back()) << "the scan carries the image's stamp";
     EXPECT_NEAR(scan.ranges[4], box_truth, 0.05) << encoding;
     EXPECT_EQ(scan.ranges[0], std::numeric_limits<float>::infinity())

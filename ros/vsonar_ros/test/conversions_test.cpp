@@ -148,10 +148,9 @@ TEST(Conversions, LaserScanCarriesRep117ValuesOnTheModelsGrid) {
 }
 
 TEST(Conversions, CameraFromOpticalUndoesTheOpticalRotation) {
-  const Eigen::Isometry3d robot_T_camera =
-      Eigen::Translation3d(0.1, -0.02, 0.25) *
-      Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) *
-      Eigen::AngleAxisd(0.35, Eigen::Vector3d::UnitY());
+  const Eigen::Isometry3d robot_T_camera = Eigen::Translation3d(0.1, -0.02, 0.25) *
+                                           Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) *
+                                           Eigen::AngleAxisd(0.35, Eigen::Vector3d::UnitY());
   const Eigen::Isometry3d back = cameraFromOptical(vsonar::robotTOptical(robot_T_camera));
   EXPECT_TRUE(back.isApprox(robot_T_camera, 1e-12));
   // The optical frame looks along the body's x axis.
@@ -189,8 +188,9 @@ TEST(Conversions, CameraInfoRoundTripsToTheSameIntrinsics) {
   sensor_msgs::Image image;
   image.width = 320;
   image.height = 144;
-  EXPECT_NE(checkCameraInfo(msg, image).error().find("camera_info is 176x144 but the image is 320x144"),
-            std::string::npos);
+  EXPECT_NE(
+      checkCameraInfo(msg, image).error().find("camera_info is 176x144 but the image is 320x144"),
+      std::string::npos);
 }
 
 TEST(Conversions, ParametersBecomeYamlValues) {

@@ -482,7 +482,7 @@ TEST(BadInput, EachKindSkipsTheMessageWithAThrottledWarning) {
 TEST(WholeLoop, TheLaunchFileDrivesTheSimulatedRobotWithoutCollisions) {
   ros::NodeHandle nh;
   int scans = 0, finite = 0, inf = 0, nan = 0, commands = 0, forward = 0, marker_points = 0;
-  int collisions = -1, debug_images = 0;
+  int collisions = -1, debug_images = 0, ball_scans = 0;
   double path_m = 0.0;
   std::optional<Eigen::Vector2d> last_xy;
   ros::Subscriber s1 = nh.subscribe<sensor_msgs::LaserScan>(
@@ -518,6 +518,11 @@ TEST(WholeLoop, TheLaunchFileDrivesTheSimulatedRobotWithoutCollisions) {
       "/vsonar/debug_image", 2, [&](const sensor_msgs::ImageConstPtr& i) {
         debug_images += i->width > 176 && i->encoding == "rgb8";
       });
+  // vsonar_params.yaml asks for scan/ball: the ball alone, not in the avoid set.
+  ros::Subscriber s7 = nh.subscribe<sensor_msgs::LaserScan>(
+      "/scan/ball", 5, [&](const sensor_msgs::LaserScanConstPtr& s) {
+        ball_scans += s->ranges.size() == 72 && s->header.frame_id == "base_footprint";
+      });
   ASSERT_TRUE(spinUntil([&] { return scans > 0; }, 40.0)) << "no /scan from vsonar.launch";
   const ros::WallTime start = ros::WallTime::now();
   const int scans0 = scans;
@@ -535,6 +540,7 @@ TEST(WholeLoop, TheLaunchFileDrivesTheSimulatedRobotWithoutCollisions) {
   EXPECT_GT(nan, 0) << "REP 117: the unseen part of the scan is NaN";
   EXPECT_GT(marker_points, 10);
   EXPECT_GT(debug_images, 0);
+  EXPECT_GT(ball_scans, 100) << "the per-type scan scan/ball";
 }
 
 }  // namespace

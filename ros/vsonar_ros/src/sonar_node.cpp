@@ -98,7 +98,8 @@ bool SonarNode::wanted() const {
 }
 
 void SonarNode::updateSubscription() {
-  std::lock_guard<std::mutex> lock(mutex_);
+  // Not mutex_: shutting the subscriber down waits for a running onImage.
+  std::lock_guard<std::mutex> lock(subscription_mutex_);
   if (wanted() && !camera_sub_) {
     camera_sub_ = it_.subscribeCamera("image", 2, &SonarNode::onImage, this);
     resubscribed_ = true;  // a gap while nobody listened is no dropped frame
@@ -187,7 +188,7 @@ void SonarNode::onImage(const sensor_msgs::ImageConstPtr& image,
     return;
   }
   if (vsonar::Status s = checkCameraInfo(*info, *image); !s) {
-    warn("camera_info", s.error() + ": image skipped");
+    warn("camera_info size", s.error() + ": image skipped");
     return;
   }
   if (!ensurePipeline(*info, error)) {

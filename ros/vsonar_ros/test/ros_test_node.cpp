@@ -274,7 +274,8 @@ class Feeder {
   struct Frame {
     std::string encoding = "yuv422_yuy2";
     std::string frame_id = "camera_optical_frame";
-    int info_width = 0;  // 0: the image's
+    int info_width = 0;         // 0: the image's
+    bool uncalibrated = false;  // K all zero, as an uncalibrated driver sends
     bool with_tf = true;
     double odom_x = 0.0;
   };
@@ -302,6 +303,7 @@ class Feeder {
     sensor_msgs::CameraInfo info = vsonar_ros::toCameraInfoMsg(config_.camera.camera_info);
     info.header = image.header;
     if (f.info_width > 0) info.width = static_cast<std::uint32_t>(f.info_width);
+    if (f.uncalibrated) info.K.fill(0.0);
     info_pub_.publish(info);
     image_pub_.publish(image);
   }
@@ -416,6 +418,11 @@ TEST(BadInput, EachKindSkipsTheMessageWithAThrottledWarning) {
   {
     Case c{"camera_info of another size", good, "camera_info is 320x144 but the image is 176x144"};
     c.frame.info_width = 320;
+    cases.push_back(c);
+  }
+  {
+    Case c{"an uncalibrated camera_info", good, "camera_info: camera.camera_info.camera_matrix"};
+    c.frame.uncalibrated = true;
     cases.push_back(c);
   }
   {

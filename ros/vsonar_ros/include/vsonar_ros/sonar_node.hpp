@@ -98,7 +98,8 @@ class SonarNode {
   std::vector<ros::Publisher> type_pubs_;
   image_transport::Publisher debug_pub_;
   ros::Timer watchdog_;
-  std::mutex mutex_;  // connect callbacks and the image callback may run on other threads
+  std::mutex mutex_;               // the model and what feeds it: images, the watchdog
+  std::mutex subscription_mutex_;  // camera_sub_, from the connect callbacks
 
   struct Throttle {
     ros::WallTime last;

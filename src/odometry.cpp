@@ -46,4 +46,16 @@ OdometryEvent OdometryTracker::update(double t, double x, double y, double theta
   return OdometryEvent::kMoved;
 }
 
+OdometryEvent feedOdometry(OdometryTracker& tracker, RadialModel& model, double t, double x,
+                           double y, double theta) {
+  Eigen::Isometry2d new_T_old;
+  const OdometryEvent e = tracker.update(t, x, y, theta, new_T_old);
+  if (e == OdometryEvent::kMoved) {
+    model.motionUpdate(new_T_old, t);
+  } else if (e == OdometryEvent::kJump) {
+    model.clear();
+  }
+  return e;
+}
+
 }  // namespace vsonar

@@ -1,5 +1,7 @@
 #include "vsonar/radial_model.hpp"
 
+#include "vsonar/odometry.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -45,6 +47,23 @@ VisionFrame frameSeeing(int first, int last, double start, double end,
     f.ray(s).visible_end_m = std::min(end, r);
   }
   return f;
+}
+
+TEST(RadialModel, FedOdometryMovesClearsOrLeavesTheModel) {
+  RadialModel m({}, kAngles, kTypes);
+  OdometryTracker odometry;
+  EXPECT_EQ(feedOdometry(odometry, m, 0.0, 5.0, 1.0, 0.0), OdometryEvent::kFirst);
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(-3, 3, 0.3, 3.0, {{0, 1.5}}), 0.0).ok());
+  // 0.2 m forward: the point straight ahead comes 0.2 m closer.
+  EXPECT_EQ(feedOdometry(odometry, m, 0.1, 5.2, 1.0, 0.0), OdometryEvent::kMoved);
+  EXPECT_NEAR(m.at(0, 0).range(), 1.3, 1e-5);
+  // Back in time or NaN: nothing moves.
+  EXPECT_EQ(feedOdometry(odometry, m, 0.05, 6.0, 1.0, 0.0), OdometryEvent::kBackInTime);
+  EXPECT_EQ(feedOdometry(odometry, m, 0.2, NAN, 1.0, 0.0), OdometryEvent::kNotFinite);
+  EXPECT_NEAR(m.at(0, 0).range(), 1.3, 1e-5);
+  // A jump (beyond model.max_odometry_step_m): the model is cleared.
+  EXPECT_EQ(feedOdometry(odometry, m, 0.3, 9.0, 1.0, 0.0), OdometryEvent::kJump);
+  for (int k = 0; k < kAngles; ++k) EXPECT_FALSE(m.at(k, 0).valid);
 }
 
 TEST(RadialModel, VisionUpdateIsFigureThree) {

@@ -219,13 +219,7 @@ void runRun(const RunArgs& args) {
     // Motion updates at the odometry's own stamps, up to this frame's.
     while (next_odometry < odometry.size() && !(odometry[next_odometry].t > frame.t)) {
       const io::OdometrySample& s = odometry[next_odometry++];
-      Eigen::Isometry2d new_T_old;
-      const OdometryEvent e = tracker.update(s.t, s.x, s.y, s.theta, new_T_old);
-      if (e == OdometryEvent::kMoved) {
-        model.motionUpdate(new_T_old, s.t);
-      } else if (e == OdometryEvent::kJump) {
-        model.clear();
-      }
+      const OdometryEvent e = feedOdometry(tracker, model, s.t, s.x, s.y, s.theta);
       if (e != OdometryEvent::kMoved && e != OdometryEvent::kFirst) {
         warn("odometry", args.odometry + ":" + std::to_string(s.line) +
                              ": t = " + std::to_string(s.t) + ": " + describe(e));

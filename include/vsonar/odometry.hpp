@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 
 #include "vsonar/model_options.hpp"
+#include "vsonar/radial_model.hpp"
 
 namespace vsonar {
 
@@ -48,5 +49,14 @@ class OdometryTracker {
   double t_ = 0.0, x_ = 0.0, y_ = 0.0, theta_ = 0.0;
   Eigen::Isometry2d odom_T_robot_ = Eigen::Isometry2d::Identity();
 };
+
+// One odometry sample (the robot's pose in the odometry frame at t) into the
+// model, the way every integration feeds it (vsonar run, the simulator, the
+// ROS node): the step since the previous good sample moves the model's points
+// (the motion update, paper Figure 4); a jump clears the model (tracking
+// restarts there); a sample back in time or not finite changes nothing.
+// Returns what happened (describe() words the ones worth a warning).
+OdometryEvent feedOdometry(OdometryTracker& tracker, RadialModel& model, double t, double x,
+                           double y, double theta);
 
 }  // namespace vsonar

@@ -476,10 +476,7 @@ void ClosedLoop::motionStep(double t) {
     markCoverage();
   }
   path_.push_back(pose_);
-  Eigen::Isometry2d new_T_old;
-  if (tracker_.update(t, odom_.x(), odom_.y(), odom_.z(), new_T_old) == OdometryEvent::kMoved) {
-    model_.motionUpdate(new_T_old, t);
-  }
+  (void)feedOdometry(tracker_, model_, t, odom_.x(), odom_.y(), odom_.z());
 }
 
 double ClosedLoop::coverage() const {

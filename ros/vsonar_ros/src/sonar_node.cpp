@@ -231,13 +231,7 @@ void SonarNode::onImage(const sensor_msgs::ImageConstPtr& image,
   // Motion update to this image's stamp, then its vision update (Figures 4, 3).
   if (odom_T_robot) {
     const Eigen::Vector3d p = planarPose(*odom_T_robot);
-    Eigen::Isometry2d new_T_old;
-    const vsonar::OdometryEvent e = tracker_.update(t, p.x(), p.y(), p.z(), new_T_old);
-    if (e == vsonar::OdometryEvent::kMoved) {
-      model_->motionUpdate(new_T_old, t);
-    } else if (e == vsonar::OdometryEvent::kJump) {
-      model_->clear();
-    }
+    const vsonar::OdometryEvent e = vsonar::feedOdometry(tracker_, *model_, t, p.x(), p.y(), p.z());
     if (e != vsonar::OdometryEvent::kMoved && e != vsonar::OdometryEvent::kFirst) {
       warn("odometry",
            std::string("odometry at ") + std::to_string(t) + " s: " + vsonar::describe(e));

@@ -1,5 +1,7 @@
 #include "vsonar_ros/conversions.hpp"
 
+#include <tf2_eigen/tf2_eigen.h>
+
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -184,6 +186,16 @@ Eigen::Isometry3d cameraFromOptical(const Eigen::Isometry3d& robot_T_optical) {
   static const Eigen::Isometry3d optical_T_camera =
       vsonar::robotTOptical(Eigen::Isometry3d::Identity()).inverse();
   return robot_T_optical * optical_T_camera;
+}
+
+geometry_msgs::TransformStamped toTransformMsg(const Eigen::Isometry3d& parent_T_child,
+                                               const std::string& parent, const std::string& child,
+                                               const ros::Time& stamp) {
+  geometry_msgs::TransformStamped t = tf2::eigenToTransform(parent_T_child);
+  t.header.stamp = stamp;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  return t;
 }
 
 Eigen::Vector3d planarPose(const Eigen::Isometry3d& odom_T_robot) {

@@ -22,19 +22,9 @@ namespace vsonar_ros {
 namespace {
 
 template <typename T>
-T orThrow(vsonar::Result<T> r, const std::string& what) {
-  if (!r) throw std::runtime_error(what + r.error());
+T orThrow(vsonar::Result<T> r) {
+  if (!r) throw std::runtime_error(r.error());
   return std::move(r).value();
-}
-
-geometry_msgs::TransformStamped stamped(const Eigen::Isometry3d& parent_T_child,
-                                        const std::string& parent, const std::string& child,
-                                        const ros::Time& stamp) {
-  geometry_msgs::TransformStamped t = tf2::eigenToTransform(parent_T_child);
-  t.header.stamp = stamp;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  return t;
 }
 
 void setColor(visualization_msgs::Marker& m, const Eigen::Vector3d& rgb) {
@@ -52,7 +42,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   if (vsonar::Status s = readConfigParams(pnh_, config_path, sets); !s) {
     throw std::runtime_error(s.error());
   }
-  const vsonar::Config config = orThrow(vsonar::io::loadConfig(config_path, sets), "").config;
+  const vsonar::Config config = orThrow(vsonar::io::loadConfig(config_path, sets)).config;
   int seed = 1, obstacles = 8, moving_robots = 0;
   vsonar::sim::SimOptions options;
   options.external_drive = true;
@@ -93,13 +83,13 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
     world = vsonar::sim::defaultWorld(options.seed, obstacles, moving_robots);
   } else {
     vsonar::io::LoadedWorld loaded =
-        orThrow(vsonar::io::loadWorld(world_path, options.seed, options.robot), "");
+        orThrow(vsonar::io::loadWorld(world_path, options.seed, options.robot));
     for (const std::string& w : loaded.warnings) ROS_WARN_STREAM(world_path << ": " << w);
     world = std::move(loaded.world);
   }
   // The colour table a robot would have been trained with, written before the
   // first frame so that a vsonar node reading it finds it.
-  const vsonar::ColorTable table = orThrow(vsonar::sim::trainOnWorld(config, world), "");
+  const vsonar::ColorTable table = orThrow(vsonar::sim::trainOnWorld(config, world));
   if (!table_out.empty()) {
     vsonar::io::TmFile file;
     file.table = table;
@@ -107,7 +97,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
       throw std::runtime_error("~table_out: " + s.error());
     }
   }
-  loop_ = orThrow(vsonar::sim::ClosedLoop::create(config, table, world, options), "");
+  loop_ = orThrow(vsonar::sim::ClosedLoop::create(config, table, world, options));
 
   camera_pub_ = it_.advertiseCamera("camera/image_raw", 2);
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
@@ -117,8 +107,8 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   cmd_sub_ = nh_.subscribe("cmd_vel", 5, &SimNode::onCmdVel, this);
 
   // The optical frame on the camera body: fixed.
-  static_tf_.sendTransform(stamped(vsonar::robotTOptical(Eigen::Isometry3d::Identity()),
-                                   camera_frame_, optical_frame_, ros::Time::now()));
+  static_tf_.sendTransform(toTransformMsg(vsonar::robotTOptical(Eigen::Isometry3d::Identity()),
+                                          camera_frame_, optical_frame_, ros::Time::now()));
   start_stamp_ = ros::Time::now();
   start_wall_ = ros::WallTime::now();
   publishOdometry(start_stamp_);
@@ -166,8 +156,8 @@ void SimNode::publishOdometry(const ros::Time& stamp) {
   const Eigen::Isometry3d odom_T_base = vsonar::sim::worldTRobot(odom);
   const Eigen::Isometry3d world_T_base = vsonar::sim::worldTRobot(loop_->truePose());
   tf_.sendTransform(
-      stamped(world_T_base * odom_T_base.inverse(), world_frame_, odom_frame_, stamp));
-  tf_.sendTransform(stamped(odom_T_base, odom_frame_, base_frame_, stamp));
+      toTransformMsg(world_T_base * odom_T_base.inverse(), world_frame_, odom_frame_, stamp));
+  tf_.sendTransform(toTransformMsg(odom_T_base, odom_frame_, base_frame_, stamp));
   nav_msgs::Odometry msg;
   msg.header.stamp = stamp;
   msg.header.frame_id = odom_frame_;
@@ -182,7 +172,7 @@ void SimNode::publishFrame() {
   const ros::Time stamp = start_stamp_ + ros::Duration(loop_->lastFrameTime());
   // The transforms of the frame first, so that they are there when it arrives.
   publishOdometry(stamp);
-  tf_.sendTransform(stamped(loop_->lastRobotTCamera(), base_frame_, camera_frame_, stamp));
+  tf_.sendTransform(toTransformMsg(loop_->lastRobotTCamera(), base_frame_, camera_frame_, stamp));
   const vsonar::CameraModel& cam = loop_->pipeline().camera();
   sensor_msgs::ImagePtr image(new sensor_msgs::Image);
   if (vsonar::Status s = fromRgb(loop_->lastRgb(), cam.width(), cam.height(), encoding_, *image);

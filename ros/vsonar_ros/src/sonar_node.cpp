@@ -2,8 +2,6 @@
 
 #include <tf2_eigen/tf2_eigen.h>
 
-#include <cmath>
-#include <map>
 #include <stdexcept>
 
 #include "vsonar/behavior.hpp"

@@ -14,7 +14,6 @@
 #include <rosgraph_msgs/Log.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Int32.h>
-#include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -283,10 +282,12 @@ class Feeder {
   void publish(const ros::Time& stamp, const Frame& f) {
     if (f.with_tf) {
       const Eigen::Isometry3d odom_T_base(Eigen::Translation3d(f.odom_x, 0, 0));
-      tf_.sendTransform(stamped(odom_T_base, "odom", "base_footprint", stamp));
-      tf_.sendTransform(stamped(robot_T_camera_, "base_footprint", "camera_link", stamp));
-      tf_.sendTransform(stamped(vsonar::robotTOptical(Eigen::Isometry3d::Identity()), "camera_link",
-                                "camera_optical_frame", stamp));
+      tf_.sendTransform(vsonar_ros::toTransformMsg(odom_T_base, "odom", "base_footprint", stamp));
+      tf_.sendTransform(
+          vsonar_ros::toTransformMsg(robot_T_camera_, "base_footprint", "camera_link", stamp));
+      tf_.sendTransform(
+          vsonar_ros::toTransformMsg(vsonar::robotTOptical(Eigen::Isometry3d::Identity()),
+                                     "camera_link", "camera_optical_frame", stamp));
     }
     sensor_msgs::Image image;
     if (f.encoding == "mono8") {
@@ -333,18 +334,8 @@ class Feeder {
         20.0);
     spinFor(0.5);
   }
-  std::size_t scanCount() const { return scans_.size(); }
 
  private:
-  static geometry_msgs::TransformStamped stamped(const Eigen::Isometry3d& pose,
-                                                 const std::string& parent,
-                                                 const std::string& child, const ros::Time& t) {
-    geometry_msgs::TransformStamped s = tf2::eigenToTransform(pose);
-    s.header.stamp = t;
-    s.header.frame_id = parent;
-    s.child_frame_id = child;
-    return s;
-  }
   void onScan(const sensor_msgs::LaserScanConstPtr& s) { scans_[key(s->header.stamp)] = *s; }
   void onLog(const rosgraph_msgs::LogConstPtr& log) {
     if (log->name == "/vsonar" && log->level == rosgraph_msgs::Log::WARN)

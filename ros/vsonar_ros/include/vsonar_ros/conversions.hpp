@@ -2,6 +2,7 @@
 // no state, no algorithm (SPEC §6). Frames follow REP 103, ranges REP 117.
 #pragma once
 
+#include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
@@ -55,6 +56,11 @@ vsonar::Status checkCameraInfo(const sensor_msgs::CameraInfo& info,
 // left, z up) from tf's robot_T_optical (the image's frame_id is an optical
 // frame: z forward, x right, y down, REP 103).
 Eigen::Isometry3d cameraFromOptical(const Eigen::Isometry3d& robot_T_optical);
+
+// A tf message: `parent_T_child` (the child's pose in the parent frame) at `stamp`.
+geometry_msgs::TransformStamped toTransformMsg(const Eigen::Isometry3d& parent_T_child,
+                                               const std::string& parent, const std::string& child,
+                                               const ros::Time& stamp);
 
 // x, y, yaw of a 3D pose (the odometry of a ground robot).
 Eigen::Vector3d planarPose(const Eigen::Isometry3d& odom_T_robot);

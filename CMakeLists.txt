@@ -40,6 +40,7 @@ add_library(vsonar
   src/camera.cpp
   src/color_table.cpp
   src/config.cpp
+  src/evaluation.cpp
   src/image.cpp
   src/labels.cpp
   src/objects.cpp
@@ -58,7 +59,9 @@ set_target_properties(vsonar PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set(vsonar_install_targets vsonar)
 
 # --- sim: analytic scenes, ray-cast rendering, ground truth (core only) -----
-add_library(vsonar_sim sim/src/arena.cpp sim/src/closed_loop.cpp sim/src/scene.cpp)
+add_library(vsonar_sim sim/src/arena.cpp sim/src/closed_loop.cpp sim/src/hard_scene.cpp
+  sim/src/raycast.cpp
+  sim/src/render.cpp sim/src/scene.cpp)
 add_library(vsonar::sim ALIAS vsonar_sim)
 target_include_directories(vsonar_sim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/sim/include>
@@ -76,6 +79,7 @@ if(VSONAR_BUILD_IO)
 
   add_library(vsonar_io
     io/src/config_io.cpp
+    io/src/dataset_io.cpp
     io/src/file_util.cpp
     io/src/image_io.cpp
     io/src/run_io.cpp
@@ -101,7 +105,9 @@ if(VSONAR_BUILD_IO)
     tools/command.cpp
     tools/train_main.cpp
     tools/classify_main.cpp
+    tools/dataset_main.cpp
     tools/detect_main.cpp
+    tools/eval_main.cpp
     tools/print_config_main.cpp
     tools/run_main.cpp
     tools/sim_main.cpp)

@@ -9,6 +9,7 @@
 
 #include "vsonar/io/config_io.hpp"
 #include "vsonar/sim/arena.hpp"
+#include "vsonar/sim/render.hpp"
 #include "vsonar/training.hpp"
 
 namespace vsonar::bench {
@@ -47,7 +48,8 @@ LabelledFrame renderFrame(int width, int height, unsigned seed) {
   f.width = width;
   f.height = height;
   std::vector<std::uint8_t> rgb;
-  sim::RenderOptions ro;
+  // The plain renderer of issue 5, as the pipeline's documented runs used.
+  sim::RenderOptions ro = sim::RenderOptions::plain();
   ro.seed = seed;
   sim::renderRgb(sim::paperArena(arena), cam, ro, rgb, &f.labels, names);
   f.yuyv = sim::rgbToYuyv(rgb, width, height);

@@ -9,6 +9,7 @@
 
 #include "vsonar/config.hpp"
 #include "vsonar/io/config_io.hpp"
+#include "vsonar/sim/render.hpp"
 #include "vsonar/sim/scene.hpp"
 #include "vsonar/training.hpp"
 
@@ -89,10 +90,13 @@ struct Frame {
   }
 };
 
+// Rendered with the plain renderer: these tests measure geometry (ranges against
+// the exact truth), not colour classification in hard light; `vsonar eval` on
+// hard scenes measures that (tests/eval_test.cpp).
 inline Frame render(const sim::Scene& scene, const CameraModel& model,
                     const Eigen::Isometry3d& robot_T_camera, const Config& c, unsigned seed) {
   Frame f;
-  sim::RenderOptions o;
+  sim::RenderOptions o = sim::RenderOptions::plain();
   o.seed = seed;
   const PlacedCamera cam = PlacedCamera::create(model, robot_T_camera).value();
   sim::renderRgb(scene, cam, o, f.rgb, &f.labels, classNames(c));

@@ -141,8 +141,8 @@ Config robocup() {
 TEST(ClosedLoop, AShortRunDrivesSeesAndMeasures) {
   const Config c = robocup();
   const World world = arenaWorld(1);
-  const ColorTable table = trainOnWorld(c, world).value();
-  SimOptions o;
+  const ColorTable table = trainOnWorld(c, world, SimOptions::plain()).value();
+  SimOptions o = SimOptions::plain();
   o.seconds = 4.0;
   o.robot.odometry_noise = 0.0;  // exact odometry: belief equals truth
   auto loop = runToEnd(c, table, world, o);
@@ -165,8 +165,8 @@ TEST(ClosedLoop, AStartOnAnObstacleIsAnError) {
   const Config c = robocup();
   World world = arenaWorld(1);
   world.start = {2.3, 0.0, 0.0};  // inside the cyan goal
-  const ColorTable table = trainOnWorld(c, arenaWorld(1)).value();
-  const auto loop = ClosedLoop::create(c, table, world, {});
+  const ColorTable table = trainOnWorld(c, arenaWorld(1), SimOptions::plain()).value();
+  const auto loop = ClosedLoop::create(c, table, world, SimOptions::plain());
   ASSERT_FALSE(loop.ok());
   EXPECT_NE(loop.error().find("overlaps a cyan_goal"), std::string::npos) << loop.error();
 }
@@ -175,8 +175,8 @@ TEST(ClosedLoop, AStartOnAnObstacleIsAnError) {
 TEST(ClosedLoop, ThirtySecondsInAClutteredArenaWithoutACollision) {
   const Config c = robocup();
   const World world = arenaWorld(3);
-  const ColorTable table = trainOnWorld(c, world).value();
-  SimOptions o;
+  const ColorTable table = trainOnWorld(c, world, SimOptions::plain()).value();
+  SimOptions o = SimOptions::plain();
   o.seconds = 30.0;
   o.seed = 3;
   auto loop = runToEnd(c, table, world, o);
@@ -209,8 +209,8 @@ TEST(ClosedLoop, MoversWalkTheirLinesAndWaitForTheRobot) {
   m.waypoints = {{-1.5, 0.5}, {-0.5, 0.5}};
   m.speed_mps = 0.1;
   world.movers = {m};
-  const ColorTable table = trainOnWorld(c, arenaWorld(1)).value();
-  SimOptions o;
+  const ColorTable table = trainOnWorld(c, arenaWorld(1), SimOptions::plain()).value();
+  SimOptions o = SimOptions::plain();
   o.seconds = 5.0;
   auto loop = runToEnd(c, table, world, o);
   ASSERT_EQ(loop->obstacles().size(), 1u);
@@ -248,8 +248,8 @@ TEST(ClosedLoop, WalkingIntoAMoverCountsAsASeenMovingCollision) {
   m.waypoints = {{0.8, 0.3}, {0.8, -0.3}};  // to and fro across the robot's way, in view
   m.speed_mps = 0.05;
   world.movers = {m};
-  const ColorTable table = trainOnWorld(c, arenaWorld(1)).value();
-  SimOptions o;
+  const ColorTable table = trainOnWorld(c, arenaWorld(1), SimOptions::plain()).value();
+  SimOptions o = SimOptions::plain();
   o.seconds = 8.0;
   auto loop = runToEnd(c, table, world, o);
   const RunMetrics r = loop->metrics();
@@ -262,9 +262,9 @@ TEST(ClosedLoop, WalkingIntoAMoverCountsAsASeenMovingCollision) {
 TEST(ClosedLoop, ACameraThatSeesNoFloorIsAnError) {
   Config c = robocup();
   const World world = arenaWorld(1);
-  const ColorTable table = trainOnWorld(c, world).value();
+  const ColorTable table = trainOnWorld(c, world, SimOptions::plain()).value();
   c.camera.pose.rpy = {0.0, -40 * testing::kDeg, 0.0};  // looking up at the ceiling
-  const auto loop = ClosedLoop::create(c, table, world, {});
+  const auto loop = ClosedLoop::create(c, table, world, SimOptions::plain());
   ASSERT_FALSE(loop.ok());
   EXPECT_NE(loop.error().find("sees no floor"), std::string::npos) << loop.error();
 }

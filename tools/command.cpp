@@ -16,7 +16,8 @@ void addConfigOptions(CLI::App& command, ConfigArgs& args) {
                   "Override one config key, VALUE in YAML syntax (repeatable), e.g. "
                   "--set camera.pose.rpy=[0,0.35,0]")
       ->type_name("KEY.PATH=VALUE")
-      ->take_all();
+      ->take_all()
+      ->allow_extra_args(false);  // one value each: `--set k=v DIR` leaves DIR positional
 }
 
 void addImageOptions(CLI::App& command, ImageArgs& args) {

@@ -69,6 +69,8 @@ inline void orThrow(const Status& s) {
 // Subcommands: each adds itself to the app and runs when chosen.
 void addTrainCommand(CLI::App& app);
 void addClassifyCommand(CLI::App& app);
+void addDatasetCommand(CLI::App& app);
+void addEvalCommand(CLI::App& app);
 void addDetectCommand(CLI::App& app);
 void addPrintConfigCommand(CLI::App& app);
 void addRunCommand(CLI::App& app);

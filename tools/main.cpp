@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   addDetectCommand(app);
   addRunCommand(app);
   addSimCommand(app);
+  addDatasetCommand(app);
+  addEvalCommand(app);
   addPrintConfigCommand(app);
 
   try {

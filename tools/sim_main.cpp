@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "command.hpp"
 #include "vsonar/io/file_util.hpp"
@@ -14,6 +15,7 @@
 #include "vsonar/io/vision_io.hpp"
 #include "vsonar/io/world_io.hpp"
 #include "vsonar/sim/arena.hpp"
+#include "vsonar/sim/hard_scene.hpp"
 
 namespace vsonar::tools {
 namespace {
@@ -31,6 +33,10 @@ struct SimArgs {
   sim::RobotOptions robot;
   bool headless = false;
   int videos = 1;
+  std::vector<std::string> without;
+  bool train_on_world = false;
+  int calibration_scenes = 8;
+  unsigned calibration_seed = 900001;
   std::string output;
 };
 
@@ -39,6 +45,16 @@ void runSim(const SimArgs& args) {
   if (args.runs < 1) throw UsageError("--runs must be >= 1");
   if (args.obstacles < 0) throw UsageError("--obstacles must be >= 0");
   if (args.moving_robots < 0) throw UsageError("--moving-robots must be >= 0");
+  if (args.calibration_scenes < 1 || args.calibration_scenes > 1000)
+    throw UsageError("--calibration-scenes must be 1..1000");
+  const Result<sim::Effects> effects = sim::Effects::without(args.without);
+  if (!effects) throw UsageError("--without: " + effects.error());
+  sim::HardSceneOptions hard;
+  effects->apply(hard);
+  sim::SimOptions base;
+  effects->apply(base.render);
+  if (!effects->auto_camera) base.camera.auto_exposure = base.camera.auto_white_balance = false;
+  if (!effects->light_changes) base.light_changes.enabled = false;
   ConfigArgs config_args = args.config;
   if (config_args.path.empty()) config_args.path = defaultPresetPath();  // the paper's robot
   const io::LoadedConfig loaded = loadConfigOrThrow(config_args);
@@ -51,6 +67,17 @@ void runSim(const SimArgs& args) {
   if (config.behavior.body_length_m > 0) robot.length_m = config.behavior.body_length_m;
   if (config.behavior.body_width_m > 0) robot.width_m = config.behavior.body_width_m;
   const bool tty = stderrIsTty();
+  // The colour table: calibrated once, in other rooms and other light (random
+  // hard scenes), as a user would; or (--train-on-world) on each run's own world.
+  std::optional<ColorTable> calibrated;
+  if (!args.train_on_world) {
+    if (tty)
+      std::fprintf(stderr, "\rvsonar sim: calibrating the colour table on %d other scenes",
+                   args.calibration_scenes);
+    calibrated = orThrow(
+        sim::trainOnHardScenes(config, args.calibration_seed, args.calibration_scenes, hard));
+    if (tty) std::fprintf(stderr, "\r\033[K");
+  }
   std::vector<sim::RunMetrics> all;
   const auto wall0 = std::chrono::steady_clock::now();
   for (int r = 0; r < args.runs; ++r) {
@@ -65,8 +92,11 @@ void runSim(const SimArgs& args) {
           std::fprintf(stderr, "vsonar: warning: %s: %s\n", args.world.c_str(), w.c_str());
       world = std::move(loaded_world.world);
     }
-    const ColorTable table = orThrow(sim::trainOnWorld(config, world));
-    sim::SimOptions options;
+    // The room's lights (and a floor texture), unless the world has its own.
+    sim::addRandomLighting(world.scene, seed * 31u + 7u, hard);
+    sim::SimOptions options = base;
+    const ColorTable table =
+        calibrated ? *calibrated : orThrow(sim::trainOnWorld(config, world, options));
     options.seconds = args.seconds;
     options.seed = seed;
     options.robot = robot;
@@ -112,7 +142,8 @@ void runSim(const SimArgs& args) {
         for (const ColorClass& k : config.colors.classes) names.push_back(k.name);
         const PlacedCamera placed = orThrow(PlacedCamera::create(cam, loop->lastWorldTCamera()));
         std::vector<std::uint8_t> rgb, labels;
-        sim::renderRgb(loop->world().scene, placed, {}, rgb, &labels, names);
+        sim::renderRgb(loop->world().scene, placed, sim::RenderOptions::plain(), rgb, &labels,
+                       names);
         orThrow(io::writePng(
             dir + "/frame_labels.png",
             io::renderLabels(labels, cam.width(), cam.height(), config.colors.classes)));
@@ -149,7 +180,11 @@ void addSimCommand(CLI::App& app) {
       "sim",
       "The closed loop in the built-in simulator: a robot wanders a world (default: the paper's "
       "4.2 m x 2.7 m arena with random clutter from the seed) on vision alone, with the config's "
-      "camera, model and wander behaviour (default config: config/robocup_aibo.yaml). Writes "
+      "camera, model and wander behaviour (default config: config/robocup_aibo.yaml). The camera "
+      "is rendered as real light makes it (1-3 area lights with soft shadows, random brightness "
+      "and colour temperature, a light that changes during the run, automatic exposure that "
+      "lags, floor texture, noise; --without switches effects off) and the colour table is "
+      "calibrated once on other scenes in other light (--train-on-world: on the run's own). Writes "
       "DIR/summary.json and, per run (DIR itself for one run, DIR/run_SEED for several), "
       "metrics.json, path.png (the paper's Figure 7), model.png (Figure 6), camera.png (Figure 1), "
       "video.avi, and the last frame with its exact labels (frame.png, frame_labels.png: what "
@@ -186,6 +221,21 @@ void addSimCommand(CLI::App& app) {
   cmd->add_option(
          "--odometry-noise", args->robot.odometry_noise,
          "Odometry error: each step's translation and rotation are scaled by 1 + N(0, this)")
+      ->capture_default_str();
+  cmd->add_option("--without", args->without,
+                  "Effects of the hard renderer to switch off, comma separated: shadows, lights, "
+                  "brightness, colour, texture, antialias, blur, vignetting, gamma, noise, "
+                  "auto-camera (automatic exposure / white balance that lag), light-changes (the "
+                  "light dims and brightens during a run), or all (the plain renderer of issue 5)")
+      ->delimiter(',');
+  cmd->add_flag("--train-on-world", args->train_on_world,
+                "Train the colour table on each run's own world and light (perfect labels, the "
+                "same light) instead of calibrating once on other scenes");
+  cmd->add_option("--calibration-scenes", args->calibration_scenes,
+                  "How many random hard scenes (other rooms, other light) the table is trained on")
+      ->capture_default_str();
+  cmd->add_option("--calibration-seed", args->calibration_seed,
+                  "Seed of the first calibration scene")
       ->capture_default_str();
   cmd->add_flag("--headless", args->headless, "No window (accepted for SPEC; there is none)");
   cmd->add_option("-o,--output", args->output, "Output folder")->required();

@@ -12,6 +12,7 @@
 #include "vsonar/io/config_io.hpp"
 #include "vsonar/io/image_io.hpp"
 #include "vsonar/sim/arena.hpp"
+#include "vsonar/sim/render.hpp"
 
 int main(int argc, char** argv) {
   using namespace vsonar;
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
   const Shot shots[] = {{"field_train", train, 11}, {"field_test", sim::paperArena(test), 5}};
   for (const Shot& shot : shots) {
     const sim::Scene& scene = shot.scene;
-    sim::RenderOptions ro;
+    sim::RenderOptions ro = sim::RenderOptions::plain();  // as the committed files were made
     ro.seed = shot.seed;
     std::vector<std::uint8_t> rgb, labels;
     sim::renderRgb(scene, camera, ro, rgb, &labels, names);

@@ -124,12 +124,33 @@ double separation(const Obstacle& a, const Obstacle& b) {
   return rectDistance(a.centre, a.half, a.yaw, b.centre, b.half, b.yaw);
 }
 
+SimOptions SimOptions::plain() {
+  SimOptions o;
+  o.render = RenderOptions::plain();
+  o.camera.auto_exposure = o.camera.auto_white_balance = false;
+  o.light_changes.enabled = false;
+  return o;
+}
+
+namespace {
+
+std::vector<int> moverBoxes(const World& world) {
+  std::vector<int> boxes;
+  for (const Mover& m : world.movers) boxes.push_back(m.box);
+  return boxes;
+}
+
+}  // namespace
+
 Result<std::unique_ptr<ClosedLoop>> ClosedLoop::create(const Config& config,
                                                        const ColorTable& table, const World& world,
                                                        const SimOptions& options) {
   if (!(options.seconds > 0) || !(options.vision_hz > 0) || !(options.motion_hz > 0)) {
     return Error{"sim: seconds, vision_hz and motion_hz must be > 0"};
   }
+  if (Status s = options.render.validate(); !s) return Error{s.error()};
+  if (Status s = options.camera.validate(); !s) return Error{s.error()};
+  if (Status s = options.light_changes.validate(); !s) return Error{s.error()};
   for (std::size_t i = 0; i < world.movers.size(); ++i) {
     const Mover& m = world.movers[i];
     const std::string name = "mover " + std::to_string(i) + ": ";
@@ -175,6 +196,10 @@ ClosedLoop::ClosedLoop(const Config& config, const ColorTable&, const World& wor
       options_(options),
       pipeline_(std::make_unique<VisionPipeline>(std::move(pipeline))),
       renderer_(pipeline_->camera()),
+      lighting_(FloorLighting::build(world.scene, options.render, moverBoxes(world))),
+      camera_(options.camera),
+      light_schedule_(options.light_changes, options.seed, options.seconds),
+      base_brightness_(world.scene.lighting.brightness),
       model_(config.model, static_cast<int>(std::lround(2 * kPi / config.scan.angleIncrementRad())),
              pipeline_->objects().numTypes()),
       tracker_(config.model),
@@ -231,6 +256,18 @@ ClosedLoop::ClosedLoop(const Config& config, const ColorTable&, const World& wor
   }
   Eigen::Isometry2d unused;
   tracker_.update(0.0, odom_.x(), odom_.y(), odom_.z(), unused);
+  // The camera was on before the robot started: its exposure has settled on
+  // the first view.
+  if (options_.camera.auto_exposure || options_.camera.auto_white_balance) {
+    const Result<PlacedCamera> placed =
+        PlacedCamera::create(pipeline_->camera(), worldTRobot(pose_) * robotTCamera(0.0));
+    if (placed) {
+      RenderStats stats;
+      RenderOptions ro = options_.render;
+      renderer_.render(world_.scene, *placed, ro, rgb_, nullptr, {}, &lighting_, &stats);
+      camera_.update(stats, 0.0);
+    }
+  }
   path_.push_back(pose_);
   min_clearance_m_ = clearanceAt(pose_);
   markCoverage();
@@ -299,9 +336,15 @@ void ClosedLoop::visionStep(double t) {
   world_T_camera_ = world_T_camera;
   robot_T_camera_ = robot_T_camera;
   last_frame_s_ = t;
-  RenderOptions ro;
+  RenderOptions ro = options_.render;
   ro.seed = options_.seed * 100003u + static_cast<unsigned>(next_frame_);
-  renderer_.render(world_.scene, *placed, ro, rgb_);
+  camera_.apply(ro);
+  last_exposure_ = ro.exposure;
+  light_factor_ = light_schedule_.factor(t);
+  world_.scene.lighting.brightness = base_brightness_ * light_factor_;
+  RenderStats stats;
+  renderer_.render(world_.scene, *placed, ro, rgb_, nullptr, {}, &lighting_, &stats);
+  camera_.update(stats, 1.0 / options_.vision_hz);
   markMoversSeen(*placed);
   if (options_.external_drive) {
     ++frames_;
@@ -514,7 +557,8 @@ RunMetrics ClosedLoop::metrics() const {
   return m;
 }
 
-Result<ColorTable> trainOnWorld(const Config& config, const World& world) {
+Result<ColorTable> trainOnWorld(const Config& config, const World& world,
+                                const SimOptions& options) {
   Result<CameraIntrinsics> intrinsics = toIntrinsics(config.camera.camera_info);
   if (!intrinsics) return Error{intrinsics.error()};
   Result<CameraModel> cam = CameraModel::create(*intrinsics);
@@ -526,6 +570,8 @@ Result<ColorTable> trainOnWorld(const Config& config, const World& world) {
   if (!mount) return Error{mount.error()};
   unsigned seed = 7;
   Renderer renderer(*cam);
+  const FloorLighting lighting =
+      FloorLighting::build(world.scene, options.render, moverBoxes(world));
   std::vector<std::uint8_t> rgb, labels;
   for (double yaw_deg = 0; yaw_deg < 360; yaw_deg += 45) {
     for (double tilt_deg : {0.0, 10.0}) {
@@ -535,9 +581,17 @@ Result<ColorTable> trainOnWorld(const Config& config, const World& world) {
           *mount;
       Result<PlacedCamera> placed = PlacedCamera::create(*cam, pose);
       if (!placed) continue;
-      RenderOptions ro;
+      RenderOptions ro = options.render;
       ro.seed = seed++;
-      renderer.render(world.scene, *placed, ro, rgb, &labels, names);
+      if (options.camera.auto_exposure || options.camera.auto_white_balance) {
+        // Exposed as the automatic camera would settle on this view.
+        RenderStats stats;
+        renderer.render(world.scene, *placed, ro, rgb, nullptr, {}, &lighting, &stats);
+        CameraResponse camera(options.camera);
+        camera.update(stats, 0.0);
+        camera.apply(ro);
+      }
+      renderer.render(world.scene, *placed, ro, rgb, &labels, names, &lighting);
       const std::vector<std::uint8_t> yuyv = rgbToYuyv(rgb, cam->width(), cam->height());
       const ImageView view{yuyv.data(), cam->width(), cam->height(), 2 * cam->width(),
                            PixelFormat::kYuyv};

@@ -20,6 +20,9 @@
   <arg name="moving_robots" default="0"/>
   <arg name="encoding" default="yuv422_yuy2" doc="the simulated camera's encoding"/>
   <arg name="head_pan_deg" default="45"/>
+  <arg name="render" default="hard" doc="the simulated camera: hard (real light, docs/dataset.md) or plain"/>
+  <arg name="train_on_world" default="false"
+       doc="train the table on the simulated world itself (else on other scenes, in other light)"/>
   <arg name="table" default="$(optenv ROS_HOME /tmp)/vsonar_sim_$(anon table).tm"
        doc="where the simulator writes the colour table it trains (the node reads it)"/>
 
@@ -39,6 +42,8 @@
       <param name="encoding" value="$(arg encoding)"/>
       <param name="head_pan_deg" value="$(arg head_pan_deg)"/>
       <param name="table_out" value="$(arg table)"/>
+      <param name="render" value="$(arg render)"/>
+      <param name="train_on_world" value="$(arg train_on_world)"/>
     </node>
   </group>
 

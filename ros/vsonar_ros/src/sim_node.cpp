@@ -14,6 +14,7 @@
 #include "vsonar/io/tm_file.hpp"
 #include "vsonar/io/world_io.hpp"
 #include "vsonar/sim/arena.hpp"
+#include "vsonar/sim/hard_scene.hpp"
 #include "vsonar_ros/conversions.hpp"
 #include "vsonar_ros/params.hpp"
 
@@ -44,7 +45,18 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   }
   const vsonar::Config config = orThrow(vsonar::io::loadConfig(config_path, sets)).config;
   int seed = 1, obstacles = 8, moving_robots = 0;
-  vsonar::sim::SimOptions options;
+  // The hard renderer (area lights, soft shadows, a lagging automatic camera, a
+  // light that changes) and a colour table calibrated on other scenes, as
+  // `vsonar sim`; "plain" and ~train_on_world give issue 5's simulator.
+  std::string render = "hard";
+  bool train_on_world = false;
+  pnh_.param("render", render, render);
+  pnh_.param("train_on_world", train_on_world, train_on_world);
+  if (render != "hard" && render != "plain")
+    throw std::runtime_error("~render: '" + render + "' is not hard or plain");
+  const bool hard = render == "hard";
+  vsonar::sim::SimOptions options =
+      hard ? vsonar::sim::SimOptions{} : vsonar::sim::SimOptions::plain();
   options.external_drive = true;
   options.seconds = 1e9;
   pnh_.param("world", world_path, world_path);
@@ -87,9 +99,12 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
     for (const std::string& w : loaded.warnings) ROS_WARN_STREAM(world_path << ": " << w);
     world = std::move(loaded.world);
   }
+  if (hard) vsonar::sim::addRandomLighting(world.scene, options.seed * 31u + 7u);
   // The colour table a robot would have been trained with, written before the
   // first frame so that a vsonar node reading it finds it.
-  const vsonar::ColorTable table = orThrow(vsonar::sim::trainOnWorld(config, world));
+  const vsonar::ColorTable table = train_on_world
+                                       ? orThrow(vsonar::sim::trainOnWorld(config, world, options))
+                                       : orThrow(vsonar::sim::trainOnHardScenes(config, 900001, 8));
   if (!table_out.empty()) {
     vsonar::io::TmFile file;
     file.table = table;

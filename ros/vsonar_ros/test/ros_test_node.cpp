@@ -233,7 +233,7 @@ class Feeder {
     vsonar::Result<vsonar::io::LoadedWorld> world = vsonar::io::loadWorld(world_path, 1);
     if (!world) throw std::runtime_error(world.error());
     world_ = world->world;
-    vsonar::Result<vsonar::ColorTable> table = vsonar::sim::trainOnWorld(config_, world_);
+    vsonar::Result<vsonar::ColorTable> table = vsonar::sim::trainOnWorld(config_, world_, vsonar::sim::SimOptions::plain());
     if (!table) throw std::runtime_error(table.error());
     vsonar::io::TmFile file;
     file.table = *table;
@@ -248,7 +248,7 @@ class Feeder {
     if (!placed) throw std::runtime_error(placed.error());
     camera_position_ = placed->position();
     vsonar::sim::Renderer renderer(pipeline->camera());
-    renderer.render(world_.scene, *placed, vsonar::sim::RenderOptions{}, rgb_);
+    renderer.render(world_.scene, *placed, vsonar::sim::RenderOptions::plain(), rgb_);
     width_ = pipeline->camera().width();
     height_ = pipeline->camera().height();
 

@@ -18,6 +18,7 @@
 #include "vsonar/config.hpp"
 #include "vsonar/odometry.hpp"
 #include "vsonar/radial_model.hpp"
+#include "vsonar/sim/render.hpp"
 #include "vsonar/sim/scene.hpp"
 #include "vsonar/vision.hpp"
 
@@ -49,6 +50,15 @@ struct SimOptions {
   // vision and wander: step() renders the camera's frames and moves the robot
   // but runs no pipeline, so the range-error and timing metrics stay empty.
   bool external_drive = false;
+  // How the camera's frames are made (render.hpp): the hard renderer, an
+  // automatic camera that lags behind the light, and a light level that
+  // changes during the run. The world's own Lighting says where the lights are.
+  RenderOptions render;
+  CameraResponseOptions camera;
+  LightChangeOptions light_changes;
+
+  // The closed loop of issue 5: the plain renderer, a fixed camera, steady light.
+  static SimOptions plain();
 };
 
 // Another robot walking: scene.boxes[box] goes round its waypoints (back to
@@ -149,6 +159,10 @@ class ClosedLoop {
   bool hasFrame() const { return frames_ > 0; }
   int frames() const { return frames_; }
   const WanderCommand& command() const { return command_; }
+  // The camera's exposure for the last frame and the light level (brightness
+  // factor of the world's lighting) it was taken in.
+  double lastExposure() const { return last_exposure_; }
+  double lightFactor() const { return light_factor_; }
   // Under external_drive: the velocity the robot walks at from now on
   // (m/s forward, rad/s counter-clockwise); its own behaviour otherwise.
   void setCommand(double forward_mps, double turn_rad_s);
@@ -188,6 +202,10 @@ class ClosedLoop {
   SimOptions options_;
   std::unique_ptr<VisionPipeline> pipeline_;
   Renderer renderer_;
+  FloorLighting lighting_;  // the floor's light of the static world; movers shadow per frame
+  CameraResponse camera_;
+  LightSchedule light_schedule_;
+  double base_brightness_ = 1.0, light_factor_ = 1.0, last_exposure_ = 1.0;
   RadialModel model_;
   OdometryTracker tracker_;
   std::uint32_t avoid_mask_ = 0;
@@ -233,7 +251,11 @@ class ClosedLoop {
 };
 
 // A colour table trained on labelled frames of the world rendered from a few
-// poses around `start` (what `vsonar train` would learn from simulator labels).
-Result<ColorTable> trainOnWorld(const Config& config, const World& world);
+// poses around `start` (what `vsonar train` would learn from simulator labels),
+// rendered as `options` render the run (an automatic camera exposes each for
+// its own light). The table knows the run's own light: for the plain loop and
+// for comparison; trainOnHardScenes (hard_scene.hpp) calibrates elsewhere.
+Result<ColorTable> trainOnWorld(const Config& config, const World& world,
+                                const SimOptions& options);
 
 }  // namespace vsonar::sim

@@ -1,7 +1,7 @@
-// The simulator's first piece: analytic scenes (a floor with coloured regions,
-// boxes, cylinders and balls standing on it) rendered by casting one ray per
-// pixel through the camera model, with exact ground truth: the class of every
-// pixel and the true range of every object type along every ground ray.
+// The simulator's scenes: a floor with coloured regions (mats, lines, tape),
+// boxes, cylinders and balls standing on it, the lights of the room, and exact
+// ground truth: which surface every ray meets and the true range of every
+// object type along every ground ray. render.hpp draws them.
 //
 // Depends on the core library only. Colours are RGB in 0..255.
 #pragma once
@@ -13,15 +13,30 @@
 #include <vector>
 
 #include "vsonar/camera.hpp"
+#include "vsonar/evaluation.hpp"
 #include "vsonar/image.hpp"
 
 namespace vsonar::sim {
 
 struct Surface {
-  Eigen::Vector3d rgb{128, 128, 128};
-  std::string color_class;  // the colour class a labeller would give it
-  std::string object_type;  // ground-truth object type ("" for the floor)
+  Surface() = default;
+  Surface(Eigen::Vector3d rgb_, std::string color_class_, std::string object_type_,
+          std::optional<TruthKind> kind_ = std::nullopt)
+      : rgb(std::move(rgb_)),
+        color_class(std::move(color_class_)),
+        object_type(std::move(object_type_)),
+        kind(kind_) {}
+
+  Eigen::Vector3d rgb{128, 128, 128};  // its colour under white light of intensity 1
+  std::string color_class;             // the colour class a labeller would give it
+  std::string object_type;             // ground-truth object type ("" for the floor)
+  // What it is for the truth of `vsonar dataset` (wall, obstacle, robot, ball,
+  // tape, line); unset: what the object type's name suggests (truthKindOfType).
+  std::optional<TruthKind> kind;
 };
+
+// The kind of a surface that is an object (object_type not empty).
+TruthKind kindOf(const Surface& surface);
 
 // A flat floor region (tape, a stripe, a rug): polygon in the robot frame.
 struct FloorRegion {
@@ -52,6 +67,41 @@ struct Sphere {
   Surface surface;
 };
 
+// An area light: a horizontal disc facing down (a ceiling lamp, a window's
+// patch of sky) whose light falls off as a Lambertian emitter's. Scene frame, m.
+struct AreaLight {
+  Eigen::Vector3d centre{0, 0, 2.5};
+  double radius_m = 0.3;
+  // Irradiance on the floor right under it (1: a white surface shows its rgb).
+  double intensity = 0.8;
+  // Its colour, linear RGB of luminance 1: lightColour(temperature_k), which
+  // is what the simulator's random lights set; temperature_k says what it was.
+  Eigen::Vector3d rgb{1, 1, 1};
+  double temperature_k = 6500.0;
+};
+
+// How the scene is lit. With area lights, the floor takes their light (and,
+// rendered with shadows, their soft cast shadows) plus the ambient light;
+// without, the plain model of the first simulator: one directional light and a
+// lamp's fall-off (Scene::light_dir, lamp_xy, lamp_falloff).
+struct Lighting {
+  std::vector<AreaLight> lights;
+  double ambient = 0.25;  // light from everywhere (the room's bounce), linear
+  Eigen::Vector3d ambient_rgb{1, 1, 1};
+  double brightness = 1.0;  // scales all of it: the scene's light level
+};
+
+// The floor's own texture: its albedo times 1 + fine · n(p / fine_cell_m) +
+// patches · n(p / patch_cell_m), n smooth value noise in [-1, 1] (carpet grain,
+// worn and darker patches). 0 amplitudes: a flat colour.
+struct FloorTexture {
+  double fine = 0.0;
+  double fine_cell_m = 0.015;
+  double patches = 0.0;
+  double patch_cell_m = 0.45;
+  unsigned seed = 1;
+};
+
 struct Scene {
   Surface floor{{60, 140, 70}, "floor_green", ""};
   // Floor outside `floor_extent` (a polygon; empty = infinite floor).
@@ -62,6 +112,9 @@ struct Scene {
   std::vector<Box> boxes;
   std::vector<Cylinder> cylinders;
   std::vector<Sphere> spheres;
+  Lighting lighting;
+  FloorTexture floor_texture;
+  // The plain model (no area lights): a directional light,
   Eigen::Vector3d light_dir{0.5, 0.2, -0.85};  // from above, behind the robot
   // Lighting varies over the floor: brightness × (1 − falloff · d²), d the
   // distance (m) from the floor point under the lamp.
@@ -82,41 +135,6 @@ struct Hit {
 // Nearest surface along origin + t dir (dir unit length, robot frame), or the sky.
 Hit castRay(const Scene& scene, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir);
 
-struct RenderOptions {
-  double noise_sigma = 2.0;  // sensor noise per channel (0..255 units)
-  unsigned seed = 1;
-  double ambient = 0.55;  // shading: ambient + diffuse · max(0, n·(-light))
-  double diffuse = 0.45;
-};
-
-// RGB (r, g, b bytes per pixel, rows without padding) and, if `labels` is not
-// null, the colour class of every pixel (an index into `class_names`, 255 when
-// the surface's class is not among them).
-void renderRgb(const Scene& scene, const PlacedCamera& camera, const RenderOptions& options,
-               std::vector<std::uint8_t>& rgb, std::vector<std::uint8_t>* labels = nullptr,
-               const std::vector<std::string>& class_names = {});
-
-// Renders frames of one camera model: each pixel's ray (through the model's
-// distortion, so frames are distorted as the model says) is found once.
-class Renderer {
- public:
-  explicit Renderer(const CameraModel& model);
-  // As renderRgb; `camera` must use a model of the same size.
-  void render(const Scene& scene, const PlacedCamera& camera, const RenderOptions& options,
-              std::vector<std::uint8_t>& rgb, std::vector<std::uint8_t>* labels = nullptr,
-              const std::vector<std::string>& class_names = {});
-
- private:
-  int width_ = 0, height_ = 0;
-  std::vector<Eigen::Vector3d> rays_;  // unit, optical frame; zero where the model has none
-  double tan_x_ = 0, tan_y_ = 0;       // the widest |x/z|, |y/z| of any ray: the view's pyramid
-};
-
-// RGB → YUYV with vsonar::rgbToYuv (chroma averaged over each pixel pair).
-std::vector<std::uint8_t> rgbToYuyv(const std::vector<std::uint8_t>& rgb, int width, int height);
-void rgbToYuyv(const std::vector<std::uint8_t>& rgb, int width, int height,
-               std::vector<std::uint8_t>& out);
-
 // True range along the ground ray at `angle_rad` of the first floor point whose
 // line of sight from the camera is blocked first by a surface whose object_type
 // is `type`, searched up to `max_range_m`: the occlusion boundary, what visual
@@ -130,5 +148,17 @@ std::optional<double> trueRange(const Scene& scene, const Eigen::Vector3d& camer
 std::optional<double> trueRangeFrom(const Scene& scene, const Eigen::Vector3d& camera_position,
                                     const Eigen::Vector2d& origin, double angle_rad,
                                     const std::string& type, double max_range_m);
+
+// The exact truth of one ground ray from `origin` at `angle_rad` (scene frame),
+// seen from `camera_position`, over [start_m, end_m] (the ray's part in the
+// image): per object type its first floor point that the camera cannot see as
+// free floor (hidden by a solid of that type, or covered by a flat region of
+// it: tape, a line), found by marching (4 mm steps near the robot, growing to
+// 0.5 % of the range) and bisection to 0.1 mm. `visible_end_m` stops at the
+// first solid; objects beyond it are listed when their boundary is in sight
+// (a wall behind a low box), with seen = false when it is not. The floor
+// outside the scene's floor extent counts as the `outside` surface.
+RayTruth rayTruth(const Scene& scene, const Eigen::Vector3d& camera_position,
+                  const Eigen::Vector2d& origin, double angle_rad, double start_m, double end_m);
 
 }  // namespace vsonar::sim

@@ -137,6 +137,7 @@ if(VSONAR_BUILD_TESTS)
     src/camera_test.cpp
     src/color_table_test.cpp
     src/config_test.cpp
+    src/evaluation_test.cpp
     src/image_test.cpp
     src/labels_test.cpp
     src/odometry_test.cpp
@@ -166,7 +167,7 @@ if(VSONAR_BUILD_TESTS)
                           vsonar_warnings)
     gtest_discover_tests(vsonar_vision_tests DISCOVERY_TIMEOUT 60)
 
-    add_executable(vsonar_sim_tests tests/sim_test.cpp)
+    add_executable(vsonar_sim_tests tests/sim_test.cpp tests/render_test.cpp tests/eval_test.cpp)
     target_compile_definitions(vsonar_sim_tests PRIVATE VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_link_libraries(vsonar_sim_tests PRIVATE vsonar_io vsonar_sim GTest::gtest_main
                           vsonar_warnings)
@@ -178,7 +179,7 @@ if(VSONAR_BUILD_TESTS)
                           vsonar_warnings)
     gtest_discover_tests(vsonar_alloc_tests DISCOVERY_TIMEOUT 60)
 
-    add_executable(vsonar_cli_tests tests/cli_test.cpp)
+    add_executable(vsonar_cli_tests tests/cli_test.cpp tests/eval_cli_test.cpp)
     target_compile_definitions(vsonar_cli_tests PRIVATE
       VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VSONAR_DATA_DIR="${VSONAR_DATA_DIR}"
       VSONAR_CLI="$<TARGET_FILE:vsonar_cli>")

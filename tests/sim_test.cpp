@@ -7,6 +7,7 @@
 #include "sim_fixture.hpp"
 #include "vsonar/io/world_io.hpp"
 #include "vsonar/sim/arena.hpp"
+#include "vsonar/sim/render.hpp"
 
 #include <algorithm>
 
@@ -349,6 +350,40 @@ movers: [{waypoints: [[-1.5, -1.5], [1.5, -1.5]], speed_mps: 0.1}]
   const std::vector<sim::Obstacle> o =
       sim::obstaclesOf(s, {"unknown_obstacle", "red_robot"}, sim::RobotOptions{}.height_m);
   EXPECT_EQ(o.size(), 1u + 1u + 4u + 1u);
+}
+
+TEST(WorldFiles, LightsTextureAndKinds) {
+  const LoadedWorld w = parseWorld(std::string(kRoom) + R"(
+lighting:
+  ambient: 0.2
+  brightness: 0.7
+  lights: [{x: 1, y: -1, z: 2.4, radius: 0.4, intensity: 0.6, temperature_k: 3200}]
+floor_texture: {fine: 0.05, patches: 0.15, seed: 4}
+regions: [{polygon: [[0, 0], [1, 0], [1, 0.05], [0, 0.05]], rgb: [236, 236, 236], class: white,
+           type: edge, kind: line}]
+)",
+                                   "w.yaml", 1)
+                            .value();
+  const sim::Scene& s = w.world.scene;
+  EXPECT_DOUBLE_EQ(s.lighting.ambient, 0.2);
+  EXPECT_DOUBLE_EQ(s.lighting.brightness, 0.7);
+  ASSERT_EQ(s.lighting.lights.size(), 1u);
+  EXPECT_TRUE(s.lighting.lights[0].centre.isApprox(Eigen::Vector3d(1, -1, 2.4)));
+  EXPECT_TRUE(s.lighting.lights[0].rgb.isApprox(sim::lightColour(3200)));
+  EXPECT_DOUBLE_EQ(s.floor_texture.patches, 0.15);
+  EXPECT_EQ(s.floor_texture.seed, 4u);
+  EXPECT_EQ(sim::kindOf(s.regions[0].surface), TruthKind::kLine);  // said, not guessed from "edge"
+  // The paper arena keeps the file's light too.
+  const LoadedWorld arena =
+      parseWorld("base: paper_arena\nlighting: {lights: [{x: 0, y: 0}]}\n", "a.yaml", 1).value();
+  EXPECT_EQ(arena.world.scene.lighting.lights.size(), 1u);
+  const std::string room(kRoom);
+  expectWorldError(room + "lighting: {lights: [{x: 0, y: 0, z: 0.1}]}", "lighting.lights[0].z");
+  expectWorldError(room + "lighting: {lights: [{temperature_k: 100}]}", "temperature_k");
+  expectWorldError(room + "lighting: {brightness: 0}", "lighting.brightness");
+  expectWorldError(room + "floor_texture: {fine: 2}", "floor_texture: fine and patches");
+  expectWorldError(room + "boxes: [{centre: [1, 1], size: [0.2, 0.2, 0.2], kind: chair}]",
+                   "boxes[0].kind: expected wall, obstacle");
 }
 
 TEST(WorldFiles, BadWorldsAreClearErrors) {

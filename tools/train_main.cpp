@@ -1,5 +1,7 @@
 // vsonar train: a colour table from labelled example images (SPEC §4, §2.2).
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "command.hpp"
@@ -16,6 +18,7 @@ struct TrainArgs {
   ImageArgs image;
   std::vector<std::string> images;
   std::vector<std::string> labels;
+  std::vector<std::string> datasets;  // folders of NAME.png + NAME_labels.png
   std::string floor_region;
   std::string floor_class;
   std::vector<std::string> regions;  // CLASS=x1,y1,...
@@ -29,13 +32,43 @@ std::string percent(double part, double whole) {
   return buf;
 }
 
-void runTrain(const TrainArgs& args) {
-  if (args.labels.size() != args.images.size() &&
-      !(args.labels.empty() && !args.floor_region.empty())) {
-    throw UsageError("give one --labels mask per --image (got " +
-                     std::to_string(args.images.size()) + " images and " +
-                     std::to_string(args.labels.size()) + " masks), or none with --floor-region");
+// Every NAME.png (or .jpg) with a NAME_labels.png beside it, by name.
+void addDatasetPairs(const std::string& dir, std::vector<std::string>& images,
+                     std::vector<std::string>& labels) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw RuntimeError(dir + ": not a folder");
+  std::vector<std::string> found;
+  for (const fs::directory_entry& d : fs::directory_iterator(dir, ec)) {
+    const fs::path p = d.path();
+    const std::string ext = p.extension().string(), stem = p.stem().string();
+    if (!d.is_regular_file() || (ext != ".png" && ext != ".jpg" && ext != ".jpeg")) continue;
+    if (stem.size() >= 7 && stem.compare(stem.size() - 7, 7, "_labels") == 0) continue;
+    if (fs::is_regular_file(p.parent_path() / (stem + "_labels.png"))) found.push_back(p.string());
   }
+  if (found.empty()) throw RuntimeError(dir + ": no NAME.png with NAME_labels.png to train on");
+  std::sort(found.begin(), found.end());
+  for (const std::string& f : found) {
+    images.push_back(f);
+    labels.push_back(
+        (fs::path(f).parent_path() / (fs::path(f).stem().string() + "_labels.png")).string());
+  }
+}
+
+void runTrain(const TrainArgs& given) {
+  if (given.images.empty() && given.datasets.empty())
+    throw UsageError("give the examples: --image (with --labels or --floor-region) or --dataset");
+  if (given.labels.size() != given.images.size() &&
+      !(given.labels.empty() && !given.floor_region.empty())) {
+    throw UsageError("give one --labels mask per --image (got " +
+                     std::to_string(given.images.size()) + " images and " +
+                     std::to_string(given.labels.size()) + " masks), or none with --floor-region");
+  }
+  if (!given.datasets.empty() && given.labels.empty() && !given.images.empty())
+    throw UsageError(
+        "--dataset folders come with their masks: give --labels for every --image too");
+  TrainArgs args = given;
+  for (const std::string& d : given.datasets) addDatasetPairs(d, args.images, args.labels);
   std::vector<Point2> polygon;
   if (!args.floor_region.empty()) {
     Result<std::vector<Point2>> parsed = parsePolygon(args.floor_region);
@@ -156,7 +189,7 @@ void addTrainCommand(CLI::App& app) {
       "display_rgb (other mask colours are ignored), as the paper's section II");
   addConfigOptions(*cmd, args->config);
   addImageOptions(*cmd, args->image);
-  cmd->add_option("--image", args->images, "Example image (repeatable)")->required()->take_all();
+  cmd->add_option("--image", args->images, "Example image (repeatable)")->take_all();
   cmd->add_option("--labels", args->labels, "Label mask PNG for the --image at the same position")
       ->take_all();
   cmd->add_option("--floor-region", args->floor_region,
@@ -168,6 +201,11 @@ void addTrainCommand(CLI::App& app) {
          "every image (repeatable; applied after --labels and --floor-region)")
       ->type_name("CLASS=POLYGON")
       ->take_all();
+  cmd->add_option("--dataset", args->datasets,
+                  "A folder of labelled frames: every NAME.png with its NAME_labels.png (what "
+                  "vsonar dataset writes; repeatable)")
+      ->check(CLI::ExistingDirectory)
+      ->allow_extra_args(false);
   cmd->add_option("--floor-class", args->floor_class,
                   "Class for --floor-region (default: the first of objects.floor_classes)");
   cmd->add_option("-o,--output", args->output, "Output table, Tekkotsu/CMVision .tm")->required();

@@ -25,10 +25,15 @@ inline std::string dataDir() {
 class ScratchDir {
  public:
   ScratchDir() {
+    // In a test, named after it; outside one (a suite's set-up), after the suite.
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    const auto* suite = ::testing::UnitTest::GetInstance()->current_test_suite();
+    const std::string name = info != nullptr
+                                 ? std::string(info->test_suite_name()) + "_" + info->name()
+                             : suite != nullptr ? std::string(suite->name()) + "_suite"
+                                                : std::string("none");
     path_ = std::filesystem::temp_directory_path() /
-            ("vsonar_test_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-             std::to_string(::getpid()));
+            ("vsonar_test_" + name + "_" + std::to_string(::getpid()));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }

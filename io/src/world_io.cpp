@@ -8,6 +8,7 @@
 
 #include "vsonar/io/file_util.hpp"
 #include "vsonar/sim/arena.hpp"
+#include "vsonar/sim/render.hpp"
 #include "yaml_util.hpp"
 
 namespace vsonar::io {
@@ -157,7 +158,64 @@ sim::Surface surfaceOf(Map& m, const Eigen::Vector3d& rgb, const std::string& co
   s.rgb = m.rgb("rgb", rgb);
   s.color_class = m.text("class", color_class);
   s.object_type = m.text("type", type);
+  if (m.has("kind")) {
+    const std::string kind = m.text("kind", "");
+    const std::optional<TruthKind> k = parseTruthKind(kind);
+    if (!k)
+      fail(m.child("kind"),
+           "expected wall, obstacle, robot, ball, tape or line, got '" + kind + "'");
+    s.kind = *k;
+  } else {
+    m.take("kind");
+  }
   return s;
+}
+
+// `lighting: {ambient, brightness, lights: [{x, y, z, radius, intensity, temperature_k}]}`.
+void readLighting(Map& top, sim::Scene& scene) {
+  if (!top.has("lighting")) {
+    top.take("lighting");
+    return;
+  }
+  Map l(top.take("lighting"), "lighting");
+  sim::Lighting& out = scene.lighting;
+  out.ambient = l.number("ambient", out.ambient);
+  out.brightness = l.number("brightness", out.brightness);
+  if (out.ambient < 0 || out.ambient > 10) fail(l.child("ambient"), "must be in [0, 10]");
+  if (!(out.brightness > 0 && out.brightness <= 10))
+    fail(l.child("brightness"), "must be in (0, 10]");
+  eachOf(l, "lights", [&](Map& m) {
+    sim::AreaLight a;
+    a.centre = {m.number("x", 0.0), m.number("y", 0.0), m.number("z", a.centre.z())};
+    if (!(a.centre.z() > 0.3 && a.centre.z() < 100)) fail(m.child("z"), "must be in (0.3, 100) m");
+    a.radius_m = m.positive("radius", a.radius_m);
+    a.intensity = m.number("intensity", a.intensity);
+    if (a.intensity < 0 || a.intensity > 10) fail(m.child("intensity"), "must be in [0, 10]");
+    a.temperature_k = m.number("temperature_k", a.temperature_k);
+    if (a.temperature_k < 1500 || a.temperature_k > 15000)
+      fail(m.child("temperature_k"), "must be in [1500, 15000]");
+    a.rgb = sim::lightColour(a.temperature_k);
+    out.lights.push_back(a);
+  });
+  l.done();
+}
+
+// `floor_texture: {fine, fine_cell_m, patches, patch_cell_m, seed}`.
+void readFloorTexture(Map& top, sim::Scene& scene) {
+  if (!top.has("floor_texture")) {
+    top.take("floor_texture");
+    return;
+  }
+  Map t(top.take("floor_texture"), "floor_texture");
+  sim::FloorTexture& f = scene.floor_texture;
+  f.fine = t.number("fine", f.fine);
+  f.fine_cell_m = t.positive("fine_cell_m", f.fine_cell_m);
+  f.patches = t.number("patches", f.patches);
+  f.patch_cell_m = t.positive("patch_cell_m", f.patch_cell_m);
+  f.seed = static_cast<unsigned>(t.count("seed", static_cast<int>(f.seed)));
+  if (f.fine < 0 || f.fine > 1 || f.patches < 0 || f.patches > 1)
+    fail(t.path(), "fine and patches are amplitudes in [0, 1]");
+  t.done();
 }
 
 // A solid footprint on the floor and the entry it came from, for the checks.
@@ -216,6 +274,8 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     scene.floor_extent = top.points("floor_extent", 3);
   else
     top.take("floor_extent");
+  readLighting(top, scene);
+  readFloorTexture(top, scene);
   if (top.has("lamp")) {
     Map l(top.take("lamp"), "lamp");
     scene.lamp_xy = {l.number("x", 0.0), l.number("y", 0.0)};
@@ -378,6 +438,8 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
       a.scene.lamp_xy = scene.lamp_xy;
       a.scene.lamp_falloff = scene.lamp_falloff;
     }
+    a.scene.lighting = scene.lighting;
+    a.scene.floor_texture = scene.floor_texture;
     w.scene = a.scene;
     w.movers = a.movers;
     w.movers.insert(w.movers.end(), movers.begin(), movers.end());

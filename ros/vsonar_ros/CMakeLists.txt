@@ -118,7 +118,10 @@ if(CATKIN_ENABLE_TESTING OR NOT DEFINED CATKIN_ENABLE_TESTING)
       add_test(NAME rostest_${t}
         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/run_rostest ${CATKIN_DEVEL_PREFIX}
                 ${CMAKE_CURRENT_SOURCE_DIR}/test/${t}.test)
-      set_tests_properties(rostest_${t} PROPERTIES TIMEOUT 240)
+      # Alone: sim_node paces its world by the wall clock, so another test
+      # busy on the other core delays frames and fails scan_truth (issue 14
+      # moves it to simulated time; until then the rostests do not share the CPU).
+      set_tests_properties(rostest_${t} PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
     endforeach()
   endif()
 endif()

@@ -96,18 +96,41 @@ def tables(doc):
 
 
 def sim_tables(m, rates):
-    """The simulator's closed loop against real time (issue 5)."""
+    """The simulator's closed loop against real time (issues 5 and 12)."""
     if "sim_second/176x144" not in m:
         return []
     x = rates.get("sim_second/176x144")
+    xp = rates.get("sim_second_plain/176x144")
     out = ["", "### Simulator: one simulated second of the closed loop at 176×144", "",
-           "| | ms per simulated second | × real time | one frame's render, µs |",
-           "|---|---:|---:|---:|",
-           f"| paper arena, 8 obstacles, 25 frames + 31 motion steps | {m['sim_second/176x144'] / 1000:.1f} "
-           f"| {x:.1f}× | {fmt(m.get('sim_render/176x144'))} |" if x else "| – | – | – | – |",
-           ""]
+           "| paper arena, 8 obstacles, 25 frames + 31 motion steps | ms per simulated second | × real time | one frame's render, µs |",
+           "|---|---:|---:|---:|"]
+    for name, case, rate, render in [
+            ("hard renderer (3 lights + sun, shadows, automatic camera, changing light)",
+             "sim_second/176x144", x, "sim_render/176x144"),
+            ("plain renderer (issue 5)", "sim_second_plain/176x144", xp, "sim_render_plain/176x144")]:
+        if case in m:
+            out.append(f"| {name} | {m[case] / 1000:.1f} | {rate:.1f}× | {fmt(m.get(render))} |"
+                       if rate else f"| {name} | – | – | – |")
+    effects = [("no shadows", "sim_render_no_shadows"), ("no anti-aliasing", "sim_render_no_antialias"),
+               ("no blur", "sim_render_no_blur"), ("no floor texture", "sim_render_no_texture"),
+               ("linear (no gamma)", "sim_render_linear")]
+    base = m.get("sim_render/176x144")
+    if base and any(f"{c}/176x144" in m for _, c in effects):
+        out += ["", "| one frame's render, 176×144 | µs | ÷ hard |", "|---|---:|---:|",
+                f"| hard (every effect) | {fmt(base)} | 1.00 |"]
+        for name, c in effects:
+            v = m.get(f"{c}/176x144")
+            if v:
+                out.append(f"| {name} | {fmt(v)} | {v / base:.2f} |")
+        p = m.get("sim_render_plain/176x144")
+        if p:
+            out.append(f"| plain (every effect off) | {fmt(p)} | {p / base:.2f} |")
+    if "sim_floor_lighting/arena" in m:
+        out += ["", f"The floor's light map of the arena (3 lights and the sun through windows, soft "
+                f"shadows of every object): {m['sim_floor_lighting/arena'] / 1000:.0f} ms, once per run."]
+    out.append("")
     verdict = "–" if not x else "met" if x >= 20 else f"**missed** (by {20 / x:.2f}×)"
-    out.append(f"- simulation ÷ real time, headless: {x:.1f}× (target ≥ 20×) — {verdict}" if x
+    out.append(f"- simulation ÷ real time, headless, hard renderer: {x:.1f}× (target ≥ 20×) — {verdict}" if x
                else "- simulation ÷ real time: not measured")
     return out
 

@@ -54,6 +54,20 @@ CameraIntrinsics pinholeIntrinsics(int width, int height, double hfov_deg) {
   return k;
 }
 
+CameraIntrinsics scaledIntrinsics(const CameraIntrinsics& k, int width, int height) {
+  CameraIntrinsics out = k;
+  const double sx = static_cast<double>(width) / k.width;
+  const double sy = static_cast<double>(height) / k.height;
+  out.width = width;
+  out.height = height;
+  out.fx = k.fx * sx;
+  out.fy = k.fy * sx;  // square pixels stay square: the vertical view follows the aspect
+  out.skew = k.skew * sx;
+  out.cx = (k.cx + 0.5) * sx - 0.5;
+  out.cy = (k.cy + 0.5) * sy - 0.5;
+  return out;
+}
+
 Result<CameraModel> CameraModel::create(const CameraIntrinsics& k) {
   if (k.width <= 0 || k.height <= 0) {
     return Error{"camera: image size " + std::to_string(k.width) + "x" + std::to_string(k.height) +

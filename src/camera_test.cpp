@@ -157,5 +157,23 @@ TEST(PlacedCamera, BadPosesAndTheSky) {
   }
 }
 
+TEST(CameraModel, ScaledIntrinsicsKeepTheViewAtAnotherSize) {
+  const CameraIntrinsics small = pinholeIntrinsics(176, 144, 55.0);
+  const CameraIntrinsics big = scaledIntrinsics(small, 640, 480);
+  EXPECT_EQ(big.width, 640);
+  EXPECT_EQ(big.height, 480);
+  // The image edges see the same directions: the horizontal field of view is kept.
+  const CameraModel a = CameraModel::create(small).value(), b = CameraModel::create(big).value();
+  const Eigen::Vector3d ra = a.pixelToRay({-0.5, 71.5}).value().normalized();
+  const Eigen::Vector3d rb = b.pixelToRay({-0.5, 239.5}).value().normalized();
+  EXPECT_NEAR((ra - rb).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(big.fx, big.fy, 1e-9);           // square pixels
+  EXPECT_NEAR(big.cx, 0.5 * (640 - 1), 1e-9);  // the centre stays the centre
+  EXPECT_NEAR(big.cy, 0.5 * (480 - 1), 1e-9);
+  const CameraIntrinsics same = scaledIntrinsics(small, 176, 144);
+  EXPECT_DOUBLE_EQ(same.fx, small.fx);
+  EXPECT_DOUBLE_EQ(same.cy, small.cy);
+}
+
 }  // namespace
 }  // namespace vsonar

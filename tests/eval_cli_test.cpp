@@ -119,8 +119,13 @@ TEST_F(DatasetCli, EvalScoresATableAndDrawsTheWorstScenesFirst) {
   fs::copy(path("test"), copy / "test");
   ASSERT_EQ(vsonar(copy, evalArgs(path("good.tm"), copy / "test")).code, 0);
   EXPECT_TRUE(fs::exists(copy / "test/eval.json"));
-  // ... and eval.json in the folder is not taken for a scene the next time.
+  // ... and eval results in the folder are not taken for scenes the next time.
+  ASSERT_EQ(
+      vsonar(copy, evalArgs(path("good.tm"), copy / "test") + " -o " + (copy / "test/b.json")).code,
+      0);
+  EXPECT_EQ(json::parse(slurp(copy / "test/b.json"))["format"], "vsonar-eval");
   ASSERT_EQ(vsonar(copy, evalArgs(path("good.tm"), copy / "test")).code, 0);
+  EXPECT_EQ(json::parse(slurp(copy / "test/eval.json"))["scenes"], 6);
 }
 
 // Masks with only the floor's pixels labelled: a table that knows nothing but the floor.
@@ -249,6 +254,24 @@ TEST_F(DatasetCli, EvalBadInputIsAClearErrorAndWritesNothing) {
   expectEvalError(d, evalArgs(table, d / "nowhere"), d / "nowhere", "not a folder");
   const CommandRun no_table = vsonar(d, "eval --config " + kConfig + " " + path("test"));
   EXPECT_EQ(no_table.code, 2) << no_table.err;
+}
+
+// The README's baseline: config/tables/robocup_hard_176x144.tm is what its commands make
+// (deterministic training; a box or two may differ with the CPU's rounding of pow).
+TEST(DatasetCliBaseline, TheShippedTableIsWhatTheCommandsMake) {
+  ScratchDir d;
+  ASSERT_EQ(vsonar(d, "dataset --scenes 10 --seed 1000 -o " + (d / "train")).code, 0);
+  ASSERT_EQ(
+      vsonar(d, "train --config " + kConfig + " --dataset " + (d / "train") + " -o " + (d / "t.tm"))
+          .code,
+      0);
+  const std::string made = slurp(d / "t.tm");
+  const std::string shipped = slurp(sourceDir() + "/config/tables/robocup_hard_176x144.tm");
+  ASSERT_EQ(made.size(), shipped.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < made.size(); ++i) differ += made[i] != shipped[i];
+  EXPECT_LE(differ, 65u)
+      << "of 65,536 boxes: regenerate it with the commands in config/tables/README.md";
 }
 
 TEST(DatasetCliBadInput, RefusesAFolderThatIsNotEmptyAndBadOptions) {

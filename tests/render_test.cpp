@@ -154,6 +154,40 @@ TEST(Renderer, BrightnessScalesTheLightAndGammaEncodesIt) {
   EXPECT_NEAR(g_half[c] / static_cast<double>(g_full[c]), std::pow(0.5, 1 / 2.2), 0.02);
 }
 
+TEST(Renderer, APartialFrameIsTheFullFrameOnItsPixels) {
+  Scene s = litRoom();
+  FloorRegion stripe;
+  stripe.polygon = {{0.6, -1}, {0.64, -1}, {0.64, 1}, {0.6, 1}};
+  stripe.surface = Surface({240, 240, 240}, "white", "stripe");
+  s.regions.push_back(stripe);
+  const CameraModel model = CameraModel::create(pinholeIntrinsics(88, 72, 60.0)).value();
+  const PlacedCamera cam =
+      PlacedCamera::create(model, poseFromXyzRpy({0, 0, 0.25}, {0, 25 * kDeg, 0}).value()).value();
+  Renderer r(model);
+  const RenderOptions ro;  // every effect: anti-aliasing and blur read neighbours
+  std::vector<std::uint8_t> full, part(88 * 72 * 3, 7);
+  RenderStats full_stats, part_stats;
+  r.render(s, cam, ro, full, nullptr, {}, nullptr, &full_stats);
+  std::vector<std::uint8_t> only(88 * 72, 0);
+  for (int v = 10; v < 72; v += 3)
+    for (int u = (v * 7) % 88; u < 88; u += 11) only[static_cast<std::size_t>(v) * 88 + u] = 1;
+  r.render(s, cam, ro, part, nullptr, {}, nullptr, &part_stats, &only);
+  int checked = 0, untouched = 0;
+  for (std::size_t i = 0; i < only.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      if (only[i]) {
+        ASSERT_EQ(part[3 * i + c], full[3 * i + c]) << "pixel " << i;
+        ++checked;
+      } else {
+        untouched += part[3 * i + c] == 7;
+      }
+    }
+  }
+  EXPECT_GT(checked, 200);
+  EXPECT_GT(untouched, 88 * 72 * 3 / 2);  // the rest is not rendered
+  EXPECT_DOUBLE_EQ(part_stats.mean_luminance, full_stats.mean_luminance);  // the same metering
+}
+
 TEST(Renderer, ColourTemperatureTintsTheLight) {
   const Eigen::Vector3d warm = lightColour(3000), cool = lightColour(9000), day = lightColour(6500);
   EXPECT_GT(warm.x(), 1.3 * warm.z());
@@ -281,6 +315,14 @@ TEST(LightSchedule, StepsBetweenLevelsSmoothlyWithinItsRange) {
 
 Config robocupConfig() { return testing::robocupConfig(176, 144, 55.0); }
 
+// The paper's arena with 4 random obstacles, the robot at its centre.
+World smallArena() {
+  ArenaOptions a;
+  a.robot_x = a.robot_y = a.robot_yaw = 0.0;
+  a.obstacles = 4;
+  return paperWorld(a);
+}
+
 TEST(HardScenes, AreDeterministicPerSeedAndHoldEveryEffect) {
   const Config c = robocupConfig();
   const SceneRoles roles = SceneRoles::fromConfig(c).value();
@@ -300,12 +342,14 @@ TEST(HardScenes, AreDeterministicPerSeedAndHoldEveryEffect) {
   renderHardScene(randomHardScene(roles, mount, 43), model, names, b, lb);
   EXPECT_NE(a, b);
   // Over a few seeds: 1-3 lights, brightness 0.5-1.5, lines, mats, tape, obstacles.
-  int mats = 0, lines = 0, tape = 0, lights = 0, automatic = 0;
+  int mats = 0, lines = 0, tape = 0, lights = 0, automatic = 0, suns = 0;
   for (unsigned seed = 1; seed <= 12; ++seed) {
     const HardScene hs = randomHardScene(roles, mount, seed);
     const Lighting& l = hs.world.scene.lighting;
+    const bool sun = !hs.world.scene.shadow_casters.empty();  // and its window wall
+    suns += sun;
     EXPECT_GE(l.lights.size(), 1u);
-    EXPECT_LE(l.lights.size(), 3u);
+    EXPECT_LE(l.lights.size(), sun ? 4u : 3u);
     EXPECT_GE(l.brightness, 0.5);
     EXPECT_LE(l.brightness, 1.5);
     lights += static_cast<int>(l.lights.size());
@@ -321,26 +365,92 @@ TEST(HardScenes, AreDeterministicPerSeedAndHoldEveryEffect) {
   EXPECT_GT(lights, 12);
   EXPECT_GT(automatic, 0);
   EXPECT_LT(automatic, 12);
+  EXPECT_GT(suns, 0);
+  EXPECT_LT(suns, 12);
   // Every effect off: one flat light, nothing on the floor.
   HardSceneOptions easy;
   Effects::without({"all"}).value().apply(easy);
   const HardScene plain = randomHardScene(roles, mount, 42, easy);
   EXPECT_TRUE(plain.world.scene.lighting.lights.empty());
   EXPECT_EQ(plain.conditions.mats + plain.conditions.lines + plain.conditions.tape, 0);
+  // One effect off leaves the rest of the scene as it was (each part of a
+  // scene draws from its own stream): the same field, objects, light and view.
+  for (const char* effect : {"mats", "lines", "tape", "hard-colours"}) {
+    HardSceneOptions without;
+    Effects::without({effect}).value().apply(without);
+    const HardScene other = randomHardScene(roles, mount, 42, without);
+    EXPECT_TRUE(other.world.start.isApprox(one.world.start)) << effect;
+    EXPECT_TRUE(other.robot_T_camera.isApprox(one.robot_T_camera)) << effect;
+    ASSERT_EQ(other.world.scene.boxes.size(), one.world.scene.boxes.size()) << effect;
+    for (std::size_t i = 0; i < one.world.scene.boxes.size(); ++i)
+      EXPECT_TRUE(other.world.scene.boxes[i].centre.isApprox(one.world.scene.boxes[i].centre))
+          << effect << " box " << i;
+    EXPECT_EQ(other.world.scene.lighting.lights.size(), one.world.scene.lighting.lights.size());
+    EXPECT_LE(other.world.scene.regions.size(), one.world.scene.regions.size()) << effect;
+  }
   const Result<Effects> bad = Effects::without({"shadows", "glare"});
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().find("unknown effect 'glare'"), std::string::npos) << bad.error();
   EXPECT_NE(bad.error().find("light-changes"), std::string::npos) << bad.error();
 }
 
+TEST(HardScenes, TheSunThroughWindowsLightsBrightPatchesWithSharpEdges) {
+  Scene s = litRoom(false);
+  s.lighting = Lighting{};
+  HardSceneOptions sunny;
+  sunny.sun_share = 1.0;
+  addRandomLighting(s, 3, sunny);  // 1-3 lamps, and the sun comes in through windows
+  ASSERT_FALSE(s.shadow_casters.empty());
+  ASSERT_GE(s.lighting.lights.size(), 2u);
+  const AreaLight& sun = s.lighting.lights.back();
+  EXPECT_EQ(sun.shadow_samples, 4);
+  EXPECT_LT(sun.object_share, 1.0);
+  EXPECT_GT(sun.centre.norm(), 30.0);
+  auto spread = [&](const RenderOptions& ro) {
+    const FloorLighting map = FloorLighting::build(s, ro);
+    std::vector<double> v;
+    for (double x = -2.5; x < 2.5; x += 0.05)
+      for (double y = -2.5; y < 2.5; y += 0.05) {
+        Eigen::Vector3f e;
+        if (map.lookup({x, y}, e)) v.push_back(luminance(e));
+      }
+    std::sort(v.begin(), v.end());
+    return v[v.size() * 95 / 100] / v[v.size() * 5 / 100];
+  };
+  RenderOptions no_shadows;
+  no_shadows.shadows = false;
+  // Sunlit patches beside the wall's shade: a far wider range than the lights alone give.
+  EXPECT_GT(spread(RenderOptions{}), 2.0 * spread(no_shadows));
+}
+
+TEST(HardScenes, TheLoopRendersWhatVisionReadsAsAWholeFrameWouldBe) {
+  const Config c = robocupConfig();
+  World world = smallArena();
+  addRandomLighting(world.scene, 8);
+  SimOptions o;
+  o.seconds = 3.0;
+  const ColorTable table = trainOnWorld(c, world, o).value();
+  SimOptions whole = o;
+  whole.render_what_vision_reads = false;
+  auto a = ClosedLoop::create(c, table, world, o).value();
+  auto b = ClosedLoop::create(c, table, world, whole).value();
+  while (a->step() && b->step()) {
+  }
+  const RunMetrics ma = a->metrics(), mb = b->metrics();
+  EXPECT_EQ(ma.frames, mb.frames);
+  EXPECT_EQ(ma.range_samples, mb.range_samples);
+  EXPECT_DOUBLE_EQ(ma.range_error_median_m, mb.range_error_median_m);
+  EXPECT_DOUBLE_EQ(ma.distance_m, mb.distance_m);
+  EXPECT_TRUE(a->truePose().isApprox(b->truePose()));
+  EXPECT_DOUBLE_EQ(a->lastExposure(), b->lastExposure());
+  // The whole last frame on request: the same as the loop that rendered every pixel.
+  a->renderFullFrame();
+  EXPECT_EQ(a->lastRgb(), b->lastRgb());
+}
+
 TEST(HardScenes, TheLoopRendersThemWithALaggingCameraInChangingLight) {
   const Config c = robocupConfig();
-  World world = paperWorld([] {
-    ArenaOptions a;
-    a.robot_x = a.robot_y = a.robot_yaw = 0.0;
-    a.obstacles = 4;
-    return a;
-  }());
+  World world = smallArena();
   addRandomLighting(world.scene, 5);
   ASSERT_FALSE(world.scene.lighting.lights.empty());
   SimOptions o;

@@ -361,6 +361,7 @@ lighting:
 floor_texture: {fine: 0.05, patches: 0.15, seed: 4}
 regions: [{polygon: [[0, 0], [1, 0], [1, 0.05], [0, 0.05]], rgb: [236, 236, 236], class: white,
            type: edge, kind: line}]
+rings: [{centre: [0.5, 0.5], radius: 0.6, width: 0.05}]
 )",
                                    "w.yaml", 1)
                             .value();
@@ -373,6 +374,12 @@ regions: [{polygon: [[0, 0], [1, 0], [1, 0.05], [0, 0.05]], rgb: [236, 236, 236]
   EXPECT_DOUBLE_EQ(s.floor_texture.patches, 0.15);
   EXPECT_EQ(s.floor_texture.seed, 4u);
   EXPECT_EQ(sim::kindOf(s.regions[0].surface), TruthKind::kLine);  // said, not guessed from "edge"
+  ASSERT_EQ(s.regions.size(), 2u);
+  ASSERT_TRUE(s.regions[1].ring.has_value());
+  EXPECT_TRUE(s.regions[1].contains({0.5 + 0.6, 0.5}));    // on the circle
+  EXPECT_FALSE(s.regions[1].contains({0.5, 0.5}));         // in the middle
+  EXPECT_FALSE(s.regions[1].contains({0.5 + 0.63, 0.5}));  // just outside it
+  EXPECT_EQ(s.regions[1].surface.object_type, "stripe");
   // The paper arena keeps the file's light too.
   const LoadedWorld arena =
       parseWorld("base: paper_arena\nlighting: {lights: [{x: 0, y: 0}]}\n", "a.yaml", 1).value();
@@ -382,6 +389,8 @@ regions: [{polygon: [[0, 0], [1, 0], [1, 0.05], [0, 0.05]], rgb: [236, 236, 236]
   expectWorldError(room + "lighting: {lights: [{temperature_k: 100}]}", "temperature_k");
   expectWorldError(room + "lighting: {brightness: 0}", "lighting.brightness");
   expectWorldError(room + "floor_texture: {fine: 2}", "floor_texture: fine and patches");
+  expectWorldError(room + "rings: [{centre: [0, 0], radius: 0.1, width: 0.3}]",
+                   "rings[0].width: must be less than twice the radius");
   expectWorldError(room + "boxes: [{centre: [1, 1], size: [0.2, 0.2, 0.2], kind: chair}]",
                    "boxes[0].kind: expected wall, obstacle");
 }

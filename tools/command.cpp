@@ -80,6 +80,16 @@ std::string defaultPresetPath() {
   return std::string(VSONAR_SOURCE_CONFIG_DIR) + "/robocup_aibo.yaml";
 }
 
+CameraInfo cameraInfoAtSize(const CameraInfo& info, int width, int height) {
+  if (info.image_width == width && info.image_height == height) return info;
+  const Result<CameraIntrinsics> k = toIntrinsics(info);
+  if (!k) throw RuntimeError(k.error());
+  CameraInfo out = toCameraInfo(scaledIntrinsics(*k, width, height));
+  out.camera_name = info.camera_name;
+  out.distortion_model = info.distortion_model;
+  return out;
+}
+
 bool stderrIsTty() { return ::isatty(STDERR_FILENO) == 1; }
 
 }  // namespace vsonar::tools

@@ -56,6 +56,10 @@ ColorTable loadTableOrThrow(const Config& config);
 // True when stderr is a terminal (progress is shown only then).
 bool stderrIsTty();
 
+// The camera of `info` at another image size (scaledIntrinsics: the same
+// horizontal field of view), or `info` itself at its own size; throws on a bad one.
+CameraInfo cameraInfoAtSize(const CameraInfo& info, int width, int height);
+
 // Unwraps a Result or throws RuntimeError with its message.
 template <class T>
 T orThrow(Result<T> r) {

@@ -26,26 +26,6 @@ struct DatasetArgs {
   std::string output;
 };
 
-// The config's camera at another size: the same horizontal field of view,
-// square pixels kept, the principal point where it was relative to the image.
-CameraInfo resized(const CameraInfo& info, const io::ImageSize& size) {
-  const CameraIntrinsics k = orThrow(toIntrinsics(info));
-  CameraIntrinsics out = k;
-  const double sx = static_cast<double>(size.width) / k.width;
-  const double sy = static_cast<double>(size.height) / k.height;
-  out.width = size.width;
-  out.height = size.height;
-  out.fx = k.fx * sx;
-  out.fy = k.fy * sx;
-  out.skew = k.skew * sx;
-  out.cx = (k.cx + 0.5) * sx - 0.5;
-  out.cy = (k.cy + 0.5) * sy - 0.5;
-  CameraInfo c = toCameraInfo(out);
-  c.camera_name = info.camera_name;
-  c.distortion_model = info.distortion_model;
-  return c;
-}
-
 void runDataset(const DatasetArgs& args) {
   if (args.scenes < 1 || args.scenes > 100000) throw UsageError("--scenes must be 1..100000");
   const Result<sim::Effects> effects = sim::Effects::without(args.without);
@@ -56,7 +36,8 @@ void runDataset(const DatasetArgs& args) {
   if (!args.size.empty()) {
     const Result<io::ImageSize> size = io::parseImageSize(args.size);
     if (!size) throw UsageError("--size: " + size.error());
-    config.camera.camera_info = resized(config.camera.camera_info, *size);
+    config.camera.camera_info =
+        cameraInfoAtSize(config.camera.camera_info, size->width, size->height);
   }
   const CameraModel model =
       orThrow(CameraModel::create(orThrow(toIntrinsics(config.camera.camera_info))));

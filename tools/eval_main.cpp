@@ -55,12 +55,19 @@ bool endsWith(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+// A JSON of the folder that is an earlier `vsonar eval`'s result, not a scene.
+bool isEvalResult(const std::string& dir, const std::string& f) {
+  if (fs::path(f).extension() != ".json") return false;
+  const Result<std::string> text = io::readFileBytes(dir + "/" + f);
+  return text && io::looksLikeEvalResult(*text);
+}
+
 // The scenes of a dataset folder: every NAME.json of `vsonar dataset`.
 std::vector<EvalScene> datasetScenes(const std::string& dir, const Config& config,
                                      const std::vector<std::string>& files) {
   std::vector<EvalScene> out;
   for (const std::string& f : files) {
-    if (fs::path(f).extension() != ".json" || f == "eval.json") continue;
+    if (fs::path(f).extension() != ".json" || isEvalResult(dir, f)) continue;
     const std::string path = dir + "/" + f;
     const io::DatasetScene s =
         orThrow(io::parseDatasetScene(orThrow(io::readFileBytes(path)), path));
@@ -198,7 +205,10 @@ Scored scoreScene(const EvalScene& e, const Config& config, Pipelines& pipelines
                   const std::map<std::array<std::uint8_t, 3>, std::uint8_t>& colours,
                   VisionFrame& frame, VisionPipeline*& used, io::YuvImage& image) {
   image = orThrow(io::readImage(e.image, io::ImageFileFormat::kRgb));
-  const CameraInfo& info = e.from_dataset ? e.camera_info : config.camera.camera_info;
+  // A labelled frame of another size than the config's camera: that camera at its size.
+  const CameraInfo info =
+      e.from_dataset ? e.camera_info
+                     : cameraInfoAtSize(config.camera.camera_info, image.width(), image.height());
   VisionPipeline& pipeline = pipelines.of(info, e.image);
   const Eigen::Isometry3d pose = e.from_dataset ? e.robot_T_camera : pipeline.configuredPose();
   if (Status s = pipeline.process(image.view(), pose, frame); !s)
@@ -230,8 +240,8 @@ void runEval(const EvalArgs& args) {
   for (const fs::directory_entry& d : fs::directory_iterator(args.dir, ec))
     if (d.is_regular_file()) files.push_back(d.path().filename().string());
   std::sort(files.begin(), files.end());
-  const bool dataset = std::any_of(files.begin(), files.end(), [](const std::string& f) {
-    return fs::path(f).extension() == ".json" && f != "eval.json";
+  const bool dataset = std::any_of(files.begin(), files.end(), [&](const std::string& f) {
+    return fs::path(f).extension() == ".json" && !isEvalResult(args.dir, f);
   });
   const std::vector<EvalScene> scenes =
       dataset ? datasetScenes(args.dir, config, files) : labelledScenes(args.dir, args, files);
@@ -264,7 +274,11 @@ void runEval(const EvalArgs& args) {
       {"truth", dataset ? "dataset" : "labels"},
       {"config", loaded.path},
       {"table", config.colors.table},
-      {"match_tolerance", std::to_string(args.tolerance)}};
+      {"match_tolerance", [&] {
+         char b[32];
+         std::snprintf(b, sizeof b, "%g", args.tolerance);
+         return std::string(b);
+       }()}};
   // Pictures first (they may fail on a full disk); eval.json last, whole.
   std::string overlay_dir;
   if (args.overlay || !args.overlay_dir.empty()) {

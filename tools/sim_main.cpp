@@ -115,7 +115,10 @@ void runSim(const SimArgs& args) {
     while (loop->step()) {
       if (with_video && loop->frames() != frames_seen) {
         frames_seen = loop->frames();
-        if (frames_seen % 5 == 1) orThrow(video.add(*loop));
+        if (frames_seen % 5 == 1) {
+          loop->renderFullFrame();  // the loop renders only what vision reads
+          orThrow(video.add(*loop));
+        }
       }
       if (tty && loop->time() - shown >= 1.0) {
         shown = loop->time();
@@ -125,6 +128,7 @@ void runSim(const SimArgs& args) {
     }
     const sim::RunMetrics m = loop->metrics();
     all.push_back(m);
+    loop->renderFullFrame();  // for the pictures of the last frame
     if (with_video) orThrow(video.close());
     orThrow(io::writeFileAtomic(dir + "/metrics.json", io::metricsJson(m)));
     orThrow(io::writePng(dir + "/path.png", io::drawPath(*loop)));

@@ -43,6 +43,11 @@ struct CameraIntrinsics {
 // horizontal field of view, square pixels and the principal point in the centre.
 CameraIntrinsics pinholeIntrinsics(int width, int height, double hfov_deg);
 
+// The same camera at another image size (a camera's other resolution): the same
+// horizontal field of view and distortion, pixels as square as they were, the
+// principal point where it was relative to the image (pixel centres at integers).
+CameraIntrinsics scaledIntrinsics(const CameraIntrinsics& intrinsics, int width, int height);
+
 class CameraModel {
  public:
   // Checks sizes, focal lengths and the coefficient count of the model.

@@ -135,6 +135,11 @@ bool looksLikeDatasetScene(const std::string& json) {
   return j.is_object() && j.contains("format") && j["format"] == kDatasetSceneFormat;
 }
 
+bool looksLikeEvalResult(const std::string& json) {
+  const Json j = Json::parse(json, nullptr, false);
+  return j.is_object() && j.contains("format") && j["format"] == kEvalFormat;
+}
+
 std::string datasetSceneJson(const DatasetScene& s) {
   Json root;
   root["format"] = kDatasetSceneFormat;
@@ -308,6 +313,7 @@ Status checkSameClasses(const std::vector<ColorClass>& dataset, const ColorOptio
 std::string evalJson(const EvalSummary& sum, const std::vector<SceneScore>& scenes,
                      const std::vector<std::pair<std::string, std::string>>& meta, int worst) {
   Json root;
+  root["format"] = kEvalFormat;
   for (const auto& [k, v] : meta) root[k] = v;
   root["scenes"] = sum.scenes;
   root["rays_in_view"] = sum.rays_in_view;

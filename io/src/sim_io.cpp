@@ -53,7 +53,18 @@ RgbImage drawPath(const sim::ClosedLoop& loop, double ppm) {
     cv::fillPoly(canvas, std::vector<std::vector<cv::Point>>{q}, c, cv::LINE_AA, kShift);
   };
   if (!scene.floor_extent.empty()) poly(scene.floor_extent, bgrOf(scene.floor.rgb));
-  for (const sim::FloorRegion& r : scene.regions) poly(r.polygon, bgrOf(r.surface.rgb));
+  for (const sim::FloorRegion& r : scene.regions) {
+    if (r.ring) {
+      const cv::Point c = px(r.ring->centre);
+      const double mid = 0.5 * (r.ring->inner_m + r.ring->outer_m) * ppm;
+      cv::circle(
+          canvas, c, static_cast<int>(std::lround(mid * kSub)), bgrOf(r.surface.rgb),
+          std::max(1, static_cast<int>(std::lround((r.ring->outer_m - r.ring->inner_m) * ppm))),
+          cv::LINE_AA, kShift);
+      continue;
+    }
+    poly(r.polygon, bgrOf(r.surface.rgb));
+  }
   auto rotated = [](const Eigen::Vector2d& c, const Eigen::Vector2d& half, double yaw) {
     const double cs = std::cos(yaw), sn = std::sin(yaw);
     std::vector<Eigen::Vector2d> out;

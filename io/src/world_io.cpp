@@ -292,6 +292,15 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     r.surface = surfaceOf(m, {236, 236, 236}, "white", "");
     scene.regions.push_back(r);
   });
+  eachOf(top, "rings", [&](Map& m) {
+    sim::FloorRegion r;
+    const Eigen::Vector2d c = m.xy("centre");
+    const double radius = m.positive("radius", 0.75), width = m.positive("width", 0.05);
+    if (width >= 2 * radius) fail(m.child("width"), "must be less than twice the radius");
+    r.ring = sim::FloorRing{c, radius - 0.5 * width, radius + 0.5 * width};
+    r.surface = surfaceOf(m, {236, 236, 236}, "white", "stripe");
+    scene.regions.push_back(r);
+  });
   eachOf(top, "boxes", [&](Map& m) {
     sim::Box b;
     b.centre = m.xy("centre");

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "training_frames.hpp"
 #include "vsonar/behavior.hpp"
 #include "vsonar/training.hpp"
 
@@ -208,6 +209,8 @@ ClosedLoop::ClosedLoop(const Config& config, const ColorTable&, const World& wor
       pose_(world.start),
       odom_(world.start) {
   avoid_mask_ = avoidTypeMask(config);
+  body_mask_ =
+      BodyMask(config.scan.body_mask, pipeline_->camera().width(), pipeline_->camera().height());
   if (world_.free_area.empty()) world_.free_area = world_.scene.floor_extent;
   // The movers start at their first waypoint, facing the second.
   std::vector<bool> moving(obstacles_.size(), false);
@@ -342,8 +345,33 @@ void ClosedLoop::visionStep(double t) {
   last_exposure_ = ro.exposure;
   light_factor_ = light_schedule_.factor(t);
   world_.scene.lighting.brightness = base_brightness_ * light_factor_;
+  // The pixels the pipeline will read: its scan lines at this pose (the same
+  // geometry it computes) and each one's YUYV pair partner.
+  last_partial_ = false;
+  if (options_.render_what_vision_reads && !options_.external_drive) {
+    const Result<PlacedCamera> robot_cam = PlacedCamera::create(cam, robot_T_camera);
+    ImageLayout layout;
+    layout.width = cam.width();
+    layout.height = cam.height();
+    layout.stride_bytes = 2 * static_cast<std::ptrdiff_t>(cam.width());
+    layout.format = PixelFormat::kYuyv;
+    if (robot_cam && computeScanGeometry(*robot_cam, pipeline_->scanOptions(), layout, body_mask_,
+                                         scan_geometry_)) {
+      needed_.assign(static_cast<std::size_t>(cam.width()) * cam.height(), 0);
+      for (std::size_t k = 0; k < scan_geometry_.numPixels(); ++k) {
+        const ScanPixel& px = scan_geometry_.allPixels()[k];
+        const std::size_t row = static_cast<std::size_t>(px.v) * cam.width();
+        needed_[row + px.u] = 1;
+        needed_[row + (px.u ^ 1u)] = 1;
+      }
+      last_partial_ = true;
+    }
+  }
   RenderStats stats;
-  renderer_.render(world_.scene, *placed, ro, rgb_, nullptr, {}, &lighting_, &stats);
+  renderer_.render(world_.scene, *placed, ro, rgb_, nullptr, {}, &lighting_, &stats,
+                   last_partial_ ? &needed_ : nullptr);
+  last_render_ = ro;
+  last_camera_ = *placed;
   camera_.update(stats, 1.0 / options_.vision_hz);
   markMoversSeen(*placed);
   if (options_.external_drive) {
@@ -378,6 +406,12 @@ void ClosedLoop::visionStep(double t) {
       }
     }
   }
+}
+
+void ClosedLoop::renderFullFrame() {
+  if (!last_partial_ || !last_camera_.placed()) return;
+  renderer_.render(world_.scene, last_camera_, last_render_, rgb_, nullptr, {}, &lighting_);
+  last_partial_ = false;
 }
 
 void ClosedLoop::trueScan(std::vector<double>& out) const {
@@ -592,16 +626,30 @@ Result<ColorTable> trainOnWorld(const Config& config, const World& world,
         camera.apply(ro);
       }
       renderer.render(world.scene, *placed, ro, rgb, &labels, names, &lighting);
-      const std::vector<std::uint8_t> yuyv = rgbToYuyv(rgb, cam->width(), cam->height());
-      const ImageView view{yuyv.data(), cam->width(), cam->height(), 2 * cam->width(),
-                           PixelFormat::kYuyv};
-      if (Status s = examples.addLabelled(view, labels.data(), cam->width()); !s)
+      if (Status s =
+              internal::addRenderedExamples(examples, rgb, labels, cam->width(), cam->height());
+          !s)
         return Error{s.error()};
     }
   }
+  return internal::trainForConfig(examples, config);
+}
+
+namespace internal {
+
+Status addRenderedExamples(ColorExamples& examples, const std::vector<std::uint8_t>& rgb,
+                           const std::vector<std::uint8_t>& labels, int width, int height) {
+  const std::vector<std::uint8_t> yuyv = rgbToYuyv(rgb, width, height);
+  const ImageView view{yuyv.data(), width, height, 2 * width, PixelFormat::kYuyv};
+  return examples.addLabelled(view, labels.data(), width);
+}
+
+Result<ColorTable> trainForConfig(const ColorExamples& examples, const Config& config) {
   std::vector<ClassTraining> params;
   for (const ColorClass& k : config.colors.classes) params.push_back({k.confidence});
   return trainColorTable(examples, params, unknownClassId(config.colors), config.colors.training);
 }
+
+}  // namespace internal
 
 }  // namespace vsonar::sim

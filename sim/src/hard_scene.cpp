@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "training_frames.hpp"
 #include "vsonar/scan_lines.hpp"
 #include "vsonar/training.hpp"
 
@@ -24,6 +25,12 @@ class Draw {
  private:
   std::mt19937 rng_;
 };
+
+// An independent stream per part of a scene: switching one effect off (no
+// mats, say) leaves every other part of the scene as it was.
+unsigned stream(unsigned seed, unsigned part) {
+  return seed * 0x9E3779B1u + part * 0x85EBCA77u + 1u;
+}
 
 Eigen::Vector3d clampRgb(const Eigen::Vector3d& c) { return c.cwiseMax(0.0).cwiseMin(255.0); }
 
@@ -157,10 +164,12 @@ HardSceneOptions HardSceneOptions::easy() {
   o.floor_texture = false;
   o.max_mats = 0;
   o.min_lines = o.max_lines = 0;
+  o.ring_share = 0.0;
   o.line_along_view = o.border_lines = false;
   o.max_tape = 0;
   o.hard_colours = false;
   o.min_lights = o.max_lights = 0;
+  o.sun_share = 0.0;
   o.min_brightness = o.max_brightness = 1.0;
   o.auto_exposure_share = 0.0;
   o.max_head_pan_deg = 30;
@@ -170,22 +179,24 @@ HardSceneOptions HardSceneOptions::easy() {
 
 const std::vector<std::string>& Effects::names() {
   static const std::vector<std::string> n = {
-      "shadows", "lights",     "brightness",   "colour",      "texture",       "mats",
-      "lines",   "tape",       "hard-colours", "auto-camera", "light-changes", "antialias",
-      "blur",    "vignetting", "gamma",        "noise"};
+      "shadows",   "lights", "sun",        "brightness",   "colour",      "texture",
+      "mats",      "lines",  "tape",       "hard-colours", "auto-camera", "light-changes",
+      "antialias", "blur",   "vignetting", "gamma",        "noise"};
   return n;
 }
 
 Result<Effects> Effects::without(const std::vector<std::string>& names) {
   Effects e;
-  bool* flags[] = {&e.shadows,      &e.lights,      &e.brightness,    &e.colour,
-                   &e.texture,      &e.mats,        &e.lines,         &e.tape,
-                   &e.hard_colours, &e.auto_camera, &e.light_changes, &e.antialias,
-                   &e.blur,         &e.vignetting,  &e.gamma,         &e.noise};
+  bool* flags[] = {&e.shadows,     &e.lights,        &e.sun,       &e.brightness, &e.colour,
+                   &e.texture,     &e.mats,          &e.lines,     &e.tape,       &e.hard_colours,
+                   &e.auto_camera, &e.light_changes, &e.antialias, &e.blur,       &e.vignetting,
+                   &e.gamma,       &e.noise};
+  static_assert(sizeof(flags) / sizeof(flags[0]) == 17, "one flag per name");
   const std::vector<std::string>& known = Effects::names();
   for (const std::string& name : names) {
     if (name == "all") {
       for (bool* f : flags) *f = false;
+      e.plain = true;
       continue;
     }
     const auto it = std::find(known.begin(), known.end(), name);
@@ -201,6 +212,7 @@ Result<Effects> Effects::without(const std::vector<std::string>& names) {
 
 void Effects::apply(HardSceneOptions& o) const {
   if (!lights) o.min_lights = o.max_lights = 0;
+  if (!lights || !sun) o.sun_share = 0.0;
   if (!brightness) o.min_brightness = o.max_brightness = 1.0;
   if (!colour) {
     o.min_temperature_k = o.max_temperature_k = 6500.0;
@@ -210,6 +222,7 @@ void Effects::apply(HardSceneOptions& o) const {
   if (!mats) o.max_mats = 0;
   if (!lines) {
     o.min_lines = o.max_lines = 0;
+    o.ring_share = 0.0;
     o.line_along_view = o.border_lines = false;
   }
   if (!tape) o.max_tape = 0;
@@ -219,6 +232,12 @@ void Effects::apply(HardSceneOptions& o) const {
 }
 
 void Effects::apply(RenderOptions& o) const {
+  if (plain) {  // the first simulator's renderer, read noise and all
+    const unsigned seed = o.seed;
+    o = RenderOptions::plain();
+    o.seed = seed;
+    return;
+  }
   if (!shadows) o.shadows = false;
   if (!texture) o.floor_texture = false;
   if (!antialias) o.antialias = false;
@@ -267,6 +286,64 @@ Result<SceneRoles> SceneRoles::fromConfig(const Config& config) {
   return r;
 }
 
+namespace {
+
+// The sun, low in the sky beyond a wall with windows beside the field: its light
+// falls in as sharp bright patches (the wall and the windows' frames are
+// shadow casters, never seen).
+void addSun(Scene& scene, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, unsigned seed,
+            const HardSceneOptions& o) {
+  Draw sun(stream(seed, 9));
+  if (!(o.sun_share > 0) || !sun.chance(o.sun_share)) return;
+  const Eigen::Vector2d mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+  const double az = sun.uniform(-kPi, kPi), el = sun.uniform(25, 50) * kPi / 180;
+  const Eigen::Vector2d dir(std::cos(az), std::sin(az)), along(-dir.y(), dir.x());
+  constexpr double kFar = 40.0;
+  AreaLight L;
+  L.centre = Eigen::Vector3d(mid.x(), mid.y(), 0) +
+             kFar * Eigen::Vector3d(std::cos(el) * dir.x(), std::cos(el) * dir.y(), std::sin(el));
+  L.radius_m = kFar * std::tan(0.27 * kPi / 180);  // the sun's disc: sharp shadows
+  L.shadow_samples = 4;
+  L.temperature_k = sun.uniform(5000, 6000);
+  L.rgb = lightColour(L.temperature_k);
+  // Under it the floor would get intensity; in the room, intensity · sin⁴(elevation).
+  L.intensity = sun.uniform(0.8, 1.6) / std::pow(std::sin(el), 4);
+  // The wall: beyond the field's edge on the sun's side, 3.5 m high, with 1-3
+  // windows (sill 0.3-1 m, top 1.6-2.4 m) divided by 5 cm frames.
+  const double dist = std::abs(half.x() * dir.x()) + std::abs(half.y() * dir.y()) + 0.4;
+  const Eigen::Vector2d base = mid + dist * dir;
+  const double span = 2 * half.norm() + 2.0, height = 3.5, thick = 0.1;
+  auto wallBox = [&](double a, double b, double z0, double z1) {
+    if (b - a < 1e-3 || z1 - z0 < 1e-3) return;
+    Box box;
+    box.centre = base + 0.5 * (a + b) * along;
+    box.size = {thick, b - a, z1 - z0};
+    box.yaw = az;
+    box.z_min = z0;
+    scene.shadow_casters.push_back(box);
+  };
+  const int windows = sun.integer(1, 3);
+  double at = -0.5 * span, open = 0.0;
+  const double slot = span / windows;
+  for (int k = 0; k < windows; ++k) {
+    const double width = sun.uniform(0.6, 1.5);
+    const double a = -0.5 * span + k * slot + sun.uniform(0.0, std::max(0.0, slot - width));
+    const double b = a + width, sill = sun.uniform(0.3, 1.0), top = sun.uniform(1.6, 2.4);
+    wallBox(at, a, 0.0, height);
+    wallBox(a, b, 0.0, sill);
+    wallBox(a, b, top, height);
+    const double pane = sun.uniform(0.3, 0.6);
+    for (double m = a + pane; m < b - 0.1; m += pane) wallBox(m - 0.025, m + 0.025, sill, top);
+    open += width * (top - sill);
+    at = b;
+  }
+  wallBox(at, 0.5 * span, 0.0, height);
+  L.object_share = std::clamp(open / (span * height), 0.05, 1.0);
+  scene.lighting.lights.push_back(L);
+}
+
+}  // namespace
+
 void addRandomLighting(Scene& scene, unsigned seed, const HardSceneOptions& o) {
   Draw draw(seed);
   if (o.floor_texture && scene.floor_texture.fine == 0 && scene.floor_texture.patches == 0) {
@@ -311,6 +388,7 @@ void addRandomLighting(Scene& scene, unsigned seed, const HardSceneOptions& o) {
     scene.lighting.lights.push_back(L);
   }
   mean_colour /= n;
+  addSun(scene, lo, hi, seed, o);
   scene.lighting.ambient = draw.uniform(0.08, 0.3);
   scene.lighting.ambient_rgb = mean_colour;
   scene.lighting.brightness =
@@ -319,7 +397,9 @@ void addRandomLighting(Scene& scene, unsigned seed, const HardSceneOptions& o) {
 
 HardScene randomHardScene(const SceneRoles& roles, const Eigen::Isometry3d& mount, unsigned seed,
                           const HardSceneOptions& o) {
-  Draw draw(seed);
+  Draw draw(stream(seed, 1));  // the field, the light, where the robot stands and looks
+  Draw objects(stream(seed, 2)), mat_draw(stream(seed, 3)), line_draw(stream(seed, 4)),
+      tape_draw(stream(seed, 5)), camera_draw(stream(seed, 6)), colours(stream(seed, 7));
   HardScene hs;
   World& w = hs.world;
   Scene& s = w.scene;
@@ -341,11 +421,12 @@ HardScene randomHardScene(const SceneRoles& roles, const Eigen::Isometry3d& moun
   s.outside = Surface({grey, grey * 0.95, grey * 0.9}, roles.obstacle.color_class,
                       roles.obstacle.object_type, TruthKind::kObstacle);
   // Walls, off-white, and the goals behind gaps in the short walls.
-  auto offWhite = [&](double lo, double hi) {
-    const double v = draw.uniform(lo, hi);
+  auto offWhiteOf = [](Draw& d, double lo, double hi) {
+    const double v = d.uniform(lo, hi);
     return clampRgb(
-        Eigen::Vector3d(v + draw.uniform(-8, 8), v + draw.uniform(-8, 8), v + draw.uniform(-8, 8)));
+        Eigen::Vector3d(v + d.uniform(-8, 8), v + d.uniform(-8, 8), v + d.uniform(-8, 8)));
   };
+  auto offWhite = [&](double lo, double hi) { return offWhiteOf(draw, lo, hi); };
   const Surface wall(offWhite(215, 245), roles.wall.color_class, roles.wall.object_type,
                      TruthKind::kWall);
   s.boxes.push_back(makeBox({0, hw + thick / 2}, {2 * (hl + thick), thick, wall_h}, 0, 0, wall));
@@ -379,15 +460,15 @@ HardScene randomHardScene(const SceneRoles& roles, const Eigen::Isometry3d& moun
   const double view = w.start.z() + pan;  // where the camera looks
   std::vector<Eigen::Vector3d> placed{{w.start.x(), w.start.y(), 0.3}};
   auto freeSpot = [&](double radius, Eigen::Vector2d& p) {
-    const bool ahead = draw.chance(0.5);
+    const bool ahead = objects.chance(0.5);
     for (int tries = 0; tries < 300; ++tries) {
       const double lx = hl - radius - 0.05, ly = hw - radius - 0.05;
       if (ahead && tries < 100) {
-        const double r = draw.uniform(0.35, 2.5), a = view + draw.uniform(-0.5, 0.5);
+        const double r = objects.uniform(0.35, 2.5), a = view + objects.uniform(-0.5, 0.5);
         p = at + r * Eigen::Vector2d(std::cos(a), std::sin(a));
         if (std::abs(p.x()) > lx || std::abs(p.y()) > ly) continue;
       } else {
-        p = {draw.uniform(-lx, lx), draw.uniform(-ly, ly)};
+        p = {objects.uniform(-lx, lx), objects.uniform(-ly, ly)};
       }
       bool clear = true;
       for (const Eigen::Vector3d& q : placed)
@@ -403,36 +484,37 @@ HardScene randomHardScene(const SceneRoles& roles, const Eigen::Isometry3d& moun
   // Mats of the other floor colours.
   const Eigen::Vector3d mat_colours[] = {{120, 120, 118}, {190, 170, 130}, {90, 105, 130},
                                          {40, 90, 50},    {110, 80, 60},   {170, 170, 165}};
-  const int mats = draw.integer(0, o.max_mats);
+  const int mats = mat_draw.integer(0, o.max_mats);
   for (int i = 0; i < mats; ++i) {
-    const double a = draw.uniform(0.5, 1.6), b = draw.uniform(0.4, 1.2);
+    const double a = mat_draw.uniform(0.5, 1.6), b = mat_draw.uniform(0.4, 1.2);
     const double r = 0.5 * std::hypot(a, b);
-    const Eigen::Vector2d c(draw.uniform(-std::max(0.0, hl - r), std::max(0.0, hl - r)),
-                            draw.uniform(-std::max(0.0, hw - r), std::max(0.0, hw - r)));
+    const Eigen::Vector2d c(mat_draw.uniform(-std::max(0.0, hl - r), std::max(0.0, hl - r)),
+                            mat_draw.uniform(-std::max(0.0, hw - r), std::max(0.0, hw - r)));
     const std::size_t k = roles.floor_classes.size() > 1
                               ? 1 + static_cast<std::size_t>(i) % (roles.floor_classes.size() - 1)
                               : 0;
     FloorRegion m;
-    m.polygon = rectangle(c, a, b, draw.uniform(0, kPi));
-    m.surface = Surface(clampRgb(mat_colours[draw.integer(0, 5)] * draw.uniform(0.85, 1.15)),
-                        roles.floor_classes[k], "");
+    m.polygon = rectangle(c, a, b, mat_draw.uniform(0, kPi));
+    m.surface =
+        Surface(clampRgb(mat_colours[mat_draw.integer(0, 5)] * mat_draw.uniform(0.85, 1.15)),
+                roles.floor_classes[k], "");
     s.regions.push_back(m);
   }
   // White lines: one the camera looks along, a border line, the rest anywhere.
-  const int lines = draw.integer(o.min_lines, std::max(o.min_lines, o.max_lines));
+  const int lines = line_draw.integer(o.min_lines, std::max(o.min_lines, o.max_lines));
   int line_count = 0;
   for (int i = 0; i < lines; ++i) {
     Eigen::Vector2d p, d;
     double t0, t1;
     if (i == 0 && o.line_along_view) {
-      const double a = view + draw.uniform(-0.15, 0.15);
+      const double a = view + line_draw.uniform(-0.15, 0.15);
       d = {std::cos(a), std::sin(a)};
-      p = w.start.head<2>() + Eigen::Vector2d(-d.y(), d.x()) * draw.uniform(-0.08, 0.08);
-      t0 = draw.uniform(-0.3, 0.4);
-      t1 = t0 + draw.uniform(1.5, 4.0);
+      p = w.start.head<2>() + Eigen::Vector2d(-d.y(), d.x()) * line_draw.uniform(-0.08, 0.08);
+      t0 = line_draw.uniform(-0.3, 0.4);
+      t1 = t0 + line_draw.uniform(1.5, 4.0);
     } else if (i == 1 && o.border_lines) {
-      const int side = draw.integer(0, 3);
-      const double in = draw.uniform(0.1, 0.2);
+      const int side = line_draw.integer(0, 3);
+      const double in = line_draw.uniform(0.1, 0.2);
       if (side < 2) {
         p = {0, (side == 0 ? 1 : -1) * (hw - in)};
         d = {1, 0};
@@ -445,108 +527,124 @@ HardScene randomHardScene(const SceneRoles& roles, const Eigen::Isometry3d& moun
         t1 = hw - 0.1;
       }
     } else {
-      const double a = draw.uniform(0, kPi);
+      const double a = line_draw.uniform(0, kPi);
       d = {std::cos(a), std::sin(a)};
-      p = {draw.uniform(-hl, hl), draw.uniform(-hw, hw)};
-      t0 = -draw.uniform(0.3, 1.5);
-      t1 = draw.uniform(0.3, 1.5);
+      p = {line_draw.uniform(-hl, hl), line_draw.uniform(-hw, hw)};
+      t0 = -line_draw.uniform(0.3, 1.5);
+      t1 = line_draw.uniform(0.3, 1.5);
     }
     if (!clipToRect(p, d, hl - 0.02, hw - 0.02, t0, t1) || t1 - t0 < 0.2) continue;
     FloorRegion l;
-    l.polygon = rectangle(p + 0.5 * (t0 + t1) * d, t1 - t0, draw.uniform(0.025, 0.05),
+    l.polygon = rectangle(p + 0.5 * (t0 + t1) * d, t1 - t0, line_draw.uniform(0.025, 0.05),
                           std::atan2(d.y(), d.x()));
-    l.surface = Surface(offWhite(222, 245), roles.line.color_class, roles.line.object_type,
-                        TruthKind::kLine);
+    l.surface = Surface(offWhiteOf(line_draw, 222, 245), roles.line.color_class,
+                        roles.line.object_type, TruthKind::kLine);
     s.regions.push_back(l);
     ++line_count;
   }
+  // A centre circle: a line at every angle.
+  if (o.ring_share > 0 && line_draw.chance(o.ring_share)) {
+    FloorRegion ring;
+    const double r = line_draw.uniform(0.3, 0.8), width = line_draw.uniform(0.025, 0.05);
+    const Eigen::Vector2d c(line_draw.uniform(-0.3, 0.3) * std::max(0.0, hl - r),
+                            line_draw.uniform(-0.3, 0.3) * std::max(0.0, hw - r));
+    ring.ring = FloorRing{c, r - 0.5 * width, r + 0.5 * width};
+    ring.surface = Surface(offWhiteOf(line_draw, 222, 245), roles.line.color_class,
+                           roles.line.object_type, TruthKind::kLine);
+    s.regions.push_back(ring);
+    ++line_count;
+  }
   // Tape of any colour.
-  const int tapes = draw.integer(0, o.max_tape);
+  const int tapes = tape_draw.integer(0, o.max_tape);
   for (int i = 0; i < tapes; ++i) {
-    const double a = draw.uniform(0, kPi);
+    const double a = tape_draw.uniform(0, kPi);
     const Eigen::Vector2d d(std::cos(a), std::sin(a));
-    const Eigen::Vector2d p(draw.uniform(-hl, hl), draw.uniform(-hw, hw));
-    double t0 = -draw.uniform(0.15, 0.6), t1 = draw.uniform(0.15, 0.6);
+    const Eigen::Vector2d p(tape_draw.uniform(-hl, hl), tape_draw.uniform(-hw, hw));
+    double t0 = -tape_draw.uniform(0.15, 0.6), t1 = tape_draw.uniform(0.15, 0.6);
     if (!clipToRect(p, d, hl - 0.02, hw - 0.02, t0, t1) || t1 - t0 < 0.15) continue;
     FloorRegion t;
-    t.polygon = rectangle(p + 0.5 * (t0 + t1) * d, t1 - t0, draw.uniform(0.02, 0.05), a);
-    t.surface = Surface(hsv(draw.uniform(0, 360), draw.uniform(0.2, 1.0), draw.uniform(0.15, 0.95)),
-                        roles.tape.color_class, roles.tape.object_type, TruthKind::kTape);
+    t.polygon = rectangle(p + 0.5 * (t0 + t1) * d, t1 - t0, tape_draw.uniform(0.02, 0.05), a);
+    t.surface = Surface(
+        hsv(tape_draw.uniform(0, 360), tape_draw.uniform(0.2, 1.0), tape_draw.uniform(0.15, 0.95)),
+        roles.tape.color_class, roles.tape.object_type, TruthKind::kTape);
     s.regions.push_back(t);
   }
 
   // Obstacles of every hue, some in the floor's, the walls' or the ball's colours.
-  const int obstacles = draw.integer(o.min_obstacles, std::max(o.min_obstacles, o.max_obstacles));
+  const int obstacles =
+      objects.integer(o.min_obstacles, std::max(o.min_obstacles, o.max_obstacles));
   const Eigen::Vector3d easy_colours[] = {
       {120, 82, 52}, {110, 60, 140}, {60, 60, 66}, {150, 120, 100}};
   int obstacle_count = 0;
   for (int i = 0; i < obstacles; ++i) {
-    const double shape = draw.uniform(0, 1);
+    const double shape = objects.uniform(0, 1);
     const double radius = shape < 0.5 ? 0.2 : 0.12;
     Eigen::Vector2d p;
     if (!freeSpot(radius, p)) continue;
     std::string cls = roles.obstacle.color_class;
     Eigen::Vector3d rgb;
-    const double kind = o.hard_colours ? draw.uniform(0, 1) : 1.0;
+    const double drawn = colours.uniform(0, 1);  // drawn either way: the rest stays as it was
+    const double kind = o.hard_colours ? drawn : 1.0;
     if (kind < 0.2) {  // the floor's hue, darker or lighter
-      rgb = s.floor.rgb * (draw.chance(0.5) ? draw.uniform(0.5, 0.75) : draw.uniform(1.25, 1.5));
+      rgb = s.floor.rgb *
+            (colours.chance(0.5) ? colours.uniform(0.5, 0.75) : colours.uniform(1.25, 1.5));
     } else if (kind < 0.35) {  // white like a wall
-      rgb = offWhite(195, 240);
+      rgb = offWhiteOf(colours, 195, 240);
       cls = roles.wall.color_class;
     } else if (kind < 0.5) {  // orange like the ball
-      rgb = {draw.uniform(220, 255), draw.uniform(95, 145), draw.uniform(15, 50)};
+      rgb = {colours.uniform(220, 255), colours.uniform(95, 145), colours.uniform(15, 50)};
       cls = roles.ball.color_class;
     } else if (o.hard_colours) {
-      rgb = hsv(draw.uniform(0, 360), draw.uniform(0.15, 1.0), draw.uniform(0.12, 0.9));
+      rgb = hsv(colours.uniform(0, 360), colours.uniform(0.15, 1.0), colours.uniform(0.12, 0.9));
     } else {
       rgb = easy_colours[i % 4];
     }
     const Surface sf(clampRgb(rgb), cls, roles.obstacle.object_type, TruthKind::kObstacle);
     if (shape < 0.5) {
-      const Eigen::Vector3d size(draw.uniform(0.06, 0.35), draw.uniform(0.06, 0.35),
-                                 draw.uniform(0.05, 0.4));
-      s.boxes.push_back(makeBox(p, size, draw.uniform(0, kPi), 0, sf));
+      const Eigen::Vector3d size(objects.uniform(0.06, 0.35), objects.uniform(0.06, 0.35),
+                                 objects.uniform(0.05, 0.4));
+      s.boxes.push_back(makeBox(p, size, objects.uniform(0, kPi), 0, sf));
     } else {
       Cylinder c;
       c.centre = p;
       const bool pole = shape > 0.85;
-      c.radius = pole ? draw.uniform(0.01, 0.02) : draw.uniform(0.03, 0.1);
-      c.height = pole ? draw.uniform(0.3, 0.8) : draw.uniform(0.1, 0.5);
+      c.radius = pole ? objects.uniform(0.01, 0.02) : objects.uniform(0.03, 0.1);
+      c.height = pole ? objects.uniform(0.3, 0.8) : objects.uniform(0.1, 0.5);
       c.surface = sf;
       s.cylinders.push_back(c);
     }
     ++obstacle_count;
   }
   // Robots: a dark body under a coloured uniform.
-  const int robots = draw.integer(0, o.max_robots);
+  const int robots = objects.integer(0, o.max_robots);
   int robot_count = 0;
   for (int i = 0; i < robots; ++i) {
     Eigen::Vector2d p;
     if (!freeSpot(0.17, p)) continue;
-    const bool red = draw.chance(0.5);
+    const bool red = objects.chance(0.5);
     const SurfaceRole& role = red ? roles.red_robot : roles.blue_robot;
     const Eigen::Vector3d uniform =
         red ? Eigen::Vector3d(200, 30, 40) : Eigen::Vector3d(40, 60, 180);
-    const double robot_yaw = draw.uniform(0, kPi), dark = draw.uniform(35, 75);
+    const double robot_yaw = objects.uniform(0, kPi), dark = objects.uniform(35, 75);
     s.boxes.push_back(makeBox(p, {0.26, 0.14, 0.13}, robot_yaw, 0,
                               Surface({dark, dark, dark * 1.05}, roles.obstacle.color_class,
                                       role.object_type, TruthKind::kRobot)));
     s.boxes.push_back(makeBox(p, {0.22, 0.16, 0.08}, robot_yaw, 0.13,
-                              Surface(clampRgb(uniform * draw.uniform(0.85, 1.15)),
+                              Surface(clampRgb(uniform * objects.uniform(0.85, 1.15)),
                                       role.color_class, role.object_type, TruthKind::kRobot)));
     ++robot_count;
   }
   Eigen::Vector2d p;
-  if (o.ball && draw.chance(0.6) && freeSpot(0.04, p)) {
+  if (o.ball && objects.chance(0.6) && freeSpot(0.04, p)) {
     Sphere ball;
     ball.centre = {p.x(), p.y(), 0.04};
     ball.radius = 0.04;
-    ball.surface = Surface(clampRgb(Eigen::Vector3d(250, 120, 30) * draw.uniform(0.85, 1.05)),
+    ball.surface = Surface(clampRgb(Eigen::Vector3d(250, 120, 30) * objects.uniform(0.85, 1.05)),
                            roles.ball.color_class, roles.ball.object_type, TruthKind::kBall);
     s.spheres.push_back(ball);
   }
 
-  randomCamera(hs, mount, pan, draw, o);
+  randomCamera(hs, mount, pan, camera_draw, o);
   SceneConditions& c = hs.conditions;
   c.mats = mats;
   c.lines = line_count;
@@ -655,20 +753,17 @@ Result<ColorTable> trainOnHardScenes(const Config& config, unsigned seed, int sc
   std::vector<std::string> names;
   for (const ColorClass& k : config.colors.classes) names.push_back(k.name);
   ColorExamples examples(static_cast<int>(names.size()));
-  std::vector<std::uint8_t> rgb, labels, yuyv;
+  std::vector<std::uint8_t> rgb, labels;
   for (int i = 0; i < scenes; ++i) {
     const HardScene hs =
         randomHardScene(*roles, *mount, seed + 7919u * static_cast<unsigned>(i), options);
     renderHardScene(hs, *model, names, rgb, labels);
-    rgbToYuyv(rgb, model->width(), model->height(), yuyv);
-    const ImageView view{yuyv.data(), model->width(), model->height(), 2 * model->width(),
-                         PixelFormat::kYuyv};
-    if (Status s = examples.addLabelled(view, labels.data(), model->width()); !s)
+    if (Status s =
+            internal::addRenderedExamples(examples, rgb, labels, model->width(), model->height());
+        !s)
       return Error{s.error()};
   }
-  std::vector<ClassTraining> params;
-  for (const ColorClass& k : config.colors.classes) params.push_back({k.confidence});
-  return trainColorTable(examples, params, unknownClassId(config.colors), config.colors.training);
+  return internal::trainForConfig(examples, config);
 }
 
 }  // namespace vsonar::sim

@@ -13,7 +13,8 @@ bool InView::operator()(const Eigen::Vector3d& centre, double radius) const {
          std::abs(p.y()) - tan_y * p.z() <= radius * ny;
 }
 
-void Prepared::prepare(const Scene& sc, const InView* visible, const std::vector<int>* skip_boxes) {
+void Prepared::prepare(const Scene& sc, const InView* visible, const std::vector<int>* skip_boxes,
+                       bool split) {
   scene = &sc;
   surfaces.clear();
   boxes.clear();
@@ -42,13 +43,18 @@ void Prepared::prepare(const Scene& sc, const InView* visible, const std::vector
     return static_cast<int>(surfaces.size()) - 1;
   };
   for (const FloorRegion& r : sc.regions) {
-    if (r.polygon.empty()) continue;
     PreparedRegion p;
     p.region = &r;
-    p.lo = p.hi = r.polygon.front();
-    for (const Eigen::Vector2d& q : r.polygon) {
-      p.lo = p.lo.cwiseMin(q);
-      p.hi = p.hi.cwiseMax(q);
+    if (r.ring) {
+      p.lo = r.ring->centre - Eigen::Vector2d::Constant(r.ring->outer_m);
+      p.hi = r.ring->centre + Eigen::Vector2d::Constant(r.ring->outer_m);
+    } else {
+      if (r.polygon.empty()) continue;
+      p.lo = p.hi = r.polygon.front();
+      for (const Eigen::Vector2d& q : r.polygon) {
+        p.lo = p.lo.cwiseMin(q);
+        p.hi = p.hi.cwiseMax(q);
+      }
     }
     p.material = material(r.surface);
     regions.push_back(p);
@@ -70,7 +76,8 @@ void Prepared::prepare(const Scene& sc, const InView* visible, const std::vector
     const double c = std::cos(b.yaw), s = std::sin(b.yaw);
     // Along its longer horizontal axis, in pieces of at most 0.5 m.
     const int axis = b.size.x() >= b.size.y() ? 0 : 1;
-    const int pieces = b.size[axis] > 0.6 ? static_cast<int>(std::ceil(b.size[axis] / 0.5)) : 1;
+    const int pieces =
+        split && b.size[axis] > 0.6 ? static_cast<int>(std::ceil(b.size[axis] / 0.5)) : 1;
     int mat = -1;
     for (int k = 0; k < pieces; ++k) {
       PreparedBox p;
@@ -192,7 +199,7 @@ int floorMaterial(const Prepared& p, const Eigen::Vector2d& q) {
   }
   for (const PreparedRegion& r : p.regions) {
     if (q.x() < r.lo.x() || q.y() < r.lo.y() || q.x() > r.hi.x() || q.y() > r.hi.y()) continue;
-    if (insidePolygon(r.region->polygon, q)) m = r.material;
+    if (r.region->contains(q)) m = r.material;
   }
   return m;
 }

@@ -67,10 +67,11 @@ struct Prepared {
 
   // Every object, or (`visible` given) only those the camera can see; boxes
   // whose index is in `skip_boxes` are left out (the movers, for the light map).
-  // Boxes longer than 0.6 m (walls) are cut into pieces of at most 0.5 m, the
-  // same solid: small bounding spheres reject more rays.
+  // With `split`, boxes longer than 0.6 m (walls) are cut into pieces of at
+  // most 0.5 m, the same solid: small bounding spheres for per-tile culling and
+  // shadow footprints (a plain cast of every object is faster without).
   void prepare(const Scene& sc, const InView* visible = nullptr,
-               const std::vector<int>* skip_boxes = nullptr);
+               const std::vector<int>* skip_boxes = nullptr, bool split = false);
 };
 
 // Some of the prepared objects (indices into Prepared's lists): those a tile of

@@ -77,14 +77,12 @@ bool hasTexture(const FloorTexture& t) { return t.fine > 0 || t.patches > 0; }
 // inverse square of the distance, the cosines at the surface and at the
 // (downward facing, Lambertian) emitter, normalised to 1 on the floor under it.
 double lightGain(const AreaLight& L, const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
+  // h²/d² · cos_n · cos_l with cos_n = n·v/d and cos_l = v_z/d: no square root needed.
   const Eigen::Vector3d v = L.centre - p;
-  const double d2 = v.squaredNorm();
-  if (d2 < 1e-12) return 0.0;
-  const double d = std::sqrt(d2);
-  const double cos_n = n.dot(v) / d, cos_l = v.z() / d;
-  if (cos_n <= 0 || cos_l <= 0) return 0.0;
-  const double h = L.centre.z();
-  return h * h / d2 * cos_n * cos_l;
+  const double nv = n.dot(v), vz = v.z();
+  if (nv <= 0 || vz <= 0) return 0.0;
+  const double d2 = v.squaredNorm(), h = L.centre.z();
+  return h * h * nv * vz / (d2 * d2);
 }
 
 // Irradiance (linear RGB) at p with normal n, without shadows or brightness.
@@ -99,6 +97,17 @@ Eigen::Vector3d lightAt(const Scene& s, const RenderOptions& o, const Eigen::Vec
   }
   Eigen::Vector3d e = s.lighting.ambient * s.lighting.ambient_rgb;
   for (const AreaLight& L : s.lighting.lights) e += L.intensity * lightGain(L, p, n) * L.rgb;
+  return e;
+}
+
+// The same for an object's surface: lights that reach only part of the room
+// (the sun through a window) count by their share.
+Eigen::Vector3d objectLightAt(const Scene& s, const RenderOptions& o, const Eigen::Vector3d& p,
+                              const Eigen::Vector3d& n) {
+  if (s.lighting.lights.empty()) return lightAt(s, o, p, n);
+  Eigen::Vector3d e = s.lighting.ambient * s.lighting.ambient_rgb;
+  for (const AreaLight& L : s.lighting.lights)
+    e += L.object_share * L.intensity * lightGain(L, p, n) * L.rgb;
   return e;
 }
 
@@ -164,6 +173,12 @@ PreparedBox prepareBox(const Box& b) {
 // One object for the shadow pass: its bounds and how a segment tests it.
 struct Occluder {
   Eigen::Vector3d lo, hi;
+  Eigen::Vector3d centre{0, 0, 0};  // of its bounding sphere (set by finish())
+  double radius = 0.0;
+  void finish() {
+    centre = 0.5 * (lo + hi);
+    radius = 0.5 * (hi - lo).norm();
+  }
   const PreparedBox* box = nullptr;
   const Cylinder* cylinder = nullptr;
   const Sphere* sphere = nullptr;
@@ -248,8 +263,10 @@ FloorLighting FloorLighting::build(const Scene& scene, const RenderOptions& opti
     grow({3, 3});
     for (const Box& b : scene.boxes) grow(b.centre);
     for (const Cylinder& c : scene.cylinders) grow(c.centre);
-    for (const FloorRegion& r : scene.regions)
+    for (const FloorRegion& r : scene.regions) {
       for (const Eigen::Vector2d& p : r.polygon) grow(p);
+      if (r.ring) grow(r.ring->centre);
+    }
     lo -= Eigen::Vector2d(1, 1);
     hi += Eigen::Vector2d(1, 1);
   }
@@ -279,8 +296,18 @@ FloorLighting FloorLighting::build(const Scene& scene, const RenderOptions& opti
     for (std::size_t c = 0; c < n; ++c)
       for (int k = 0; k < 3; ++k) e[3 * c + k] = ambient[k];
     Prepared prepared;
-    prepared.prepare(scene, nullptr, &out.dynamic_);
+    prepared.prepare(scene, nullptr, &out.dynamic_, /*split=*/true);
     std::vector<Occluder> occluders;
+    // The shadow casters first: a window wall darkens most cells at once, and a
+    // cell dark for every sample is not tested again.
+    std::vector<PreparedBox> casters;  // never seen, only shadowing
+    for (const Box& b : scene.shadow_casters) casters.push_back(prepareBox(b));
+    for (const PreparedBox& b : casters) {
+      Occluder o;
+      boxBounds(b, o.lo, o.hi);
+      o.box = &b;
+      occluders.push_back(o);
+    }
     for (const PreparedBox& b : prepared.boxes) {
       Occluder o;
       boxBounds(b, o.lo, o.hi);
@@ -302,12 +329,14 @@ FloorLighting FloorLighting::build(const Scene& scene, const RenderOptions& opti
       o.sphere = s.sphere;
       occluders.push_back(o);
     }
-    const int samples = options.shadow_samples;
-    const auto& pattern = discPattern(samples);
-    const std::uint32_t all = samples >= 32 ? 0xFFFFFFFFu : (1u << samples) - 1u;
+    for (Occluder& o : occluders) o.finish();
     std::vector<std::uint32_t> mask(out.shadows_ ? n : 0);
     for (std::size_t li = 0; li < scene.lighting.lights.size(); ++li) {
       const AreaLight& L = scene.lighting.lights[li];
+      const int samples = std::clamp(
+          L.shadow_samples > 0 ? L.shadow_samples : options.shadow_samples, 1, kMaxShadowSamples);
+      const auto& pattern = discPattern(samples);
+      const std::uint32_t all = samples >= 32 ? 0xFFFFFFFFu : (1u << samples) - 1u;
       if (out.shadows_) {
         std::fill(mask.begin(), mask.end(), 0u);
         for (const Occluder& o : occluders) {
@@ -323,12 +352,23 @@ FloorLighting FloorLighting::build(const Scene& scene, const RenderOptions& opti
             for (int i = i0; i <= i1; ++i) {
               std::uint32_t& m = mask[static_cast<std::size_t>(j) * out.nx_ + i];
               if (m == all) continue;
+              const Eigen::Vector3d p = cellPoint(i, j) + Eigen::Vector3d(0, 0, 1e-4);
+              // No sample can be blocked when the cone from the cell to the
+              // light's disc misses the object's bounding sphere: with d the
+              // sphere centre's distance from the axis (nearest at t), every
+              // ray to the disc keeps at least d·sqrt(1 − R²/|axis|²) − R·t off it.
+              const Eigen::Vector3d axis = L.centre - p;
+              const double axis2 = axis.squaredNorm();
+              const double t = std::clamp((o.centre - p).dot(axis) / axis2, 0.0, 1.0);
+              const double reach = o.radius + L.radius_m * t;
+              const double keep = 1.0 - L.radius_m * L.radius_m / axis2;
+              if (keep > 0 && (p + t * axis - o.centre).squaredNorm() * keep > reach * reach)
+                continue;
               // Each cell turns the sample pattern by its own angle: penumbrae
               // are smooth noise rather than `samples` visible bands.
               const double a =
                   hash3(i, j, 77u + static_cast<std::uint32_t>(li)) * (2 * kPi / 4294967295.0);
               const double ca = std::cos(a), sa = std::sin(a);
-              const Eigen::Vector3d p = cellPoint(i, j) + Eigen::Vector3d(0, 0, 1e-4);
               for (int s = 0; s < samples; ++s) {
                 if (m & (1u << s)) continue;
                 const Eigen::Vector2d& u = pattern[static_cast<std::size_t>(s)];
@@ -394,6 +434,7 @@ struct Renderer::Impl {
   std::vector<float> scratch;
   std::vector<std::uint16_t> material_of;
   std::vector<std::uint8_t> edge;
+  std::vector<std::uint8_t> ring1, ring2;  // a partial frame's pixels, dilated by 1 and 2
   std::vector<float> vignette;
   double vignette_for = -1.0;
   std::vector<float> encode;  // linear [0, 1] in 16,384 steps → 0..255
@@ -519,7 +560,9 @@ Eigen::Vector3f Renderer::Impl::shade(const Scene& scene, const RenderOptions& o
   if (hit.material == kSkyMaterial) return mat.albedo * static_cast<float>(brightness);
   const Eigen::Vector3d p = origin + hit.t * dir;
   Eigen::Vector3f e;
-  if (!(hit.is_floor && fl && fl->lookup(p.head<2>(), e)))
+  if (!hit.is_floor)
+    e = objectLightAt(scene, o, p, hit.normal).cast<float>();
+  else if (!(fl && fl->lookup(p.head<2>(), e)))
     e = lightAt(scene, o, p, hit.normal).cast<float>();
   if (hit.is_floor && !dynamic.empty()) {
     // Walking robots' shadows, found per frame.
@@ -557,18 +600,37 @@ Eigen::Vector3f Renderer::Impl::shade(const Scene& scene, const RenderOptions& o
 void Renderer::render(const Scene& scene, const PlacedCamera& camera, const RenderOptions& options,
                       std::vector<std::uint8_t>& rgb, std::vector<std::uint8_t>* labels,
                       const std::vector<std::string>& class_names, const FloorLighting* lighting,
-                      RenderStats* stats) {
+                      RenderStats* stats, const std::vector<std::uint8_t>* only) {
   Impl& m = *impl_;
   const int w = m.width, h = m.height;
   const std::size_t n = static_cast<std::size_t>(w) * h;
   rgb.resize(n * 3);
   if (labels != nullptr) labels->assign(n, 255);
+  // Only some pixels wanted: those, the ring around them that anti-aliasing
+  // and the blur read (2 px), and the grid the frame's statistics come from.
+  const bool partial = only != nullptr && only->size() == n;
+  if (partial) {
+    auto dilate = [&](const std::vector<std::uint8_t>& in, std::vector<std::uint8_t>& out) {
+      out.assign(n, 0);
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u) {
+          if (!in[static_cast<std::size_t>(v) * w + u]) continue;
+          for (int y = std::max(0, v - 1); y <= std::min(h - 1, v + 1); ++y)
+            for (int x = std::max(0, u - 1); x <= std::min(w - 1, u + 1); ++x)
+              out[static_cast<std::size_t>(y) * w + x] = 1;
+        }
+    };
+    dilate(*only, m.ring1);
+    dilate(m.ring1, m.ring2);
+  }
+  auto wanted = [&](std::size_t i) { return !partial || (*only)[i] != 0; };
+  auto inRing1 = [&](std::size_t i) { return !partial || m.ring1[i] != 0; };
+  auto inRing2 = [&](std::size_t i) { return !partial || m.ring2[i] != 0; };
+  auto onGrid = [](int u, int v) { return (u & 7) == 4 && (v & 7) == 4; };
   const internal::InView in_view{&camera, m.tan_x, m.tan_y};
-  m.prepared.prepare(scene, &in_view);
+  m.prepared.prepare(scene, &in_view, nullptr, /*split=*/true);
   m.cullPerTile(camera);
-  auto tileOf = [&](std::size_t i) -> const internal::ObjectSubset* {
-    const int u = static_cast<int>(i % static_cast<std::size_t>(w)),
-              v = static_cast<int>(i / static_cast<std::size_t>(w));
+  auto tileOf = [&](int u, int v) -> const internal::ObjectSubset* {
     return &m.tile_objects[static_cast<std::size_t>(v / Impl::kTile) * m.tiles_x + u / Impl::kTile];
   };
 
@@ -615,45 +677,61 @@ void Renderer::render(const Scene& scene, const PlacedCamera& camera, const Rend
   const double brightness = scene.lighting.brightness;
   m.light.resize(n * 3);
   m.material_of.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d& ray = m.rays[i];
-    Eigen::Vector3f e;
-    std::uint16_t mat = kSkyMaterial;
-    if (ray.z() > 0) {
-      const Eigen::Vector3d d = R * ray;
-      const PreparedHit hit = castPrepared(m.prepared, origin, d, tileOf(i));
-      mat = static_cast<std::uint16_t>(hit.material);
-      e = m.shade(scene, options, fl, hit, origin, d, brightness);
-    } else {
-      e = m.materials[kSkyMaterial].albedo * static_cast<float>(brightness);
+  Eigen::Vector3d grid_sum(0, 0, 0);
+  int grid_count = 0;
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const bool grid = onGrid(u, v);
+      if (!grid && !inRing2(i)) continue;
+      const Eigen::Vector3d& ray = m.rays[i];
+      Eigen::Vector3f e;
+      std::uint16_t mat = kSkyMaterial;
+      if (ray.z() > 0) {
+        const Eigen::Vector3d d = R * ray;
+        const PreparedHit hit = castPrepared(m.prepared, origin, d, tileOf(u, v));
+        mat = static_cast<std::uint16_t>(hit.material);
+        e = m.shade(scene, options, fl, hit, origin, d, brightness);
+      } else {
+        e = m.materials[kSkyMaterial].albedo * static_cast<float>(brightness);
+      }
+      m.material_of[i] = mat;
+      m.light[3 * i] = e[0];
+      m.light[3 * i + 1] = e[1];
+      m.light[3 * i + 2] = e[2];
+      if (labels != nullptr) (*labels)[i] = m.materials[mat].label;
+      if (grid) {
+        grid_sum += e.cast<double>();
+        ++grid_count;
+      }
     }
-    m.material_of[i] = mat;
-    m.light[3 * i] = e[0];
-    m.light[3 * i + 1] = e[1];
-    m.light[3 * i + 2] = e[2];
-    if (labels != nullptr) (*labels)[i] = m.materials[mat].label;
   }
 
   if (options.antialias) {
-    // Where a neighbour sees another surface, the pixel is the mean of its
-    // centre and three rays 0.35 px from it, 120° apart.
+    // Where a neighbour sees another surface, the pixel is the mean of four
+    // rays on a rotated grid (RGSS: four distinct positions across an edge of
+    // any direction, out to 3/8 px of the centre), its centre ray dropped.
     m.edge.assign(n, 0);
     for (int v = 0; v < h; ++v) {
       for (int u = 0; u < w; ++u) {
         const std::size_t i = static_cast<std::size_t>(v) * w + u;
-        if (u + 1 < w && m.material_of[i] != m.material_of[i + 1]) m.edge[i] = m.edge[i + 1] = 1;
-        if (v + 1 < h && m.material_of[i] != m.material_of[i + w]) m.edge[i] = m.edge[i + w] = 1;
+        if (!inRing2(i)) continue;
+        if (u + 1 < w && inRing2(i + 1) && m.material_of[i] != m.material_of[i + 1])
+          m.edge[i] = m.edge[i + 1] = 1;
+        if (v + 1 < h && inRing2(i + w) && m.material_of[i] != m.material_of[i + w])
+          m.edge[i] = m.edge[i + w] = 1;
       }
     }
-    constexpr double kOffsets[3][2] = {{0.35, 0.0}, {-0.175, 0.303}, {-0.175, -0.303}};
+    constexpr double kOffsets[4][2] = {
+        {0.125, 0.375}, {0.375, -0.125}, {-0.125, -0.375}, {-0.375, 0.125}};
     for (int v = 0; v < h; ++v) {
       for (int u = 0; u < w; ++u) {
         const std::size_t i = static_cast<std::size_t>(v) * w + u;
-        if (!m.edge[i] || m.rays[i].z() <= 0) continue;
-        Eigen::Vector3f sum(m.light[3 * i], m.light[3 * i + 1], m.light[3 * i + 2]);
+        if (!m.edge[i] || !inRing1(i) || m.rays[i].z() <= 0) continue;
+        Eigen::Vector3f sum(0, 0, 0);
         for (const auto& off : kOffsets) {
           const Eigen::Vector3d d = R * m.rayAt(u, v, off[0], off[1]);
-          const PreparedHit hit = castPrepared(m.prepared, origin, d, tileOf(i));
+          const PreparedHit hit = castPrepared(m.prepared, origin, d, tileOf(u, v));
           sum += m.shade(scene, options, fl, hit, origin, d, brightness);
         }
         sum /= 4.0f;
@@ -715,20 +793,16 @@ void Renderer::render(const Scene& scene, const PlacedCamera& camera, const Rend
     m.sigma_for_shot = options.shot_noise;
   }
   const std::array<float, 1024>& gauss = gaussianTable();
-  std::uint32_t state = options.seed * 2654435761u + 0x9e3779b9u;
-  if (state == 0) state = 1;
   const Eigen::Vector3f gain = (options.exposure * options.white_balance).cast<float>();
   const bool linear = gamma == 1.0;
-  Eigen::Vector3d sum(0, 0, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    // xorshift32: 30 bits, 10 per channel.
-    state ^= state << 13;
-    state ^= state >> 17;
-    state ^= state << 5;
+    if (!wanted(i)) continue;
+    // Each pixel's noise from a hash of its index and the frame's seed (30
+    // bits, 10 per channel): the same whichever pixels are rendered.
+    const std::uint32_t state = hash3(static_cast<std::int64_t>(i), 0, options.seed);
     const float vig = m.vignette[i];
     for (int c = 0; c < 3; ++c) {
       const float l = m.light[3 * i + c];
-      sum[c] += l;
       const float v = l * gain[c] * vig;
       const float enc =
           linear ? std::min(v, 1.0f) * 255.0f
@@ -739,7 +813,8 @@ void Renderer::render(const Scene& scene, const PlacedCamera& camera, const Rend
     }
   }
   if (stats != nullptr) {
-    stats->mean_rgb = sum / static_cast<double>(std::max<std::size_t>(n, 1));
+    // What the camera meters: a grid of every 8th pixel, before its edges and blur.
+    stats->mean_rgb = grid_sum / std::max(grid_count, 1);
     stats->mean_luminance =
         0.2126 * stats->mean_rgb.x() + 0.7152 * stats->mean_rgb.y() + 0.0722 * stats->mean_rgb.z();
   }

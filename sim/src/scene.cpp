@@ -13,6 +13,14 @@ using internal::kInf;
 using internal::Prepared;
 using internal::PreparedHit;
 
+bool FloorRegion::contains(const Eigen::Vector2d& p) const {
+  if (ring) {
+    const double d2 = (p - ring->centre).squaredNorm();
+    return d2 >= ring->inner_m * ring->inner_m && d2 <= ring->outer_m * ring->outer_m;
+  }
+  return insidePolygon(polygon, p);
+}
+
 TruthKind kindOf(const Surface& surface) {
   return surface.kind ? *surface.kind : truthKindOfType(surface.object_type);
 }

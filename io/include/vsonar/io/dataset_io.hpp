@@ -17,6 +17,7 @@
 namespace vsonar::io {
 
 inline constexpr const char* kDatasetSceneFormat = "vsonar-dataset-scene";
+inline constexpr const char* kEvalFormat = "vsonar-eval";
 
 struct DatasetScene {
   std::string name;
@@ -37,8 +38,10 @@ std::string datasetSceneJson(const DatasetScene& scene);
 // `origin` names the file in messages ("scene_0003.json: rays[4].objects.wall.range_m: ...").
 Result<DatasetScene> parseDatasetScene(const std::string& json, const std::string& origin);
 
-// Whether the text is a dataset scene's JSON (its "format" key says so).
+// Whether the text is a dataset scene's JSON, or what `vsonar eval` wrote
+// (their "format" key says so).
 bool looksLikeDatasetScene(const std::string& json);
+bool looksLikeEvalResult(const std::string& json);
 
 // Checks that the dataset's classes are the config's (the same names and
 // display colours, in the same order).

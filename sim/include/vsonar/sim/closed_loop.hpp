@@ -56,6 +56,11 @@ struct SimOptions {
   RenderOptions render;
   CameraResponseOptions camera;
   LightChangeOptions light_changes;
+  // Render only the pixels the vision pipeline reads (its scan lines, their
+  // YUYV pair partners and the ring anti-aliasing and blur need), ~5x less
+  // work; lastRgb() then holds only those until renderFullFrame(). Under
+  // external_drive every frame is rendered whole (someone else reads it).
+  bool render_what_vision_reads = true;
 
   // The closed loop of issue 5: the plain renderer, a fixed camera, steady light.
   static SimOptions plain();
@@ -154,6 +159,8 @@ class ClosedLoop {
   const VisionPipeline& pipeline() const { return *pipeline_; }
   const VisionFrame& lastVision() const { return vision_; }
   const std::vector<std::uint8_t>& lastRgb() const { return rgb_; }  // the camera's frame
+  // Renders the last frame whole (for pictures and video), as it was seen.
+  void renderFullFrame();
   // Where the camera was for that frame (world frame).
   const Eigen::Isometry3d& lastWorldTCamera() const { return world_T_camera_; }
   bool hasFrame() const { return frames_ > 0; }
@@ -220,6 +227,13 @@ class ClosedLoop {
   WanderState wander_state_;
   VisionFrame vision_;
   std::vector<std::uint8_t> rgb_, yuyv_;
+  // What the last frame was rendered with, and the pixels vision reads.
+  RenderOptions last_render_;
+  PlacedCamera last_camera_;
+  bool last_partial_ = false;
+  BodyMask body_mask_;
+  ScanGeometry scan_geometry_;
+  std::vector<std::uint8_t> needed_;
   Eigen::Isometry3d world_T_camera_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d robot_T_camera_ = Eigen::Isometry3d::Identity();
   double last_frame_s_ = 0.0;

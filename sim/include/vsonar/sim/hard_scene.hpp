@@ -58,6 +58,7 @@ struct HardSceneOptions {
   int max_mats = 2;                   // rectangles of the other floor colours
   // Flat things.
   int min_lines = 2, max_lines = 6;  // white lines at random angles
+  double ring_share = 0.5;           // scenes with a centre circle
   bool line_along_view = true;       // one line the camera looks along
   bool border_lines = true;          // a line 10–20 cm in front of a wall
   int max_tape = 3;                  // strips of any colour, 2–5 cm wide
@@ -70,6 +71,9 @@ struct HardSceneOptions {
   int min_lights = 1, max_lights = 3;
   double min_brightness = 0.5, max_brightness = 1.5;
   double min_temperature_k = 3000, max_temperature_k = 7500;
+  // Scenes where the sun shines in through windows beside the field: sharp,
+  // bright patches on the floor (the wall and its frames shadow the rest).
+  double sun_share = 0.35;
   // The camera.
   double auto_exposure_share = 0.5;  // the others have a fixed exposure and white balance
   double max_exposure_lag = 0.35;    // relative error of a lagging automatic exposure
@@ -84,15 +88,19 @@ struct HardSceneOptions {
 
 // The hard effects by name, each of which can be switched off (`vsonar dataset
 // --without shadows,mats`, `vsonar sim --without light-changes`): shadows,
-// lights (area lights; without: the plain directional light), brightness,
+// lights (area lights; without: the plain directional light), sun (through a
+// window), brightness,
 // colour (colour temperature, floor colour jitter), texture, mats, lines, tape,
 // hard-colours, auto-camera (automatic exposure and white balance, and their
-// lag), light-changes (during a run), antialias, blur, vignetting, gamma, noise.
-// "all" switches every one off.
+// lag), light-changes (during a run), antialias, blur, vignetting, gamma, noise
+// (none at all). "all" switches every one off and renders as the first
+// simulator did (RenderOptions::plain(): its read noise of σ 2 included).
 struct Effects {
-  bool shadows = true, lights = true, brightness = true, colour = true, texture = true, mats = true,
-       lines = true, tape = true, hard_colours = true, auto_camera = true, light_changes = true,
-       antialias = true, blur = true, vignetting = true, gamma = true, noise = true;
+  bool shadows = true, lights = true, sun = true, brightness = true, colour = true, texture = true,
+       mats = true, lines = true, tape = true, hard_colours = true, auto_camera = true,
+       light_changes = true, antialias = true, blur = true, vignetting = true, gamma = true,
+       noise = true;
+  bool plain = false;  // "all": RenderOptions::plain()
 
   // Every effect but those named; an unknown name is an error that lists the known ones.
   static Result<Effects> without(const std::vector<std::string>& names);

@@ -138,10 +138,16 @@ class Renderer {
   // must use a model of this size. The floor's light comes from `lighting`
   // (built for this scene with these options); without it, it is built for
   // this frame alone when the scene needs one (area lights or a floor texture).
+  // `stats` meters the frame on a grid of every 8th pixel, as a camera's
+  // automatic exposure does. With `only` (a flag per pixel), only those pixels
+  // are rendered (as the full frame would have them, noise included: it is
+  // per pixel); the rest of `rgb` is left as it was (labels: 255) — the closed
+  // loop renders just what the vision pipeline reads.
   void render(const Scene& scene, const PlacedCamera& camera, const RenderOptions& options,
               std::vector<std::uint8_t>& rgb, std::vector<std::uint8_t>* labels = nullptr,
               const std::vector<std::string>& class_names = {},
-              const FloorLighting* lighting = nullptr, RenderStats* stats = nullptr);
+              const FloorLighting* lighting = nullptr, RenderStats* stats = nullptr,
+              const std::vector<std::uint8_t>* only = nullptr);
 
  private:
   struct Impl;

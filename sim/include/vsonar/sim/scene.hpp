@@ -39,9 +39,18 @@ struct Surface {
 TruthKind kindOf(const Surface& surface);
 
 // A flat floor region (tape, a stripe, a rug): polygon in the robot frame.
+// A ring on the floor (a centre circle): inner_m <= |p - centre| <= outer_m.
+struct FloorRing {
+  Eigen::Vector2d centre{0, 0};
+  double inner_m = 0.7;
+  double outer_m = 0.75;
+};
+
 struct FloorRegion {
-  std::vector<Eigen::Vector2d> polygon;
+  std::vector<Eigen::Vector2d> polygon;  // its outline (even-odd rule); unused for a ring
+  std::optional<FloorRing> ring;         // set: the region is this ring instead
   Surface surface;
+  bool contains(const Eigen::Vector2d& p) const;
 };
 
 // A box standing on the floor: centre (x, y), size (length along its own x,
@@ -74,6 +83,12 @@ struct AreaLight {
   double radius_m = 0.3;
   // Irradiance on the floor right under it (1: a white surface shows its rgb).
   double intensity = 0.8;
+  // Samples of it for soft shadows; 0: RenderOptions::shadow_samples (a small,
+  // far light such as the sun needs few: its shadows are sharp).
+  int shadow_samples = 0;
+  // The share of it that lights objects, which are not shadowed: 1 for a lamp,
+  // the open share of the window for the sun shining through one.
+  double object_share = 1.0;
   // Its colour, linear RGB of luminance 1: lightColour(temperature_k), which
   // is what the simulator's random lights set; temperature_k says what it was.
   Eigen::Vector3d rgb{1, 1, 1};
@@ -112,6 +127,9 @@ struct Scene {
   std::vector<Box> boxes;
   std::vector<Cylinder> cylinders;
   std::vector<Sphere> spheres;
+  // Boxes that shadow the floor but are never seen: a window's wall and frame
+  // between the sun and the room (the light falls in as bright patches).
+  std::vector<Box> shadow_casters;
   Lighting lighting;
   FloorTexture floor_texture;
   // The plain model (no area lights): a directional light,

@@ -127,12 +127,16 @@ SceneScore Scorer::score(const std::string& name, const ScanGeometry& geometry,
   s.name = name;
   const double tol = options_.match_tolerance;
   // Whether a report (range, at the near edge or not) lies at a truth object.
+  // A near-edge report is an upper bound: it finds what is not farther than
+  // range / (1 − tol), exactly where it stops being a false obstacle.
   auto at = [tol](double range, bool edge, const TruthObject& t) {
-    if (edge) return t.range_m <= range * (1.0 + tol);
+    if (edge) return t.range_m * (1.0 - tol) <= range;
     if (t.near_edge) return range <= t.range_m * (1.0 + tol);
     return std::abs(range - t.range_m) <= tol * t.range_m;
   };
   const PlacedCamera& camera = geometry.camera();
+  // A frame of the config this scorer was made for: one detection per type.
+  const int num_types = std::min(frame.numTypes(), static_cast<int>(obstacle_type_.size()));
   for (const RayTruth& rt : truth.rays) {
     if (!rt.in_view) continue;
     int k = -1;
@@ -151,7 +155,7 @@ SceneScore Scorer::score(const std::string& name, const ScanGeometry& geometry,
     auto closestAt = [&](const TruthObject& t, bool obstacles_only) {
       int best = -1;
       double best_err = kInf;
-      for (int type = 0; type < frame.numTypes(); ++type) {
+      for (int type = 0; type < num_types; ++type) {
         const Detection& d = frame.at(k, type);
         if (!d.valid || (obstacles_only && !obstacle_type_[static_cast<std::size_t>(type)]))
           continue;
@@ -193,7 +197,7 @@ SceneScore Scorer::score(const std::string& name, const ScanGeometry& geometry,
     }
     // The nearest reported obstacle, and whether it is closer than anything there.
     int nearest = -1;
-    for (int type = 0; type < frame.numTypes(); ++type) {
+    for (int type = 0; type < num_types; ++type) {
       const Detection& d = frame.at(k, type);
       if (!d.valid || !obstacle_type_[static_cast<std::size_t>(type)]) continue;
       if (nearest < 0 || d.range_m < frame.at(k, nearest).range_m) nearest = type;

@@ -201,9 +201,13 @@ TEST(Scorer, AReportAtTheNearEdgeIsAnUpperBound) {
   s.report(1, kObstacle, s.nearM(1), true);
   TruthObject edge = object("box", TruthKind::kObstacle, near);
   edge.near_edge = true;
-  const SceneTruth truth{{ray(0, {edge}), ray(1, {object("box", TruthKind::kObstacle, 1.0)})}};
+  // On ray 2 the box stands just beyond the edge: found, and not a false obstacle
+  // (the near-edge rule meets the false-obstacle rule exactly at 90 %).
+  s.report(2, kObstacle, s.nearM(2), true);
+  const SceneTruth truth{{ray(0, {edge}), ray(1, {object("box", TruthKind::kObstacle, 1.0)}),
+                          ray(2, {object("box", TruthKind::kObstacle, 0.999 * s.nearM(2) / 0.9)})}};
   const SceneScore r = score(s, truth);
-  EXPECT_EQ(r.found, 1);
+  EXPECT_EQ(r.found, 2);
   EXPECT_TRUE(r.errors_rel.empty());
   EXPECT_EQ(r.false_obstacle_rays, 1);  // ray 1: blocked at the edge, the box is at 1 m
 }

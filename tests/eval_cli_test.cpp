@@ -103,14 +103,29 @@ TEST_F(DatasetCli, EvalScoresATableAndDrawsTheWorstScenesFirst) {
     EXPECT_TRUE(e.contains(k)) << k;
   EXPECT_EQ(e["scenes"], 6);
   EXPECT_EQ(e["truth"], "dataset");
+  EXPECT_DOUBLE_EQ(e["match_tolerance"].get<double>(), 0.10);  // a number, the default
   EXPECT_GT(e["recall"].get<double>(), 0.0);
   EXPECT_LT(e["range_error_median_px"].get<double>(), 1.0);  // where it is right, it is exact
   // Worst first: the first picture is the worst scene's.
   const std::string worst = e["worst_scenes"][0]["name"];
   EXPECT_TRUE(fs::exists(d / ("eval_overlays/001_" + worst + ".png")));
   int pictures = 0;
-  for (const auto& f : fs::directory_iterator(d / "eval_overlays")) pictures += f.is_regular_file();
+  for (const auto& f : fs::directory_iterator(d / "eval_overlays"))
+    pictures += f.path().extension() == ".png";
   EXPECT_EQ(pictures, 6);
+  // A second run replaces its own pictures, and leaves other files alone.
+  { std::ofstream(d / "eval_overlays/001_mine.png") << "not ours"; }
+  fs::remove(d / "eval_overlays/.vsonar-eval-overlays");
+  ASSERT_EQ(
+      vsonar(d, evalArgs(path("good.tm"), path("test")) + " -o " + (d / "eval.json") + " --overlay")
+          .code,
+      0);
+  EXPECT_EQ(slurp(d / "eval_overlays/001_mine.png"), "not ours");  // the folder was not marked
+  ASSERT_EQ(
+      vsonar(d, evalArgs(path("good.tm"), path("test")) + " -o " + (d / "eval.json") + " --overlay")
+          .code,
+      0);
+  EXPECT_FALSE(fs::exists(d / "eval_overlays/001_mine.png"));  // marked now: a previous picture
   const io::RgbImage picture =
       io::readRgbImage(d / ("eval_overlays/001_" + worst + ".png")).value();
   EXPECT_GT(picture.width, 3 * 176);  // three panels
@@ -173,6 +188,7 @@ TEST_F(DatasetCli, EvalScoresImagesWithHandLabelledMasksToo) {
     fs::copy(path("test/" + n + ".png"), d / ("frames/" + n + ".png"));
     fs::copy(path("test/" + n + "_labels.png"), d / ("frames/" + n + "_labels.png"));
   }
+  { std::ofstream(d / "frames/notes.json") << "{\"camera\": \"mine\"}"; }  // not a scene
   const CommandRun r = vsonar(d, evalArgs(path("good.tm"), d / "frames"));
   ASSERT_EQ(r.code, 0) << r.err;
   const json e = json::parse(slurp(d / "frames/eval.json"));
@@ -250,6 +266,9 @@ TEST_F(DatasetCli, EvalBadInputIsAClearErrorAndWritesNothing) {
   mask.rgb[3 * 500] = 1;  // one pixel of a colour no class has
   ASSERT_TRUE(io::writePng(d / "labels/a_labels.png", mask).ok());
   expectEvalError(d, evalArgs(table, d / "labels"), d / "labels", "which no class has");
+  // A config scanning at another angle step than the dataset's truth.
+  expectEvalError(d, evalArgs(table, other) + " --set scan.angle_increment_deg=2", other,
+                  "its rays are every 5 degrees");
   // Not a folder; no table.
   expectEvalError(d, evalArgs(table, d / "nowhere"), d / "nowhere", "not a folder");
   const CommandRun no_table = vsonar(d, "eval --config " + kConfig + " " + path("test"));
@@ -283,9 +302,14 @@ TEST(DatasetCliBadInput, RefusesAFolderThatIsNotEmptyAndBadOptions) {
   EXPECT_NE(r.err.find("is not empty (use --force"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(d / "full/scene_0000.png"));
   EXPECT_EQ(slurp(d / "full/notes.txt"), "mine");
-  const CommandRun forced = vsonar(d, "dataset --scenes 1 --force -o " + (d / "full"));
+  const CommandRun forced = vsonar(d, "dataset --scenes 2 --force -o " + (d / "full"));
   EXPECT_EQ(forced.code, 0) << forced.err;
+  EXPECT_TRUE(fs::exists(d / "full/scene_0001.json"));
+  // Again with fewer scenes: the earlier scenes go, the user's file stays.
+  EXPECT_EQ(vsonar(d, "dataset --scenes 1 --force -o " + (d / "full")).code, 0);
   EXPECT_TRUE(fs::exists(d / "full/scene_0000.json"));
+  EXPECT_FALSE(fs::exists(d / "full/scene_0001.json"));
+  EXPECT_EQ(slurp(d / "full/notes.txt"), "mine");
   const CommandRun bad_effect = vsonar(d, "dataset --scenes 1 --without glare -o " + (d / "x"));
   EXPECT_EQ(bad_effect.code, 2);
   EXPECT_NE(bad_effect.err.find("unknown effect 'glare'"), std::string::npos) << bad_effect.err;

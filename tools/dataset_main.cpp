@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <regex>
 
 #include "command.hpp"
 #include "vsonar/io/dataset_io.hpp"
@@ -59,6 +60,10 @@ void runDataset(const DatasetArgs& args) {
   }
   fs::create_directories(args.output, ec);
   if (ec) throw RuntimeError(args.output + ": cannot create the folder: " + ec.message());
+  // --force: an earlier dataset's scenes go, so that the folder holds these only.
+  static const std::regex scene_file(R"(^scene_\d{4,}(_labels)?\.(png|json)$)");
+  for (const fs::directory_entry& d : fs::directory_iterator(args.output, ec))
+    if (std::regex_match(d.path().filename().string(), scene_file)) fs::remove(d.path(), ec);
 
   std::vector<std::string> names;
   for (const ColorClass& k : config.colors.classes) names.push_back(k.name);
@@ -162,7 +167,9 @@ void addDatasetCommand(CLI::App& app) {
                   "texture, mats, lines, tape, hard-colours, auto-camera, antialias, blur, "
                   "vignetting, gamma, noise, or all (the first simulator's plain scenes)")
       ->delimiter(',');
-  cmd->add_flag("--force", args->force, "Write into a folder that is not empty");
+  cmd->add_flag("--force", args->force,
+                "Write into a folder that is not empty (an earlier dataset's scene_NNNN files "
+                "in it are removed first; other files stay)");
   cmd->add_option("-o,--output", args->output, "Output folder")->required();
   cmd->callback([args] { runDataset(*args); });
 }

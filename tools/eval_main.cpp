@@ -2,6 +2,7 @@
 // (SPEC §4, docs/dataset.md): the scenes of `vsonar dataset` (NAME.json), or a
 // user's own images with hand-labelled masks (NAME.png + NAME_labels.png).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -55,6 +56,12 @@ bool endsWith(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+std::string degrees(double rad) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", std::round(rad * 180.0 / M_PI * 1e4) / 1e4);
+  return b;
+}
+
 // A JSON of the folder that is an earlier `vsonar eval`'s result, not a scene.
 bool isEvalResult(const std::string& dir, const std::string& f) {
   if (fs::path(f).extension() != ".json") return false;
@@ -72,6 +79,13 @@ std::vector<EvalScene> datasetScenes(const std::string& dir, const Config& confi
     const io::DatasetScene s =
         orThrow(io::parseDatasetScene(orThrow(io::readFileBytes(path)), path));
     orThrow(io::checkSameClasses(s.classes, config.colors, path));
+    // The truth is per ray of the scan it was made with: score the same rays.
+    const double step = config.scan.angleIncrementRad();
+    if (std::abs(s.angle_increment_rad - step) > 1e-5)
+      throw RuntimeError(path + ": its rays are every " + degrees(s.angle_increment_rad) +
+                         " degrees, the config's scan.angle_increment_deg is " + degrees(step) +
+                         " (--set scan.angle_increment_deg=" + degrees(s.angle_increment_rad) +
+                         ")");
     EvalScene e;
     e.name = fs::path(f).stem().string();
     e.image = dir + "/" + s.image;
@@ -176,8 +190,13 @@ class Pipelines {
   VisionPipeline& of(const CameraInfo& info, const std::string& origin) {
     std::string key = std::to_string(info.image_width) + "x" + std::to_string(info.image_height) +
                       " " + info.distortion_model;
-    for (const RosMatrix* m : {&info.camera_matrix, &info.distortion_coefficients})
-      for (double v : m->data) key += " " + std::to_string(v);
+    for (const RosMatrix* m : {&info.camera_matrix, &info.distortion_coefficients}) {
+      for (double v : m->data) {
+        char b[40];
+        std::snprintf(b, sizeof b, " %.17g", v);
+        key += b;
+      }
+    }
     auto it = cache_.find(key);
     if (it != cache_.end()) return it->second;
     Config c = config_;
@@ -240,8 +259,14 @@ void runEval(const EvalArgs& args) {
   for (const fs::directory_entry& d : fs::directory_iterator(args.dir, ec))
     if (d.is_regular_file()) files.push_back(d.path().filename().string());
   std::sort(files.begin(), files.end());
+  // A dataset folder: a scene JSON, or a JSON beside an image of its name (a
+  // scene whose JSON is broken). Other JSON files do not make a label folder one.
   const bool dataset = std::any_of(files.begin(), files.end(), [&](const std::string& f) {
-    return fs::path(f).extension() == ".json" && !isEvalResult(args.dir, f);
+    if (fs::path(f).extension() != ".json" || isEvalResult(args.dir, f)) return false;
+    const std::string stem = fs::path(f).stem().string();
+    if (std::find(files.begin(), files.end(), stem + ".png") != files.end()) return true;
+    const Result<std::string> text = io::readFileBytes(args.dir + "/" + f);
+    return text && io::looksLikeDatasetScene(*text);
   });
   const std::vector<EvalScene> scenes =
       dataset ? datasetScenes(args.dir, config, files) : labelledScenes(args.dir, args, files);
@@ -273,12 +298,7 @@ void runEval(const EvalArgs& args) {
       {"dataset", args.dir},
       {"truth", dataset ? "dataset" : "labels"},
       {"config", loaded.path},
-      {"table", config.colors.table},
-      {"match_tolerance", [&] {
-         char b[32];
-         std::snprintf(b, sizeof b, "%g", args.tolerance);
-         return std::string(b);
-       }()}};
+      {"table", config.colors.table}};
   // Pictures first (they may fail on a full disk); eval.json last, whole.
   std::string overlay_dir;
   if (args.overlay || !args.overlay_dir.empty()) {
@@ -288,9 +308,14 @@ void runEval(const EvalArgs& args) {
       overlay_dir = "eval_overlays";
     fs::create_directories(overlay_dir, ec);
     if (ec) throw RuntimeError(overlay_dir + ": cannot create the folder: " + ec.message());
-    static const std::regex ours(R"(^\d{3,}_.*\.png$)");  // a previous run's pictures
-    for (const fs::directory_entry& d : fs::directory_iterator(overlay_dir, ec))
-      if (std::regex_match(d.path().filename().string(), ours)) fs::remove(d.path(), ec);
+    // A previous eval's pictures go (the folder it marked as its own), no one else's.
+    const std::string mark = overlay_dir + "/.vsonar-eval-overlays";
+    if (fs::exists(mark)) {
+      static const std::regex ours(R"(^\d{3,}_.*\.png$)");
+      for (const fs::directory_entry& d : fs::directory_iterator(overlay_dir, ec))
+        if (std::regex_match(d.path().filename().string(), ours)) fs::remove(d.path(), ec);
+    }
+    orThrow(io::writeFileAtomic(mark, "pictures of vsonar eval, worst scene first\n"));
     for (std::size_t rank = 0; rank < summary.worst.size(); ++rank) {
       const std::size_t i = static_cast<std::size_t>(summary.worst[rank]);
       VisionPipeline* used = nullptr;
@@ -315,7 +340,7 @@ void runEval(const EvalArgs& args) {
     }
     if (tty) std::fprintf(stderr, "\r\033[K");
   }
-  orThrow(io::writeFileAtomic(out, io::evalJson(summary, scores, meta)));
+  orThrow(io::writeFileAtomic(out, io::evalJson(summary, scores, meta, args.tolerance)));
   std::cout << io::evalTable(summary, scores);
   std::cout << "wrote " << out << "\n";
   if (!overlay_dir.empty())

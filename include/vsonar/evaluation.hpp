@@ -13,7 +13,8 @@
 //   stripe of the RoboCup preset does not: it is walked over).
 // - An object is *found* when a reported obstacle on its ray lies within
 //   `match_tolerance` (10 %) of its range; one at the near edge of the view
-//   (REP 117 -inf) is an upper bound and finds any object up to 110 % of it.
+//   (REP 117 -inf) is an upper bound and finds any object whose range it is at
+//   least 90 % of (where it stops being a false obstacle).
 // - A ray is a *false obstacle* ray when its nearest reported obstacle is
 //   closer than `false_below` (90 %) of its nearest object (+inf without one);
 //   it is a *line taken for an obstacle* when that report lies within the

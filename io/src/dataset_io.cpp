@@ -311,10 +311,12 @@ Status checkSameClasses(const std::vector<ColorClass>& dataset, const ColorOptio
 }
 
 std::string evalJson(const EvalSummary& sum, const std::vector<SceneScore>& scenes,
-                     const std::vector<std::pair<std::string, std::string>>& meta, int worst) {
+                     const std::vector<std::pair<std::string, std::string>>& meta,
+                     double match_tolerance, int worst) {
   Json root;
   root["format"] = kEvalFormat;
   for (const auto& [k, v] : meta) root[k] = v;
+  root["match_tolerance"] = match_tolerance;
   root["scenes"] = sum.scenes;
   root["rays_in_view"] = sum.rays_in_view;
   root["objects"] = sum.objects;

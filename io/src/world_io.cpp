@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -38,6 +39,13 @@ class Map {
     return node_[key];
   }
   bool has(const std::string& key) const { return node_[key] && !node_[key].IsNull(); }
+  // An optional mapping under key: none when the key is absent or null.
+  std::optional<Map> section(const std::string& key) {
+    const bool present = has(key);
+    const YAML::Node n = take(key);
+    if (!present) return std::nullopt;
+    return Map(n, child(key));
+  }
 
   double number(const std::string& key, double fallback) {
     const YAML::Node n = take(key);
@@ -173,11 +181,9 @@ sim::Surface surfaceOf(Map& m, const Eigen::Vector3d& rgb, const std::string& co
 
 // `lighting: {ambient, brightness, lights: [{x, y, z, radius, intensity, temperature_k}]}`.
 void readLighting(Map& top, sim::Scene& scene) {
-  if (!top.has("lighting")) {
-    top.take("lighting");
-    return;
-  }
-  Map l(top.take("lighting"), "lighting");
+  std::optional<Map> section = top.section("lighting");
+  if (!section) return;
+  Map& l = *section;
   sim::Lighting& out = scene.lighting;
   out.ambient = l.number("ambient", out.ambient);
   out.brightness = l.number("brightness", out.brightness);
@@ -202,11 +208,9 @@ void readLighting(Map& top, sim::Scene& scene) {
 
 // `floor_texture: {fine, fine_cell_m, patches, patch_cell_m, seed}`.
 void readFloorTexture(Map& top, sim::Scene& scene) {
-  if (!top.has("floor_texture")) {
-    top.take("floor_texture");
-    return;
-  }
-  Map t(top.take("floor_texture"), "floor_texture");
+  std::optional<Map> section = top.section("floor_texture");
+  if (!section) return;
+  Map& t = *section;
   sim::FloorTexture& f = scene.floor_texture;
   f.fine = t.number("fine", f.fine);
   f.fine_cell_m = t.positive("fine_cell_m", f.fine_cell_m);
@@ -250,25 +254,19 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
   if (base != "none" && base != "paper_arena")
     fail("base", "expected paper_arena or none, got '" + base + "'");
   // The start first: the random clutter keeps clear of it.
-  if (top.has("start")) {
-    Map s(top.take("start"), "start");
-    w.start = {s.number("x", 0.0), s.number("y", 0.0), s.number("yaw_deg", 0.0) * kPi / 180};
-    s.done();
-  } else {
-    top.take("start");
+  if (std::optional<Map> s = top.section("start")) {
+    w.start = {s->number("x", 0.0), s->number("y", 0.0), s->number("yaw_deg", 0.0) * kPi / 180};
+    s->done();
   }
   std::vector<Solid> solids;  // the file's own, checked against each other
   sim::Scene scene;
   std::vector<sim::Mover> movers;
   std::vector<Eigen::Vector3d> keep_clear{{w.start.x(), w.start.y(), 0.45}};
 
-  if (top.has("floor")) {
-    Map f(top.take("floor"), "floor");
-    scene.floor.rgb = f.rgb("rgb", scene.floor.rgb);
-    scene.floor.color_class = f.text("class", scene.floor.color_class);
-    f.done();
-  } else {
-    top.take("floor");
+  if (std::optional<Map> f = top.section("floor")) {
+    scene.floor.rgb = f->rgb("rgb", scene.floor.rgb);
+    scene.floor.color_class = f->text("class", scene.floor.color_class);
+    f->done();
   }
   if (top.has("floor_extent"))
     scene.floor_extent = top.points("floor_extent", 3);
@@ -276,14 +274,11 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     top.take("floor_extent");
   readLighting(top, scene);
   readFloorTexture(top, scene);
-  if (top.has("lamp")) {
-    Map l(top.take("lamp"), "lamp");
-    scene.lamp_xy = {l.number("x", 0.0), l.number("y", 0.0)};
-    scene.lamp_falloff = l.number("falloff", scene.lamp_falloff);
+  if (std::optional<Map> l = top.section("lamp")) {
+    scene.lamp_xy = {l->number("x", 0.0), l->number("y", 0.0)};
+    scene.lamp_falloff = l->number("falloff", scene.lamp_falloff);
     if (scene.lamp_falloff < 0) fail("lamp.falloff", "must be >= 0");
-    l.done();
-  } else {
-    top.take("lamp");
+    l->done();
   }
   eachOf(top, "regions", [&](Map& m) {
     sim::FloorRegion r;
@@ -400,16 +395,13 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
   arena.clutter_seed = seed;
   arena.clutter = false;
   arena.obstacles = 0;
-  if (top.has("clutter")) {
-    Map c(top.take("clutter"), "clutter");
+  if (std::optional<Map> c = top.section("clutter")) {
     if (base != "paper_arena") fail("clutter", "random clutter needs base: paper_arena");
     arena.clutter = true;
-    arena.obstacles = c.count("obstacles", 8);
-    arena.moving_robots = c.count("moving_robots", 0);
-    arena.robots_and_ball = c.flag("robots_and_ball", true);
-    c.done();
-  } else {
-    top.take("clutter");
+    arena.obstacles = c->count("obstacles", 8);
+    arena.moving_robots = c->count("moving_robots", 0);
+    arena.robots_and_ball = c->flag("robots_and_ball", true);
+    c->done();
   }
   top.done();
 

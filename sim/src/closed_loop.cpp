@@ -264,12 +264,9 @@ ClosedLoop::ClosedLoop(const Config& config, const ColorTable&, const World& wor
   if (options_.camera.auto_exposure || options_.camera.auto_white_balance) {
     const Result<PlacedCamera> placed =
         PlacedCamera::create(pipeline_->camera(), worldTRobot(pose_) * robotTCamera(0.0));
-    if (placed) {
-      RenderStats stats;
-      RenderOptions ro = options_.render;
-      renderer_.render(world_.scene, *placed, ro, rgb_, nullptr, {}, &lighting_, &stats);
-      camera_.update(stats, 0.0);
-    }
+    if (placed)
+      camera_ = settledCamera(renderer_, world_.scene, *placed, options_.render, &lighting_,
+                              options_.camera);
   }
   path_.push_back(pose_);
   min_clearance_m_ = clearanceAt(pose_);
@@ -617,14 +614,8 @@ Result<ColorTable> trainOnWorld(const Config& config, const World& world,
       if (!placed) continue;
       RenderOptions ro = options.render;
       ro.seed = seed++;
-      if (options.camera.auto_exposure || options.camera.auto_white_balance) {
-        // Exposed as the automatic camera would settle on this view.
-        RenderStats stats;
-        renderer.render(world.scene, *placed, ro, rgb, nullptr, {}, &lighting, &stats);
-        CameraResponse camera(options.camera);
-        camera.update(stats, 0.0);
-        camera.apply(ro);
-      }
+      if (options.camera.auto_exposure || options.camera.auto_white_balance)  // exposed for it
+        settledCamera(renderer, world.scene, *placed, ro, &lighting, options.camera).apply(ro);
       renderer.render(world.scene, *placed, ro, rgb, &labels, names, &lighting);
       if (Status s =
               internal::addRenderedExamples(examples, rgb, labels, cam->width(), cam->height());

@@ -682,14 +682,12 @@ void renderHardScene(const HardScene& hs, const CameraModel& model,
     labels.assign(static_cast<std::size_t>(model.width()) * model.height(), 255);
     return;
   }
-  if (hs.auto_exposure) {
+  if (hs.auto_exposure) {  // what the camera settles on, off by its lag
     RenderOptions probe = ro;
     probe.exposure = 1.0;
     probe.white_balance = {1, 1, 1};
-    RenderStats stats;
-    renderer.render(hs.world.scene, *placed, probe, rgb, nullptr, {}, &lighting, &stats);
-    CameraResponse camera;
-    camera.update(stats, 0.0);
+    const CameraResponse camera =
+        settledCamera(renderer, hs.world.scene, *placed, probe, &lighting);
     ro.exposure = camera.exposure() * hs.render.exposure;
     ro.white_balance = camera.whiteBalance().cwiseProduct(hs.render.white_balance);
   }

@@ -73,24 +73,24 @@ void Prepared::prepare(const Scene& sc, const InView* visible, const std::vector
     if (skip_boxes &&
         std::find(skip_boxes->begin(), skip_boxes->end(), static_cast<int>(i)) != skip_boxes->end())
       continue;
-    const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+    const PreparedBox whole = preparedBox(b);
     // Along its longer horizontal axis, in pieces of at most 0.5 m.
     const int axis = b.size.x() >= b.size.y() ? 0 : 1;
     const int pieces =
         split && b.size[axis] > 0.6 ? static_cast<int>(std::ceil(b.size[axis] / 0.5)) : 1;
     int mat = -1;
     for (int k = 0; k < pieces; ++k) {
-      PreparedBox p;
-      p.half = 0.5 * b.size;
-      p.half[axis] /= pieces;
-      const double offset = (2 * k + 1 - pieces) * p.half[axis];
-      const Eigen::Vector2d shift = axis == 0 ? Eigen::Vector2d(c * offset, s * offset)
-                                              : Eigen::Vector2d(-s * offset, c * offset);
-      p.centre = {b.centre.x() + shift.x(), b.centre.y() + shift.y(), b.z_min + 0.5 * b.size.z()};
-      p.c = c;
-      p.s = s;
-      p.r2 = p.half.squaredNorm();
-      p.r = std::sqrt(p.r2);
+      PreparedBox p = whole;
+      if (pieces > 1) {
+        p.half[axis] /= pieces;
+        const double offset = (2 * k + 1 - pieces) * p.half[axis];
+        const Eigen::Vector2d shift = axis == 0
+                                          ? Eigen::Vector2d(whole.c * offset, whole.s * offset)
+                                          : Eigen::Vector2d(-whole.s * offset, whole.c * offset);
+        p.centre += Eigen::Vector3d(shift.x(), shift.y(), 0.0);
+        p.r2 = p.half.squaredNorm();
+        p.r = std::sqrt(p.r2);
+      }
       p.box = static_cast<int>(i);
       if (visible && !(*visible)(p.centre, p.r)) continue;
       if (mat < 0) mat = material(b.surface);
@@ -98,6 +98,17 @@ void Prepared::prepare(const Scene& sc, const InView* visible, const std::vector
       boxes.push_back(p);
     }
   }
+}
+
+PreparedBox preparedBox(const Box& b) {
+  PreparedBox p;
+  p.centre = {b.centre.x(), b.centre.y(), b.z_min + 0.5 * b.size.z()};
+  p.half = 0.5 * b.size;
+  p.c = std::cos(b.yaw);
+  p.s = std::sin(b.yaw);
+  p.r2 = p.half.squaredNorm();
+  p.r = std::sqrt(p.r2);
+  return p;
 }
 
 // Slab test in the box's own frame.

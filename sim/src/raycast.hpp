@@ -92,6 +92,10 @@ struct PreparedHit {
   bool is_floor = false;
 };
 
+// A box prepared for ray tests: its volume's centre, half sizes, yaw's cos and
+// sin and bounding sphere (material and index left to the caller).
+PreparedBox preparedBox(const Box& b);
+
 // Only hits nearer than `t_max` count.
 bool hitBox(const PreparedBox& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max,
             double& t, Eigen::Vector3d& n);

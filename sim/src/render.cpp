@@ -86,8 +86,10 @@ double lightGain(const AreaLight& L, const Eigen::Vector3d& p, const Eigen::Vect
 }
 
 // Irradiance (linear RGB) at p with normal n, without shadows or brightness.
+// On an object (not shadowed), lights that reach only part of the room (the
+// sun through a window) count by their share.
 Eigen::Vector3d lightAt(const Scene& s, const RenderOptions& o, const Eigen::Vector3d& p,
-                        const Eigen::Vector3d& n) {
+                        const Eigen::Vector3d& n, bool object = false) {
   if (s.lighting.lights.empty()) {
     double shade = o.ambient + o.diffuse * std::max(0.0, n.dot(-s.light_dir.normalized()));
     // The room's lamp: light falls off with the squared distance from the
@@ -96,18 +98,8 @@ Eigen::Vector3d lightAt(const Scene& s, const RenderOptions& o, const Eigen::Vec
     return Eigen::Vector3d::Constant(shade);
   }
   Eigen::Vector3d e = s.lighting.ambient * s.lighting.ambient_rgb;
-  for (const AreaLight& L : s.lighting.lights) e += L.intensity * lightGain(L, p, n) * L.rgb;
-  return e;
-}
-
-// The same for an object's surface: lights that reach only part of the room
-// (the sun through a window) count by their share.
-Eigen::Vector3d objectLightAt(const Scene& s, const RenderOptions& o, const Eigen::Vector3d& p,
-                              const Eigen::Vector3d& n) {
-  if (s.lighting.lights.empty()) return lightAt(s, o, p, n);
-  Eigen::Vector3d e = s.lighting.ambient * s.lighting.ambient_rgb;
   for (const AreaLight& L : s.lighting.lights)
-    e += L.object_share * L.intensity * lightGain(L, p, n) * L.rgb;
+    e += (object ? L.object_share : 1.0) * L.intensity * lightGain(L, p, n) * L.rgb;
   return e;
 }
 
@@ -126,6 +118,12 @@ const std::array<Eigen::Vector2d, kMaxShadowSamples>& discPattern(int n) {
         return c;
       }();
   return cache[static_cast<std::size_t>(std::clamp(n, 1, kMaxShadowSamples))];
+}
+
+// Sample u of the unit disc pattern on light L's disc, turned by (ca, sa).
+Eigen::Vector3d discPoint(const AreaLight& L, const Eigen::Vector2d& u, double ca, double sa) {
+  return L.centre +
+         L.radius_m * Eigen::Vector3d(ca * u.x() - sa * u.y(), sa * u.x() + ca * u.y(), 0.0);
 }
 
 // The floor region (2D box) whose view of light L an object inside the 3D box
@@ -157,17 +155,6 @@ void boxBounds(const PreparedBox& b, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
   const double ey = std::abs(b.s) * b.half.x() + std::abs(b.c) * b.half.y();
   lo = b.centre - Eigen::Vector3d(ex, ey, b.half.z());
   hi = b.centre + Eigen::Vector3d(ex, ey, b.half.z());
-}
-
-PreparedBox prepareBox(const Box& b) {
-  PreparedBox p;
-  p.centre = {b.centre.x(), b.centre.y(), b.z_min + 0.5 * b.size.z()};
-  p.half = 0.5 * b.size;
-  p.c = std::cos(b.yaw);
-  p.s = std::sin(b.yaw);
-  p.r2 = p.half.squaredNorm();
-  p.r = std::sqrt(p.r2);
-  return p;
 }
 
 // One object for the shadow pass: its bounds and how a segment tests it.
@@ -301,7 +288,7 @@ FloorLighting FloorLighting::build(const Scene& scene, const RenderOptions& opti
     // The shadow casters first: a window wall darkens most cells at once, and a
     // cell dark for every sample is not tested again.
     std::vector<PreparedBox> casters;  // never seen, only shadowing
-    for (const Box& b : scene.shadow_casters) casters.push_back(prepareBox(b));
+    for (const Box& b : scene.shadow_casters) casters.push_back(internal::preparedBox(b));
     for (const PreparedBox& b : casters) {
       Occluder o;
       boxBounds(b, o.lo, o.hi);
@@ -372,10 +359,7 @@ FloorLighting FloorLighting::build(const Scene& scene, const RenderOptions& opti
               for (int s = 0; s < samples; ++s) {
                 if (m & (1u << s)) continue;
                 const Eigen::Vector2d& u = pattern[static_cast<std::size_t>(s)];
-                const Eigen::Vector3d q =
-                    L.centre + L.radius_m * Eigen::Vector3d(ca * u.x() - sa * u.y(),
-                                                            sa * u.x() + ca * u.y(), 0.0);
-                const Eigen::Vector3d seg = q - p;
+                const Eigen::Vector3d seg = discPoint(L, u, ca, sa) - p;
                 const double len = seg.norm();
                 if (o.hits(p, seg / len, len)) m |= 1u << s;
               }
@@ -383,11 +367,18 @@ FloorLighting FloorLighting::build(const Scene& scene, const RenderOptions& opti
           }
         }
       }
+      const bool keep = out.shadows_ && !out.dynamic_.empty();  // for the movers' shadows
+      if (keep) out.visibility_.resize(n * scene.lighting.lights.size(), 255);
       for (int j = 0; j < out.ny_; ++j) {
         for (int i = 0; i < out.nx_; ++i) {
           const std::size_t c = static_cast<std::size_t>(j) * out.nx_ + i;
           double v = L.intensity * lightGain(L, cellPoint(i, j), up);
-          if (out.shadows_) v *= 1.0 - static_cast<double>(__builtin_popcount(mask[c])) / samples;
+          if (out.shadows_) {
+            const double visible = 1.0 - static_cast<double>(__builtin_popcount(mask[c])) / samples;
+            v *= visible;
+            if (keep)
+              out.visibility_[li * n + c] = static_cast<std::uint8_t>(std::lround(255 * visible));
+          }
           for (int k = 0; k < 3; ++k) e[3 * c + k] += v * L.rgb[k];
         }
       }
@@ -395,17 +386,38 @@ FloorLighting FloorLighting::build(const Scene& scene, const RenderOptions& opti
   }
   out.rgb_.resize(3 * n);
   out.inv_cell_ = 1.0 / out.cell_m_;
+  std::vector<double> tex(n, 1.0);
+  double brightest = 0.0;
   for (int j = 0; j < out.ny_; ++j) {
     for (int i = 0; i < out.nx_; ++i) {
       const std::size_t c = static_cast<std::size_t>(j) * out.nx_ + i;
-      const double t =
-          texture ? textureFactor(scene.floor_texture, cellPoint(i, j).head<2>()) : 1.0;
-      for (int k = 0; k < 3; ++k)
-        out.rgb_[3 * c + k] =
-            static_cast<std::uint16_t>(std::clamp(e[3 * c + k] * t / kUnit + 0.5, 0.0, 65535.0));
+      if (texture) tex[c] = textureFactor(scene.floor_texture, cellPoint(i, j).head<2>());
+      for (int k = 0; k < 3; ++k) brightest = std::max(brightest, e[3 * c + k] * tex[c]);
     }
   }
+  // 1/16384 per step, coarser only for floors lit brighter than 4.
+  const double unit = std::max(1.0 / 16384.0, brightest / 65000.0);
+  out.unit_ = static_cast<float>(unit);
+  for (std::size_t c = 0; c < n; ++c)
+    for (int k = 0; k < 3; ++k)
+      out.rgb_[3 * c + k] =
+          static_cast<std::uint16_t>(std::clamp(e[3 * c + k] * tex[c] / unit + 0.5, 0.0, 65535.0));
+  if (!out.visibility_.empty()) out.texture_.assign(tex.begin(), tex.end());
   return out;
+}
+
+bool FloorLighting::staticShare(const Eigen::Vector2d& p, int light, float& texture,
+                                float& visible) const {
+  if (visibility_.empty() || light < 0) return false;
+  const long i = std::lround((p.x() - origin_.x()) * inv_cell_);
+  const long j = std::lround((p.y() - origin_.y()) * inv_cell_);
+  if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return false;
+  const std::size_t c = static_cast<std::size_t>(j) * nx_ + static_cast<std::size_t>(i);
+  const std::size_t n = static_cast<std::size_t>(nx_) * ny_;
+  if ((static_cast<std::size_t>(light) + 1) * n > visibility_.size()) return false;
+  texture = static_cast<float>(texture_[c]);
+  visible = visibility_[static_cast<std::size_t>(light) * n + c] / 255.0f;
+  return true;
 }
 
 struct Renderer::Impl {
@@ -424,6 +436,7 @@ struct Renderer::Impl {
   int tiles_x = 0, tiles_y = 0;
   std::vector<TileCone> cones;
   std::vector<internal::ObjectSubset> tile_objects;
+  bool tiles_culled = false;
   void cullPerTile(const PlacedCamera& camera);
   struct Material {
     Eigen::Vector3f albedo;  // linear
@@ -432,7 +445,7 @@ struct Renderer::Impl {
   std::vector<Material> materials;
   std::vector<float> light;  // linear RGB per pixel
   std::vector<float> scratch;
-  std::vector<std::uint16_t> material_of;
+  std::vector<std::uint32_t> material_of;
   std::vector<std::uint8_t> edge;
   std::vector<std::uint8_t> ring1, ring2;  // a partial frame's pixels, dilated by 1 and 2
   std::vector<float> vignette;
@@ -448,6 +461,7 @@ struct Renderer::Impl {
     PreparedBox box;
     Eigen::Vector2d lo, hi;
     const AreaLight* light;
+    int light_index;
     bool bounded;
   };
   std::vector<DynamicShadow> dynamic;
@@ -505,6 +519,10 @@ Renderer::Renderer(const CameraModel& model) : impl_(std::make_unique<Impl>()) {
 
 void Renderer::Impl::cullPerTile(const PlacedCamera& camera) {
   for (internal::ObjectSubset& t : tile_objects) t.clear();
+  // Indices are 16 bits: a scene of more objects is cast against all of them.
+  tiles_culled = prepared.boxes.size() <= 65535 && prepared.cylinders.size() <= 65535 &&
+                 prepared.spheres.size() <= 65535;
+  if (!tiles_culled) return;
   const Eigen::Isometry3d& optical_T_robot = camera.opticalTRobot();
   auto add = [&](const Eigen::Vector3d& centre, double radius, auto&& push) {
     const Eigen::Vector3d c = optical_T_robot * centre;
@@ -561,7 +579,7 @@ Eigen::Vector3f Renderer::Impl::shade(const Scene& scene, const RenderOptions& o
   const Eigen::Vector3d p = origin + hit.t * dir;
   Eigen::Vector3f e;
   if (!hit.is_floor)
-    e = objectLightAt(scene, o, p, hit.normal).cast<float>();
+    e = lightAt(scene, o, p, hit.normal, /*object=*/true).cast<float>();
   else if (!(fl && fl->lookup(p.head<2>(), e)))
     e = lightAt(scene, o, p, hit.normal).cast<float>();
   if (hit.is_floor && !dynamic.empty()) {
@@ -579,18 +597,20 @@ Eigen::Vector3f Renderer::Impl::shade(const Scene& scene, const RenderOptions& o
                        (2 * kPi / 4294967295.0);
       const double ca = std::cos(a), sa = std::sin(a);
       for (int s = 0; s < kDynamicSamples; ++s) {
-        const Eigen::Vector2d& u = pattern[static_cast<std::size_t>(s)];
-        const Eigen::Vector3d q =
-            L.centre +
-            L.radius_m * Eigen::Vector3d(ca * u.x() - sa * u.y(), sa * u.x() + ca * u.y(), 0.0);
-        const Eigen::Vector3d seg = q - from;
+        const Eigen::Vector3d seg =
+            discPoint(L, pattern[static_cast<std::size_t>(s)], ca, sa) - from;
         const double len = seg.norm();
         double t = 0;
         Eigen::Vector3d n;
         blocked += internal::hitBox(d.box, from, seg / len, len, t, n);
       }
       if (blocked == 0) continue;
-      const double lost = L.intensity * lightGain(L, p, hit.normal) * blocked / kDynamicSamples;
+      // What the map holds of this light here (its static shadows and the
+      // floor's texture already applied) loses the robot's share.
+      float texture = 1.0f, visible = 1.0f;
+      if (fl != nullptr) fl->staticShare(p.head<2>(), d.light_index, texture, visible);
+      const double lost =
+          L.intensity * lightGain(L, p, hit.normal) * texture * visible * blocked / kDynamicSamples;
       e = (e - (lost * L.rgb).cast<float>()).cwiseMax(0.0f);
     }
   }
@@ -631,6 +651,7 @@ void Renderer::render(const Scene& scene, const PlacedCamera& camera, const Rend
   m.prepared.prepare(scene, &in_view, nullptr, /*split=*/true);
   m.cullPerTile(camera);
   auto tileOf = [&](int u, int v) -> const internal::ObjectSubset* {
+    if (!m.tiles_culled) return nullptr;
     return &m.tile_objects[static_cast<std::size_t>(v / Impl::kTile) * m.tiles_x + u / Impl::kTile];
   };
 
@@ -646,11 +667,13 @@ void Renderer::render(const Scene& scene, const PlacedCamera& camera, const Rend
     for (int b : fl->dynamicBoxes()) {
       if (b < 0 || b >= static_cast<int>(scene.boxes.size())) continue;
       Impl::DynamicShadow d;
-      d.box = prepareBox(scene.boxes[static_cast<std::size_t>(b)]);
+      d.box = internal::preparedBox(scene.boxes[static_cast<std::size_t>(b)]);
       Eigen::Vector3d lo, hi;
       boxBounds(d.box, lo, hi);
-      for (const AreaLight& L : scene.lighting.lights) {
+      for (std::size_t li = 0; li < scene.lighting.lights.size(); ++li) {
+        const AreaLight& L = scene.lighting.lights[li];
         d.light = &L;
+        d.light_index = static_cast<int>(li);
         d.bounded = shadowFootprint(lo, hi, L, d.lo, d.hi);
         m.dynamic.push_back(d);
       }
@@ -686,11 +709,11 @@ void Renderer::render(const Scene& scene, const PlacedCamera& camera, const Rend
       if (!grid && !inRing2(i)) continue;
       const Eigen::Vector3d& ray = m.rays[i];
       Eigen::Vector3f e;
-      std::uint16_t mat = kSkyMaterial;
+      std::uint32_t mat = kSkyMaterial;
       if (ray.z() > 0) {
         const Eigen::Vector3d d = R * ray;
         const PreparedHit hit = castPrepared(m.prepared, origin, d, tileOf(u, v));
-        mat = static_cast<std::uint16_t>(hit.material);
+        mat = static_cast<std::uint32_t>(hit.material);
         e = m.shade(scene, options, fl, hit, origin, d, brightness);
       } else {
         e = m.materials[kSkyMaterial].albedo * static_cast<float>(brightness);
@@ -804,9 +827,8 @@ void Renderer::render(const Scene& scene, const PlacedCamera& camera, const Rend
     for (int c = 0; c < 3; ++c) {
       const float l = m.light[3 * i + c];
       const float v = l * gain[c] * vig;
-      const float enc =
-          linear ? std::min(v, 1.0f) * 255.0f
-                 : m.encode[static_cast<std::size_t>(std::clamp(v, 0.0f, 1.0f) * kSteps)];
+      const float cv = v >= 0.0f ? std::min(v, 1.0f) : 0.0f;  // NaN too: black
+      const float enc = linear ? cv * 255.0f : m.encode[static_cast<std::size_t>(cv * kSteps)];
       const float sigma = m.sigma[static_cast<std::size_t>(enc)];
       const float noise = sigma * gauss[(state >> (10 * c)) & 1023u];
       rgb[3 * i + c] = static_cast<std::uint8_t>(std::clamp(enc + noise + 0.5f, 0.0f, 255.0f));
@@ -824,6 +846,17 @@ void renderRgb(const Scene& scene, const PlacedCamera& camera, const RenderOptio
                std::vector<std::uint8_t>& rgb, std::vector<std::uint8_t>* labels,
                const std::vector<std::string>& class_names) {
   Renderer(camera.model()).render(scene, camera, options, rgb, labels, class_names);
+}
+
+CameraResponse settledCamera(Renderer& renderer, const Scene& scene, const PlacedCamera& camera,
+                             const RenderOptions& probe, const FloorLighting* lighting,
+                             const CameraResponseOptions& options) {
+  RenderStats stats;
+  std::vector<std::uint8_t> rgb;
+  renderer.render(scene, camera, probe, rgb, nullptr, {}, lighting, &stats);
+  CameraResponse response(options);
+  response.update(stats, 0.0);
+  return response;
 }
 
 Status CameraResponseOptions::validate() const {
@@ -893,13 +926,13 @@ LightSchedule::LightSchedule(const LightChangeOptions& options, unsigned seed, d
 }
 
 double LightSchedule::factor(double t_s) const {
-  double f = 1.0;
-  for (const Change& c : changes_) {
-    if (t_s < c.t_s) break;
-    const double x = transition_s_ > 0 ? std::min(1.0, (t_s - c.t_s) / transition_s_) : 1.0;
-    f = c.from + (c.to - c.from) * x * x * (3 - 2 * x);
-  }
-  return f;
+  // The last change at or before t_s.
+  const auto after = std::upper_bound(changes_.begin(), changes_.end(), t_s,
+                                      [](double t, const Change& c) { return t < c.t_s; });
+  if (after == changes_.begin()) return 1.0;
+  const Change& c = *(after - 1);
+  const double x = transition_s_ > 0 ? std::min(1.0, (t_s - c.t_s) / transition_s_) : 1.0;
+  return c.from + (c.to - c.from) * x * x * (3 - 2 * x);
 }
 
 std::vector<std::uint8_t> rgbToYuyv(const std::vector<std::uint8_t>& rgb, int width, int height) {

@@ -49,9 +49,11 @@ Status checkSameClasses(const std::vector<ColorClass>& dataset, const ColorOptio
                         const std::string& origin);
 
 // Everything `vsonar eval` writes in eval.json: the keys of SPEC §4 and each
-// scene's score. `meta` holds what was scored with what (config, table, folder).
+// scene's score. `meta` holds what was scored with what (config, table, folder),
+// match_tolerance the relative range tolerance the scores were made with.
 std::string evalJson(const EvalSummary& summary, const std::vector<SceneScore>& scenes,
-                     const std::vector<std::pair<std::string, std::string>>& meta, int worst = 10);
+                     const std::vector<std::pair<std::string, std::string>>& meta,
+                     double match_tolerance, int worst = 10);
 
 // The summary as a table for a terminal.
 std::string evalTable(const EvalSummary& summary, const std::vector<SceneScore>& scenes,

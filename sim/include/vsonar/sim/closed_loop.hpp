@@ -159,7 +159,10 @@ class ClosedLoop {
   const VisionPipeline& pipeline() const { return *pipeline_; }
   const VisionFrame& lastVision() const { return vision_; }
   const std::vector<std::uint8_t>& lastRgb() const { return rgb_; }  // the camera's frame
-  // Renders the last frame whole (for pictures and video), as it was seen.
+  // Renders the last frame whole (for pictures and video) with the last frame's
+  // camera, exposure and lights, but the world as it is now: call it before
+  // the next step() and that is the frame vision saw; after walkers moved it
+  // shows them where they are now.
   void renderFullFrame();
   // Where the camera was for that frame (world frame).
   const Eigen::Isometry3d& lastWorldTCamera() const { return world_T_camera_; }

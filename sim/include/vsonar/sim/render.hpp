@@ -92,6 +92,10 @@ class FloorLighting {
   int cells() const { return nx_ * ny_; }
   const std::vector<int>& dynamicBoxes() const { return dynamic_; }
   bool shadows() const { return shadows_; }
+  // For the per-frame shadows of dynamic boxes: the floor texture's factor and
+  // light `light`'s share that static objects let through at p (nearest cell);
+  // false when not kept (no dynamic boxes) or outside.
+  bool staticShare(const Eigen::Vector2d& p, int light, float& texture, float& visible) const;
   // The stored irradiance (without brightness) at floor point p, if inside.
   bool lookup(const Eigen::Vector2d& p, Eigen::Vector3f& out) const {
     const float x = static_cast<float>((p.x() - origin_.x()) * inv_cell_);
@@ -103,8 +107,8 @@ class FloorLighting {
     const float fx = x - static_cast<float>(i), fy = y - static_cast<float>(j);
     const std::uint16_t* a = rgb_.data() + 3 * (static_cast<std::size_t>(j) * nx_ + i);
     const std::uint16_t* b = a + 3 * static_cast<std::size_t>(nx_);
-    const float w00 = (1 - fx) * (1 - fy) * kUnit, w10 = fx * (1 - fy) * kUnit;
-    const float w01 = (1 - fx) * fy * kUnit, w11 = fx * fy * kUnit;
+    const float w00 = (1 - fx) * (1 - fy) * unit_, w10 = fx * (1 - fy) * unit_;
+    const float w01 = (1 - fx) * fy * unit_, w11 = fx * fy * unit_;
     out = {w00 * a[0] + w10 * a[3] + w01 * b[0] + w11 * b[3],
            w00 * a[1] + w10 * a[4] + w01 * b[1] + w11 * b[4],
            w00 * a[2] + w10 * a[5] + w01 * b[2] + w11 * b[5]};
@@ -112,13 +116,15 @@ class FloorLighting {
   }
 
  private:
-  // Irradiance in units of 1/16384 (up to 4): 6 bytes a cell, so that an
-  // arena's map (~150,000 cells) stays in the cache.
-  static constexpr float kUnit = 1.0f / 16384.0f;
+  // Irradiance in units of 1/16384 (up to 4; coarser for brighter floors): 6
+  // bytes a cell, so that an arena's map (~150,000 cells) stays in the cache.
+  float unit_ = 1.0f / 16384.0f;
   Eigen::Vector2d origin_{0, 0};  // centre of cell (0, 0)
   double cell_m_ = 0.01, inv_cell_ = 100.0;
   int nx_ = 0, ny_ = 0;
-  std::vector<std::uint16_t> rgb_;  // 3 per cell, row-major
+  std::vector<std::uint16_t> rgb_;        // 3 per cell, row-major
+  std::vector<std::uint8_t> visibility_;  // per light, per cell (with dynamic boxes only)
+  std::vector<float> texture_;            // per cell (with dynamic boxes only)
   std::vector<int> dynamic_;
   bool shadows_ = false;
 };
@@ -188,6 +194,13 @@ class CameraResponse {
   Eigen::Vector3d white_balance_{1, 1, 1};
   bool converged_ = false;
 };
+
+// The automatic camera settled on one view: a probe frame rendered with
+// `probe` (its exposure and white balance as they were) and metered, converged
+// at once.
+CameraResponse settledCamera(Renderer& renderer, const Scene& scene, const PlacedCamera& camera,
+                             const RenderOptions& probe, const FloorLighting* lighting,
+                             const CameraResponseOptions& options = {});
 
 // A light level that changes during a run: every min..max_interval_s the
 // brightness steps to a new factor in [min_factor, max_factor] of the scene's,

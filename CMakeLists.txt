@@ -140,6 +140,7 @@ if(VSONAR_BUILD_TESTS)
     src/evaluation_test.cpp
     src/image_test.cpp
     src/labels_test.cpp
+    src/objects_test.cpp
     src/odometry_test.cpp
     src/radial_model_test.cpp
     src/scan_lines_test.cpp

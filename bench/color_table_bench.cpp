@@ -18,12 +18,10 @@ void BM_Train(benchmark::State& state) {
   const Config c = benchConfig(640, 480);
   std::vector<LabelledFrame> frames;
   for (unsigned i = 0; i < 10; ++i) frames.push_back(renderFrame(640, 480, 10 + i));
-  std::vector<ClassTraining> params;
-  for (const ColorClass& k : c.colors.classes) params.push_back({k.confidence});
   for (auto _ : state) {
     ColorExamples ex(static_cast<int>(c.colors.classes.size()));
     for (const LabelledFrame& f : frames) (void)ex.addLabelled(f.view(), f.labels.data(), f.width);
-    Result<ColorTable> t = trainColorTable(ex, params, unknownClassId(c.colors), c.colors.training);
+    Result<ColorTable> t = trainColorTable(ex, c.colors);
     benchmark::DoNotOptimize(t);
   }
   state.SetLabel("10 frames, 8 classes");

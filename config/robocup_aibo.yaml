@@ -28,7 +28,8 @@ colors:
   # display_rgb: the colour of the class in label masks and segmented images.
   classes:
     - {name: unknown,     display_rgb: [128, 128, 128]}
-    - {name: floor_green, display_rgb: [0, 160, 0],     confidence: 0.6}
+    - {name: floor_green, display_rgb: [0, 160, 0],     confidence: 0.6,
+       shade_min: 0.4, shade_max: 1.6}  # floor in shadow and brighter light
     - {name: white,       display_rgb: [255, 255, 255], confidence: 0.6}
     - {name: orange,      display_rgb: [255, 128, 0],   confidence: 0.6}
     - {name: cyan,        display_rgb: [0, 200, 255],   confidence: 0.6}
@@ -39,14 +40,20 @@ colors:
 scan:
   angle_increment_deg: 5      # the paper's spacing
   min_range_m: 0.0
-  max_range_m: 3.0            # far enough for the 4.2 m x 2.7 m field
+  # To the horizon, nearly: at 0.2 m a pixel row covers ~0.5 m of floor at 3 m
+  # and ~10 m at 20 m, so far walls are still found (recall of walls 25% at
+  # 3 m, 70% at 20 m on hard scenes) for ~10 more pixels per scan line.
+  max_range_m: 20.0
 
 # The paper's object types (section II "Object detection"): the first set of
 # runs made only of `ok` classes with at least k more pixels of `best` than of
-# all the others. A white set is a wall when it is at least 50 mm wide on the
-# ground and has at least as many white pixels as there are carpet pixels after
-# it; otherwise a stripe (which does not hide what lies behind it). An unknown
-# obstacle followed within 20 pixels by a robot's uniform becomes that robot.
+# all the others. A white set is a wall when it rises in the image as upright
+# things do (as if flat, it covers at least 50 mm and a quarter of its range of
+# floor: a wall of 4 cm or more seen from 0.2 m) and no more than half of the
+# pixels right after it are carpet (beyond a line lies floor); otherwise a
+# stripe, which does not hide what lies behind it. An unknown set of 1-2 pixels
+# beside white is a blurred line edge. An unknown obstacle followed within 20
+# pixels and 0.1 m of floor by a robot's uniform becomes that robot.
 model:
   too_old_s: 4.0              # forget what was not seen again for 4 s
   max_gap_m: 0.3              # connect neighbouring points closer than this
@@ -66,12 +73,12 @@ behavior:
 objects:
   floor_classes: [floor_green]
   types:
-    - {name: wall, ok: [white], best: white, k: 5, min_width_m: 0.05,
-       min_best_to_floor_after: 1.0, display_rgb: [255, 255, 255]}
+    - {name: wall, ok: [white], best: white, k: 3, min_width_m: 0.05, min_width_rel: 0.25,
+       max_floor_after: 0.5, display_rgb: [255, 255, 255]}
     - {name: stripe, ok: [white], best: white, k: 5, unless: wall, occludes: false,
        display_rgb: [180, 180, 255]}
-    - {name: unknown_obstacle, ok: [unknown], best: unknown, k: 5,
-       peek_types: [red_robot, blue_robot], peek_px: 20, display_rgb: [255, 0, 255]}
+    - {name: unknown_obstacle, ok: [unknown], best: unknown, k: 5, edge_of: [white], edge_px: 2,
+       peek_types: [red_robot, blue_robot], peek_px: 20, peek_m: 0.1, display_rgb: [255, 0, 255]}
     - {name: red_robot, ok: [red], best: red, k: 5, display_rgb: [220, 0, 0]}
     - {name: blue_robot, ok: [blue], best: blue, k: 5, display_rgb: [0, 0, 220]}
     - {name: ball, ok: [orange], best: orange, k: 5, display_rgb: [255, 128, 0]}

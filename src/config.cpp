@@ -162,6 +162,7 @@ Status validate(const Config& config) {
     if (!(c.confidence > 0.0 && c.confidence <= 1.0)) {
       return Error{key + ".confidence: must lie in (0, 1], got " + std::to_string(c.confidence)};
     }
+    if (Status s = c.shades.validate(); !s) return Error{key + ": " + s.error()};
   }
   if (Status s = colors.training.validate(); !s) return s;
   if (!colors.unknown_class.empty()) {
@@ -191,10 +192,21 @@ Status validate(const Config& config) {
       return Error{key + ".best: class '" + rule.best + "' must also be one of the ok classes"};
     }
     if (rule.k < 0) return Error{key + ".k: must be >= 0, got " + std::to_string(rule.k)};
-    if (!(rule.min_width_m >= 0.0) || !(rule.min_best_to_floor_after >= 0.0)) {
-      return Error{key + ": min_width_m and min_best_to_floor_after must be >= 0"};
+    if (!(rule.min_width_m >= 0.0) || !(rule.min_best_to_floor_after >= 0.0) ||
+        !(rule.min_width_rel >= 0.0) || !std::isfinite(rule.min_width_m) ||
+        !std::isfinite(rule.min_width_rel) || !std::isfinite(rule.min_best_to_floor_after)) {
+      return Error{key +
+                   ": min_width_m, min_width_rel and min_best_to_floor_after must be "
+                   "finite and >= 0"};
     }
+    if (!(rule.max_floor_after >= 0.0 && rule.max_floor_after <= 1.0)) {
+      return Error{key + ".max_floor_after: must lie in [0, 1], got " +
+                   std::to_string(rule.max_floor_after)};
+    }
+    if (rule.edge_px < 0) return Error{key + ".edge_px: must be >= 0"};
+    if (Status s = checkDefined(colors, key + ".edge_of", rule.edge_of); !s) return s;
     if (rule.peek_px < 0) return Error{key + ".peek_px: must be >= 0"};
+    if (!std::isfinite(rule.peek_m)) return Error{key + ".peek_m: must be finite"};
     if (!rule.unless.empty() &&
         (objectTypeId(objects, rule.unless) < 0 || rule.unless == rule.name)) {
       return Error{key + ".unless: '" + rule.unless + "' is not another object type"};
@@ -207,6 +219,12 @@ Status validate(const Config& config) {
     }
   }
   return okStatus();
+}
+
+Result<ColorTable> trainColorTable(const ColorExamples& examples, const ColorOptions& colors) {
+  std::vector<ClassTraining> params;
+  for (const ColorClass& c : colors.classes) params.push_back({c.confidence, c.shades});
+  return trainColorTable(examples, params, unknownClassId(colors), colors.training);
 }
 
 }  // namespace vsonar

@@ -1,5 +1,7 @@
 #include "vsonar/objects.hpp"
 
+#include <algorithm>
+
 namespace vsonar {
 
 void VisionFrame::reset(int num_rays, int num_types) {
@@ -22,11 +24,16 @@ Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
     rule.best = classId(colors, r.best);
     rule.k = r.k;
     rule.min_width_m = r.min_width_m;
+    rule.min_width_rel = r.min_width_rel;
+    rule.max_floor_after = r.max_floor_after;
     rule.min_best_to_floor_after = r.min_best_to_floor_after;
+    for (const std::string& c : r.edge_of) rule.edge_of[classId(colors, c)] = true;
+    rule.edge_px = r.edge_px;
     rule.unless = r.unless.empty() ? -1 : objectTypeId(objects, r.unless);
     rule.occludes = r.occludes;
     for (const std::string& p : r.peek_types) rule.peek.push_back(objectTypeId(objects, p));
     rule.peek_px = r.peek_px;
+    rule.peek_m = r.peek_m;
     id.rules_.push_back(rule);
     id.names_.push_back(r.name);
   }
@@ -34,25 +41,50 @@ Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
 }
 
 bool ObjectIdentifier::passes(const Rule& rule, const ScanGeometry& g, const ScanRay& ray,
-                              const Run* runs, Candidate c, int floor_after) const {
+                              RayRuns r, Candidate c, int floor_after) const {
+  const Run* runs = r.runs;
   int best = 0, other = 0;
   for (std::uint32_t j = c.first_run; j <= c.last_run; ++j) {
     if (!rule.ok[runs[j].class_id]) return false;
     (runs[j].class_id == rule.best ? best : other) += runs[j].count;
   }
   if (best - other < rule.k) return false;
-  if (rule.min_width_m > 0.0) {
-    const std::uint32_t first = runs[c.first_run].first;
-    const std::uint32_t end = runs[c.last_run].first + runs[c.last_run].count;  // one past
+  const std::uint32_t first = runs[c.first_run].first;
+  const std::uint32_t end = runs[c.last_run].first + runs[c.last_run].count;  // one past
+  const int size = static_cast<int>(end - first);
+  if (rule.edge_px > 0 && size <= rule.edge_px) {
+    // Mixed pixels at the blurred edge of a run of another class.
+    const bool before = c.first_run > 0 && rule.edge_of[runs[c.first_run - 1].class_id];
+    const bool after = c.last_run + 1 < r.n && rule.edge_of[runs[c.last_run + 1].class_id];
+    if (before || after) return false;
+  }
+  if (rule.min_width_m > 0.0 || rule.min_width_rel > 0.0) {
+    // A set that runs to the end of the view may rise beyond it: only the
+    // absolute width applies to it.
+    const bool to_end = end >= ray.num_pixels;
     const double near = g.rangeBefore(ray, first);
-    const double far = end < ray.num_pixels ? g.rangeBefore(ray, end) : ray.far_m;
-    if (far - near < rule.min_width_m) return false;
+    const double far = to_end ? ray.far_m : g.rangeBefore(ray, end);
+    if (far - near < std::max(rule.min_width_m, to_end ? 0.0 : rule.min_width_rel * near)) {
+      return false;
+    }
+  }
+  if (rule.max_floor_after < 1.0) {
+    // The pixels right after the set: as many as it has (at least k); those
+    // beyond the end of the view are not floor.
+    const int window = std::max(size, std::max(rule.k, 1));
+    int seen = 0, floor = 0;
+    for (std::uint32_t j = c.last_run + 1; j < r.n && seen < window; ++j) {
+      const int take = std::min<int>(runs[j].count, window - seen);
+      seen += take;
+      if (floor_[runs[j].class_id]) floor += take;
+    }
+    if (floor > rule.max_floor_after * window) return false;
   }
   if (rule.min_best_to_floor_after > 0.0 && best < rule.min_best_to_floor_after * floor_after) {
     return false;
   }
   if (rule.unless >= 0 &&
-      passes(rules_[static_cast<std::size_t>(rule.unless)], g, ray, runs, c, floor_after)) {
+      passes(rules_[static_cast<std::size_t>(rule.unless)], g, ray, r, c, floor_after)) {
     return false;
   }
   return true;
@@ -94,7 +126,7 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan,
         for (std::uint32_t q = j; q <= last; ++q)
           floor_through += floor_[runs[q].class_id] ? runs[q].count : 0;
         const Candidate c{j, last};
-        if (passes(rule, g, ray, runs, c, floor_total - floor_through)) {
+        if (passes(rule, g, ray, {runs, n}, c, floor_total - floor_through)) {
           Detection& d = out.at(static_cast<int>(k), t);
           d = Detection{};
           d.valid = true;
@@ -122,6 +154,12 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan,
         Detection& e = out.at(static_cast<int>(k), p);
         if (!e.valid || e.first_pixel < d.first_pixel ||
             e.first_pixel > d.last_pixel + 1u + static_cast<std::uint32_t>(rule.peek_px)) {
+          continue;
+        }
+        // Depth: the floor between the obstacle's end and the other's start.
+        if (rule.peek_m >= 0.0 && e.first_pixel > d.last_pixel + 1u &&
+            g.rangeBefore(ray, e.first_pixel) - g.rangeBefore(ray, d.last_pixel + 1u) >
+                rule.peek_m) {
           continue;
         }
         e.range_m = d.range_m;

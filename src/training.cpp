@@ -5,6 +5,14 @@
 #include <numeric>
 
 namespace vsonar {
+namespace {
+
+// What an inferred shade of a class counts for, at most, in example pixels:
+// enough to outlast min_evidence after the spread, far fewer than a cluster of
+// real examples of another class in the same boxes, which therefore wins them.
+constexpr double kShadeWeight = 16.0;
+
+}  // namespace
 
 Status TrainingOptions::validate() const {
   if (!(decay_rate > 0.0 && decay_rate < 1.0)) {
@@ -18,6 +26,14 @@ Status TrainingOptions::validate() const {
   if (max_distance_bins < 0) {
     return Error{"colors.training.max_distance_bins must be >= 0, got " +
                  std::to_string(max_distance_bins)};
+  }
+  return okStatus();
+}
+
+Status ShadeRange::validate() const {
+  if (!(shade_min > 0.0 && shade_min <= 1.0 && shade_max >= 1.0 && shade_max <= 16.0)) {
+    return Error{"need 0 < shade_min <= 1 <= shade_max <= 16, got " + std::to_string(shade_min) +
+                 " and " + std::to_string(shade_max)};
   }
   return okStatus();
 }
@@ -119,6 +135,45 @@ void distanceToExamples(const std::vector<double>& counts, std::vector<std::uint
   sweep(kY, kU * kV, 1, 0, kU * kV);
 }
 
+void addShades(std::vector<double>& counts, const ShadeRange& range, double weight) {
+  constexpr int kU = ColorTable::kUBins, kV = ColorTable::kVBins;
+  // Log-spaced factors, fine enough that neighbouring ones land at most half a
+  // Y bin (8 levels) apart over [0.25, 4]; the spread after fills the rest.
+  constexpr int kSteps = 64;
+  // In the dark every colour nears grey: inferred darker shades of a coloured
+  // surface stop this far (|U−128| + |V−128|, 8-bit levels: 6 chroma bins) short
+  // of the grey axis, where dark things of any colour lie; only real examples
+  // go nearer.
+  constexpr double kMinChroma = 24.0;
+  std::vector<double> shaded(counts.size(), 0.0);
+  for (int b = 0; b < ColorTable::kSize; ++b) {
+    const double c = counts[b];
+    if (c <= 0.0) continue;
+    // The box's centre.
+    const double y = 16.0 * (b / (kU * kV)) + 8.0;
+    const double u = 4.0 * ((b / kV) % kU) + 2.0 - 128.0;
+    const double v = 4.0 * (b % kV) + 2.0 - 128.0;
+    const double chroma = std::abs(u) + std::abs(v);
+    const double min_a = chroma > 0.0 ? std::min(1.0, kMinChroma / chroma) : 1.0;
+    for (int i = 0; i < kSteps; ++i) {
+      const double a =
+          range.shade_min * std::pow(range.shade_max / range.shade_min, i / (kSteps - 1.0));
+      // Lights so bright that Y clips are not extrapolated: a clipped colour
+      // drifts towards white, which is no longer the surface.
+      if (a < min_a || a * y > 255.0) continue;
+      const auto level = [](double x) {
+        return static_cast<std::uint8_t>(std::clamp(x + 0.5, 0.0, 255.0));
+      };
+      double& s =
+          shaded[ColorTable::index(level(a * y), level(128.0 + a * u), level(128.0 + a * v))];
+      s = std::max(s, std::min(c, weight));
+    }
+  }
+  for (int b = 0; b < ColorTable::kSize; ++b) {
+    if (counts[b] <= 0.0) counts[b] = shaded[b];
+  }
+}
+
 Result<ColorTable> trainColorTable(const ColorExamples& examples,
                                    const std::vector<ClassTraining>& classes, int unknown_class,
                                    const TrainingOptions& options) {
@@ -141,6 +196,9 @@ Result<ColorTable> trainColorTable(const ColorExamples& examples,
       return Error{"class " + std::to_string(c) + ": confidence must lie in (0, 1], got " +
                    std::to_string(t)};
     }
+    if (Status s = classes[c].shades.validate(); !s) {
+      return Error{"class " + std::to_string(c) + ": " + s.error()};
+    }
   }
   if (examples.total() <= 0.0) return Error{"training has no example pixels"};
 
@@ -148,6 +206,7 @@ Result<ColorTable> trainColorTable(const ColorExamples& examples,
   std::vector<std::vector<std::uint16_t>> dist(n);
   for (int c = 0; c < n; ++c) {
     weight[c] = examples.counts(c);
+    if (!classes[c].shades.identity()) addShades(weight[c], classes[c].shades, kShadeWeight);
     if (options.max_distance_bins > 0) distanceToExamples(weight[c], dist[c]);
     if (examples.total(c) > 0.0) spreadEvidence(weight[c], options.decay_rate);
   }

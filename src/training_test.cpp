@@ -221,6 +221,58 @@ TEST(TrainColorTable, RejectsNoExamplesAndBadOptions) {
   EXPECT_FALSE(trainColorTable(ex, {{0.5}, {0.5}}, 2, {}).ok());  // unknown id
 }
 
+// Turf: Y 104, U 108, V 100 (chroma offsets -20, -28); the same surface lit
+// a times as brightly is (104 a, 128 - 20 a, 128 - 28 a).
+Yuv turfLit(double a) {
+  return {static_cast<std::uint8_t>(104 * a + 0.5), static_cast<std::uint8_t>(128 - 20 * a + 0.5),
+          static_cast<std::uint8_t>(128 - 28 * a + 0.5)};
+}
+
+TEST(TrainColorTable, ShadesMakeTheFloorHoldInShadowAndBrighterLight) {
+  ColorExamples ex(3);  // 0 = unknown, 1 = turf, 2 = white
+  for (int i = 0; i < 500; ++i) ex.add(1, turfLit(1.0));
+  for (int i = 0; i < 100; ++i) ex.add(2, {230, 128, 128});
+  std::vector<ClassTraining> params(3, ClassTraining{0.5});
+  const ColorTable plain = trainColorTable(ex, params, 0, {}).value();
+  params[1].shades = {0.4, 1.6};
+  const ColorTable shaded = trainColorTable(ex, params, 0, {}).value();
+  for (double a : {0.45, 0.6, 1.4, 1.55}) {
+    EXPECT_EQ(plain.classify(turfLit(a)), 0) << a;   // never seen: unknown
+    EXPECT_EQ(shaded.classify(turfLit(a)), 1) << a;  // the same turf
+  }
+  EXPECT_EQ(shaded.classify(turfLit(1.0)), 1);
+  // Beyond the range, and other chromaticities, stay unknown.
+  EXPECT_EQ(shaded.classify(turfLit(0.2)), 0);
+  EXPECT_EQ(shaded.classify(turfLit(2.2)), 0);
+  EXPECT_EQ(shaded.classify(104, 148, 128), 0);
+  EXPECT_EQ(shaded.classify(230, 128, 128), 2);
+}
+
+TEST(TrainColorTable, ShadesStopShortOfGreyAndLoseToRealExamples) {
+  ColorExamples ex(3);  // 0 = unknown, 1 = turf, 2 = dark (a robot's body)
+  for (int i = 0; i < 500; ++i) ex.add(1, turfLit(1.0));
+  for (int i = 0; i < 40; ++i) ex.add(2, turfLit(0.6));  // examples where turf's shade falls
+  std::vector<ClassTraining> params(3, ClassTraining{0.5});
+  params[1].shades = {0.1, 1.0};
+  const ColorTable t = trainColorTable(ex, params, 0, {}).value();
+  EXPECT_EQ(t.classify(turfLit(0.6)), 2);  // real examples win their boxes
+  EXPECT_EQ(t.classify(turfLit(0.8)), 1);
+  // Dark and nearly grey: |U-128| + |V-128| < 24 is left to real examples.
+  EXPECT_EQ(t.classify(turfLit(0.25)), 0);
+  EXPECT_EQ(t.classify(20, 127, 126), 0);
+}
+
+TEST(TrainColorTable, RejectsBadShades) {
+  ColorExamples ex(2);
+  ex.add(1, {100, 100, 100});
+  for (const ShadeRange bad :
+       {ShadeRange{1.2, 1.5}, ShadeRange{0.0, 1.0}, ShadeRange{0.5, 0.9}, ShadeRange{0.5, 20.0}}) {
+    const Result<ColorTable> r = trainColorTable(ex, {{0.5}, {0.5, bad}}, 0, {});
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().find("shade"), std::string::npos) << r.error();
+  }
+}
+
 TEST(ColorExamples, AddLabelledCountsLabelledPixelsOnly) {
   const std::vector<std::uint8_t> yuv{10, 20, 30, 40, 50, 60, 70, 80, 90};
   ImageView v;

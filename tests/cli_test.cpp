@@ -281,6 +281,7 @@ TEST(Cli, DetectWritesJsonAndOverlay) {
   ASSERT_GE(j["rays"].size(), 8u);
   double last = -10;
   std::set<std::string> types;
+  double nearest_wall = 1e9;
   for (const auto& ray : j["rays"]) {
     const double a = ray["angle_rad"];
     EXPECT_GT(a, last);  // by increasing angle
@@ -291,7 +292,8 @@ TEST(Cli, DetectWritesJsonAndOverlay) {
       types.insert(type);
       const double range = o["range_m"];
       EXPECT_GE(range, start - 1e-3);
-      EXPECT_LE(range, 3.2);
+      EXPECT_LE(range, 20.0 + 1e-3);  // the preset's scan.max_range_m
+      if (type == "wall") nearest_wall = std::min(nearest_wall, range);
       EXPECT_NEAR(std::atan2(o["y_m"].get<double>(), o["x_m"].get<double>()), a, 1e-3);
       EXPECT_LT(o["u"].get<int>(), 176);
       EXPECT_LT(o["v"].get<int>(), 144);
@@ -301,7 +303,9 @@ TEST(Cli, DetectWritesJsonAndOverlay) {
   EXPECT_TRUE(types.count("unknown_obstacle")) << r.out;
   EXPECT_TRUE(types.count("ball"));
   EXPECT_TRUE(types.count("red_robot"));
-  EXPECT_EQ(types.count("wall"), 0u);
+  // The stripe 1.5-2 m ahead is not a wall; the field's far wall (3 m) is.
+  EXPECT_GT(nearest_wall, 2.9);
+  EXPECT_TRUE(types.count("wall"));
   const io::RgbImage overlay = io::readRgbImage(dir / "d.png").value();
   EXPECT_EQ(overlay.width, 176 * 4);
   // Without --json / --overlay the JSON goes to stdout.

@@ -37,6 +37,8 @@ const TruthObject* find(const RayTruth& r, const std::string& type) {
     if (t.type == type) return &t;
   return nullptr;
 }
+// The pointer points into r: a temporary RayTruth would leave it dangling.
+const TruthObject* find(RayTruth&&, const std::string&) = delete;
 
 TEST(RayTruth, TheBoundaryOfAnObjectStraightAhead) {
   Scene s = field();
@@ -52,7 +54,8 @@ TEST(RayTruth, TheBoundaryOfAnObjectStraightAhead) {
   EXPECT_EQ(t->color_class, "unknown");
   EXPECT_NEAR(r.visible_end_m, 1.0, 2e-4);
   // Beside the ray it is not on it.
-  EXPECT_EQ(find(rayTruth(s, kCamera, {0, 0}, 30 * kDeg, 0.3, 5.0), "unknown_obstacle"), nullptr);
+  const RayTruth beside = rayTruth(s, kCamera, {0, 0}, 30 * kDeg, 0.3, 5.0);
+  EXPECT_EQ(find(beside, "unknown_obstacle"), nullptr);
 }
 
 TEST(RayTruth, AnObjectWhoseBoundaryIsHiddenIsNotSeen) {
@@ -76,7 +79,8 @@ TEST(RayTruth, AnObjectWhoseBoundaryIsHiddenIsNotSeen) {
   Scene t = field();
   t.boxes.push_back(box(1.0, 1.1, 0.1, 0.05, "unknown_obstacle"));
   t.boxes.push_back(box(2.5, 2.6, 0.1, 0.3, "wall", "white"));
-  const TruthObject* far = find(rayTruth(t, kCamera, {0, 0}, 0.0, 0.3, 5.0), "wall");
+  const RayTruth behind = rayTruth(t, kCamera, {0, 0}, 0.0, 0.3, 5.0);
+  const TruthObject* far = find(behind, "wall");
   ASSERT_NE(far, nullptr);
   EXPECT_TRUE(far->seen);
   EXPECT_NEAR(far->range_m, 2.5, 2e-4);
@@ -164,10 +168,7 @@ TEST(Instrument, AShadowIsFreeFloorAndTheScorerCatchesAFalseObstacleInIt) {
                                labels.data(), model.width())
                     .ok());
   }
-  std::vector<ClassTraining> params;
-  for (const ColorClass& k : c.colors.classes) params.push_back({k.confidence});
-  const ColorTable table =
-      trainColorTable(ex, params, unknownClassId(c.colors), c.colors.training).value();
+  const ColorTable table = trainColorTable(ex, c.colors).value();
   VisionPipeline pipeline = VisionPipeline::create(c, table).value();
   const Scorer scorer = Scorer::create(c).value();
 

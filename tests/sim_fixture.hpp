@@ -22,6 +22,9 @@ inline Config robocupConfig(int width = 320, int height = 240, double hfov_deg =
                  .value()
                  .config;
   c.camera.camera_info = toCameraInfo(pinholeIntrinsics(width, height, hfov_deg));
+  // The plain renderer's lamp lights about 4 m of floor around it; beyond, the
+  // floor of these open test scenes turns dark (not floor, rightly).
+  c.scan.max_range_m = 3.0;
   return c;
 }
 

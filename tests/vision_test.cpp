@@ -372,10 +372,7 @@ TEST(GenericPreset, TwoColourFloorWithTape) {
     ASSERT_TRUE(
         ex.addLabelled(frames.back().view(640, 480), frames.back().labels.data(), 640).ok());
   }
-  std::vector<ClassTraining> params;
-  for (const ColorClass& k : c.colors.classes) params.push_back({k.confidence});
-  const ColorTable table =
-      trainColorTable(ex, params, unknownClassId(c.colors), c.colors.training).value();
+  const ColorTable table = trainColorTable(ex, c.colors).value();
   VisionPipeline pipeline = VisionPipeline::create(c, table).value();
   VisionFrame out;
   ASSERT_TRUE(pipeline.process(frames[1].view(640, 480), out).ok());

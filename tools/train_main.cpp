@@ -148,10 +148,7 @@ void runTrain(const TrainArgs& given) {
                        "] and no --floor-region was given");
   }
 
-  std::vector<ClassTraining> params;
-  for (const ColorClass& c : colors.classes) params.push_back({c.confidence});
-  const ColorTable table =
-      orThrow(trainColorTable(examples, params, unknownClassId(colors), colors.training));
+  const ColorTable table = orThrow(trainColorTable(examples, colors));
 
   io::TmFile file;
   file.table = table;

@@ -14,7 +14,7 @@ colors:
   unknown_class: obstacle
   classes:
     - {name: obstacle, display_rgb: [255, 0, 255]}
-    - {name: turf, display_rgb: [0, 160, 0], confidence: 0.6}
+    - {name: turf, display_rgb: [0, 160, 0], confidence: 0.6, shade_min: 0.4, shade_max: 2.0}
     - {name: line, display_rgb: [255, 255, 255], confidence: 0.6}
 objects:
   floor_classes: [turf]

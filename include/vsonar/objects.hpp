@@ -3,7 +3,10 @@
 //
 // Per ray and object type: the first continuous set of runs made only of the
 // type's `ok` classes in which the `best` class has at least k more pixels than
-// all other classes of the set together, and which passes the type's filters.
+// all other classes of the set together, and which passes the type's filters
+// (ground width, absolute and relative to range; floor right after it; not the
+// blurred edge of another class; not another type). A set that fails does not
+// hide the next set of the same type.
 // Its range is where the ray through the set's closest pixel meets the floor:
 // the boundary between the last pixel before the set and its first pixel.
 // docs/algorithm.md states every reading of the paper taken here.
@@ -83,17 +86,27 @@ class ObjectIdentifier {
     int best = 0;
     int k = 5;
     double min_width_m = 0.0;
+    double min_width_rel = 0.0;
+    double max_floor_after = 1.0;
     double min_best_to_floor_after = 0.0;
+    std::array<bool, 256> edge_of{};
+    int edge_px = 0;
     int unless = -1;
     bool occludes = true;
     std::vector<int> peek;
     int peek_px = 0;
+    double peek_m = -1.0;
   };
   struct Candidate {
     std::uint32_t first_run, last_run;  // inclusive
   };
-  bool passes(const Rule& rule, const ScanGeometry& g, const ScanRay& ray, const Run* runs,
-              Candidate c, int floor_after) const;
+  // The runs of one ray.
+  struct RayRuns {
+    const Run* runs;
+    std::uint32_t n;
+  };
+  bool passes(const Rule& rule, const ScanGeometry& g, const ScanRay& ray, RayRuns r, Candidate c,
+              int floor_after) const;
 
   std::vector<Rule> rules_;
   std::vector<std::string> names_;

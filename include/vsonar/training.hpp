@@ -75,12 +75,37 @@ void spreadEvidence(std::vector<double>& counts, double decay_rate);
 // farther than 65,535 (none, without examples) hold 65,535.
 void distanceToExamples(const std::vector<double>& counts, std::vector<std::uint16_t>& dist);
 
+// The lighting a class is to hold under: its examples also count as the same
+// surface lit shade_min..shade_max times as brightly (each RGB channel scaled
+// alike, so Y and the chroma offsets U−128, V−128 scale together: the same
+// chromaticity). 1, 1: the examples only. Darker shades of a coloured surface
+// stop short of the grey axis (see addShades), brighter ones where Y clips.
+struct ShadeRange {
+  double shade_min = 1.0;
+  double shade_max = 1.0;
+
+  bool identity() const { return shade_min == 1.0 && shade_max == 1.0; }
+  Status validate() const;
+};
+
 // Per-class parameters of training.
 struct ClassTraining {
   // A box goes to this class when the class holds more than this share of the
   // box's total weight, 0 < confidence <= 1.
   double confidence = 0.5;
+  // Every example also counts (as up to 16 examples, see addShades) as the
+  // same surface under these lights.
+  ShadeRange shades;
 };
+
+// Adds to `counts` (ColorTable::kSize boxes, one class's examples) the same
+// examples under the lights of `range`: each box reached that holds no example
+// takes the largest count that reaches it, capped at `weight` (so that a box of
+// many examples does not outweigh real examples of another class there).
+// Darker shades stop where |U−128| + |V−128| would fall below 24 levels, or
+// at the example's own chroma if that is less: in the dark every colour nears
+// grey, and dark things of any colour lie there.
+void addShades(std::vector<double>& counts, const ShadeRange& range, double weight);
 
 // Trains a table. `classes[i]` belongs to class id i; `unknown_class` is the id
 // boxes take when no class is confident or the evidence is too small. When more

@@ -88,6 +88,8 @@ void fields(V& v, ColorClass& o) {
   v.field("name", o.name);
   v.field("display_rgb", o.display_rgb);
   v.field("confidence", o.confidence);
+  v.field("shade_min", o.shades.shade_min);
+  v.field("shade_max", o.shades.shade_max);
 }
 
 template <class V>
@@ -106,11 +108,16 @@ void fields(V& v, ObjectRule& o) {
   v.field("best", o.best);
   v.field("k", o.k);
   v.field("min_width_m", o.min_width_m);
+  v.field("min_width_rel", o.min_width_rel);
+  v.field("max_floor_after", o.max_floor_after);
   v.field("min_best_to_floor_after", o.min_best_to_floor_after);
+  v.field("edge_of", o.edge_of);
+  v.field("edge_px", o.edge_px);
   v.field("unless", o.unless);
   v.field("occludes", o.occludes);
   v.field("peek_types", o.peek_types);
   v.field("peek_px", o.peek_px);
+  v.field("peek_m", o.peek_m);
   v.field("display_rgb", o.display_rgb);
 }
 

@@ -636,9 +636,7 @@ Status addRenderedExamples(ColorExamples& examples, const std::vector<std::uint8
 }
 
 Result<ColorTable> trainForConfig(const ColorExamples& examples, const Config& config) {
-  std::vector<ClassTraining> params;
-  for (const ColorClass& k : config.colors.classes) params.push_back({k.confidence});
-  return trainColorTable(examples, params, unknownClassId(config.colors), config.colors.training);
+  return trainColorTable(examples, config.colors);
 }
 
 }  // namespace internal

@@ -62,7 +62,7 @@ double percentile(std::vector<double> v, double p) {
 
 std::uint64_t key(const ros::Time& t) { return t.toNSec(); }
 
-void expectScanLayout(const sensor_msgs::LaserScan& s, float range_max = 3.0f) {
+void expectScanLayout(const sensor_msgs::LaserScan& s, float range_max = 20.0f) {  // the preset's
   EXPECT_EQ(s.header.frame_id, "base_footprint");
   EXPECT_EQ(s.ranges.size(), 72u);
   EXPECT_FLOAT_EQ(s.angle_min, 0.0f);
@@ -118,7 +118,7 @@ TEST(SimScan, MatchesTheSimulatorsTruthWhileWandering) {
   std::vector<double> errors;
   int missed_near = 0, phantom = 0, behind_not_nan = 0, samples = 0;
   for (const auto& [scan, truth] : p.pairs) {
-    expectScanLayout(scan);
+    expectScanLayout(scan, 3.0f);  // scan_truth.test scans to 3 m
     ASSERT_EQ(truth.ranges.size(), scan.ranges.size());
     for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
       const double s = scan.ranges[k], t = truth.ranges[k];
@@ -233,7 +233,8 @@ class Feeder {
     vsonar::Result<vsonar::io::LoadedWorld> world = vsonar::io::loadWorld(world_path, 1);
     if (!world) throw std::runtime_error(world.error());
     world_ = world->world;
-    vsonar::Result<vsonar::ColorTable> table = vsonar::sim::trainOnWorld(config_, world_, vsonar::sim::SimOptions::plain());
+    vsonar::Result<vsonar::ColorTable> table =
+        vsonar::sim::trainOnWorld(config_, world_, vsonar::sim::SimOptions::plain());
     if (!table) throw std::runtime_error(table.error());
     vsonar::io::TmFile file;
     file.table = *table;

@@ -1,0 +1,247 @@
+// Object identification on hand-built scan lines: a label image of horizontal
+// bands (so the ray straight ahead, the image's centre column, crosses them in
+// order), each band placed by the ground range of its edges.
+#include "vsonar/objects.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace vsonar {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr std::uint8_t kUnknown = 0, kFloor = 1, kWhite = 2, kRed = 3;
+enum Type { kWallType = 0, kStripeType, kObstacleType, kRobotType };
+
+// The preset's rules (config/robocup_aibo.yaml), on four classes.
+Config config() {
+  Config c;
+  c.colors.unknown_class = "unknown";
+  c.colors.classes = {{"unknown", {128, 128, 128}, 0.5},
+                      {"floor", {0, 160, 0}, 0.5},
+                      {"white", {255, 255, 255}, 0.5},
+                      {"red", {220, 0, 0}, 0.5}};
+  c.objects.floor_classes = {"floor"};
+  ObjectRule wall;
+  wall.name = "wall";
+  wall.ok = {"white"};
+  wall.best = "white";
+  wall.k = 3;
+  wall.min_width_m = 0.05;
+  wall.min_width_rel = 0.25;
+  wall.max_floor_after = 0.5;
+  ObjectRule stripe;
+  stripe.name = "stripe";
+  stripe.ok = {"white"};
+  stripe.best = "white";
+  stripe.k = 2;
+  stripe.unless = "wall";
+  stripe.occludes = false;
+  ObjectRule obstacle;
+  obstacle.name = "unknown_obstacle";
+  obstacle.ok = {"unknown"};
+  obstacle.best = "unknown";
+  obstacle.k = 5;
+  obstacle.edge_of = {"white"};
+  obstacle.edge_px = 2;
+  obstacle.peek_types = {"red_robot"};
+  obstacle.peek_px = 20;
+  obstacle.peek_m = 0.1;
+  ObjectRule robot;
+  robot.name = "red_robot";
+  robot.ok = {"red"};
+  robot.best = "red";
+  robot.k = 3;
+  c.objects.types = {wall, stripe, obstacle, robot};
+  return c;
+}
+
+// A 320x240 camera (60 degrees wide) 0.25 m up, pitched 20 degrees down; at
+// 1 m a pixel row covers ~1.5 cm of floor, at 2 m ~6 cm.
+class Bands {
+ public:
+  explicit Bands(double max_range_m = 5.0, Config c = config()) : config_(std::move(c)) {
+    camera_ = PlacedCamera::create(model_, poseFromXyzRpy({0, 0, 0.25}, {0, 20 * kDeg, 0}).value())
+                  .value();
+    ImageLayout layout;
+    layout.width = 320;
+    layout.height = 240;
+    layout.stride_bytes = 640;
+    ScanOptions scan;
+    scan.max_range_m = max_range_m;
+    EXPECT_TRUE(computeScanGeometry(camera_, scan, layout, BodyMask{}, geometry_).ok());
+    labels_.assign(320 * 240, kFloor);
+  }
+  // Image row of the floor point `range_m` straight ahead.
+  double row(double range_m) const {
+    return camera_.pointToPixel(Eigen::Vector3d(range_m, 0, 0))->y();
+  }
+  // Paints the rows whose centres lie between the images of the two ranges.
+  Bands& paint(double near_m, double far_m, std::uint8_t cls) {
+    const double v_near = row(near_m), v_far = far_m > 1e3 ? -1.0 : row(far_m);
+    for (int v = 0; v < 240; ++v) {
+      if (v > v_far && v <= v_near) std::fill_n(labels_.begin() + v * 320, 320, cls);
+    }
+    return *this;
+  }
+  // Paints `n` rows from the one holding `near_m` upwards (towards the far end).
+  Bands& paintRows(double near_m, int n, std::uint8_t cls) {
+    const int v0 = static_cast<int>(std::floor(row(near_m)));
+    for (int v = v0; v > v0 - n; --v) std::fill_n(labels_.begin() + v * 320, 320, cls);
+    return *this;
+  }
+  // What the identifier reports straight ahead for `type`.
+  Detection detect(int type) {
+    ScanRuns runs;
+    EXPECT_TRUE(runLengthEncodeLabels(geometry_, labels_.data(), 320, runs).ok());
+    const ObjectIdentifier id = ObjectIdentifier::create(config_.colors, config_.objects).value();
+    VisionFrame out;
+    id.identify(geometry_, runs, out);
+    return out.at(0, type);  // ray 0: straight ahead
+  }
+
+ private:
+  Config config_;
+  CameraModel model_ = CameraModel::create(pinholeIntrinsics(320, 240, 60.0)).value();
+  PlacedCamera camera_;  // refers to model_
+  ScanGeometry geometry_;
+  std::vector<std::uint8_t> labels_;
+};
+
+// Ranges are where the set's first pixel begins: within a pixel row of the band.
+constexpr double kRowTol = 0.03;
+
+TEST(WallOrStripe, ALineWithFloorBeyondItIsAStripe) {
+  Bands b;
+  b.paint(1.0, 1.05, kWhite);
+  EXPECT_FALSE(b.detect(kWallType).valid);
+  const Detection s = b.detect(kStripeType);
+  ASSERT_TRUE(s.valid);
+  EXPECT_NEAR(s.range_m, 1.0, kRowTol);
+}
+
+TEST(WallOrStripe, ALineFollowedByAnObstacleIsAStripeForItIsThin) {
+  Bands b;
+  b.paint(1.0, 1.05, kWhite).paint(1.05, 1.6, kUnknown);
+  EXPECT_FALSE(b.detect(kWallType).valid);
+  EXPECT_TRUE(b.detect(kStripeType).valid);
+  const Detection o = b.detect(kObstacleType);
+  ASSERT_TRUE(o.valid);
+  EXPECT_NEAR(o.range_m, 1.05, kRowTol);
+}
+
+TEST(WallOrStripe, AnUprightWallRisesAndHasNoFloorAboveIt) {
+  // A 10 cm wall at 2 m seen from 0.25 m covers 2..3.33 m as if flat; above
+  // it the room (unknown).
+  Bands b;
+  b.paint(2.0, 2.0 * 0.25 / 0.15, kWhite).paint(2.0 * 0.25 / 0.15, 1e9, kUnknown);
+  const Detection w = b.detect(kWallType);
+  ASSERT_TRUE(w.valid);
+  EXPECT_NEAR(w.range_m, 2.0, 0.1);
+  EXPECT_FALSE(b.detect(kStripeType).valid);
+}
+
+TEST(WallOrStripe, AnUprightWhiteSetWithFloorRightAfterItIsFlat) {
+  // Wide enough for a wall, but floor fills what follows: a line seen end-on.
+  Bands b;
+  b.paint(1.0, 2.0, kWhite);
+  EXPECT_FALSE(b.detect(kWallType).valid);
+  EXPECT_TRUE(b.detect(kStripeType).valid);
+}
+
+TEST(WallOrStripe, ABorderLineBeforeAWallIsAStripeAndTheWallBehindIsStillFound) {
+  Bands b;
+  b.paint(1.0, 1.05, kWhite).paint(1.2, 2.0, kWhite).paint(2.0, 1e9, kUnknown);
+  const Detection w = b.detect(kWallType);
+  ASSERT_TRUE(w.valid);
+  EXPECT_NEAR(w.range_m, 1.2, kRowTol);
+  const Detection s = b.detect(kStripeType);
+  ASSERT_TRUE(s.valid);
+  EXPECT_NEAR(s.range_m, 1.0, kRowTol);
+}
+
+TEST(WallOrStripe, ASetRunningToTheEndOfTheViewNeedsOnlyItsAbsoluteWidth) {
+  // Scanned to 3 m, a wall from 2.6 m is cut off: 0.4 m < a quarter of its
+  // range, yet it may rise beyond the view.
+  Bands b(3.0);
+  b.paint(2.6, 1e9, kWhite);
+  EXPECT_TRUE(b.detect(kWallType).valid);
+  // A set as wide that ends before the view does is held to the relative width.
+  Bands c(3.0);
+  c.paint(2.3, 2.6, kWhite).paint(2.6, 1e9, kUnknown);
+  EXPECT_FALSE(c.detect(kWallType).valid);
+  EXPECT_TRUE(c.detect(kStripeType).valid);
+}
+
+TEST(MinimumSize, AWidthInMetresCountsFarPixelsAndNotNearSpeckle) {
+  Config c = config();
+  c.objects.types[kObstacleType].k = 2;
+  c.objects.types[kObstacleType].min_width_m = 0.05;
+  Bands near(5.0, c);
+  near.paintRows(0.5, 2, kUnknown);  // 2 rows at 0.5 m: ~1.4 cm of floor
+  EXPECT_FALSE(near.detect(kObstacleType).valid);
+  Bands far(5.0, c);
+  far.paintRows(2.0, 2, kUnknown);  // 2 rows at 2 m: ~12 cm
+  const Detection d = far.detect(kObstacleType);
+  ASSERT_TRUE(d.valid);
+  EXPECT_NEAR(d.range_m, 2.0, 0.1);
+}
+
+TEST(MinimumSize, MixedPixelsAtTheEdgeOfALineAreNoObstacle) {
+  Config c = config();
+  c.objects.types[kObstacleType].k = 1;
+  Bands edge(5.0, c);
+  edge.paint(1.0, 1.05, kWhite);
+  edge.paintRows(1.05, 2, kUnknown);  // the blurred far edge of the line
+  EXPECT_FALSE(edge.detect(kObstacleType).valid);
+  EXPECT_TRUE(edge.detect(kStripeType).valid);
+  // Three pixels are more than an edge; two in open floor are no edge.
+  Bands wide(5.0, c);
+  wide.paint(1.0, 1.05, kWhite);
+  wide.paintRows(1.05, 3, kUnknown);
+  EXPECT_TRUE(wide.detect(kObstacleType).valid);
+  Bands open(5.0, c);
+  open.paintRows(1.5, 2, kUnknown);
+  EXPECT_TRUE(open.detect(kObstacleType).valid);
+}
+
+TEST(PeekAhead, ARobotDirectlyAboveTheObstacleIsThatRobot) {
+  Bands b;
+  b.paint(1.0, 1.1, kUnknown).paint(1.1, 1.3, kRed);
+  EXPECT_FALSE(b.detect(kObstacleType).valid);
+  const Detection r = b.detect(kRobotType);
+  ASSERT_TRUE(r.valid);
+  EXPECT_NEAR(r.range_m, 1.0, kRowTol);  // the dark body's foot
+}
+
+TEST(PeekAhead, ARobotBehindFloorIsAnotherThing) {
+  // 0.15 m of floor between: within 20 pixels, but not within 0.1 m of ground.
+  Bands b;
+  b.paint(1.0, 1.1, kUnknown).paint(1.25, 1.5, kRed);
+  const Detection o = b.detect(kObstacleType);
+  ASSERT_TRUE(o.valid);
+  EXPECT_NEAR(o.range_m, 1.0, kRowTol);
+  const Detection r = b.detect(kRobotType);
+  ASSERT_TRUE(r.valid);
+  EXPECT_NEAR(r.range_m, 1.25, kRowTol);
+}
+
+TEST(ObjectRules, NewKeysAreValidated) {
+  Config c = config();
+  c.objects.types[kWallType].max_floor_after = 1.5;
+  EXPECT_FALSE(validate(c).ok());
+  c = config();
+  c.objects.types[kWallType].min_width_rel = -0.1;
+  EXPECT_FALSE(validate(c).ok());
+  c = config();
+  c.objects.types[kObstacleType].edge_of = {"purple"};
+  EXPECT_NE(validate(c).error().find("purple"), std::string::npos);
+  c = config();
+  c.objects.types[kObstacleType].edge_px = -1;
+  EXPECT_FALSE(validate(c).ok());
+  EXPECT_TRUE(validate(config()).ok());
+}
+
+}  // namespace
+}  // namespace vsonar

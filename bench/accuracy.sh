@@ -5,7 +5,7 @@
 # on the same scenes with one effect of the renderer switched off at a time (which
 # error each effect causes). Prints the tables of docs/benchmarks.md.
 #
-#   bench/accuracy.sh [OUT_DIR]        (default out/accuracy; ~3 min on 2 cores)
+#   bench/accuracy.sh [OUT_DIR]        (default out/accuracy; ~12 min)
 #
 # The held-out seed is used for nothing else: never train or tune on it.
 set -euo pipefail
@@ -29,8 +29,24 @@ for size in 176x144 640x480; do
     -o "$d/heldout" >/dev/null
   "$vsonar" eval --config "$config" --set colors.table="$d/table.tm" "$d/heldout" --overlay \
     -o "$d/eval.json" >/dev/null
-  "$vsonar" eval --config "$config" --set colors.table="$d/table.tm" --set scan.max_range_m=20 \
-    "$d/heldout" -o "$d/eval_20m.json" >/dev/null
+  "$vsonar" eval --config "$config" --set colors.table="$d/table.tm" --set scan.max_range_m=3 \
+    "$d/heldout" -o "$d/eval_3m.json" >/dev/null
+done
+
+# What the floor's shades (colors.classes[].shade_min/max) do, with 10 training
+# frames and with one (a user's single labelled frame): the same tables without.
+d=$out/176x144
+noshades="--set colors.classes.1.shade_min=1 --set colors.classes.1.shade_max=1"
+mkdir -p "$d/train1"
+cp "$d/train/scene_0000"* "$d/train1/"
+for n in 10 1; do
+  src=$d/train; [ $n = 1 ] && src=$d/train1
+  "$vsonar" train --config "$config" --dataset "$src" -o "$d/table_$n.tm" >/dev/null
+  "$vsonar" train --config "$config" $noshades --dataset "$src" -o "$d/table_${n}_noshades.tm" >/dev/null
+  "$vsonar" eval --config "$config" --set colors.table="$d/table_$n.tm" "$d/heldout" \
+    -o "$d/eval_${n}frames.json" >/dev/null
+  "$vsonar" eval --config "$config" $noshades --set colors.table="$d/table_${n}_noshades.tm" \
+    "$d/heldout" -o "$d/eval_${n}frames_noshades.json" >/dev/null
 done
 
 # The same held-out scenes (176x144) with one effect off: what each one costs.

@@ -31,7 +31,7 @@ def main(out):
           " | false obstacle rays | lines as obstacles | range error median / p95 (px) | median / p95 (rel) |")
     print("|---|---|---:|---:|---:|---:|" + "---:|" * len(KINDS) + "---:|---:|---|---|")
     for size in ["176x144", "640x480"]:
-        for name, rng in [("eval.json", "3 m (preset)"), ("eval_20m.json", "20 m")]:
+        for name, rng in [("eval.json", "20 m (preset)"), ("eval_3m.json", "3 m")]:
             p = os.path.join(out, size, name)
             if not os.path.exists(p):
                 continue
@@ -64,7 +64,19 @@ def main(out):
         print(f"| {effect} | {pct(e['recall'])} | {dr:+.1f} | {pct(e['false_obstacle_rate'])} | "
               f"{df:+.1f} | {e['lines_as_obstacles']} | {e['objects']} |")
     print()
-    print("Confusion at 176×144, 3 m (true kind → reported type: count):")
+    print("| 176×144, colour table trained on | floor shades (preset) | recall | false obstacle rays | "
+          "lines as obstacles |")
+    print("|---|---|---:|---:|---:|")
+    for n in ["10", "1"]:
+        for suffix, shades in [("", "0.4–1.6×"), ("_noshades", "none")]:
+            p = os.path.join(out, "176x144", f"eval_{n}frames{suffix}.json")
+            if not os.path.exists(p):
+                continue
+            e = load(p)
+            print(f"| {n} frame{'s' if n != '1' else ''} | {shades} | {pct(e['recall'])} | "
+                  f"{pct(e['false_obstacle_rate'])} | {e['lines_as_obstacles']} |")
+    print()
+    print("Confusion at 176×144, 20 m (true kind → reported type: count):")
     print()
     for kind, row in base["confusion"].items():
         cells = ", ".join(f"{t} {n}" for t, n in sorted(row.items(), key=lambda x: -x[1]))

@@ -25,10 +25,29 @@ namespace {
 
 enum class Pose { kMoving, kFixed };
 
+// The preset as issue 12 shipped it (3 m, the wall test that counts floor to the
+// end of the ray, no bridging, edges or peek depth): the cost issue 13 is held to.
+Config issue12Config(int w, int h, double step) {
+  Config c = benchConfig(w, h, step);
+  c.scan.max_range_m = 3.0;
+  for (ObjectRule& r : c.objects.types) {
+    r.bridge_px = 0;
+    r.edge_px = 0;
+    r.peek_m = -1.0;
+    if (r.name == "wall") {
+      r.k = 5;
+      r.min_width_rel = 0.0;
+      r.max_floor_after = 1.0;
+      r.min_best_to_floor_after = 1.0;
+    }
+  }
+  return c;
+}
+
 template <bool kCold>
-void BM_Pipeline(benchmark::State& state, int w, int h, double step, Pose pose_mode,
-                 bool prefetch) {
-  const Config c = benchConfig(w, h, step);
+void BM_Pipeline(benchmark::State& state, int w, int h, double step, Pose pose_mode, bool prefetch,
+                 bool issue12) {
+  const Config c = issue12 ? issue12Config(w, h, step) : benchConfig(w, h, step);
   VisionPipeline pipeline = VisionPipeline::create(c, benchTable()).value();
   pipeline.setPrefetch(prefetch);
   const FramePool& pool = kCold ? coldPool(w, h) : hotPool(w, h);
@@ -151,13 +170,15 @@ void registerPipelineBenchmarks() {
     for (double step : {5.0, 1.0}) {
       const std::string s = "/" + std::to_string(static_cast<int>(step)) + "deg";
       benchmark::RegisterBenchmark(name("pipeline", "cold", s).c_str(), BM_Pipeline<true>, w, h,
-                                   step, Pose::kMoving, true);
+                                   step, Pose::kMoving, true, false);
       benchmark::RegisterBenchmark(name("pipeline", "hot", s).c_str(), BM_Pipeline<false>, w, h,
-                                   step, Pose::kMoving, true);
+                                   step, Pose::kMoving, true, false);
+      benchmark::RegisterBenchmark(name("pipeline_issue12", "cold", s).c_str(), BM_Pipeline<true>,
+                                   w, h, step, Pose::kMoving, true, true);
       benchmark::RegisterBenchmark(name("pipeline_fixed_pose", "cold", s).c_str(),
-                                   BM_Pipeline<true>, w, h, step, Pose::kFixed, true);
+                                   BM_Pipeline<true>, w, h, step, Pose::kFixed, true, false);
       benchmark::RegisterBenchmark(name("pipeline_noprefetch", "cold", s).c_str(),
-                                   BM_Pipeline<true>, w, h, step, Pose::kMoving, false);
+                                   BM_Pipeline<true>, w, h, step, Pose::kMoving, false, false);
       benchmark::RegisterBenchmark(name("full_classify_scan", "cold", s).c_str(),
                                    BM_FullClassifyScan<true>, w, h, step);
       benchmark::RegisterBenchmark(name("scan_geometry", "hot", s).c_str(), BM_Geometry, w, h,

@@ -52,7 +52,8 @@ scan:
 # floor: a wall of 4 cm or more seen from 0.2 m) and no more than half of the
 # pixels right after it are carpet (beyond a line lies floor); otherwise a
 # stripe, which does not hide what lies behind it. An unknown set of 1-2 pixels
-# beside white is a blurred line edge. An unknown obstacle followed within 20
+# beside white is a blurred line edge. Robots, the ball and goals bridge noise
+# of up to 2 pixels inside them. An unknown obstacle followed within 20
 # pixels and 0.1 m of floor by a robot's uniform becomes that robot.
 model:
   too_old_s: 4.0              # forget what was not seen again for 4 s
@@ -79,8 +80,8 @@ objects:
        display_rgb: [180, 180, 255]}
     - {name: unknown_obstacle, ok: [unknown], best: unknown, k: 5, edge_of: [white], edge_px: 2,
        peek_types: [red_robot, blue_robot], peek_px: 20, peek_m: 0.1, display_rgb: [255, 0, 255]}
-    - {name: red_robot, ok: [red], best: red, k: 5, display_rgb: [220, 0, 0]}
-    - {name: blue_robot, ok: [blue], best: blue, k: 5, display_rgb: [0, 0, 220]}
-    - {name: ball, ok: [orange], best: orange, k: 5, display_rgb: [255, 128, 0]}
-    - {name: cyan_goal, ok: [cyan], best: cyan, k: 5, display_rgb: [0, 200, 255]}
-    - {name: yellow_goal, ok: [yellow], best: yellow, k: 5, display_rgb: [255, 230, 0]}
+    - {name: red_robot, ok: [red], best: red, k: 5, bridge_px: 2, display_rgb: [220, 0, 0]}
+    - {name: blue_robot, ok: [blue], best: blue, k: 5, bridge_px: 2, display_rgb: [0, 0, 220]}
+    - {name: ball, ok: [orange], best: orange, k: 5, bridge_px: 2, display_rgb: [255, 128, 0]}
+    - {name: cyan_goal, ok: [cyan], best: cyan, k: 5, bridge_px: 2, display_rgb: [0, 200, 255]}
+    - {name: yellow_goal, ok: [yellow], best: yellow, k: 5, bridge_px: 2, display_rgb: [255, 230, 0]}

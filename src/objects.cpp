@@ -29,6 +29,7 @@ Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
     rule.min_best_to_floor_after = r.min_best_to_floor_after;
     for (const std::string& c : r.edge_of) rule.edge_of[classId(colors, c)] = true;
     rule.edge_px = r.edge_px;
+    rule.bridge_px = r.bridge_px;
     rule.unless = r.unless.empty() ? -1 : objectTypeId(objects, r.unless);
     rule.occludes = r.occludes;
     for (const std::string& p : r.peek_types) rule.peek.push_back(objectTypeId(objects, p));
@@ -45,7 +46,11 @@ bool ObjectIdentifier::passes(const Rule& rule, const ScanGeometry& g, const Sca
   const Run* runs = r.runs;
   int best = 0, other = 0;
   for (std::uint32_t j = c.first_run; j <= c.last_run; ++j) {
-    if (!rule.ok[runs[j].class_id]) return false;
+    // Inside a set only bridged runs (short, between two ok ones) may be not ok.
+    if (!rule.ok[runs[j].class_id] &&
+        (j == c.first_run || j == c.last_run || runs[j].count > rule.bridge_px)) {
+      return false;
+    }
     (runs[j].class_id == rule.best ? best : other) += runs[j].count;
   }
   if (best - other < rule.k) return false;
@@ -120,9 +125,19 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan,
           ++j;
           continue;
         }
-        // The maximal set of consecutive ok runs starting at j.
+        // The maximal set of consecutive ok runs starting at j, across bridged
+        // short runs of other classes.
         std::uint32_t last = j;
-        while (last + 1 < n && rule.ok[runs[last + 1].class_id]) ++last;
+        for (;;) {
+          if (last + 1 < n && rule.ok[runs[last + 1].class_id]) {
+            ++last;
+          } else if (rule.bridge_px > 0 && last + 2 < n && runs[last + 1].count <= rule.bridge_px &&
+                     rule.ok[runs[last + 2].class_id]) {
+            last += 2;
+          } else {
+            break;
+          }
+        }
         for (std::uint32_t q = j; q <= last; ++q)
           floor_through += floor_[runs[q].class_id] ? runs[q].count : 0;
         const Candidate c{j, last};

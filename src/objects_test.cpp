@@ -227,6 +227,30 @@ TEST(PeekAhead, ARobotBehindFloorIsAnotherThing) {
   EXPECT_NEAR(r.range_m, 1.25, kRowTol);
 }
 
+TEST(Bridging, NoiseInsideARobotKeepsItOneSetAndNoiseAloneIsNoRobot) {
+  // A red uniform from 1.5 to 2 m (12 rows) with two single floor pixels of
+  // noise inside, splitting it into pieces of at most 4 rows.
+  auto uniform = [](Bands& b) {
+    b.paint(1.5, 2.0, kRed);
+    b.paintRows(1.6, 1, kFloor).paintRows(1.75, 1, kFloor);
+  };
+  Config c = config();
+  c.objects.types[kRobotType].k = 5;  // more than each piece holds alone
+  Bands paper(5.0, c);
+  uniform(paper);
+  EXPECT_FALSE(paper.detect(kRobotType).valid);  // the paper's sets: split, each too small
+  c.objects.types[kRobotType].bridge_px = 2;
+  Bands bridged(5.0, c);
+  uniform(bridged);
+  const Detection r = bridged.detect(kRobotType);
+  ASSERT_TRUE(r.valid);
+  EXPECT_NEAR(r.range_m, 1.5, kRowTol);
+  // Scattered red pixels with floor between count the floor against red.
+  Bands speckle(5.0, c);
+  for (int i = 0; i < 8; ++i) speckle.paintRows(1.2 + 0.06 * i, 1, kRed);
+  EXPECT_FALSE(speckle.detect(kRobotType).valid);
+}
+
 TEST(ObjectRules, NewKeysAreValidated) {
   Config c = config();
   c.objects.types[kWallType].max_floor_after = 1.5;
@@ -240,6 +264,9 @@ TEST(ObjectRules, NewKeysAreValidated) {
   c = config();
   c.objects.types[kObstacleType].edge_px = -1;
   EXPECT_FALSE(validate(c).ok());
+  c = config();
+  c.objects.types[kRobotType].bridge_px = -2;
+  EXPECT_NE(validate(c).error().find("bridge_px"), std::string::npos);
   EXPECT_TRUE(validate(config()).ok());
 }
 

@@ -136,7 +136,6 @@ void distanceToExamples(const std::vector<double>& counts, std::vector<std::uint
 }
 
 void addShades(std::vector<double>& counts, const ShadeRange& range, double weight) {
-  constexpr int kU = ColorTable::kUBins, kV = ColorTable::kVBins;
   // Log-spaced factors, fine enough that neighbouring ones land at most half a
   // Y bin (8 levels) apart over [0.25, 4]; the spread after fills the rest.
   constexpr int kSteps = 64;
@@ -149,10 +148,8 @@ void addShades(std::vector<double>& counts, const ShadeRange& range, double weig
   for (int b = 0; b < ColorTable::kSize; ++b) {
     const double c = counts[b];
     if (c <= 0.0) continue;
-    // The box's centre.
-    const double y = 16.0 * (b / (kU * kV)) + 8.0;
-    const double u = 4.0 * ((b / kV) % kU) + 2.0 - 128.0;
-    const double v = 4.0 * (b % kV) + 2.0 - 128.0;
+    const Yuv centre = ColorTable::boxCentre(b);
+    const double y = centre.y, u = centre.u - 128.0, v = centre.v - 128.0;
     const double chroma = std::abs(u) + std::abs(v);
     const double min_a = chroma > 0.0 ? std::min(1.0, kMinChroma / chroma) : 1.0;
     for (int i = 0; i < kSteps; ++i) {
@@ -231,6 +228,23 @@ Result<ColorTable> trainColorTable(const ColorExamples& examples,
     if (best >= 0) table.data()[b] = static_cast<std::uint8_t>(best);
   }
   return table;
+}
+
+std::vector<double> greyAxisShares(const ColorTable& table, int num_classes) {
+  std::vector<double> share(static_cast<std::size_t>(std::max(num_classes, 0)), 0.0);
+  constexpr int kMid = ColorTable::kUBins / 2;  // U, V bins 31 and 32 hold 124..131
+  int boxes = 0;
+  for (int y = 0; y < ColorTable::kYBins; ++y) {
+    for (int u = kMid - 1; u <= kMid; ++u) {
+      for (int v = kMid - 1; v <= kMid; ++v) {
+        const int c = table.box(y, u, v);
+        if (c < num_classes) share[static_cast<std::size_t>(c)] += 1.0;
+        ++boxes;
+      }
+    }
+  }
+  for (double& s : share) s /= boxes;
+  return share;
 }
 
 }  // namespace vsonar

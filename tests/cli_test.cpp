@@ -92,6 +92,92 @@ TEST(Cli, TrainingTwiceWritesIdenticalTables) {
   EXPECT_EQ(io::readFileBytes(dir / "a.tm").value(), io::readFileBytes(dir / "b.tm").value());
 }
 
+// "trained on N image(s), M example pixels: ..." : M.
+long examplePixels(const std::string& out) {
+  const std::size_t at = out.find(" example pixels");
+  const std::size_t start = out.rfind(' ', at - 1);
+  return std::stol(out.substr(start + 1, at - start - 1));
+}
+
+TEST(Cli, TrainRegionsApplyToTheImageTheyFollow) {
+  ScratchDir dir;
+  const std::string a = kData + "/field_train.png", b = kData + "/field_test.png";
+  const std::string strip = "0,125,176,125,176,144,0,144";  // 176 x 19 pixels
+  // After the first --image: that image only.
+  const CommandRun one =
+      vsonar(dir, "train --config " + kConfig + " --image " + a + " --floor-region " + strip +
+                      " --image " + b + " -o " + (dir / "one.tm"));
+  ASSERT_EQ(one.code, 0) << one.err;
+  // Before any --image: every image.
+  const CommandRun both =
+      vsonar(dir, "train --config " + kConfig + " --floor-region " + strip + " --image " + a +
+                      " --image " + b + " -o " + (dir / "both.tm"));
+  ASSERT_EQ(both.code, 0) << both.err;
+  EXPECT_EQ(examplePixels(both.out), 2 * examplePixels(one.out));
+  EXPECT_NEAR(examplePixels(one.out), 176 * 19, 176);
+  // A --region after the second image goes to the second image alone.
+  const CommandRun mixed = vsonar(
+      dir, "train --config " + kConfig + " --image " + a + " --floor-region " + strip +
+               " --image " + b + " --region unknown=0,0,40,0,40,40,0,40 -o " + (dir / "mixed.tm"));
+  ASSERT_EQ(mixed.code, 0) << mixed.err;
+  EXPECT_NEAR(examplePixels(mixed.out), examplePixels(one.out) + 40 * 40, 100);
+  // The summary says what each class claims on the training images.
+  EXPECT_NE(mixed.out.find("each class claims"), std::string::npos) << mixed.out;
+  EXPECT_NE(mixed.out.find("floor_green: "), std::string::npos);
+}
+
+TEST(Cli, TrainAddsExamplesToAnExistingTable) {
+  ScratchDir dir;
+  const std::string strip = "0,125,176,125,176,144,0,144";
+  ASSERT_EQ(
+      vsonar(dir, "train --config " + kConfig + " --image " + kData +
+                      "/field_train.png --floor-region " + strip + " -o " + (dir / "floor.tm"))
+          .code,
+      0);
+  // New examples of the unknown class only; the floor comes from the old table.
+  const CommandRun more = vsonar(
+      dir, "train --config " + kConfig + " --init-table " + (dir / "floor.tm") + " --image " +
+               kData + "/field_test.png --region unknown=0,0,40,0,40,40,0,40 -o " +
+               (dir / "more.tm"));
+  ASSERT_EQ(more.code, 0) << more.err;
+  EXPECT_NE(more.out.find("floor_green"), std::string::npos) << more.out;
+  const CommandRun c =
+      vsonar(dir, "classify --config " + kConfig + " --set colors.table=" + (dir / "more.tm") +
+                      " --image " + kData + "/field_test.png -o " + (dir / "seg.png"));
+  ASSERT_EQ(c.code, 0) << c.err;
+  const io::RgbImage got = io::readRgbImage(dir / "seg.png").value();
+  const std::size_t bottom = (140 * 176 + 88) * 3;  // carpet at the bottom centre
+  EXPECT_EQ((Rgb{got.rgb[bottom], got.rgb[bottom + 1], got.rgb[bottom + 2]}), kGreen);
+  // A file that is not a table: a clear error, no output.
+  const CommandRun bad = vsonar(
+      dir, "train --config " + kConfig + " --init-table " + kData + "/field_test.png --image " +
+               kData + "/field_test.png --floor-region " + strip + " -o " + (dir / "bad.tm"));
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.err.find("field_test.png"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.tm"));
+}
+
+TEST(Cli, TrainWarnsWhenTheFloorClaimsTheGreyAxis) {
+  ScratchDir dir;
+  // Carpet alone, with no limit on how far its evidence reaches: the floor
+  // class takes the whole table, grey axis included, where walls and dark
+  // obstacles lie.
+  const CommandRun wide =
+      vsonar(dir, "train --config " + kConfig + " --image " + kData +
+                      "/field_train.png --floor-region 0,125,176,125,176,144,0,144"
+                      " --set colors.training.max_distance_bins=0"
+                      " --set colors.training.min_evidence=0 -o " +
+                      (dir / "wide.tm"));
+  ASSERT_EQ(wide.code, 0) << wide.err;
+  EXPECT_NE(wide.err.find("warning: floor class 'floor_green'"), std::string::npos) << wide.err;
+  // The preset's labelled training does not warn.
+  const CommandRun ok =
+      vsonar(dir, "train --config " + kConfig + " --image " + kData + "/field_train.png --labels " +
+                      kData + "/field_train_labels.png -o " + (dir / "ok.tm"));
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  EXPECT_EQ(ok.err.find("warning"), std::string::npos) << ok.err;
+}
+
 TEST(Cli, FloorRegionBootstrapsTheFloorClass) {
   ScratchDir dir;
   // The bottom strip of the training scene is carpet.

@@ -18,12 +18,22 @@ struct TrainArgs {
   ImageArgs image;
   std::vector<std::string> images;
   std::vector<std::string> labels;
-  std::vector<std::string> datasets;  // folders of NAME.png + NAME_labels.png
-  std::string floor_region;
+  std::vector<std::string> datasets;       // folders of NAME.png + NAME_labels.png
+  std::vector<std::string> floor_regions;  // polygons
   std::string floor_class;
   std::vector<std::string> regions;  // CLASS=x1,y1,...
+  // Which --image each region follows (-1: none, so every image), by parse order.
+  std::vector<int> floor_region_image, region_image;
+  std::string init_table;
   std::string output;
   std::string col_output;
+};
+
+// A polygon of example pixels of one class, for one image or every one.
+struct ClassRegion {
+  std::uint8_t class_id;
+  std::vector<Point2> polygon;
+  int image;  // index into the images, -1: every image
 };
 
 std::string percent(double part, double whole) {
@@ -55,34 +65,118 @@ void addDatasetPairs(const std::string& dir, std::vector<std::string>& images,
   }
 }
 
+// The labels of image i: its mask (or nothing), then the regions that apply
+// to it, floor first, in the order given.
+LabelImage labelsFor(const TrainArgs& args, std::size_t i, const io::YuvImage& image,
+                     const ColorOptions& colors, const std::vector<ClassRegion>& regions) {
+  LabelImage labels;
+  if (!args.labels.empty()) {
+    const io::RgbImage mask = orThrow(io::readRgbImage(args.labels[i]));
+    if (mask.width != image.width() || mask.height != image.height()) {
+      throw RuntimeError(args.labels[i] + ": mask is " + std::to_string(mask.width) + "x" +
+                         std::to_string(mask.height) + " but its image " + args.images[i] + " is " +
+                         std::to_string(image.width()) + "x" + std::to_string(image.height()));
+    }
+    labels = labelsFromMask(mask.rgb.data(), mask.width, mask.height, colors.classes);
+  } else {
+    labels.width = image.width();
+    labels.height = image.height();
+    labels.ids.assign(static_cast<std::size_t>(labels.width) * labels.height, kNoLabel);
+  }
+  for (const ClassRegion& r : regions) {
+    if (r.image < 0 || r.image == static_cast<int>(i)) fillPolygon(labels, r.polygon, r.class_id);
+  }
+  return labels;
+}
+
+// What each class claims, on the training images and in the table.
+void printClaims(const TrainArgs& args, const Config& config, const ColorTable& table,
+                 const std::vector<ClassRegion>& regions) {
+  const ColorOptions& colors = config.colors;
+  const int n = static_cast<int>(colors.classes.size());
+  // labelled[c][d]: pixels labelled c that the table calls d; claimed[d]: all pixels called d.
+  std::vector<std::vector<double>> labelled(n, std::vector<double>(n, 0.0));
+  std::vector<double> claimed(n, 0.0);
+  double pixels = 0;
+  for (std::size_t i = 0; i < args.images.size(); ++i) {
+    const io::YuvImage image = readImageOrThrow(args.images[i], args.image);
+    const LabelImage labels = labelsFor(args, i, image, colors, regions);
+    const ImageView view = image.view();
+    for (int v = 0; v < view.height; ++v) {
+      for (int u = 0; u < view.width; ++u) {
+        const int d = table.classify(pixelAt(view, u, v));
+        const std::uint8_t l = labels.ids[static_cast<std::size_t>(v) * labels.width + u];
+        if (d < n) claimed[d] += 1;
+        if (l < n && d < n) labelled[l][d] += 1;
+        pixels += 1;
+      }
+    }
+  }
+  std::cout << "on the training images (" << args.images.size() << "), each class claims:\n";
+  const std::vector<double> grey = greyAxisShares(table, n);
+  const std::vector<int> boxes = table.boxCounts();
+  for (int c = 0; c < n; ++c) {
+    double own = 0;
+    for (int d = 0; d < n; ++d) own += labelled[c][d];
+    if (own == 0 && claimed[c] == 0) continue;
+    std::cout << "  " << colors.classes[c].name << ": " << percent(claimed[c], pixels)
+              << " of all pixels";
+    if (own > 0) {
+      std::cout << "; of its " << static_cast<long long>(own) << " labelled, "
+                << percent(labelled[c][c], own) << " right";
+      int worst = -1;
+      for (int d = 0; d < n; ++d) {
+        if (d != c && (worst < 0 || labelled[c][d] > labelled[c][worst])) worst = d;
+      }
+      if (worst >= 0 && labelled[c][worst] > 0) {
+        std::cout << ", " << percent(labelled[c][worst], own) << " as "
+                  << colors.classes[worst].name;
+      }
+    }
+    std::cout << "\n";
+  }
+  // A floor class that claims most of grey or of the table swallows what is not floor.
+  std::cout << std::flush;
+  for (const std::string& f : config.objects.floor_classes) {
+    const int c = classId(colors, f);
+    const double table_share =
+        c < static_cast<int>(boxes.size()) ? double(boxes[c]) / ColorTable::kSize : 0.0;
+    if (grey[c] > 0.5 || table_share > 0.5) {
+      std::cerr << "warning: floor class '" << f << "' wins " << percent(grey[c], 1.0)
+                << " of the grey axis and " << percent(table_share, 1.0)
+                << " of the table: it will also claim obstacles (grey, dark, white ones). "
+                   "Give examples of what is not floor (--region unknown=POLYGON, or label them "
+                   "in the masks), or narrow its shade_min/shade_max\n";
+    }
+  }
+}
+
 void runTrain(const TrainArgs& given) {
   if (given.images.empty() && given.datasets.empty())
     throw UsageError("give the examples: --image (with --labels or --floor-region) or --dataset");
   if (given.labels.size() != given.images.size() &&
-      !(given.labels.empty() && !given.floor_region.empty())) {
+      !(given.labels.empty() && (!given.floor_regions.empty() || !given.regions.empty()))) {
     throw UsageError("give one --labels mask per --image (got " +
                      std::to_string(given.images.size()) + " images and " +
-                     std::to_string(given.labels.size()) + " masks), or none with --floor-region");
+                     std::to_string(given.labels.size()) +
+                     " masks), or none with --floor-region / --region");
   }
   if (!given.datasets.empty() && given.labels.empty() && !given.images.empty())
     throw UsageError(
         "--dataset folders come with their masks: give --labels for every --image too");
   TrainArgs args = given;
   for (const std::string& d : given.datasets) addDatasetPairs(d, args.images, args.labels);
-  std::vector<Point2> polygon;
-  if (!args.floor_region.empty()) {
-    Result<std::vector<Point2>> parsed = parsePolygon(args.floor_region);
-    if (!parsed) throw UsageError("--floor-region: " + parsed.error());
-    polygon = *parsed;
-  }
   const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
   const Config& config = loaded.config;
   const ColorOptions& colors = config.colors;
   if (colors.classes.empty()) {
     throw UsageError("no colour classes: define colors.classes or colors.col in the config");
   }
-  int floor_id = -1;
-  if (!polygon.empty()) {
+
+  // --floor-region and --region CLASS=POLYGON: examples from image regions,
+  // for the --image they follow, or every image when given before any.
+  std::vector<ClassRegion> regions;
+  for (std::size_t i = 0; i < args.floor_regions.size(); ++i) {
     std::string floor_name = args.floor_class;
     if (floor_name.empty()) {
       if (config.objects.floor_classes.empty()) {
@@ -91,13 +185,15 @@ void runTrain(const TrainArgs& given) {
       }
       floor_name = config.objects.floor_classes.front();
     }
-    floor_id = classId(colors, floor_name);
-    if (floor_id < 0) throw UsageError("--floor-class: class '" + floor_name + "' is not defined");
+    const int id = classId(colors, floor_name);
+    if (id < 0) throw UsageError("--floor-class: class '" + floor_name + "' is not defined");
+    Result<std::vector<Point2>> parsed = parsePolygon(args.floor_regions[i]);
+    if (!parsed) throw UsageError("--floor-region: " + parsed.error());
+    regions.push_back({static_cast<std::uint8_t>(id), *parsed,
+                       i < args.floor_region_image.size() ? args.floor_region_image[i] : -1});
   }
-
-  // --region CLASS=POLYGON: examples of any class from image regions.
-  std::vector<std::pair<std::uint8_t, std::vector<Point2>>> regions;
-  for (const std::string& r : args.regions) {
+  for (std::size_t i = 0; i < args.regions.size(); ++i) {
+    const std::string& r = args.regions[i];
     const std::size_t eq = r.find('=');
     if (eq == std::string::npos)
       throw UsageError("--region '" + r + "': expected CLASS=x1,y1,x2,y2,...");
@@ -105,34 +201,35 @@ void runTrain(const TrainArgs& given) {
     if (id < 0) throw UsageError("--region: class '" + r.substr(0, eq) + "' is not defined");
     Result<std::vector<Point2>> parsed = parsePolygon(r.substr(eq + 1));
     if (!parsed) throw UsageError("--region: " + parsed.error());
-    regions.emplace_back(static_cast<std::uint8_t>(id), *parsed);
+    regions.push_back({static_cast<std::uint8_t>(id), *parsed,
+                       i < args.region_image.size() ? args.region_image[i] : -1});
   }
 
   const int num_classes = static_cast<int>(colors.classes.size());
   ColorExamples examples(num_classes);
+  if (!args.init_table.empty()) {
+    // The table to add to: each of its boxes that a class holds is one example
+    // of that class, so it stays where the new examples do not outweigh it.
+    const io::TmFile init = orThrow(io::readTmFile(args.init_table));
+    const int unknown = unknownClassId(colors);
+    for (int b = 0; b < ColorTable::kSize; ++b) {
+      const int c = init.table.data()[b];
+      if (c == unknown) continue;
+      if (c >= num_classes) {
+        throw RuntimeError(args.init_table + ": class id " + std::to_string(c) +
+                           " is not one of the config's " + std::to_string(num_classes) +
+                           " classes");
+      }
+      examples.add(c, ColorTable::boxCentre(b));
+    }
+  }
   const bool progress = stderrIsTty();
   for (std::size_t i = 0; i < args.images.size(); ++i) {
     if (progress) {
       std::cerr << "\rtrain: reading image " << (i + 1) << "/" << args.images.size() << std::flush;
     }
     const io::YuvImage image = readImageOrThrow(args.images[i], args.image);
-    LabelImage labels;
-    if (!args.labels.empty()) {
-      const io::RgbImage mask = orThrow(io::readRgbImage(args.labels[i]));
-      if (mask.width != image.width() || mask.height != image.height()) {
-        throw RuntimeError(args.labels[i] + ": mask is " + std::to_string(mask.width) + "x" +
-                           std::to_string(mask.height) + " but its image " + args.images[i] +
-                           " is " + std::to_string(image.width()) + "x" +
-                           std::to_string(image.height()));
-      }
-      labels = labelsFromMask(mask.rgb.data(), mask.width, mask.height, colors.classes);
-    } else {
-      labels.width = image.width();
-      labels.height = image.height();
-      labels.ids.assign(static_cast<std::size_t>(labels.width) * labels.height, kNoLabel);
-    }
-    if (floor_id >= 0) fillPolygon(labels, polygon, static_cast<std::uint8_t>(floor_id));
-    for (const auto& [id, poly] : regions) fillPolygon(labels, poly, id);
+    const LabelImage labels = labelsFor(args, i, image, colors, regions);
     orThrow(examples.addLabelled(image.view(), labels.ids.data(), labels.width));
   }
   if (progress) std::cerr << "\r\033[K" << std::flush;
@@ -145,7 +242,7 @@ void runTrain(const TrainArgs& given) {
                ")";
     }
     throw RuntimeError("no example pixels: no mask pixel has the display_rgb of a class [" + known +
-                       "] and no --floor-region was given");
+                       "] and no --floor-region or --region was given");
   }
 
   const ColorTable table = orThrow(trainColorTable(examples, colors));
@@ -174,6 +271,7 @@ void runTrain(const TrainArgs& given) {
   }
   std::cout << ")\n";
   if (!args.col_output.empty()) std::cout << "wrote " << args.col_output << "\n";
+  printClaims(args, config, table, regions);
 }
 
 }  // namespace
@@ -186,18 +284,22 @@ void addTrainCommand(CLI::App& app) {
       "display_rgb (other mask colours are ignored), as the paper's section II");
   addConfigOptions(*cmd, args->config);
   addImageOptions(*cmd, args->image);
-  cmd->add_option("--image", args->images, "Example image (repeatable)")->take_all();
+  CLI::Option* image_opt =
+      cmd->add_option("--image", args->images, "Example image (repeatable)")->take_all();
   cmd->add_option("--labels", args->labels, "Label mask PNG for the --image at the same position")
       ->take_all();
-  cmd->add_option("--floor-region", args->floor_region,
-                  "Polygon x1,y1,x2,y2,x3,y3,... (pixels) known to be free floor in every image; "
-                  "its pixels become examples of the floor class");
-  cmd->add_option(
-         "--region", args->regions,
-         "CLASS=x1,y1,x2,y2,x3,y3,...: the pixels of this polygon are examples of CLASS in "
-         "every image (repeatable; applied after --labels and --floor-region)")
-      ->type_name("CLASS=POLYGON")
-      ->take_all();
+  CLI::Option* floor_opt =
+      cmd->add_option("--floor-region", args->floor_regions,
+                      "Polygon x1,y1,x2,y2,x3,y3,... (pixels) of free floor: its pixels become "
+                      "examples of the floor class, in the --image it follows, or in every image "
+                      "when given before any --image (repeatable)");
+  CLI::Option* region_opt =
+      cmd->add_option("--region", args->regions,
+                      "CLASS=x1,y1,x2,y2,x3,y3,...: the pixels of this polygon are examples of "
+                      "CLASS, in the --image it follows, or in every image when given before any "
+                      "(repeatable; applied after --labels and --floor-region). --region "
+                      "unknown=... gives examples of what is not floor")
+          ->type_name("CLASS=POLYGON");
   cmd->add_option("--dataset", args->datasets,
                   "A folder of labelled frames: every NAME.png with its NAME_labels.png (what "
                   "vsonar dataset writes; repeatable)")
@@ -207,7 +309,22 @@ void addTrainCommand(CLI::App& app) {
                   "Class for --floor-region (default: the first of objects.floor_classes)");
   cmd->add_option("-o,--output", args->output, "Output table, Tekkotsu/CMVision .tm")->required();
   cmd->add_option("--col", args->col_output, "Also write the classes as a CMVision .col file");
-  cmd->callback([args] { runTrain(*args); });
+  cmd->add_option("--init-table", args->init_table,
+                  "Add the examples to this existing table (.tm of the same classes): each box it "
+                  "gives a class counts as one example of that class")
+      ->check(CLI::ExistingFile);
+  cmd->callback([args, cmd, image_opt, floor_opt, region_opt] {
+    // Which --image each region follows: parse_order holds one entry per value.
+    int image = -1;
+    args->floor_region_image.clear();
+    args->region_image.clear();
+    for (const CLI::Option* o : cmd->parse_order()) {
+      if (o == image_opt) ++image;
+      if (o == floor_opt) args->floor_region_image.push_back(image);
+      if (o == region_opt) args->region_image.push_back(image);
+    }
+    runTrain(*args);
+  });
 }
 
 }  // namespace vsonar::tools

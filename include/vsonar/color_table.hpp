@@ -31,6 +31,12 @@ class ColorTable {
   static constexpr int boxIndex(int y_bin, int u_bin, int v_bin) {
     return (y_bin * kUBins + u_bin) * kVBins + v_bin;
   }
+  // The centre of box `b` (an index) in 8-bit YUV.
+  static constexpr Yuv boxCentre(int b) {
+    return {static_cast<std::uint8_t>(16 * (b / (kUBins * kVBins)) + 8),
+            static_cast<std::uint8_t>(4 * ((b / kVBins) % kUBins) + 2),
+            static_cast<std::uint8_t>(4 * (b % kVBins) + 2)};
+  }
 
   std::uint8_t classify(std::uint8_t y, std::uint8_t u, std::uint8_t v) const {
     return boxes_[index(y, u, v)];

@@ -115,6 +115,10 @@ struct ObjectRule {
   // `best` pixels of the set must be >= this times the floor pixels after it to
   // the end of the scan line (0: off; the rule before max_floor_after).
   double min_best_to_floor_after = 0.0;
+  // A run of other classes of at most this many pixels between two runs of the
+  // set is bridged: it joins the set, its pixels counted against `best` (sensor
+  // noise inside an object; 0: the paper's sets, which any other pixel ends).
+  int bridge_px = 0;
   // A set of at most `edge_px` pixels touching a run of one of `edge_of`
   // classes is that run's blurred edge (mixed pixels), not of this type.
   std::vector<std::string> edge_of;

@@ -89,6 +89,7 @@ class ObjectIdentifier {
     double min_width_rel = 0.0;
     double max_floor_after = 1.0;
     double min_best_to_floor_after = 0.0;
+    int bridge_px = 0;
     std::array<bool, 256> edge_of{};
     int edge_px = 0;
     int unless = -1;

@@ -117,4 +117,10 @@ Result<ColorTable> trainColorTable(const ColorExamples& examples,
                                    const std::vector<ClassTraining>& classes, int unknown_class,
                                    const TrainingOptions& options);
 
+// The share of the grey axis (the boxes whose U and V lie within 4 of 128, at
+// every Y: what white, grey and black things look like) each class id below
+// `num_classes` holds. A floor class that holds most of it will also claim
+// walls, grey obstacles and dark bodies.
+std::vector<double> greyAxisShares(const ColorTable& table, int num_classes);
+
 }  // namespace vsonar

@@ -111,6 +111,7 @@ void fields(V& v, ObjectRule& o) {
   v.field("min_width_rel", o.min_width_rel);
   v.field("max_floor_after", o.max_floor_after);
   v.field("min_best_to_floor_after", o.min_best_to_floor_after);
+  v.field("bridge_px", o.bridge_px);
   v.field("edge_of", o.edge_of);
   v.field("edge_px", o.edge_px);
   v.field("unless", o.unless);

@@ -33,19 +33,19 @@ for size in 176x144 640x480; do
     "$d/heldout" -o "$d/eval_3m.json" >/dev/null
 done
 
-# What the floor's shades (colors.classes[].shade_min/max) do, with 10 training
-# frames and with one (a user's single labelled frame): the same tables without.
+# What the floor's shades (colors.classes[].shade_min/max, off in the preset) do,
+# with 10 training frames and with one (a user's single labelled frame).
 d=$out/176x144
-noshades="--set colors.classes.1.shade_min=1 --set colors.classes.1.shade_max=1"
+shades="--set colors.classes.1.shade_min=0.4 --set colors.classes.1.shade_max=1.25"
 mkdir -p "$d/train1"
 cp "$d/train/scene_0000"* "$d/train1/"
 for n in 10 1; do
   src=$d/train; [ $n = 1 ] && src=$d/train1
-  "$vsonar" train --config "$config" --dataset "$src" -o "$d/table_$n.tm" >/dev/null
-  "$vsonar" train --config "$config" $noshades --dataset "$src" -o "$d/table_${n}_noshades.tm" >/dev/null
+  "$vsonar" train --config "$config" --dataset "$src" -o "$d/table_${n}_noshades.tm" >/dev/null
+  "$vsonar" train --config "$config" $shades --dataset "$src" -o "$d/table_$n.tm" >/dev/null
   "$vsonar" eval --config "$config" --set colors.table="$d/table_$n.tm" "$d/heldout" \
     -o "$d/eval_${n}frames.json" >/dev/null
-  "$vsonar" eval --config "$config" $noshades --set colors.table="$d/table_${n}_noshades.tm" \
+  "$vsonar" eval --config "$config" --set colors.table="$d/table_${n}_noshades.tm" \
     "$d/heldout" -o "$d/eval_${n}frames_noshades.json" >/dev/null
 done
 

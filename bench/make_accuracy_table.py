@@ -64,11 +64,11 @@ def main(out):
         print(f"| {effect} | {pct(e['recall'])} | {dr:+.1f} | {pct(e['false_obstacle_rate'])} | "
               f"{df:+.1f} | {e['lines_as_obstacles']} | {e['objects']} |")
     print()
-    print("| 176×144, colour table trained on | floor shades (preset) | recall | false obstacle rays | "
+    print("| 176×144, colour table trained on | floor shades | recall | false obstacle rays | "
           "lines as obstacles |")
     print("|---|---|---:|---:|---:|")
     for n in ["10", "1"]:
-        for suffix, shades in [("", "0.4–1.6×"), ("_noshades", "none")]:
+        for suffix, shades in [("_noshades", "none (preset)"), ("", "0.4–1.25×")]:
             p = os.path.join(out, "176x144", f"eval_{n}frames{suffix}.json")
             if not os.path.exists(p):
                 continue

@@ -28,8 +28,11 @@ colors:
   # display_rgb: the colour of the class in label masks and segmented images.
   classes:
     - {name: unknown,     display_rgb: [128, 128, 128]}
-    - {name: floor_green, display_rgb: [0, 160, 0],     confidence: 0.6,
-       shade_min: 0.4, shade_max: 1.6}  # floor in shadow and brighter light
+    # A table trained on frames of one light only: add shade_min: 0.4 (and
+    # shade_max: 1.25) to floor_green so that its shadows stay floor (docs/
+    # algorithm.md §2). Trained on many lights, as the shipped table, it needs
+    # none: the shades then let the floor claim the dark inside of the goals.
+    - {name: floor_green, display_rgb: [0, 160, 0],     confidence: 0.6}
     - {name: white,       display_rgb: [255, 255, 255], confidence: 0.6}
     - {name: orange,      display_rgb: [255, 128, 0],   confidence: 0.6}
     - {name: cyan,        display_rgb: [0, 200, 255],   confidence: 0.6}

@@ -212,6 +212,14 @@ Status validate(const Config& config) {
         (objectTypeId(objects, rule.unless) < 0 || rule.unless == rule.name)) {
       return Error{key + ".unless: '" + rule.unless + "' is not another object type"};
     }
+    // `unless` chains must end: a cycle would recurse for ever.
+    for (int u = objectTypeId(objects, rule.unless), steps = 0; u >= 0;
+         u = objectTypeId(objects, objects.types[static_cast<std::size_t>(u)].unless)) {
+      if (++steps > static_cast<int>(objects.types.size())) {
+        return Error{key + ".unless: the chain of `unless` types from '" + rule.name +
+                     "' is a cycle"};
+      }
+    }
     for (std::size_t j = 0; j < rule.peek_types.size(); ++j) {
       if (objectTypeId(objects, rule.peek_types[j]) < 0) {
         return Error{key + ".peek_types[" + std::to_string(j) + "]: '" + rule.peek_types[j] +

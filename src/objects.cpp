@@ -42,13 +42,15 @@ Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
 }
 
 bool ObjectIdentifier::passes(const Rule& rule, const ScanGeometry& g, const ScanRay& ray,
-                              RayRuns r, Candidate c, int floor_after) const {
+                              RayRuns r, Candidate c, int floor_after, int bridge_px) const {
   const Run* runs = r.runs;
   int best = 0, other = 0;
   for (std::uint32_t j = c.first_run; j <= c.last_run; ++j) {
-    // Inside a set only bridged runs (short, between two ok ones) may be not ok.
+    // Inside a set only runs it was formed across (bridge_px: the bridging of
+    // the rule that formed it, also for the `unless` rule checked on it) may be
+    // not ok.
     if (!rule.ok[runs[j].class_id] &&
-        (j == c.first_run || j == c.last_run || runs[j].count > rule.bridge_px)) {
+        (j == c.first_run || j == c.last_run || runs[j].count > bridge_px)) {
       return false;
     }
     (runs[j].class_id == rule.best ? best : other) += runs[j].count;
@@ -89,7 +91,7 @@ bool ObjectIdentifier::passes(const Rule& rule, const ScanGeometry& g, const Sca
     return false;
   }
   if (rule.unless >= 0 &&
-      passes(rules_[static_cast<std::size_t>(rule.unless)], g, ray, r, c, floor_after)) {
+      passes(rules_[static_cast<std::size_t>(rule.unless)], g, ray, r, c, floor_after, bridge_px)) {
     return false;
   }
   return true;
@@ -138,23 +140,47 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan,
             break;
           }
         }
-        for (std::uint32_t q = j; q <= last; ++q)
-          floor_through += floor_[runs[q].class_id] ? runs[q].count : 0;
-        const Candidate c{j, last};
-        if (passes(rule, g, ray, {runs, n}, c, floor_total - floor_through)) {
+        // The bridged set first; if it fails, the unbridged sets within it,
+        // near to far (bridging must not lose what the paper's sets find).
+        const int floor_before = floor_through;
+        auto floorAfter = [&](std::uint32_t end) {
+          int through = floor_before;
+          for (std::uint32_t q = j; q <= end; ++q)
+            through += floor_[runs[q].class_id] ? runs[q].count : 0;
+          return floor_total - through;
+        };
+        bool found = false;
+        Candidate c{j, last};
+        if (passes(rule, g, ray, {runs, n}, c, floorAfter(last), rule.bridge_px)) {
+          found = true;
+        } else if (last > j + 1) {  // it bridged something
+          for (std::uint32_t q = j; q <= last && !found;) {
+            if (!rule.ok[runs[q].class_id]) {
+              ++q;
+              continue;
+            }
+            std::uint32_t e = q;
+            while (e + 1 <= last && rule.ok[runs[e + 1].class_id]) ++e;
+            c = Candidate{q, e};
+            found = passes(rule, g, ray, {runs, n}, c, floorAfter(e), 0);
+            q = e + 1;
+          }
+        }
+        if (found) {
           Detection& d = out.at(static_cast<int>(k), t);
           d = Detection{};
           d.valid = true;
-          d.first_pixel = runs[j].first;
-          d.last_pixel = runs[last].first + runs[last].count - 1u;
+          d.first_pixel = runs[c.first_run].first;
+          d.last_pixel = runs[c.last_run].first + runs[c.last_run].count - 1u;
           d.at_near_edge = d.first_pixel == 0;
           d.range_m = g.rangeBefore(ray, d.first_pixel);
           d.x_m = d.range_m * ray.cos;
           d.y_m = d.range_m * ray.sin;
-          d.u = runs[j].u0;
-          d.v = runs[j].v0;
+          d.u = runs[c.first_run].u0;
+          d.v = runs[c.first_run].v0;
           break;
         }
+        floor_through = floor_total - floorAfter(last);
         j = last + 1;
       }
     }

@@ -85,6 +85,7 @@ class Bands {
     }
     return *this;
   }
+  void paintRow(int v, std::uint8_t cls) { std::fill_n(labels_.begin() + v * 320, 320, cls); }
   // Paints `n` rows from the one holding `near_m` upwards (towards the far end).
   Bands& paintRows(double near_m, int n, std::uint8_t cls) {
     const int v0 = static_cast<int>(std::floor(row(near_m)));
@@ -251,6 +252,28 @@ TEST(Bridging, NoiseInsideARobotKeepsItOneSetAndNoiseAloneIsNoRobot) {
   EXPECT_FALSE(speckle.detect(kRobotType).valid);
 }
 
+TEST(Bridging, ABridgedSetThatFailsStillFindsThePieceThatPasses) {
+  // red 6, floor 2, red 1, floor 2, red 1 (rows from 1.5 m): bridged, 8 red
+  // against 4 floor fails k = 5; the first piece alone passes, as without bridging.
+  Config c = config();
+  c.objects.types[kRobotType].k = 5;
+  c.objects.types[kRobotType].bridge_px = 2;
+  Bands b(5.0, c);
+  const double start = 1.5;
+  b.paintRows(start, 6, kRed);
+  const int v0 = static_cast<int>(std::floor(b.row(start)));
+  auto rowsFrom = [&](int first_row_above, int n, std::uint8_t cls) {
+    for (int v = v0 - first_row_above; v > v0 - first_row_above - n; --v) b.paintRow(v, cls);
+  };
+  rowsFrom(6, 2, kFloor);
+  rowsFrom(8, 1, kRed);
+  rowsFrom(9, 2, kFloor);
+  rowsFrom(11, 1, kRed);
+  const Detection r = b.detect(kRobotType);
+  ASSERT_TRUE(r.valid);
+  EXPECT_NEAR(r.range_m, start, kRowTol);
+}
+
 TEST(ObjectRules, NewKeysAreValidated) {
   Config c = config();
   c.objects.types[kWallType].max_floor_after = 1.5;
@@ -264,6 +287,9 @@ TEST(ObjectRules, NewKeysAreValidated) {
   c = config();
   c.objects.types[kObstacleType].edge_px = -1;
   EXPECT_FALSE(validate(c).ok());
+  c = config();
+  c.objects.types[kWallType].unless = "stripe";  // stripe is already `unless: wall`
+  EXPECT_NE(validate(c).error().find("cycle"), std::string::npos) << validate(c).error();
   c = config();
   c.objects.types[kRobotType].bridge_px = -2;
   EXPECT_NE(validate(c).error().find("bridge_px"), std::string::npos);

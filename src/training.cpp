@@ -155,9 +155,11 @@ void addShades(std::vector<double>& counts, const ShadeRange& range, double weig
     for (int i = 0; i < kSteps; ++i) {
       const double a =
           range.shade_min * std::pow(range.shade_max / range.shade_min, i / (kSteps - 1.0));
-      // Lights so bright that Y clips are not extrapolated: a clipped colour
-      // drifts towards white, which is no longer the surface.
-      if (a < min_a || a * y > 255.0) continue;
+      // Lights so bright that Y, U or V clips are not extrapolated: a clipped
+      // colour has another chromaticity, which is no longer the surface.
+      if (a < min_a || a * y > 255.0 || std::abs(a * u) > 127.0 || std::abs(a * v) > 127.0) {
+        continue;
+      }
       const auto level = [](double x) {
         return static_cast<std::uint8_t>(std::clamp(x + 0.5, 0.0, 255.0));
       };

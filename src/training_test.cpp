@@ -262,6 +262,17 @@ TEST(TrainColorTable, ShadesStopShortOfGreyAndLoseToRealExamples) {
   EXPECT_EQ(t.classify(20, 127, 126), 0);
 }
 
+TEST(TrainColorTable, ShadesStopWhereAChannelWouldClip) {
+  // U - 128 = -58: beyond 2.2x brighter U would clip at 0, another chromaticity.
+  ColorExamples ex(2);
+  for (int i = 0; i < 100; ++i) ex.add(1, {56, 70, 128});
+  std::vector<ClassTraining> params(2, ClassTraining{0.5});
+  params[1].shades = {1.0, 4.0};
+  const ColorTable t = trainColorTable(ex, params, 0, {}).value();
+  EXPECT_EQ(t.classify(112, 12, 128), 1);  // 2x: still the surface
+  EXPECT_EQ(t.classify(216, 1, 128), 0);   // ~4x, U clipped: not extrapolated
+}
+
 TEST(TrainColorTable, RejectsBadShades) {
   ColorExamples ex(2);
   ex.add(1, {100, 100, 100});

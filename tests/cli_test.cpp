@@ -114,6 +114,9 @@ TEST(Cli, TrainRegionsApplyToTheImageTheyFollow) {
                       " --image " + b + " -o " + (dir / "both.tm"));
   ASSERT_EQ(both.code, 0) << both.err;
   EXPECT_EQ(examplePixels(both.out), 2 * examplePixels(one.out));
+  // The second image of `one` gave nothing: said, not silent.
+  EXPECT_NE(one.err.find(b + ": no examples"), std::string::npos) << one.err;
+  EXPECT_EQ(both.err.find("no examples"), std::string::npos) << both.err;
   EXPECT_NEAR(examplePixels(one.out), 176 * 19, 176);
   // A --region after the second image goes to the second image alone.
   const CommandRun mixed = vsonar(

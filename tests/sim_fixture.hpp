@@ -123,9 +123,7 @@ inline ColorTable trainOnArena(const Config& c) {
               .ok());
     }
   }
-  std::vector<ClassTraining> params;
-  for (const ColorClass& k : c.colors.classes) params.push_back({k.confidence});
-  return trainColorTable(ex, params, unknownClassId(c.colors), c.colors.training).value();
+  return trainColorTable(ex, c.colors).value();
 }
 
 }  // namespace vsonar::testing

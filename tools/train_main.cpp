@@ -230,6 +230,12 @@ void runTrain(const TrainArgs& given) {
     }
     const io::YuvImage image = readImageOrThrow(args.images[i], args.image);
     const LabelImage labels = labelsFor(args, i, image, colors, regions);
+    if (std::all_of(labels.ids.begin(), labels.ids.end(),
+                    [](std::uint8_t id) { return id == kNoLabel; })) {
+      if (progress) std::cerr << "\r\033[K";
+      std::cerr << "warning: " << args.images[i]
+                << ": no examples (no mask, and no --floor-region or --region applies to it)\n";
+    }
     orThrow(examples.addLabelled(image.view(), labels.ids.data(), labels.width));
   }
   if (progress) std::cerr << "\r\033[K" << std::flush;
@@ -292,7 +298,8 @@ void addTrainCommand(CLI::App& app) {
       cmd->add_option("--floor-region", args->floor_regions,
                       "Polygon x1,y1,x2,y2,x3,y3,... (pixels) of free floor: its pixels become "
                       "examples of the floor class, in the --image it follows, or in every image "
-                      "when given before any --image (repeatable)");
+                      "when given before any --image (repeatable; --dataset frames come after "
+                      "every --image)");
   CLI::Option* region_opt =
       cmd->add_option("--region", args->regions,
                       "CLASS=x1,y1,x2,y2,x3,y3,...: the pixels of this polygon are examples of "

@@ -106,8 +106,10 @@ class ObjectIdentifier {
     const Run* runs;
     std::uint32_t n;
   };
+  // bridge_px: how far apart the ok runs of `c` may be (the bridging of the
+  // rule that formed it).
   bool passes(const Rule& rule, const ScanGeometry& g, const ScanRay& ray, RayRuns r, Candidate c,
-              int floor_after) const;
+              int floor_after, int bridge_px) const;
 
   std::vector<Rule> rules_;
   std::vector<std::string> names_;

@@ -224,6 +224,7 @@ void runTrain(const TrainArgs& given) {
     }
   }
   const bool progress = stderrIsTty();
+  std::vector<std::string> empty_images;  // said once training goes ahead
   for (std::size_t i = 0; i < args.images.size(); ++i) {
     if (progress) {
       std::cerr << "\rtrain: reading image " << (i + 1) << "/" << args.images.size() << std::flush;
@@ -232,9 +233,7 @@ void runTrain(const TrainArgs& given) {
     const LabelImage labels = labelsFor(args, i, image, colors, regions);
     if (std::all_of(labels.ids.begin(), labels.ids.end(),
                     [](std::uint8_t id) { return id == kNoLabel; })) {
-      if (progress) std::cerr << "\r\033[K";
-      std::cerr << "warning: " << args.images[i]
-                << ": no examples (no mask, and no --floor-region or --region applies to it)\n";
+      empty_images.push_back(args.images[i]);
     }
     orThrow(examples.addLabelled(image.view(), labels.ids.data(), labels.width));
   }
@@ -249,6 +248,10 @@ void runTrain(const TrainArgs& given) {
     }
     throw RuntimeError("no example pixels: no mask pixel has the display_rgb of a class [" + known +
                        "] and no --floor-region or --region was given");
+  }
+  for (const std::string& image : empty_images) {
+    std::cerr << "warning: " << image
+              << ": no examples (no mask, and no --floor-region or --region applies to it)\n";
   }
 
   const ColorTable table = orThrow(trainColorTable(examples, colors));

@@ -143,27 +143,23 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan,
         // The bridged set first; if it fails, the unbridged sets within it,
         // near to far (bridging must not lose what the paper's sets find).
         const int floor_before = floor_through;
-        auto floorAfter = [&](std::uint32_t end) {
-          int through = floor_before;
-          for (std::uint32_t q = j; q <= end; ++q)
-            through += floor_[runs[q].class_id] ? runs[q].count : 0;
-          return floor_total - through;
-        };
-        bool found = false;
+        for (std::uint32_t q = j; q <= last; ++q)
+          floor_through += floor_[runs[q].class_id] ? runs[q].count : 0;
         Candidate c{j, last};
-        if (passes(rule, g, ray, {runs, n}, c, floorAfter(last), rule.bridge_px)) {
-          found = true;
-        } else if (last > j + 1) {  // it bridged something
-          for (std::uint32_t q = j; q <= last && !found;) {
-            if (!rule.ok[runs[q].class_id]) {
+        bool found =
+            passes(rule, g, ray, {runs, n}, c, floor_total - floor_through, rule.bridge_px);
+        if (!found && last > j + 1) {  // it bridged something
+          int through = floor_before;  // floor pixels up to the piece's end
+          for (std::uint32_t q = j; q <= last && !found; ++q) {
+            through += floor_[runs[q].class_id] ? runs[q].count : 0;
+            if (!rule.ok[runs[q].class_id]) continue;
+            const std::uint32_t first = q;
+            while (q + 1 <= last && rule.ok[runs[q + 1].class_id]) {
               ++q;
-              continue;
+              through += floor_[runs[q].class_id] ? runs[q].count : 0;
             }
-            std::uint32_t e = q;
-            while (e + 1 <= last && rule.ok[runs[e + 1].class_id]) ++e;
-            c = Candidate{q, e};
-            found = passes(rule, g, ray, {runs, n}, c, floorAfter(e), 0);
-            q = e + 1;
+            c = Candidate{first, q};
+            found = passes(rule, g, ray, {runs, n}, c, floor_total - through, 0);
           }
         }
         if (found) {
@@ -180,7 +176,6 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan,
           d.v = runs[c.first_run].v0;
           break;
         }
-        floor_through = floor_total - floorAfter(last);
         j = last + 1;
       }
     }

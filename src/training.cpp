@@ -1,6 +1,7 @@
 #include "vsonar/training.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -144,6 +145,13 @@ void addShades(std::vector<double>& counts, const ShadeRange& range, double weig
   // of the grey axis, where dark things of any colour lie; only real examples
   // go nearer.
   constexpr double kMinChroma = 24.0;
+  std::array<double, kSteps> factors;
+  for (int i = 0; i < kSteps; ++i) {
+    factors[i] = range.shade_min * std::pow(range.shade_max / range.shade_min, i / (kSteps - 1.0));
+  }
+  const auto level = [](double x) {
+    return static_cast<std::uint8_t>(std::clamp(x + 0.5, 0.0, 255.0));
+  };
   std::vector<double> shaded(counts.size(), 0.0);
   for (int b = 0; b < ColorTable::kSize; ++b) {
     const double c = counts[b];
@@ -152,17 +160,12 @@ void addShades(std::vector<double>& counts, const ShadeRange& range, double weig
     const double y = centre.y, u = centre.u - 128.0, v = centre.v - 128.0;
     const double chroma = std::abs(u) + std::abs(v);
     const double min_a = chroma > 0.0 ? std::min(1.0, kMinChroma / chroma) : 1.0;
-    for (int i = 0; i < kSteps; ++i) {
-      const double a =
-          range.shade_min * std::pow(range.shade_max / range.shade_min, i / (kSteps - 1.0));
+    for (const double a : factors) {
       // Lights so bright that Y, U or V clips are not extrapolated: a clipped
       // colour has another chromaticity, which is no longer the surface.
       if (a < min_a || a * y > 255.0 || std::abs(a * u) > 127.0 || std::abs(a * v) > 127.0) {
         continue;
       }
-      const auto level = [](double x) {
-        return static_cast<std::uint8_t>(std::clamp(x + 0.5, 0.0, 255.0));
-      };
       double& s =
           shaded[ColorTable::index(level(a * y), level(128.0 + a * u), level(128.0 + a * v))];
       s = std::max(s, std::min(c, weight));

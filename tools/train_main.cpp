@@ -89,30 +89,46 @@ LabelImage labelsFor(const TrainArgs& args, std::size_t i, const io::YuvImage& i
   return labels;
 }
 
+// The training images' pixels counted per table box, overall and per label,
+// gathered while the examples are read, so that what each class claims is
+// known once the table is trained without reading the images again.
+struct PixelBoxes {
+  explicit PixelBoxes(int num_classes)
+      : labelled(static_cast<std::size_t>(num_classes), std::vector<double>(ColorTable::kSize)),
+        all(ColorTable::kSize) {}
+  void add(const ImageView& view, const LabelImage& labels) {
+    for (int v = 0; v < view.height; ++v) {
+      for (int u = 0; u < view.width; ++u) {
+        const Yuv p = pixelAt(view, u, v);
+        const int b = ColorTable::index(p.y, p.u, p.v);
+        const std::uint8_t l = labels.ids[static_cast<std::size_t>(v) * labels.width + u];
+        all[b] += 1;
+        if (l < labelled.size()) labelled[l][b] += 1;
+      }
+    }
+    ++images;
+  }
+  std::vector<std::vector<double>> labelled;  // [label][box]
+  std::vector<double> all;                    // [box]
+  std::size_t images = 0;
+};
+
 // What each class claims, on the training images and in the table.
-void printClaims(const TrainArgs& args, const Config& config, const ColorTable& table,
-                 const std::vector<ClassRegion>& regions) {
+void printClaims(const PixelBoxes& px, const Config& config, const ColorTable& table) {
   const ColorOptions& colors = config.colors;
   const int n = static_cast<int>(colors.classes.size());
   // labelled[c][d]: pixels labelled c that the table calls d; claimed[d]: all pixels called d.
   std::vector<std::vector<double>> labelled(n, std::vector<double>(n, 0.0));
   std::vector<double> claimed(n, 0.0);
   double pixels = 0;
-  for (std::size_t i = 0; i < args.images.size(); ++i) {
-    const io::YuvImage image = readImageOrThrow(args.images[i], args.image);
-    const LabelImage labels = labelsFor(args, i, image, colors, regions);
-    const ImageView view = image.view();
-    for (int v = 0; v < view.height; ++v) {
-      for (int u = 0; u < view.width; ++u) {
-        const int d = table.classify(pixelAt(view, u, v));
-        const std::uint8_t l = labels.ids[static_cast<std::size_t>(v) * labels.width + u];
-        if (d < n) claimed[d] += 1;
-        if (l < n && d < n) labelled[l][d] += 1;
-        pixels += 1;
-      }
-    }
+  for (int b = 0; b < ColorTable::kSize; ++b) {
+    const int d = table.data()[b];
+    pixels += px.all[b];
+    if (d >= n) continue;
+    claimed[d] += px.all[b];
+    for (int c = 0; c < n; ++c) labelled[c][d] += px.labelled[c][b];
   }
-  std::cout << "on the training images (" << args.images.size() << "), each class claims:\n";
+  std::cout << "on the training images (" << px.images << "), each class claims:\n";
   const std::vector<double> grey = greyAxisShares(table, n);
   const std::vector<int> boxes = table.boxCounts();
   for (int c = 0; c < n; ++c) {
@@ -224,6 +240,7 @@ void runTrain(const TrainArgs& given) {
     }
   }
   const bool progress = stderrIsTty();
+  PixelBoxes pixel_boxes(num_classes);
   std::vector<std::string> empty_images;  // said once training goes ahead
   for (std::size_t i = 0; i < args.images.size(); ++i) {
     if (progress) {
@@ -236,6 +253,7 @@ void runTrain(const TrainArgs& given) {
       empty_images.push_back(args.images[i]);
     }
     orThrow(examples.addLabelled(image.view(), labels.ids.data(), labels.width));
+    pixel_boxes.add(image.view(), labels);
   }
   if (progress) std::cerr << "\r\033[K" << std::flush;
 
@@ -280,7 +298,7 @@ void runTrain(const TrainArgs& given) {
   }
   std::cout << ")\n";
   if (!args.col_output.empty()) std::cout << "wrote " << args.col_output << "\n";
-  printClaims(args, config, table, regions);
+  printClaims(pixel_boxes, config, table);
 }
 
 }  // namespace

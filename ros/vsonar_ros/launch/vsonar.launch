@@ -23,6 +23,11 @@
   <arg name="render" default="hard" doc="the simulated camera: hard (real light, docs/dataset.md) or plain"/>
   <arg name="train_on_world" default="false"
        doc="train the table on the simulated world itself (else on other scenes, in other light)"/>
+  <arg name="sim_time" default="true"
+       doc="with sim: all nodes on the simulation's time (/use_sim_time, sim_node publishes /clock)"/>
+  <arg name="lockstep" default="true"
+       doc="with sim: the world waits for the scan of each frame (readings independent of CPU load)"/>
+  <arg name="rate" default="1.0" doc="with sim: at most this many simulated seconds per second"/>
   <arg name="table" default="$(optenv ROS_HOME /tmp)/vsonar_sim_$(anon table).tm"
        doc="where the simulator writes the colour table it trains (the node reads it)"/>
 
@@ -30,6 +35,7 @@
         output="screen"/>
 
   <group if="$(arg sim)">
+    <param if="$(arg sim_time)" name="/use_sim_time" value="true"/>
     <arg name="sim_launch" value="$(eval 'load vsonar_ros/SimNodelet vsonar_manager' if str(arg('nodelet')).lower() == 'true' else '')"/>
     <node pkg="$(eval 'nodelet' if str(arg('nodelet')).lower() == 'true' else 'vsonar_ros')"
           type="$(eval 'nodelet' if str(arg('nodelet')).lower() == 'true' else 'sim_node')"
@@ -44,6 +50,8 @@
       <param name="table_out" value="$(arg table)"/>
       <param name="render" value="$(arg render)"/>
       <param name="train_on_world" value="$(arg train_on_world)"/>
+      <param name="lockstep" value="$(arg lockstep)"/>
+      <param name="rate" value="$(arg rate)"/>
     </node>
   </group>
 

@@ -1,6 +1,7 @@
 #include "vsonar_ros/sim_node.hpp"
 
 #include <nav_msgs/Odometry.h>
+#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Int32.h>
 #include <tf2_eigen/tf2_eigen.h>
@@ -67,6 +68,8 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   pnh_.param("encoding", encoding_, encoding_);
   pnh_.param("rate", rate_, rate_);
   pnh_.param("cmd_vel_timeout_s", cmd_vel_timeout_s_, cmd_vel_timeout_s_);
+  pnh_.param("lockstep", lockstep_, lockstep_);
+  pnh_.param("lockstep_timeout_s", lockstep_timeout_s_, lockstep_timeout_s_);
   pnh_.param("head_pan_deg", options.robot.head_pan_amplitude_deg,
              options.robot.head_pan_amplitude_deg);
   pnh_.param("head_period_s", options.robot.head_pan_period_s, options.robot.head_pan_period_s);
@@ -85,6 +88,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   }
   if (!(rate_ > 0.0)) throw std::runtime_error("~rate must be > 0");
   if (!(cmd_vel_timeout_s_ > 0.0)) throw std::runtime_error("~cmd_vel_timeout_s must be > 0");
+  if (!(lockstep_timeout_s_ > 0.0)) throw std::runtime_error("~lockstep_timeout_s must be > 0");
   options.seed = static_cast<unsigned>(seed);
   // The body the config's behaviour plans with is the body that collides.
   if (config.behavior.body_length_m > 0) options.robot.length_m = config.behavior.body_length_m;
@@ -120,12 +124,19 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("world_markers", 1, true);
   collisions_pub_ = pnh_.advertise<std_msgs::Int32>("collisions", 5);
   cmd_sub_ = nh_.subscribe("cmd_vel", 5, &SimNode::onCmdVel, this);
+  if (lockstep_) scan_sub_ = nh_.subscribe("scan", 5, &SimNode::onScan, this);
+  // Under /use_sim_time this node is the clock: ROS time is the simulation's.
+  if (ros::Time::isSimTime()) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
 
+  // Stamps are the simulated time after the wall clock's now at the start (a
+  // date, as a robot's stamps are), with or without /use_sim_time.
+  const ros::WallTime wall = ros::WallTime::now();
+  start_stamp_ = ros::Time(wall.sec, wall.nsec);
+  start_wall_ = wall;
+  publishClock();
   // The optical frame on the camera body: fixed.
   static_tf_.sendTransform(toTransformMsg(vsonar::robotTOptical(Eigen::Isometry3d::Identity()),
-                                          camera_frame_, optical_frame_, ros::Time::now()));
-  start_stamp_ = ros::Time::now();
-  start_wall_ = ros::WallTime::now();
+                                          camera_frame_, optical_frame_, start_stamp_));
   publishOdometry(start_stamp_);
   publishWorldMarkers();
   timer_ = nh_.createWallTimer(ros::WallDuration(0.005), &SimNode::onTimer, this);
@@ -133,7 +144,9 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
                                  << ", seed " << seed << ", camera " << encoding_ << " "
                                  << loop_->pipeline().camera().width() << "x"
                                  << loop_->pipeline().camera().height()
-                                 << (table_out.empty() ? "" : ", colour table in " + table_out));
+                                 << (table_out.empty() ? "" : ", colour table in " + table_out)
+                                 << (ros::Time::isSimTime() ? ", on simulated time (/clock)" : "")
+                                 << (lockstep_ ? ", in lockstep with scan" : ""));
 }
 
 void SimNode::onCmdVel(const geometry_msgs::TwistConstPtr& msg) {
@@ -143,25 +156,67 @@ void SimNode::onCmdVel(const geometry_msgs::TwistConstPtr& msg) {
     return;
   }
   loop_->setCommand(v, w);
-  last_cmd_wall_ = ros::WallTime::now();
+  last_cmd_s_ = loop_->time();
   have_cmd_ = true;
 }
 
-void SimNode::onTimer(const ros::WallTimerEvent&) {
-  if (have_cmd_ && (ros::WallTime::now() - last_cmd_wall_).toSec() > cmd_vel_timeout_s_) {
-    loop_->setCommand(0.0, 0.0);  // a robot without commands stops
-    have_cmd_ = false;
+void SimNode::onScan(const sensor_msgs::LaserScanConstPtr& scan) {
+  if (!awaiting_ || scan->header.stamp < awaiting_stamp_) return;  // an older frame's
+  release();
+  advance();  // the next frame now, not at the next tick
+}
+
+void SimNode::onTimer(const ros::WallTimerEvent&) { advance(); }
+
+void SimNode::release() {
+  awaiting_ = false;
+  // The wait is not simulated time: the world never catches up on it.
+  start_wall_ += ros::WallTime::now() - awaiting_since_;
+}
+
+void SimNode::advance() {
+  if (awaiting_) {
+    const double waited = (ros::WallTime::now() - awaiting_since_).toSec();
+    if (scan_sub_.getNumPublishers() == 0) {
+      release();  // nobody scans: nobody to wait for
+    } else if (waited > lockstep_timeout_s_) {
+      ROS_WARN_STREAM_THROTTLE(5.0, "vsonar sim: no scan of the frame at "
+                                        << awaiting_stamp_.toSec() << " s within " << waited
+                                        << " s (skipped by the sonar?): going on");
+      release();
+    } else {
+      return;
+    }
   }
   const double target = (ros::WallTime::now() - start_wall_).toSec() * rate_;
   while (loop_->time() < target) {
+    // The robot's own watchdog, in simulated seconds: without commands it stops.
+    if (have_cmd_ && loop_->time() - last_cmd_s_ > cmd_vel_timeout_s_) {
+      loop_->setCommand(0.0, 0.0);
+      have_cmd_ = false;
+    }
     if (!loop_->step()) break;
+    publishClock();
     if (loop_->frames() != frames_published_) {
       frames_published_ = loop_->frames();
       publishFrame();
+      if (lockstep_ && scan_sub_.getNumPublishers() > 0) {
+        awaiting_ = true;
+        awaiting_stamp_ = start_stamp_ + ros::Duration(loop_->lastFrameTime());
+        awaiting_since_ = ros::WallTime::now();
+        return;
+      }
     } else {
       publishOdometry(start_stamp_ + ros::Duration(loop_->time()));
     }
   }
+}
+
+void SimNode::publishClock() {
+  if (!clock_pub_) return;
+  rosgraph_msgs::Clock clock;
+  clock.clock = start_stamp_ + ros::Duration(loop_->time());
+  clock_pub_.publish(clock);
 }
 
 void SimNode::publishOdometry(const ros::Time& stamp) {

@@ -160,9 +160,16 @@ bool SonarNode::ensurePipeline(const sensor_msgs::CameraInfo& info, std::string&
 std::optional<Eigen::Isometry3d> SonarNode::lookup(const std::string& target,
                                                    const std::string& source,
                                                    const ros::Time& stamp, std::string& error) {
+  // The wait is on the wall clock: it is for the transforms' messages to
+  // arrive, and tf2's own timeout sleeps in ROS time, which under /use_sim_time
+  // with a simulator in lockstep stands still until this image is scanned.
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(options_.tf_timeout_s);
+  while (!tf_buffer_.canTransform(target, source, stamp) && ros::WallTime::now() < end &&
+         ros::ok()) {
+    ros::WallDuration(0.001).sleep();
+  }
   try {
-    const geometry_msgs::TransformStamped t =
-        tf_buffer_.lookupTransform(target, source, stamp, ros::Duration(options_.tf_timeout_s));
+    const geometry_msgs::TransformStamped t = tf_buffer_.lookupTransform(target, source, stamp);
     return tf2::transformToEigen(t);
   } catch (const tf2::TransformException& e) {
     error = e.what();
@@ -224,7 +231,7 @@ void SonarNode::onImage(const sensor_msgs::ImageConstPtr& image,
   have_stamp_ = true;
   resubscribed_ = false;
   last_stamp_ = stamp;
-  last_frame_wall_ = ros::WallTime::now();
+  last_frame_time_ = ros::Time::now();
 
   // Motion update to this image's stamp, then its vision update (Figures 4, 3).
   if (odom_T_robot) {
@@ -251,6 +258,14 @@ void SonarNode::onImage(const sensor_msgs::ImageConstPtr& image,
 
 void SonarNode::publish(const std_msgs::Header& header, double t, const vsonar::ImageView& view,
                         const std::string& camera_frame) {
+  // The command first: it is what the robot waits for (and a simulator in
+  // lockstep goes on when the scan arrives).
+  if (options_.publish_cmd_vel) {
+    model_->nearestRanges(avoid_mask_, nearest_);
+    const vsonar::WanderCommand command = vsonar::wander(nearest_, config_.behavior, wander_state_);
+    cmd_pub_.publish(toTwist(command));
+    moving_ = true;
+  }
   const double inc = model_->angleIncrementRad();
   if (scan_pub_.getNumSubscribers() > 0) {
     model_->scan(avoid_mask_, t, ranges_);
@@ -282,18 +297,13 @@ void SonarNode::publish(const std_msgs::Header& header, double t, const vsonar::
     msg.header.frame_id = camera_frame;  // an image of the camera, not of the robot
     if (fromRgb(overlay.rgb, overlay.width, overlay.height, "rgb8", msg)) debug_pub_.publish(msg);
   }
-  if (options_.publish_cmd_vel) {
-    model_->nearestRanges(avoid_mask_, nearest_);
-    const vsonar::WanderCommand command = vsonar::wander(nearest_, config_.behavior, wander_state_);
-    cmd_pub_.publish(toTwist(command));
-    moving_ = true;
-  }
 }
 
 void SonarNode::onWatchdog(const ros::TimerEvent&) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!moving_) return;
-  const double idle = (ros::WallTime::now() - last_frame_wall_).toSec();
+  // ROS time: the wall clock on a robot, the simulation's under /use_sim_time.
+  const double idle = (ros::Time::now() - last_frame_time_).toSec();
   if (idle < options_.cmd_vel_timeout_s) return;
   cmd_pub_.publish(geometry_msgs::Twist());
   moving_ = false;

@@ -50,8 +50,18 @@ bool spinUntil(const std::function<bool()>& done, double timeout_s) {
   return done();
 }
 
+// Spins for `seconds` of ROS time: the simulation's under /use_sim_time (the
+// sim tests: however slowly the machine runs it), else the wall clock's.
 void spinFor(double seconds) {
-  spinUntil([] { return false; }, seconds);
+  if (!ros::Time::isSimTime()) {
+    spinUntil([] { return false; }, seconds);
+    return;
+  }
+  ASSERT_TRUE(spinUntil([] { return !ros::Time::now().isZero(); }, 30.0)) << "no /clock";
+  const ros::Time end = ros::Time::now() + ros::Duration(seconds);
+  // The wall clock only guards against a simulator that stopped.
+  EXPECT_TRUE(spinUntil([&] { return ros::Time::now() >= end; }, 60.0 + 20.0 * seconds))
+      << "the simulated clock stopped";
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -107,8 +117,8 @@ struct ScanPairs {
 TEST(SimScan, MatchesTheSimulatorsTruthWhileWandering) {
   ros::NodeHandle nh;
   ScanPairs p;
-  ros::Subscriber s1 = nh.subscribe("/scan", 50, &ScanPairs::onScan, &p);
-  ros::Subscriber s2 = nh.subscribe("/vsonar_sim/true_scan", 50, &ScanPairs::onTruth, &p);
+  ros::Subscriber s1 = nh.subscribe("/scan", 500, &ScanPairs::onScan, &p);
+  ros::Subscriber s2 = nh.subscribe("/vsonar_sim/true_scan", 500, &ScanPairs::onTruth, &p);
   ASSERT_TRUE(spinUntil([&] { return p.have_scan; }, 30.0)) << "no /scan within 30 s";
   spinFor(2.0);  // the head has swept its range, the model holds what it saw
   p.pairs.clear();
@@ -150,8 +160,8 @@ TEST(SimScan, MatchesTheSimulatorsTruthWhileWandering) {
 TEST(SimScan, AnObstacleTurnedAwayFromStaysInTheScan) {
   ros::NodeHandle nh;
   ScanPairs p;
-  ros::Subscriber s1 = nh.subscribe("/scan", 50, &ScanPairs::onScan, &p);
-  ros::Subscriber s2 = nh.subscribe("/vsonar_sim/true_scan", 50, &ScanPairs::onTruth, &p);
+  ros::Subscriber s1 = nh.subscribe("/scan", 500, &ScanPairs::onScan, &p);
+  ros::Subscriber s2 = nh.subscribe("/vsonar_sim/true_scan", 500, &ScanPairs::onTruth, &p);
   ros::Publisher cmd = nh.advertise<geometry_msgs::Twist>("/cmd_vel", 5);
   // The box of one_box.yaml: at (0.9, 0.3), 18° to the left, in view.
   auto boxSlice = [](const sensor_msgs::LaserScan& truth) {
@@ -483,10 +493,12 @@ TEST(WholeLoop, TheLaunchFileDrivesTheSimulatedRobotWithoutCollisions) {
   int scans = 0, finite = 0, inf = 0, nan = 0, commands = 0, forward = 0, marker_points = 0;
   int collisions = -1, debug_images = 0, ball_scans = 0;
   double path_m = 0.0;
+  ros::Time last_stamp;
   std::optional<Eigen::Vector2d> last_xy;
   ros::Subscriber s1 = nh.subscribe<sensor_msgs::LaserScan>(
-      "/scan", 50, [&](const sensor_msgs::LaserScanConstPtr& s) {
+      "/scan", 500, [&](const sensor_msgs::LaserScanConstPtr& s) {
         ++scans;
+        last_stamp = s->header.stamp;
         for (float r : s->ranges) {
           finite += std::isfinite(r);
           inf += std::isinf(r) && r > 0;
@@ -494,18 +506,18 @@ TEST(WholeLoop, TheLaunchFileDrivesTheSimulatedRobotWithoutCollisions) {
         }
       });
   ros::Subscriber s2 = nh.subscribe<geometry_msgs::Twist>(
-      "/cmd_vel", 50, [&](const geometry_msgs::TwistConstPtr& c) {
+      "/cmd_vel", 500, [&](const geometry_msgs::TwistConstPtr& c) {
         ++commands;
         forward += c->linear.x > 0.05;
       });
   ros::Subscriber s3 =
-      nh.subscribe<nav_msgs::Odometry>("/odom", 50, [&](const nav_msgs::OdometryConstPtr& o) {
+      nh.subscribe<nav_msgs::Odometry>("/odom", 500, [&](const nav_msgs::OdometryConstPtr& o) {
         const Eigen::Vector2d xy(o->pose.pose.position.x, o->pose.pose.position.y);
         if (last_xy) path_m += (xy - *last_xy).norm();
         last_xy = xy;
       });
   ros::Subscriber s4 = nh.subscribe<std_msgs::Int32>(
-      "/vsonar_sim/collisions", 50,
+      "/vsonar_sim/collisions", 500,
       [&](const std_msgs::Int32ConstPtr& c) { collisions = c->data; });
   ros::Subscriber s5 = nh.subscribe<visualization_msgs::MarkerArray>(
       "/vsonar/markers", 5, [&](const visualization_msgs::MarkerArrayConstPtr& m) {
@@ -523,13 +535,18 @@ TEST(WholeLoop, TheLaunchFileDrivesTheSimulatedRobotWithoutCollisions) {
         ball_scans += s->ranges.size() == 72 && s->header.frame_id == "base_footprint";
       });
   ASSERT_TRUE(spinUntil([&] { return scans > 0; }, 40.0)) << "no /scan from vsonar.launch";
-  const ros::WallTime start = ros::WallTime::now();
+  ASSERT_TRUE(ros::Time::isSimTime()) << "vsonar.launch sim:=true runs on the simulation's time";
+  const ros::Time start = last_stamp;
   const int scans0 = scans;
   spinFor(20.0);
-  const double rate = (scans - scans0) / (ros::WallTime::now() - start).toSec();
-  std::printf("whole loop: %.1f scans/s, %d commands (%d forward), path %.2f m, %d collisions\n",
-              rate, commands, forward, path_m, collisions);
-  EXPECT_GT(rate, 15.0) << "the camera runs at 25 Hz";
+  // Per simulated second: in lockstep every frame of the 25 Hz camera is
+  // scanned however busy the machine is (how fast is for bench/).
+  const double rate = (scans - scans0) / (last_stamp - start).toSec();
+  std::printf(
+      "whole loop: %.1f scans per simulated s, %d commands (%d forward), path %.2f m, "
+      "%d collisions\n",
+      rate, commands, forward, path_m, collisions);
+  EXPECT_GT(rate, 24.0) << "the camera runs at 25 Hz: a frame was not scanned";
   EXPECT_GT(commands, 200);
   EXPECT_GT(forward, commands / 3) << "the wander mostly walks";
   EXPECT_GT(path_m, 1.0) << "the robot should have walked";

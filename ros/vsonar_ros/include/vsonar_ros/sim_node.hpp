@@ -11,15 +11,24 @@
 //                          set on the model's grid at each frame (for tests, rviz)
 //   out  ~world_markers    the world's objects (latched, frame world)
 //   out  ~collisions       std_msgs/Int32, contacts of the body so far, per frame
-//   in   cmd_vel   geometry_msgs/Twist; none for ~cmd_vel_timeout_s: the robot stops
+//   out  /clock    rosgraph_msgs/Clock, the simulated time, when /use_sim_time is set
+//   in   cmd_vel   geometry_msgs/Twist; none for ~cmd_vel_timeout_s (simulated): the robot stops
+//   in   scan      under ~lockstep: the sonar's scan of each frame
 //
-// Time: the simulation follows the wall clock (× ~rate); stamps are the
-// start's ros::Time plus the simulated time.
+// Time: stamps are the wall clock at the start plus the simulated time, which
+// runs at most ~rate times as fast as the wall clock. Under /use_sim_time the
+// node publishes that time on /clock, so that every node's ros::Time is the
+// simulation's. Under ~lockstep the world waits, after each frame, for the
+// scan with that frame's stamp (or ~lockstep_timeout_s of wall time, for a
+// frame the sonar skipped): however busy the CPU, the sonar sees every frame
+// and its readings do not depend on how fast it runs (vsonar.launch sim:=true
+// sets both).
 #pragma once
 
 #include <geometry_msgs/Twist.h>
 #include <image_transport/image_transport.h>
 #include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
@@ -39,6 +48,10 @@ class SimNode {
  private:
   void onTimer(const ros::WallTimerEvent&);
   void onCmdVel(const geometry_msgs::TwistConstPtr& msg);
+  void onScan(const sensor_msgs::LaserScanConstPtr& scan);
+  void advance();  // steps the world to the wall clock's target, or to the next frame
+  void release();  // the frame awaited in lockstep is answered (or given up)
+  void publishClock();
   void publishFrame();
   void publishOdometry(const ros::Time& stamp);
   void publishWorldMarkers();
@@ -50,19 +63,24 @@ class SimNode {
   std::string camera_frame_ = "camera_link", optical_frame_ = "camera_optical_frame";
   double rate_ = 1.0;
   double cmd_vel_timeout_s_ = 0.5;
+  bool lockstep_ = false;
+  double lockstep_timeout_s_ = 2.0;
 
   image_transport::ImageTransport it_;
   image_transport::CameraPublisher camera_pub_;
-  ros::Publisher odom_pub_, true_scan_pub_, markers_pub_, collisions_pub_;
-  ros::Subscriber cmd_sub_;
+  ros::Publisher odom_pub_, true_scan_pub_, markers_pub_, collisions_pub_, clock_pub_;
+  ros::Subscriber cmd_sub_, scan_sub_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
   ros::WallTimer timer_;
 
   ros::Time start_stamp_;
   ros::WallTime start_wall_;
-  ros::WallTime last_cmd_wall_;
+  double last_cmd_s_ = 0.0;  // simulated time of the last cmd_vel
   bool have_cmd_ = false;
+  bool awaiting_ = false;  // lockstep: a frame published, its scan not yet back
+  ros::Time awaiting_stamp_;
+  ros::WallTime awaiting_since_;
   int frames_published_ = 0;
   ros::Time last_odom_stamp_;
   std::vector<double> truth_;

@@ -110,7 +110,7 @@ class SonarNode {
   bool have_stamp_ = false;
   bool resubscribed_ = false;
   ros::Time last_stamp_;
-  ros::WallTime last_frame_wall_;
+  ros::Time last_frame_time_;  // ROS time of the last usable image (the watchdog)
   bool moving_ = false;  // the last cmd_vel was not zero
   vsonar::VisionFrame vision_;
   std::vector<std::uint8_t> scratch_, rgb_;

@@ -47,6 +47,7 @@ add_library(vsonar
   src/radial_model.cpp
   src/odometry.cpp
   src/scan_lines.cpp
+  src/sonar.cpp
   src/training.cpp
   src/vision.cpp)
 add_library(vsonar::vsonar ALIAS vsonar)
@@ -162,7 +163,7 @@ if(VSONAR_BUILD_TESTS)
                           opencv_core opencv_imgcodecs vsonar_warnings)
     gtest_discover_tests(vsonar_io_tests DISCOVERY_TIMEOUT 60)
 
-    add_executable(vsonar_vision_tests tests/vision_test.cpp)
+    add_executable(vsonar_vision_tests tests/vision_test.cpp tests/sonar_test.cpp)
     target_compile_definitions(vsonar_vision_tests PRIVATE VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_link_libraries(vsonar_vision_tests PRIVATE vsonar_io vsonar_sim GTest::gtest_main
                           vsonar_warnings)

@@ -23,6 +23,9 @@ Status BehaviorOptions::validate() const {
   if (!(release_above >= commit_below) || !(min_turn_fraction >= 0.0 && min_turn_fraction <= 1.0)) {
     return Error{"behavior: need commit_below <= release_above and 0 <= min_turn_fraction <= 1"};
   }
+  if (!(max_blind_travel_m >= 0.0) || !(stale_stop_s >= 0.0)) {
+    return Error{"behavior: max_blind_travel_m and stale_stop_s must be >= 0"};
+  }
   return okStatus();
 }
 

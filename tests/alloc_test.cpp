@@ -7,9 +7,7 @@
 #include <cstdlib>
 #include <new>
 
-#include "vsonar/behavior.hpp"
-#include "vsonar/odometry.hpp"
-#include "vsonar/radial_model.hpp"
+#include "vsonar/sonar.hpp"
 
 #include "sim_fixture.hpp"
 #include "vsonar/vision.hpp"
@@ -64,41 +62,48 @@ TEST(Allocation, VisionPipelineAllocatesNothingPerFrame) {
   }
 }
 
-// The per-frame work after vision: odometry, the model's motion and vision
-// updates, its queries and the wander command.
-TEST(Allocation, ModelOdometryAndBehaviourAllocateNothingPerFrame) {
+// The loop every front end runs (VisualSonar): odometry, the held samples'
+// motion updates, vision with the head panning, the vision update, the scan
+// and the wander command, frame after frame.
+TEST(Allocation, TheSonarLoopAllocatesNothingPerFrame) {
   Config config = testing::robocupConfig(320, 240, 60.0);
   const ColorTable table = testing::trainOnArena(config);
-  VisionPipeline pipeline = VisionPipeline::create(config, table).value();
+  VisualSonar sonar = VisualSonar::create(config, table).value();
   const sim::Scene scene = testing::arena();
-  const Eigen::Isometry3d pose = poseFromXyzRpy({0, 0, 0.25}, {0, 25 * kDeg, 0}).value();
-  const testing::Frame frame = testing::render(scene, pipeline.camera(), pose, config, 1);
-  VisionFrame vision;
-  ASSERT_TRUE(pipeline.process(frame.view(320, 240), pose, vision).ok());
-  RadialModel model(config.model, vision.numRays(), vision.numTypes());
-  OdometryTracker odometry(config.model);
-  std::vector<double> scan, ranges;
-  Eigen::Isometry2d step;
-  odometry.update(0.0, 0.0, 0.0, 0.0, step);
-  ASSERT_TRUE(model.visionUpdate(vision, 0.0).ok());  // warm-up: sizes the outputs
-  model.scan(~0u, 0.0, scan);
-  model.nearestRanges(~0u, ranges);
+  std::vector<Eigen::Isometry3d> poses;
+  std::vector<testing::Frame> frames;
+  for (int i = 0; i < 8; ++i) {
+    poses.push_back(poseFromXyzRpy({0, 0, 0.25}, {0, 25 * kDeg, (-40 + 10 * i) * kDeg}).value());
+    frames.push_back(testing::render(scene, sonar.pipeline().camera(), poses.back(), config, i));
+  }
+  std::vector<double> scan;
+  auto frame = [&](int i) {
+    const double t = i * 0.04;
+    // Odometry at its own rate, some of it ahead of the frame (held).
+    for (int k = 0; k < 2; ++k) {
+      const double to = t + 0.02 * k;
+      sonar.addOdometry(to, 0.006 * to, 0.0, 0.01 * to);
+    }
+    EXPECT_TRUE(sonar.addFrame(t, frames[i % 8].view(320, 240), poses[(i * 3) % 8]));
+    sonar.scan(sonar.avoidMask(), scan);
+    return sonar.command(t + 0.01).forward_mps;
+  };
+  for (int i = 0; i < 8; ++i) frame(i);  // warm-up: every pose's geometry, the outputs sized
 
   const long before = g_allocations.load();
   double forward = 0.0;
-  WanderState state;
-  for (int i = 1; i <= 200; ++i) {
-    const double t = i * 0.032;
-    if (odometry.update(t, 0.006 * i, 0.0, 0.01 * i, step) == OdometryEvent::kMoved)
-      model.motionUpdate(step, t);
-    ASSERT_TRUE(model.visionUpdate(vision, t).ok());
-    model.scan(~0u, t, scan);
-    model.nearestRanges(~0u, ranges);
-    forward += wander(ranges, config.behavior, state).forward_mps;
-    forward += wander(ranges, config.behavior).forward_mps;  // the stateless form too
+  int detections = 0;
+  for (int i = 8; i < 200; ++i) {
+    forward += frame(i);
+    const VisionFrame& v = sonar.vision();
+    for (int k = 0; k < v.numRays(); ++k) {
+      for (int t = 0; t < v.numTypes(); ++t) detections += v.at(k, t).valid;
+    }
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(sonar.warnings().empty());
   EXPECT_GT(forward, 0.0);
+  EXPECT_GT(detections, 200) << "the frames were really seen";
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
-// vsonar run: a stream of frames through vision, the radial model and the
-// wander behaviour (SPEC §4). Vision updates happen at the frames' stamps,
-// motion updates at the odometry's; one JSON line per frame, and model.png
-// (the paper's Figure 6) at the end.
+// vsonar run: a stream of frames through the sonar loop (VisualSonar: vision,
+// the radial model, the wander behaviour; SPEC §4). Vision updates happen at
+// the frames' stamps, motion updates at the odometry's; one JSON line per
+// frame, and model.png (the paper's Figure 6) at the end.
 //
 // The JSON lines are a stream: each line is written whole and flushed, so a
 // Ctrl-C, a camera that disappears or a crash keeps every line written so far.
@@ -18,12 +18,9 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include "command.hpp"
-#include "vsonar/behavior.hpp"
 #include "vsonar/io/run_io.hpp"
 #include "vsonar/io/stream_io.hpp"
-#include "vsonar/odometry.hpp"
-#include "vsonar/radial_model.hpp"
-#include "vsonar/vision.hpp"
+#include "vsonar/sonar.hpp"
 
 namespace vsonar::tools {
 namespace {
@@ -139,9 +136,7 @@ void runRun(const RunArgs& args) {
   const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
   const Config& config = loaded.config;
   const ColorTable table = loadTableOrThrow(config);
-  Result<VisionPipeline> created = VisionPipeline::create(config, table);
-  if (!created) throw RuntimeError(created.error());
-  VisionPipeline& pipeline = *created;
+  VisualSonar sonar = orThrow(VisualSonar::create(config, table));
   std::vector<io::PoseSample> poses;
   std::vector<std::string> skipped_poses;
   if (!args.poses.empty()) {
@@ -169,20 +164,13 @@ void runRun(const RunArgs& args) {
     }
   } closer{out};
 
-  const int num_angles =
-      static_cast<int>(std::lround(2.0 * M_PI / config.scan.angleIncrementRad()));
-  const int num_types = pipeline.objects().numTypes();
-  RadialModel model(config.model, num_angles, num_types);
-  OdometryTracker tracker(config.model);
-  const std::uint32_t avoid = avoidTypeMask(config);
+  const int num_types = sonar.pipeline().objects().numTypes();
+  const std::uint32_t avoid = sonar.avoidMask();
   Reporter report(stderrIsTty());
   StopOnSignal stop_on_signal;
   for (const std::string& m : skipped_poses) report.warn("pose file", m);
 
-  VisionFrame vision, last_vision;
-  bool have_last_vision = false;
-  std::vector<double> scan, ranges;
-  WanderState wander_state;
+  std::vector<double> scan;
   io::Frame frame;
   std::size_t next_odometry = 0;
   int written = 0, with_vision = 0;
@@ -216,22 +204,15 @@ void runRun(const RunArgs& args) {
     };
     if (read == io::FrameRead::kBadFrame) warn("frame", frame.name + ": " + message);
 
-    // Motion updates at the odometry's own stamps, up to this frame's.
+    // The odometry up to this frame's stamp, then the frame (the sonar loop
+    // holds samples for the frame they come before).
     while (next_odometry < odometry.size() && !(odometry[next_odometry].t > frame.t)) {
       const io::OdometrySample& s = odometry[next_odometry++];
-      const OdometryEvent e = feedOdometry(tracker, model, s.t, s.x, s.y, s.theta);
-      if (e != OdometryEvent::kMoved && e != OdometryEvent::kFirst) {
-        warn("odometry", args.odometry + ":" + std::to_string(s.line) +
-                             ": t = " + std::to_string(s.t) + ": " + describe(e));
-      }
+      sonar.addOdometry(s.t, s.x, s.y, s.theta, s.line);
     }
-    // Without odometry the robot stands still: the motion update only ages.
-    if (args.odometry.empty()) {
-      model.motionUpdate(Eigen::Isometry2d::Identity(), frame.t);
-    }
-
+    std::optional<Eigen::Isometry3d> pose;
     if (read == io::FrameRead::kFrame) {
-      std::optional<Eigen::Isometry3d> pose = pipeline.configuredPose();
+      pose = sonar.pipeline().configuredPose();
       if (!args.poses.empty()) {
         pose = io::poseAt(poses, frame.t, args.pose_tolerance_s);
         if (!pose) {
@@ -240,29 +221,38 @@ void runRun(const RunArgs& args) {
                            std::to_string(frame.t) + " s; vision skipped");
         }
       }
-      if (pose) {
-        if (Status s = pipeline.process(frame.image.view(), *pose, vision); !s) {
-          warn("frame", frame.name + ": " + s.error());
-        } else if (Status u = model.visionUpdate(vision, frame.t); !u) {
-          warn("frame", frame.name + ": " + u.error());
-        } else {
-          record.vision = true;
-          ++with_vision;
-          std::swap(vision, last_vision);
-          have_last_vision = true;
-          for (int k = 0; k < last_vision.numRays(); ++k) {
-            record.rays_in_view += last_vision.ray(k).in_view;
-            for (int t = 0; t < num_types; ++t) record.detections += last_vision.at(k, t).valid;
-          }
-        }
+    }
+    if (pose) {
+      sonar.addFrame(frame.t, frame.image.view(), *pose);
+    } else {
+      sonar.addFrameWithoutVision(frame.t);
+    }
+    for (const SonarWarning& w : sonar.warnings()) {
+      if (w.kind == SonarWarning::Kind::kOdometry) {
+        warn("odometry", args.odometry + ":" + std::to_string(w.id) +
+                             ": t = " + std::to_string(w.t) + ": " + describe(w.event));
+      } else if (w.kind == SonarWarning::Kind::kVision) {
+        warn("frame", frame.name + ": " + w.text);
+      } else {
+        warn(kindName(w.kind), frame.name + ": " + w.text);
+      }
+    }
+    sonar.clearWarnings();
+    if (sonar.lastFrameHadVision()) {
+      record.vision = true;
+      ++with_vision;
+      const VisionFrame& vision = sonar.vision();
+      for (int k = 0; k < vision.numRays(); ++k) {
+        record.rays_in_view += vision.ray(k).in_view;
+        for (int t = 0; t < num_types; ++t) record.detections += vision.at(k, t).valid;
       }
     }
 
-    model.scan(avoid, frame.t, scan);
-    model.nearestRanges(avoid, ranges);
-    record.command = wander(ranges, config.behavior, wander_state);
-    record.model = &model;
+    sonar.scan(avoid, scan);
+    record.command = sonar.command(frame.t);
+    record.model = &sonar.model();
     record.scan = &scan;
+    const OdometryTracker& tracker = sonar.odometry();
     record.has_odometry = tracker.started();
     record.odom_x_m = tracker.lastX();
     record.odom_y_m = tracker.lastY();
@@ -285,8 +275,8 @@ void runRun(const RunArgs& args) {
 
   if (!model_png.empty()) {
     const io::RgbImage picture =
-        io::drawModel(model, config.objects, last_t, config.model.too_old_s,
-                      have_last_vision ? &last_vision : nullptr);
+        io::drawModel(sonar.model(), config.objects, last_t, config.model.too_old_s,
+                      sonar.hasVision() ? &sonar.vision() : nullptr);
     orThrow(io::writePng(model_png, picture));
   }
   std::cout << "wrote " << args.output << " (" << written << " frames, " << with_vision

@@ -60,6 +60,12 @@ struct BehaviorOptions {
   // The body's sweep is checked this far ahead (s): a command that would bring
   // it closer than body_margin_m to a known point is replaced (0: no check).
   double safety_horizon_s = 0.6;
+  // Walking on old knowledge (frames dropped or late, VisualSonar::command):
+  // the forward speed is at most max_blind_travel_m per (age of the last
+  // vision + the interval between frames), and the robot stands still once the
+  // last vision is older than stale_stop_s (either 0: off).
+  double max_blind_travel_m = 0.05;
+  double stale_stop_s = 1.5;
   // Object types the robot avoids (others, e.g. stripes and the ball, it walks over or through).
   std::vector<std::string> avoid_types;
 

@@ -154,6 +154,8 @@ void fields(V& v, BehaviorOptions& o) {
   v.field("min_turn_fraction", o.min_turn_fraction);
   v.field("switch_above", o.switch_above);
   v.field("safety_horizon_s", o.safety_horizon_s);
+  v.field("max_blind_travel_m", o.max_blind_travel_m);
+  v.field("stale_stop_s", o.stale_stop_s);
   v.field("avoid_types", o.avoid_types);
 }
 

@@ -4,7 +4,6 @@
 
 #include <stdexcept>
 
-#include "vsonar/behavior.hpp"
 #include "vsonar/io/config_io.hpp"
 #include "vsonar/io/image_io.hpp"
 #include "vsonar/io/tm_file.hpp"
@@ -44,6 +43,7 @@ SonarNode::SonarNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (!loaded) throw std::runtime_error(loaded.error());
   config_ = loaded->config;
   avoid_mask_ = vsonar::avoidTypeMask(config_);
+  sonar_options_.max_frame_gap_s = options_.max_frame_gap_s;
   for (const std::string& name : options_.type_scans) {
     const int id = vsonar::objectTypeId(config_.objects, name);
     if (id < 0) throw std::runtime_error("~type_scans: '" + name + "' is not an object type");
@@ -57,9 +57,6 @@ SonarNode::SonarNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   }
 
   const int num_angles = config_.scan.numAngles();
-  model_ = std::make_unique<vsonar::RadialModel>(config_.model, num_angles,
-                                                 static_cast<int>(config_.objects.types.size()));
-  tracker_ = vsonar::OdometryTracker(config_.model);
 
   auto connect = [this](const auto&) { updateSubscription(); };
   ros::SubscriberStatusCallback on_sub = connect;
@@ -123,6 +120,11 @@ void SonarNode::warn(const std::string& kind, const std::string& text) {
   t.suppressed = 0;
 }
 
+void SonarNode::reportWarnings() {
+  for (const vsonar::SonarWarning& w : sonar_->warnings()) warn(vsonar::kindName(w.kind), w.text);
+  sonar_->clearWarnings();
+}
+
 bool SonarNode::ensureTable(std::string& error) {
   if (table_) return true;
   vsonar::Result<vsonar::ColorTable> table = vsonar::io::loadColorTable(config_);
@@ -134,26 +136,36 @@ bool SonarNode::ensureTable(std::string& error) {
   return true;
 }
 
-bool SonarNode::ensurePipeline(const sensor_msgs::CameraInfo& info, std::string& error) {
-  if (pipeline_ && info.width == pipeline_info_.width && info.height == pipeline_info_.height &&
-      info.K == pipeline_info_.K && info.D == pipeline_info_.D &&
-      info.distortion_model == pipeline_info_.distortion_model)
+bool SonarNode::ensureSonar(const sensor_msgs::CameraInfo& info, std::string& error) {
+  if (sonar_ && info.width == sonar_info_.width && info.height == sonar_info_.height &&
+      info.K == sonar_info_.K && info.D == sonar_info_.D &&
+      info.distortion_model == sonar_info_.distortion_model)
     return true;
-  vsonar::Config config = config_;
-  config.camera.camera_info = fromCameraInfoMsg(info);
-  if (vsonar::Status s = vsonar::validate(config); !s) {
-    error = "camera_info: " + s.error();
-    return false;
+  const vsonar::CameraInfo camera = fromCameraInfoMsg(info);
+  if (sonar_) {
+    // A new camera: a new pipeline, the same memory.
+    if (vsonar::Status s = sonar_->setCameraInfo(camera); !s) {
+      error = "camera_info: " + s.error();
+      return false;
+    }
+  } else {
+    vsonar::Config config = config_;
+    config.camera.camera_info = camera;
+    if (vsonar::Status s = vsonar::validate(config); !s) {
+      error = "camera_info: " + s.error();
+      return false;
+    }
+    vsonar::Result<vsonar::VisualSonar> created =
+        vsonar::VisualSonar::create(config, *table_, sonar_options_);
+    if (!created) {
+      error = "camera_info: " + created.error();
+      return false;
+    }
+    sonar_.emplace(std::move(created).value());
   }
-  vsonar::Result<vsonar::VisionPipeline> created = vsonar::VisionPipeline::create(config, *table_);
-  if (!created) {
-    error = "camera_info: " + created.error();
-    return false;
-  }
-  pipeline_ = std::make_unique<vsonar::VisionPipeline>(std::move(created).value());
-  pipeline_info_ = info;
+  sonar_info_ = info;
   ROS_INFO_STREAM("vsonar: camera " << info.width << "x" << info.height << ", "
-                                    << config.camera.camera_info.distortion_model);
+                                    << camera.distortion_model);
   return true;
 }
 
@@ -182,11 +194,6 @@ void SonarNode::onImage(const sensor_msgs::ImageConstPtr& image,
   std::lock_guard<std::mutex> lock(mutex_);
   const ros::Time stamp = image->header.stamp;
   const double t = stamp.toSec();
-  if (have_stamp_ && !(stamp > last_stamp_)) {
-    warn("stamp", "image stamp " + std::to_string(t) + " s is not after the previous " +
-                      std::to_string(last_stamp_.toSec()) + " s (out of order): skipped");
-    return;
-  }
   std::string error;
   if (!ensureTable(error)) {
     warn("table", error + ": image skipped");
@@ -196,8 +203,13 @@ void SonarNode::onImage(const sensor_msgs::ImageConstPtr& image,
     warn("camera_info size", s.error() + ": image skipped");
     return;
   }
-  if (!ensurePipeline(*info, error)) {
+  if (!ensureSonar(*info, error)) {
     warn("camera_info", error + ": image skipped");
+    return;
+  }
+  if (sonar_->hasFrame() && !(t > sonar_->time())) {  // before its tf: the sonar says why
+    sonar_->addFrameWithoutVision(t);
+    reportWarnings();
     return;
   }
   vsonar::Result<vsonar::ImageView> view = imageView(*image, scratch_);
@@ -215,83 +227,73 @@ void SonarNode::onImage(const sensor_msgs::ImageConstPtr& image,
                                    ": image skipped");
     return;
   }
-  std::optional<Eigen::Isometry3d> odom_T_robot;
   if (!options_.odom_frame.empty()) {
-    odom_T_robot = lookup(options_.odom_frame, options_.base_frame, stamp, error);
+    const std::optional<Eigen::Isometry3d> odom_T_robot =
+        lookup(options_.odom_frame, options_.base_frame, stamp, error);
     if (!odom_T_robot) {
       warn("odometry tf", "no odometry (" + options_.odom_frame + " <- " + options_.base_frame +
                               ") at " + std::to_string(t) + " s: " + error + ": image skipped");
       return;
     }
-  }
-  if (have_stamp_ && !resubscribed_ && (stamp - last_stamp_).toSec() > options_.max_frame_gap_s) {
-    warn("gap", std::to_string((stamp - last_stamp_).toSec()) +
-                    " s since the previous image (frames dropped?): the model aged meanwhile");
-  }
-  have_stamp_ = true;
-  resubscribed_ = false;
-  last_stamp_ = stamp;
-  last_frame_time_ = ros::Time::now();
-
-  // Motion update to this image's stamp, then its vision update (Figures 4, 3).
-  if (odom_T_robot) {
     const Eigen::Vector3d p = planarPose(*odom_T_robot);
-    const vsonar::OdometryEvent e = vsonar::feedOdometry(tracker_, *model_, t, p.x(), p.y(), p.z());
-    if (e != vsonar::OdometryEvent::kMoved && e != vsonar::OdometryEvent::kFirst) {
-      warn("odometry",
-           std::string("odometry at ") + std::to_string(t) + " s: " + vsonar::describe(e));
-    }
-  } else {
-    model_->motionUpdate(Eigen::Isometry2d::Identity(), t);
+    sonar_->addOdometry(t, p.x(), p.y(), p.z());
   }
-  const Eigen::Isometry3d robot_T_camera = cameraFromOptical(*robot_T_optical);
-  if (vsonar::Status s = pipeline_->process(*view, robot_T_camera, vision_); !s) {
-    warn("vision", "image at " + std::to_string(t) + " s: " + s.error());
-  } else if (vsonar::Status u = model_->visionUpdate(vision_, t); !u) {
-    warn("vision", "image at " + std::to_string(t) + " s: " + u.error());
-  }
+  if (resubscribed_) sonar_->expectGap();  // nobody listened meanwhile: no dropped frame
+  // The loop: motion update to this stamp, vision, vision update, behaviour.
+  const bool used = sonar_->addFrame(t, *view, cameraFromOptical(*robot_T_optical));
+  reportWarnings();
+  if (!used) return;
+  resubscribed_ = false;
+  last_frame_time_ = ros::Time::now();
   std_msgs::Header header;
   header.stamp = stamp;
   header.frame_id = options_.base_frame;
-  publish(header, t, *view, camera_frame);
+  publish(header, *view, camera_frame);
 }
 
-void SonarNode::publish(const std_msgs::Header& header, double t, const vsonar::ImageView& view,
+void SonarNode::publish(const std_msgs::Header& header, const vsonar::ImageView& view,
                         const std::string& camera_frame) {
+  const vsonar::VisualSonar& sonar = *sonar_;
+  const double inc = sonar.model().angleIncrementRad();
   // The command first: it is what the robot waits for (and a simulator in
   // lockstep goes on when the scan arrives).
   if (options_.publish_cmd_vel) {
-    model_->nearestRanges(avoid_mask_, nearest_);
-    const vsonar::WanderCommand command = vsonar::wander(nearest_, config_.behavior, wander_state_);
-    cmd_pub_.publish(toTwist(command));
+    const double now = ros::Time::now().toSec(), age = now - sonar.time();
+    if (config_.behavior.stale_stop_s > 0 && age > config_.behavior.stale_stop_s) {
+      warn("stale", "the image is " + std::to_string(age) +
+                        " s older than ROS time (behavior.stale_stop_s " +
+                        std::to_string(config_.behavior.stale_stop_s) +
+                        "): the robot stands still; are the camera's stamps on this clock?");
+    }
+    cmd_pub_.publish(toTwist(sonar.command(now)));
     moving_ = true;
   }
-  const double inc = model_->angleIncrementRad();
   if (scan_pub_.getNumSubscribers() > 0) {
-    model_->scan(avoid_mask_, t, ranges_);
+    sonar.scan(avoid_mask_, ranges_);
     toLaserScan(ranges_, inc, config_.scan.min_range_m, config_.scan.max_range_m, scan_msg_);
     scan_msg_.header = header;
     scan_pub_.publish(scan_msg_);
   }
   for (std::size_t i = 0; i < type_pubs_.size(); ++i) {
     if (type_pubs_[i].getNumSubscribers() == 0) continue;
-    model_->scan(type_masks_[i], t, ranges_);
+    sonar.scan(type_masks_[i], ranges_);
     toLaserScan(ranges_, inc, config_.scan.min_range_m, config_.scan.max_range_m, scan_msg_);
     scan_msg_.header = header;
     type_pubs_[i].publish(scan_msg_);
   }
   if (markers_pub_.getNumSubscribers() > 0) {
-    toMarkers(*model_, config_.objects, t, config_.model.too_old_s, markers_msg_);
+    toMarkers(sonar.model(), config_.objects, sonar.time(), config_.model.too_old_s, markers_msg_);
     for (visualization_msgs::Marker& m : markers_msg_.markers) m.header = header;
     markers_pub_.publish(markers_msg_);
   }
-  if (debug_pub_.getNumSubscribers() > 0) {
+  if (debug_pub_.getNumSubscribers() > 0 && sonar.lastFrameHadVision()) {
     vsonar::io::RgbImage rgb;
     rgb.width = view.width;
     rgb.height = view.height;
     toRgb(view, rgb.rgb);
-    const vsonar::io::RgbImage overlay = vsonar::io::drawOverlay(
-        rgb, pipeline_->geometry(), vision_, config_.objects, vsonar::io::overlayScale(view.width));
+    const vsonar::io::RgbImage overlay =
+        vsonar::io::drawOverlay(rgb, sonar.pipeline().geometry(), sonar.vision(),
+                                config_.objects, vsonar::io::overlayScale(view.width));
     sensor_msgs::Image msg;
     msg.header = header;
     msg.header.frame_id = camera_frame;  // an image of the camera, not of the robot

@@ -1,6 +1,7 @@
-// The vsonar node: camera image → the library's pipeline → radial model →
-// REP-117 LaserScan, markers, debug overlay and (optionally) the wander
-// behaviour's cmd_vel. One class for both the node executable and the nodelet.
+// The vsonar node: camera image and tf → the library's sonar loop
+// (VisualSonar: pipeline, odometry, radial model, wander) → REP-117 LaserScan,
+// markers, debug overlay and (optionally) cmd_vel. One class for both the node
+// executable and the nodelet.
 //
 // Topics (relative to the node handle `nh`, private ones to `pnh`):
 //   in   image, camera_info   image_transport camera (yuv422, yuv422_yuy2, rgb8, bgr8)
@@ -34,9 +35,7 @@
 
 #include "vsonar/color_table.hpp"
 #include "vsonar/config.hpp"
-#include "vsonar/odometry.hpp"
-#include "vsonar/radial_model.hpp"
-#include "vsonar/vision.hpp"
+#include "vsonar/sonar.hpp"
 
 namespace vsonar_ros {
 
@@ -69,12 +68,13 @@ class SonarNode {
                const sensor_msgs::CameraInfoConstPtr& info);
   void updateSubscription();
   bool wanted() const;
-  bool ensurePipeline(const sensor_msgs::CameraInfo& info, std::string& error);
+  bool ensureSonar(const sensor_msgs::CameraInfo& info, std::string& error);
   bool ensureTable(std::string& error);
   std::optional<Eigen::Isometry3d> lookup(const std::string& target, const std::string& source,
                                           const ros::Time& stamp, std::string& error);
   void warn(const std::string& kind, const std::string& text);
-  void publish(const std_msgs::Header& header, double t, const vsonar::ImageView& view,
+  void reportWarnings();  // the sonar's, throttled per kind
+  void publish(const std_msgs::Header& header, const vsonar::ImageView& view,
                const std::string& camera_frame);
   void onWatchdog(const ros::TimerEvent&);
 
@@ -82,11 +82,11 @@ class SonarNode {
   SonarNodeOptions options_;
   vsonar::Config config_;
   std::optional<vsonar::ColorTable> table_;
-  std::unique_ptr<vsonar::VisionPipeline> pipeline_;
-  sensor_msgs::CameraInfo pipeline_info_;  // the camera_info the pipeline was made from
-  std::unique_ptr<vsonar::RadialModel> model_;
-  vsonar::OdometryTracker tracker_;
-  vsonar::WanderState wander_state_;
+  // The loop (vision, odometry, model, behaviour), made at the first image
+  // (its camera_info gives the camera).
+  std::optional<vsonar::VisualSonar> sonar_;
+  vsonar::SonarOptions sonar_options_;
+  sensor_msgs::CameraInfo sonar_info_;  // the camera_info the sonar's pipeline was made from
   std::uint32_t avoid_mask_ = 0;
   std::vector<std::uint32_t> type_masks_;
 
@@ -107,14 +107,11 @@ class SonarNode {
   };
   std::map<std::string, Throttle> throttles_;  // per kind of warning
 
-  bool have_stamp_ = false;
   bool resubscribed_ = false;
-  ros::Time last_stamp_;
   ros::Time last_frame_time_;  // ROS time of the last usable image (the watchdog)
-  bool moving_ = false;  // the last cmd_vel was not zero
-  vsonar::VisionFrame vision_;
-  std::vector<std::uint8_t> scratch_, rgb_;
-  std::vector<double> ranges_, nearest_;
+  bool moving_ = false;        // the last cmd_vel was not zero
+  std::vector<std::uint8_t> scratch_;
+  std::vector<double> ranges_;
   sensor_msgs::LaserScan scan_msg_;
   visualization_msgs::MarkerArray markers_msg_;
 };

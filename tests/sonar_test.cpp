@@ -1,0 +1,261 @@
+// The sonar loop (VisualSonar): the same model, scan and command as the stages
+// wired by hand; a late frame meets the odometry of its own time; what goes
+// wrong comes back as warnings; the command slows on old knowledge.
+#include "vsonar/sonar.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "sim_fixture.hpp"
+
+namespace vsonar {
+namespace {
+
+using testing::kDeg;
+
+constexpr double kFrameS = 0.04;  // 25 Hz
+constexpr double kOdomS = 0.032;  // 31.25 Hz
+
+// The robot walks ahead and turns slowly in the arena, its head panning.
+Eigen::Vector3d robotAt(double t) { return {0.15 * t, 0.02 * t, 0.3 * t}; }
+Eigen::Isometry3d cameraAt(double t) {
+  return poseFromXyzRpy({0.05, 0, 0.25}, {0, 25 * kDeg, 30 * kDeg * std::sin(2.0 * t)}).value();
+}
+
+struct Sequence {
+  Config config;
+  ColorTable table;
+  std::vector<testing::Frame> frames;
+  int width = 176, height = 144;
+
+  explicit Sequence(int n) : config(testing::robocupConfig(176, 144, 56.9)) {
+    table = testing::trainOnArena(config);
+    const CameraModel model =
+        CameraModel::create(toIntrinsics(config.camera.camera_info).value()).value();
+    const sim::Scene scene = testing::arena();
+    for (int i = 0; i < n; ++i) {
+      const double t = i * kFrameS;
+      const Eigen::Vector3d p = robotAt(t);
+      const Eigen::Isometry3d world_T_robot =
+          Eigen::Translation3d(p.x(), p.y(), 0) * Eigen::AngleAxisd(p.z(), Eigen::Vector3d::UnitZ());
+      frames.push_back(
+          testing::render(scene, model, world_T_robot * cameraAt(t), config, 7 + i));
+    }
+  }
+  ImageView view(int i) const { return frames[static_cast<std::size_t>(i)].view(width, height); }
+};
+
+const Sequence& sequence() {
+  static const Sequence s(40);
+  return s;
+}
+
+// Odometry samples at their own rate, the frames at theirs.
+std::vector<double> odometryStamps(double until) {
+  std::vector<double> t;
+  for (int k = 1; k * kOdomS <= until + 1e-9; ++k) t.push_back(k * kOdomS);
+  return t;
+}
+
+void expectSameScan(const std::vector<double>& a, const std::vector<double>& b, int frame) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (std::isnan(a[k])) {
+      EXPECT_TRUE(std::isnan(b[k])) << "frame " << frame << " slice " << k;
+    } else {
+      EXPECT_EQ(a[k], b[k]) << "frame " << frame << " slice " << k;
+    }
+  }
+}
+
+TEST(VisualSonar, GivesTheScanAndCommandOfTheStagesWiredByHand) {
+  const Sequence& seq = sequence();
+  VisualSonar sonar = VisualSonar::create(seq.config, seq.table).value();
+  // By hand: the order every front end used to wire itself.
+  VisionPipeline pipeline = VisionPipeline::create(seq.config, seq.table).value();
+  RadialModel model(seq.config.model, seq.config.scan.numAngles(), pipeline.objects().numTypes());
+  OdometryTracker tracker(seq.config.model);
+  WanderState state;
+  VisionFrame vision;
+  std::vector<double> scan_a, scan_b, nearest;
+  const std::uint32_t avoid = avoidTypeMask(seq.config);
+  const std::vector<double> odo = odometryStamps(40 * kFrameS);
+  std::size_t next = 0;
+  int finite = 0;
+  for (int i = 0; i < 40; ++i) {
+    const double t = i * kFrameS;
+    for (; next < odo.size() && odo[next] <= t; ++next) {
+      const Eigen::Vector3d p = robotAt(odo[next]);
+      sonar.addOdometry(odo[next], p.x(), p.y(), p.z());
+      feedOdometry(tracker, model, odo[next], p.x(), p.y(), p.z());
+    }
+    ASSERT_TRUE(sonar.addFrame(t, seq.view(i), cameraAt(t)));
+    if (!tracker.started()) model.motionUpdate(Eigen::Isometry2d::Identity(), t);
+    ASSERT_TRUE(pipeline.process(seq.view(i), cameraAt(t), vision).ok());
+    ASSERT_TRUE(model.visionUpdate(vision, t).ok());
+    model.nearestRanges(avoid, nearest);
+    const WanderCommand by_hand = wander(nearest, seq.config.behavior, state);
+
+    EXPECT_TRUE(sonar.lastFrameHadVision());
+    sonar.scan(avoid, scan_a);
+    model.scan(avoid, t, scan_b);
+    expectSameScan(scan_a, scan_b, i);
+    for (double r : scan_a) finite += std::isfinite(r);
+    EXPECT_EQ(sonar.lastCommand().forward_mps, by_hand.forward_mps) << i;
+    EXPECT_EQ(sonar.lastCommand().turn_rad_s, by_hand.turn_rad_s) << i;
+    // At 25 Hz and on time the staleness limit does not bite.
+    EXPECT_EQ(sonar.command(t).forward_mps, by_hand.forward_mps) << i;
+  }
+  EXPECT_GT(finite, 40 * 5) << "the arena's walls are in the scan";
+  EXPECT_TRUE(sonar.warnings().empty()) << sonar.warnings().front().text;
+}
+
+// Frames 1 s late (the odometry of the second after each already in) and only
+// one in 10: each frame still meets the odometry of its own stamp, so the
+// model is the one of the same frames on time.
+TEST(VisualSonar, ALateFrameMeetsTheOdometryOfItsOwnTime) {
+  const Sequence& seq = sequence();
+  VisualSonar on_time = VisualSonar::create(seq.config, seq.table).value();
+  VisualSonar late = VisualSonar::create(seq.config, seq.table).value();
+  const std::uint32_t avoid = avoidTypeMask(seq.config);
+  const std::vector<double> odo = odometryStamps(40 * kFrameS + 1.0);
+  std::size_t next_on_time = 0, next_late = 0;
+  std::vector<double> a, b;
+  for (int i = 0; i < 40; i += 10) {
+    const double t = i * kFrameS;
+    auto feed = [&](VisualSonar& s, std::size_t& next, double until) {
+      for (; next < odo.size() && odo[next] <= until; ++next) {
+        const Eigen::Vector3d p = robotAt(odo[next]);
+        s.addOdometry(odo[next], p.x(), p.y(), p.z());
+      }
+    };
+    feed(on_time, next_on_time, t);
+    feed(late, next_late, t + 1.0);
+    ASSERT_TRUE(on_time.addFrame(t, seq.view(i), cameraAt(t)));
+    ASSERT_TRUE(late.addFrame(t, seq.view(i), cameraAt(t)));
+    on_time.scan(avoid, a);
+    late.scan(avoid, b);
+    expectSameScan(a, b, i);
+    EXPECT_EQ(on_time.odometry().lastTime(), late.odometry().lastTime());
+    // Knowledge 1 s old walks slowly: at most max_blind_travel_m per 1.4 s.
+    const WanderCommand c = late.command(t + 1.0);
+    EXPECT_LE(std::abs(c.forward_mps),
+              seq.config.behavior.max_blind_travel_m / (1.0 + late.frameInterval()) + 1e-12);
+  }
+}
+
+TEST(VisualSonar, ReportsWhatGoesWrongAsWarnings) {
+  const Sequence& seq = sequence();
+  VisualSonar sonar = VisualSonar::create(seq.config, seq.table).value();
+  sonar.addOdometry(0.0, 0, 0, 0, 1);
+  ASSERT_TRUE(sonar.addFrame(0.0, seq.view(0), cameraAt(0)));
+  sonar.addOdometry(0.02, 0.001, 0, 0, 2);
+  sonar.addOdometry(0.03, std::numeric_limits<double>::quiet_NaN(), 0, 0, 3);
+  sonar.addOdometry(0.035, 5.0, 3.0, 1.0, 4);  // metres in a few ms: a jump
+  EXPECT_TRUE(sonar.warnings().empty()) << "held for the frame they come before";
+  ASSERT_TRUE(sonar.addFrame(0.04, seq.view(1), cameraAt(0.04)));
+  ASSERT_EQ(sonar.warnings().size(), 2u);
+  EXPECT_EQ(sonar.warnings()[0].kind, SonarWarning::Kind::kOdometry);
+  EXPECT_EQ(sonar.warnings()[0].event, OdometryEvent::kNotFinite);
+  EXPECT_EQ(sonar.warnings()[0].id, 3);
+  EXPECT_EQ(sonar.warnings()[1].event, OdometryEvent::kJump);
+  EXPECT_EQ(sonar.warnings()[1].id, 4);
+  EXPECT_NE(sonar.warnings()[1].text.find("the robot jumped"), std::string::npos);
+  EXPECT_STREQ(kindName(sonar.warnings()[1].kind), "odometry");
+  sonar.clearWarnings();
+
+  // A sample older than the last frame is applied at once (and refused).
+  sonar.addOdometry(0.01, 5.0, 3.0, 1.0, 5);
+  ASSERT_EQ(sonar.warnings().size(), 1u);
+  EXPECT_EQ(sonar.warnings()[0].event, OdometryEvent::kBackInTime);
+  sonar.clearWarnings();
+
+  // Out of order: skipped, nothing changes.
+  std::vector<double> before, after;
+  sonar.scan(~0u, before);
+  EXPECT_FALSE(sonar.addFrame(0.02, seq.view(2), cameraAt(0.02)));
+  EXPECT_FALSE(sonar.addFrameWithoutVision(std::numeric_limits<double>::quiet_NaN()));
+  ASSERT_EQ(sonar.warnings().size(), 2u);
+  EXPECT_EQ(sonar.warnings()[0].kind, SonarWarning::Kind::kFrameOrder);
+  EXPECT_NE(sonar.warnings()[0].text.find("(out of order): skipped"), std::string::npos);
+  EXPECT_EQ(sonar.time(), 0.04);
+  sonar.scan(~0u, after);
+  expectSameScan(before, after, 2);
+  sonar.clearWarnings();
+
+  // A gap: warned, the frame used. After expectGap(): not warned.
+  ASSERT_TRUE(sonar.addFrame(1.0, seq.view(3), cameraAt(1.0)));
+  ASSERT_EQ(sonar.warnings().size(), 1u);
+  EXPECT_EQ(sonar.warnings()[0].kind, SonarWarning::Kind::kFrameGap);
+  EXPECT_NE(sonar.warnings()[0].text.find("since the previous image (frames dropped?)"),
+            std::string::npos);
+  EXPECT_TRUE(sonar.lastFrameHadVision());
+  sonar.clearWarnings();
+  sonar.expectGap();
+  ASSERT_TRUE(sonar.addFrame(3.0, seq.view(4), cameraAt(3.0)));
+  EXPECT_TRUE(sonar.warnings().empty());
+
+  // An image of another size: vision refuses it, the frame goes on without.
+  const ImageView small{seq.frames[5].yuyv.data(), 88, 72, 2 * 88, PixelFormat::kYuyv};
+  ASSERT_TRUE(sonar.addFrame(3.04, small, cameraAt(3.04)));
+  ASSERT_EQ(sonar.warnings().size(), 1u);
+  EXPECT_EQ(sonar.warnings()[0].kind, SonarWarning::Kind::kVision);
+  EXPECT_FALSE(sonar.lastFrameHadVision());
+  EXPECT_TRUE(sonar.hasVision()) << "the frame before had";
+}
+
+TEST(VisualSonar, HeldOdometryBeyondTheQueueGoesAheadOfItsFrame) {
+  const Sequence& seq = sequence();
+  SonarOptions options;
+  options.odometry_queue = 8;
+  VisualSonar sonar = VisualSonar::create(seq.config, seq.table, options).value();
+  for (int k = 0; k < 20; ++k) sonar.addOdometry(0.01 * k, 0.001 * k, 0, 0);
+  EXPECT_TRUE(sonar.odometry().started());
+  EXPECT_DOUBLE_EQ(sonar.odometry().lastTime(), 0.11) << "the 12 oldest applied, 8 held";
+  ASSERT_TRUE(sonar.addFrame(0.5, seq.view(0), cameraAt(0.5)));
+  EXPECT_DOUBLE_EQ(sonar.odometry().lastTime(), 0.19);
+  EXPECT_FALSE(VisualSonar::create(seq.config, seq.table, SonarOptions{0.5, 0}).ok());
+}
+
+TEST(VisualSonar, StandsStillWithoutVisionAndSlowsOnOldKnowledge) {
+  const Sequence& seq = sequence();
+  VisualSonar sonar = VisualSonar::create(seq.config, seq.table).value();
+  ASSERT_TRUE(sonar.addFrameWithoutVision(0.0));
+  EXPECT_EQ(sonar.command(0.0).forward_mps, 0.0) << "nothing seen yet";
+  EXPECT_EQ(sonar.command(0.0).turn_rad_s, 0.0);
+  ASSERT_TRUE(sonar.addFrame(0.04, seq.view(0), cameraAt(0)));
+  ASSERT_TRUE(sonar.addFrame(0.08, seq.view(1), cameraAt(0.04)));
+  const WanderCommand fresh = sonar.command(0.08);
+  ASSERT_GT(fresh.forward_mps, 0.05) << "the arena is open ahead";
+  EXPECT_EQ(fresh.forward_mps, sonar.lastCommand().forward_mps);
+  const double stop = seq.config.behavior.stale_stop_s;
+  EXPECT_LT(sonar.command(0.08 + 1.0).forward_mps, fresh.forward_mps);  // <= 0.05 / 1.04
+  EXPECT_EQ(sonar.command(0.08 + stop + 0.01).forward_mps, 0.0);
+  EXPECT_EQ(sonar.command(0.08 + stop + 0.01).turn_rad_s, 0.0);
+}
+
+TEST(SlowForStaleness, CapsTheForwardSpeedByTheBlindTime) {
+  BehaviorOptions o;
+  o.max_blind_travel_m = 0.05;
+  o.stale_stop_s = 1.5;
+  WanderCommand c;
+  c.forward_mps = 0.2;
+  c.turn_rad_s = 0.7;
+  EXPECT_DOUBLE_EQ(slowForStaleness(c, 0.0, 0.04, o).forward_mps, 0.2);   // 1.25 m/s allowed
+  EXPECT_DOUBLE_EQ(slowForStaleness(c, 0.0, 0.4, o).forward_mps, 0.125);  // one frame in 10
+  EXPECT_DOUBLE_EQ(slowForStaleness(c, 1.0, 0.04, o).forward_mps, 0.05 / 1.04);  // 1 s late
+  EXPECT_DOUBLE_EQ(slowForStaleness(c, 1.0, 0.04, o).turn_rad_s, 0.7);
+  EXPECT_EQ(slowForStaleness(c, 1.6, 0.04, o).forward_mps, 0.0);
+  EXPECT_EQ(slowForStaleness(c, 1.6, 0.04, o).turn_rad_s, 0.0);
+  c.forward_mps = -0.08;  // backing up: the same limit on the speed
+  EXPECT_DOUBLE_EQ(slowForStaleness(c, 1.0, 0.0, o).forward_mps, -0.05);
+  o.max_blind_travel_m = 0.0;
+  o.stale_stop_s = 0.0;  // off
+  EXPECT_EQ(slowForStaleness(c, 100.0, 1.0, o).forward_mps, -0.08);
+}
+
+}  // namespace
+}  // namespace vsonar

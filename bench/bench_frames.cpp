@@ -65,7 +65,7 @@ const ColorTable& benchTable() {
       (void)ex.addLabelled(f.view(), f.labels.data(), f.width);
     }
     std::vector<ClassTraining> params;
-    for (const ColorClass& k : c.colors.classes) params.push_back({k.confidence});
+    for (const ColorClass& k : c.colors.classes) params.push_back({k.confidence, k.shades});
     return trainColorTable(ex, params, unknownClassId(c.colors), c.colors.training).value();
   }();
   return table;

@@ -14,10 +14,10 @@ constexpr double kDeg = M_PI / 180.0;
 Config config() {
   Config c;
   c.colors.unknown_class = "unknown";
-  c.colors.classes = {{"unknown", {128, 128, 128}, 0.5},
-                      {"floor", {0, 160, 0}, 0.5},
-                      {"white", {255, 255, 255}, 0.5},
-                      {"tape", {255, 255, 0}, 0.5}};
+  c.colors.classes = {{"unknown", {128, 128, 128}, 0.5, {}},
+                      {"floor", {0, 160, 0}, 0.5, {}},
+                      {"white", {255, 255, 255}, 0.5, {}},
+                      {"tape", {255, 255, 0}, 0.5, {}}};
   c.objects.floor_classes = {"floor"};
   c.objects.ignore_classes = {"tape"};
   ObjectRule wall;

@@ -18,10 +18,10 @@ enum Type { kWallType = 0, kStripeType, kObstacleType, kRobotType };
 Config config() {
   Config c;
   c.colors.unknown_class = "unknown";
-  c.colors.classes = {{"unknown", {128, 128, 128}, 0.5},
-                      {"floor", {0, 160, 0}, 0.5},
-                      {"white", {255, 255, 255}, 0.5},
-                      {"red", {220, 0, 0}, 0.5}};
+  c.colors.classes = {{"unknown", {128, 128, 128}, 0.5, {}},
+                      {"floor", {0, 160, 0}, 0.5, {}},
+                      {"white", {255, 255, 255}, 0.5, {}},
+                      {"red", {220, 0, 0}, 0.5, {}}};
   c.objects.floor_classes = {"floor"};
   ObjectRule wall;
   wall.name = "wall";

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <utility>
 
 namespace vsonar {
@@ -35,7 +34,8 @@ const char* kindName(SonarWarning::Kind kind) {
 WanderCommand slowForStaleness(const WanderCommand& command, double age_s, double interval_s,
                                const BehaviorOptions& options) {
   WanderCommand c = command;
-  if (options.stale_stop_s > 0.0 && age_s > options.stale_stop_s) {
+  // A NaN age (a NaN clock) stops too.
+  if (std::isnan(age_s) || (options.stale_stop_s > 0.0 && !(age_s <= options.stale_stop_s))) {
     c.forward_mps = 0.0;
     c.turn_rad_s = 0.0;
     c.backing_up = false;
@@ -129,6 +129,7 @@ bool VisualSonar::beginFrame(double t) {
              secondsText(last_frame_s_) + " s (out of order): skipped");
     return false;
   }
+  interval_known_ = !expect_gap_;  // a deliberate gap is no frame interval
   if (have_frame_ && !expect_gap_ && t - last_frame_s_ > options_.max_frame_gap_s) {
     warn(SonarWarning::Kind::kFrameGap, t,
          secondsText(t - last_frame_s_) +
@@ -164,7 +165,7 @@ bool VisualSonar::addFrame(double t, const ImageView& image,
     warn(SonarWarning::Kind::kVision, t, "image at " + secondsText(t) + " s: " + u.error());
   } else {
     std::swap(vision_, scratch_vision_);
-    if (have_vision_) vision_interval_s_ = t - last_vision_s_;
+    if (have_vision_ && interval_known_) vision_interval_s_ = t - last_vision_s_;
     have_vision_ = true;
     last_had_vision_ = true;
     last_vision_s_ = t;
@@ -184,8 +185,11 @@ void VisualSonar::scan(std::uint32_t type_mask, std::vector<double>& out) const 
 }
 
 WanderCommand VisualSonar::command(double now_s) const {
-  if (!have_vision_) return slowForStaleness(command_, std::numeric_limits<double>::infinity(), 0.0,
-                                             config_.behavior);
+  if (!have_vision_) {  // nothing seen yet: stand still, whatever the options
+    WanderCommand still;
+    still.speed_fraction = command_.speed_fraction;
+    return still;
+  }
   return slowForStaleness(command_, now_s - last_vision_s_, vision_interval_s_, config_.behavior);
 }
 

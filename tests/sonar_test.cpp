@@ -226,6 +226,15 @@ TEST(VisualSonar, StandsStillWithoutVisionAndSlowsOnOldKnowledge) {
   ASSERT_TRUE(sonar.addFrameWithoutVision(0.0));
   EXPECT_EQ(sonar.command(0.0).forward_mps, 0.0) << "nothing seen yet";
   EXPECT_EQ(sonar.command(0.0).turn_rad_s, 0.0);
+  {
+    Config off = seq.config;  // even with the staleness limits off
+    off.behavior.max_blind_travel_m = 0.0;
+    off.behavior.stale_stop_s = 0.0;
+    VisualSonar blind = VisualSonar::create(off, seq.table).value();
+    ASSERT_TRUE(blind.addFrameWithoutVision(0.0));
+    EXPECT_EQ(blind.command(0.0).forward_mps, 0.0);
+    EXPECT_EQ(blind.command(0.0).turn_rad_s, 0.0);
+  }
   ASSERT_TRUE(sonar.addFrame(0.04, seq.view(0), cameraAt(0)));
   ASSERT_TRUE(sonar.addFrame(0.08, seq.view(1), cameraAt(0.04)));
   const WanderCommand fresh = sonar.command(0.08);
@@ -252,6 +261,7 @@ TEST(SlowForStaleness, CapsTheForwardSpeedByTheBlindTime) {
   EXPECT_EQ(slowForStaleness(c, 1.6, 0.04, o).turn_rad_s, 0.0);
   c.forward_mps = -0.08;  // backing up: the same limit on the speed
   EXPECT_DOUBLE_EQ(slowForStaleness(c, 1.0, 0.0, o).forward_mps, -0.05);
+  EXPECT_EQ(slowForStaleness(c, std::nan(""), 0.04, o).forward_mps, 0.0) << "a NaN clock stops";
   o.max_blind_travel_m = 0.0;
   o.stale_stop_s = 0.0;  // off
   EXPECT_EQ(slowForStaleness(c, 100.0, 1.0, o).forward_mps, -0.08);

@@ -7,6 +7,7 @@
 // Ctrl-C, a camera that disappears or a crash keeps every line written so far.
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -136,7 +137,10 @@ void runRun(const RunArgs& args) {
   const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
   const Config& config = loaded.config;
   const ColorTable table = loadTableOrThrow(config);
-  VisualSonar sonar = orThrow(VisualSonar::create(config, table));
+  // A gap of more than 2.5 frame periods (0.5 s at least) warns of dropped frames.
+  SonarOptions sonar_options;
+  if (args.fps > 0) sonar_options.max_frame_gap_s = std::max(0.5, 2.5 / args.fps);
+  VisualSonar sonar = orThrow(VisualSonar::create(config, table, sonar_options));
   std::vector<io::PoseSample> poses;
   std::vector<std::string> skipped_poses;
   if (!args.poses.empty()) {

@@ -141,7 +141,7 @@ class VisualSonar {
   std::size_t held_first_ = 0, held_count_ = 0;
 
   bool have_frame_ = false, have_vision_ = false, last_had_vision_ = false;
-  bool expect_gap_ = false;
+  bool expect_gap_ = false, interval_known_ = true;
   double last_frame_s_ = 0.0, last_vision_s_ = 0.0, vision_interval_s_ = 0.0;
   VisionFrame vision_, scratch_vision_;
   std::vector<double> nearest_;

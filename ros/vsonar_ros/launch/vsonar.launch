@@ -25,9 +25,9 @@
        doc="train the table on the simulated world itself (else on other scenes, in other light)"/>
   <arg name="sim_time" default="true"
        doc="with sim: all nodes on the simulation's time (/use_sim_time, sim_node publishes /clock)"/>
-  <arg name="lockstep" default="true"
-       doc="with sim: the world waits for the scan of each frame (readings independent of CPU load)"/>
-  <arg name="rate" default="1.0" doc="with sim: at most this many simulated seconds per second"/>
+  <arg name="lockstep" default="$(arg sim_time)"
+       doc="with sim: the world waits for the scan of each frame (the sonar sees every frame, however busy the CPU); needs sim_time"/>
+  <arg name="rate" default="1.0" doc="with sim: at most this many simulated seconds per second (other than 1: needs sim_time)"/>
   <arg name="table" default="$(optenv ROS_HOME /tmp)/vsonar_sim_$(anon table).tm"
        doc="where the simulator writes the colour table it trains (the node reads it)"/>
 

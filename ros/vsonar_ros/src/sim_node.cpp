@@ -89,6 +89,13 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   if (!(rate_ > 0.0)) throw std::runtime_error("~rate must be > 0");
   if (!(cmd_vel_timeout_s_ > 0.0)) throw std::runtime_error("~cmd_vel_timeout_s must be > 0");
   if (!(lockstep_timeout_s_ > 0.0)) throw std::runtime_error("~lockstep_timeout_s must be > 0");
+  // Off simulated time the stamps must stay on the wall clock: the sonar
+  // measures how old an image is against it (and stops on old ones).
+  if (!ros::Time::isSimTime() && (lockstep_ || rate_ != 1.0)) {
+    throw std::runtime_error(
+        "~lockstep and a ~rate other than 1 need /use_sim_time (vsonar.launch sim_time:=true): "
+        "otherwise the stamps leave the wall clock");
+  }
   options.seed = static_cast<unsigned>(seed);
   // The body the config's behaviour plans with is the body that collides.
   if (config.behavior.body_length_m > 0) options.robot.length_m = config.behavior.body_length_m;
@@ -199,8 +206,7 @@ void SimNode::advance() {
     publishClock();
     if (loop_->frames() != frames_published_) {
       frames_published_ = loop_->frames();
-      publishFrame();
-      if (lockstep_ && scan_sub_.getNumPublishers() > 0) {
+      if (publishFrame() && lockstep_ && scan_sub_.getNumPublishers() > 0) {
         awaiting_ = true;
         awaiting_stamp_ = start_stamp_ + ros::Duration(loop_->lastFrameTime());
         awaiting_since_ = ros::WallTime::now();
@@ -238,7 +244,7 @@ void SimNode::publishOdometry(const ros::Time& stamp) {
   odom_pub_.publish(msg);
 }
 
-void SimNode::publishFrame() {
+bool SimNode::publishFrame() {
   const ros::Time stamp = start_stamp_ + ros::Duration(loop_->lastFrameTime());
   // The transforms of the frame first, so that they are there when it arrives.
   publishOdometry(stamp);
@@ -248,7 +254,7 @@ void SimNode::publishFrame() {
   if (vsonar::Status s = fromRgb(loop_->lastRgb(), cam.width(), cam.height(), encoding_, *image);
       !s) {
     ROS_ERROR_STREAM_THROTTLE(5.0, "vsonar sim: " << s.error());
-    return;
+    return false;
   }
   image->header.stamp = stamp;
   image->header.frame_id = optical_frame_;
@@ -270,6 +276,7 @@ void SimNode::publishFrame() {
   collisions.data = loop_->collisions();
   collisions_pub_.publish(collisions);
   if (!loop_->world().movers.empty() && frames_published_ % 12 == 0) publishWorldMarkers();
+  return true;
 }
 
 void SimNode::publishWorldMarkers() {

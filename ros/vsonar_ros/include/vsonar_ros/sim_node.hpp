@@ -20,9 +20,10 @@
 // node publishes that time on /clock, so that every node's ros::Time is the
 // simulation's. Under ~lockstep the world waits, after each frame, for the
 // scan with that frame's stamp (or ~lockstep_timeout_s of wall time, for a
-// frame the sonar skipped): however busy the CPU, the sonar sees every frame
-// and its readings do not depend on how fast it runs (vsonar.launch sim:=true
-// sets both).
+// frame the sonar skipped): however busy the CPU, the sonar sees every frame,
+// and the command it sends for a frame reaches the robot within about a frame
+// (cmd_vel and scan are two topics; ROS does not order them). Lockstep and a
+// ~rate other than 1 need /use_sim_time (vsonar.launch sim:=true sets both).
 #pragma once
 
 #include <geometry_msgs/Twist.h>
@@ -52,7 +53,7 @@ class SimNode {
   void advance();  // steps the world to the wall clock's target, or to the next frame
   void release();  // the frame awaited in lockstep is answered (or given up)
   void publishClock();
-  void publishFrame();
+  bool publishFrame();  // false: the image could not be made (nothing published)
   void publishOdometry(const ros::Time& stamp);
   void publishWorldMarkers();
 

@@ -253,6 +253,42 @@ TEST(RadialModel, Rep117Scan) {
   EXPECT_TRUE(std::isnan(s[1]));
 }
 
+// "Seen clear" belongs to a direction of the world: when the robot turns, the
+// marks turn with it (and only ever get older), so +inf never claims a
+// direction the camera did not see.
+TEST(RadialModel, SeenClearTurnsWithTheRobot) {
+  RadialModel m({}, kAngles, kTypes);
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(-2, 2, 0.2, 3.0, {}), 0.0).ok());  // -10° .. 10° clear
+  std::vector<double> s;
+  m.scan(1u, 0.1, s);
+  EXPECT_TRUE(std::isinf(s[0]) && s[0] > 0);
+  // The robot turns 90° left in 30 steps of 3°: what was ahead is now at -90°.
+  for (int i = 1; i <= 30; ++i) m.motionUpdate(motion(0, 0, 3 * kDeg), 0.1 * i / 30);
+  m.scan(1u, 0.2, s);
+  for (int k = -2; k <= 2; ++k) {
+    EXPECT_TRUE(std::isnan(s[static_cast<std::size_t>((k + kAngles) % kAngles)]))
+        << "slice " << k << ": never seen in this direction";
+  }
+  // Whatever still says clear lies where the clear directions went (-100°..-80°).
+  for (int k = 0; k < kAngles; ++k) {
+    if (!(std::isinf(s[static_cast<std::size_t>(k)]) && s[static_cast<std::size_t>(k)] > 0)) continue;
+    EXPECT_GE(k, kAngles - 20) << k;
+    EXPECT_LE(k, kAngles - 16) << k;
+  }
+  // A small turn (under half a slice) keeps the marks where they are.
+  RadialModel small({}, kAngles, kTypes);
+  ASSERT_TRUE(small.visionUpdate(frameSeeing(-2, 2, 0.2, 3.0, {}), 0.0).ok());
+  small.motionUpdate(motion(0, 0, 2 * kDeg), 0.05);
+  small.scan(1u, 0.1, s);
+  for (int k = -2; k <= 2; ++k) EXPECT_TRUE(std::isinf(s[static_cast<std::size_t>((k + kAngles) % kAngles)])) << k;
+  // 6° left in all: the clear directions move a slice to the right; slice 2
+  // now looks where the camera never looked, slice -1 where it did.
+  small.motionUpdate(motion(0, 0, 4 * kDeg), 0.1);
+  small.scan(1u, 0.15, s);
+  EXPECT_TRUE(std::isnan(s[2])) << "the direction never seen";
+  EXPECT_TRUE(std::isinf(s[0]) && std::isinf(s[kAngles - 1])) << "seen clear before the turn";
+}
+
 // Stamps are what the caller has, e.g. Unix time (1.7e9 s): stored times are
 // relative to an epoch that moves along, so ageing stays exact to well below a
 // frame period however long the robot runs.

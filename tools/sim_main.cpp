@@ -4,6 +4,7 @@
 // 1); summary.json over all runs.
 #include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -37,6 +38,8 @@ struct SimArgs {
   bool train_on_world = false;
   int calibration_scenes = 8;
   unsigned calibration_seed = 900001;
+  int deliver_every = 1;
+  double frame_latency_s = 0.0;
   std::string output;
 };
 
@@ -47,11 +50,16 @@ void runSim(const SimArgs& args) {
   if (args.moving_robots < 0) throw UsageError("--moving-robots must be >= 0");
   if (args.calibration_scenes < 1 || args.calibration_scenes > 1000)
     throw UsageError("--calibration-scenes must be 1..1000");
+  if (args.deliver_every < 1) throw UsageError("--deliver-every must be >= 1");
+  if (!(args.frame_latency_s >= 0.0) || !std::isfinite(args.frame_latency_s))
+    throw UsageError("--frame-latency must be >= 0");
   const Result<sim::Effects> effects = sim::Effects::without(args.without);
   if (!effects) throw UsageError("--without: " + effects.error());
   sim::HardSceneOptions hard;
   effects->apply(hard);
   sim::SimOptions base;
+  base.deliver_every_n_frames = args.deliver_every;
+  base.deliver_latency_s = args.frame_latency_s;
   effects->apply(base.render);
   if (!effects->auto_camera) base.camera.auto_exposure = base.camera.auto_white_balance = false;
   if (!effects->light_changes) base.light_changes.enabled = false;
@@ -240,6 +248,13 @@ void addSimCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--calibration-seed", args->calibration_seed,
                   "Seed of the first calibration scene")
+      ->capture_default_str();
+  cmd->add_option("--deliver-every", args->deliver_every,
+                  "Frame starvation: the sonar gets one camera frame in N (a busy CPU)")
+      ->capture_default_str();
+  cmd->add_option("--frame-latency", args->frame_latency_s,
+                  "Frame starvation: each frame reaches the sonar this many seconds after it was "
+                  "taken (a slow camera), with its own stamp")
       ->capture_default_str();
   cmd->add_flag("--headless", args->headless, "No window (accepted for SPEC; there is none)");
   cmd->add_option("-o,--output", args->output, "Output folder")->required();

@@ -58,6 +58,9 @@ class RadialModel {
   // `time_s`, moves the rest, re-bins them keeping the nearest per slice, and
   // fills the slices between two connected neighbours by intersecting the line
   // through them with each slice's bisector (last seen: the older of the two).
+  // The "seen clear" marks of scan() turn with the world, whole slices at a
+  // time, each taking the older of the two slices it overlaps (they fade as
+  // the robot turns; never younger).
   void motionUpdate(const Eigen::Isometry2d& new_T_old, double time_s);
 
   // Forgets everything (after an odometry jump: nothing remembered is where it was).
@@ -100,6 +103,7 @@ class RadialModel {
   // Seconds after the epoch as stored; moves the epoch first when needed.
   float relativeTime(double time_s);
   void motionUpdateType(int type, const Eigen::Isometry2d& new_T_old, float now);
+  void turnClearMarks(double turn_rad);
 
   ModelOptions options_;
   int num_angles_;
@@ -111,6 +115,8 @@ class RadialModel {
   std::vector<Stored> scratch_;    // the motion update's m_new, one type at a time
   std::vector<int> moved_slice_;   // the motion update: slice of each moved point
   std::vector<float> clear_seen_;  // per (type, slice): last seen without it, -inf never
+  std::vector<float> clear_scratch_;  // one row of it, while it turns
+  double clear_turn_rad_ = 0.0;  // the turn the marks have not followed yet (<= half a slice)
   // Unit vectors of each slice's centre (bisector) and lower boundary; the
   // upper boundary of slice k is the lower one of k + 1.
   std::vector<double> centre_x_, centre_y_, lower_x_, lower_y_;

@@ -236,6 +236,8 @@ Json metricsObject(const sim::RunMetrics& m) {
   j["range_error_p95_m"] = round4(m.range_error_p95_m);
   j["range_samples"] = m.range_samples;
   j["frames"] = m.frames;
+  j["frames_dropped"] = m.frames_dropped;
+  j["warnings"] = m.warnings;
   j["vision_us_per_frame"] = round4(m.vision_us_per_frame);
   j["model_us_per_frame"] = round4(m.model_us_per_frame);
   j["final_odometry_error_m"] = round4(m.final_odometry_error_m);

@@ -161,8 +161,13 @@ Result<std::unique_ptr<ClosedLoop>> ClosedLoop::create(const Config& config,
     if (!(m.speed_mps > 0.0) || !std::isfinite(m.speed_mps))
       return Error{name + "speed_mps must be > 0"};
   }
-  Result<VisionPipeline> pipeline = VisionPipeline::create(config, table);
-  if (!pipeline) return Error{pipeline.error()};
+  if (options.deliver_every_n_frames < 1 || !(options.deliver_latency_s >= 0.0) ||
+      !std::isfinite(options.deliver_latency_s)) {
+    return Error{"sim: deliver_every_n_frames must be >= 1 and deliver_latency_s >= 0"};
+  }
+  Result<VisualSonar> sonar = VisualSonar::create(config, table);
+  if (!sonar) return Error{sonar.error()};
+  VisionPipeline* pipeline = &sonar->pipeline();
   {
     // The scan geometry of the configured pose (found by processing a blank frame).
     const CameraModel& cam = pipeline->camera();
@@ -180,7 +185,7 @@ Result<std::unique_ptr<ClosedLoop>> ClosedLoop::create(const Config& config,
         "(tilt it down with camera.pose.rpy_deg, or lower scan.min_range_m)"};
   }
   std::unique_ptr<ClosedLoop> loop(
-      new ClosedLoop(config, table, world, options, std::move(pipeline).value()));
+      new ClosedLoop(config, world, options, std::move(sonar).value()));
   for (const Obstacle& o : loop->obstacles_) {
     if (clearance(o, world.start, options.robot.length_m, options.robot.width_m) <= 0.0) {
       return Error{"the robot's start (" + std::to_string(world.start.x()) + ", " +
@@ -190,27 +195,24 @@ Result<std::unique_ptr<ClosedLoop>> ClosedLoop::create(const Config& config,
   return loop;
 }
 
-ClosedLoop::ClosedLoop(const Config& config, const ColorTable&, const World& world,
-                       const SimOptions& options, VisionPipeline pipeline)
+ClosedLoop::ClosedLoop(const Config& config, const World& world, const SimOptions& options,
+                       VisualSonar sonar)
     : config_(config),
       world_(world),
       options_(options),
-      pipeline_(std::make_unique<VisionPipeline>(std::move(pipeline))),
-      renderer_(pipeline_->camera()),
+      sonar_(std::make_unique<VisualSonar>(std::move(sonar))),
+      renderer_(sonar_->pipeline().camera()),
       lighting_(FloorLighting::build(world.scene, options.render, moverBoxes(world))),
       camera_(options.camera),
       light_schedule_(options.light_changes, options.seed, options.seconds),
       base_brightness_(world.scene.lighting.brightness),
-      model_(config.model, static_cast<int>(std::lround(2 * kPi / config.scan.angleIncrementRad())),
-             pipeline_->objects().numTypes()),
-      tracker_(config.model),
       obstacles_(obstaclesOf(world.scene, config.behavior.avoid_types, options.robot.height_m)),
       rng_(options.seed),
       pose_(world.start),
       odom_(world.start) {
   avoid_mask_ = avoidTypeMask(config);
   body_mask_ =
-      BodyMask(config.scan.body_mask, pipeline_->camera().width(), pipeline_->camera().height());
+      BodyMask(config.scan.body_mask, pipeline().camera().width(), pipeline().camera().height());
   if (world_.free_area.empty()) world_.free_area = world_.scene.floor_extent;
   // The movers start at their first waypoint, facing the second.
   std::vector<bool> moving(obstacles_.size(), false);
@@ -257,13 +259,23 @@ ClosedLoop::ClosedLoop(const Config& config, const ColorTable&, const World& wor
       }
     }
   }
-  Eigen::Isometry2d unused;
-  tracker_.update(0.0, odom_.x(), odom_.y(), odom_.z(), unused);
+  // Odometry starts where the robot does (the first frame, at 0, meets it).
+  sonar_->addOdometry(0.0, odom_.x(), odom_.y(), odom_.z());
+  // Frames on their way to the sonar (deliver_latency_s): room for all of them.
+  if (options_.deliver_latency_s > 0.0) {
+    const auto n = static_cast<std::size_t>(
+        std::ceil(options_.deliver_latency_s * options_.vision_hz / options_.deliver_every_n_frames) +
+        2);
+    in_flight_.resize(n);
+    const std::size_t bytes =
+        2 * static_cast<std::size_t>(pipeline().camera().width()) * pipeline().camera().height();
+    for (InFlight& f : in_flight_) f.yuyv.reserve(bytes);
+  }
   // The camera was on before the robot started: its exposure has settled on
   // the first view.
   if (options_.camera.auto_exposure || options_.camera.auto_white_balance) {
     const Result<PlacedCamera> placed =
-        PlacedCamera::create(pipeline_->camera(), worldTRobot(pose_) * robotTCamera(0.0));
+        PlacedCamera::create(pipeline().camera(), worldTRobot(pose_) * robotTCamera(0.0));
     if (placed)
       camera_ = settledCamera(renderer_, world_.scene, *placed, options_.render, &lighting_,
                               options_.camera);
@@ -279,7 +291,7 @@ Eigen::Isometry3d ClosedLoop::robotTCamera(double t) const {
                                                    std::sin(2 * kPi * t / r.head_pan_period_s)
                                              : 0.0;
   return Eigen::Isometry3d(Eigen::AngleAxisd(pan, Eigen::Vector3d::UnitZ())) *
-         pipeline_->configuredPose();
+         pipeline().configuredPose();
 }
 
 double ClosedLoop::clearanceAt(const Eigen::Vector3d& pose) const {
@@ -317,6 +329,7 @@ bool ClosedLoop::step() {
   const double t = std::min(tv, tm);
   if (t > options_.seconds) return false;
   t_ = t;
+  deliverDue(t);
   if (tv <= tm) {
     visionStep(tv);
     ++next_frame_;
@@ -329,7 +342,7 @@ bool ClosedLoop::step() {
 
 void ClosedLoop::visionStep(double t) {
   const Eigen::Isometry3d robot_T_camera = robotTCamera(t);
-  const CameraModel& cam = pipeline_->camera();
+  const CameraModel& cam = pipeline().camera();
   const Eigen::Isometry3d world_T_camera = worldTRobot(pose_) * robot_T_camera;
   Result<PlacedCamera> placed = PlacedCamera::create(cam, world_T_camera);
   if (!placed) return;
@@ -352,7 +365,7 @@ void ClosedLoop::visionStep(double t) {
     layout.height = cam.height();
     layout.stride_bytes = 2 * static_cast<std::ptrdiff_t>(cam.width());
     layout.format = PixelFormat::kYuyv;
-    if (robot_cam && computeScanGeometry(*robot_cam, pipeline_->scanOptions(), layout, body_mask_,
+    if (robot_cam && computeScanGeometry(*robot_cam, pipeline().scanOptions(), layout, body_mask_,
                                          scan_geometry_)) {
       needed_.assign(static_cast<std::size_t>(cam.width()) * cam.height(), 0);
       for (std::size_t k = 0; k < scan_geometry_.numPixels(); ++k) {
@@ -375,30 +388,71 @@ void ClosedLoop::visionStep(double t) {
     ++frames_;
     return;
   }
+  // Starvation: the sonar gets one frame in deliver_every_n_frames, each
+  // deliver_latency_s after it was taken (with its own stamp).
+  if (next_frame_ % options_.deliver_every_n_frames != 0) {
+    ++frames_dropped_;
+    return;
+  }
   rgbToYuyv(rgb_, cam.width(), cam.height(), yuyv_);
-  const ImageView view{yuyv_.data(), cam.width(), cam.height(), 2 * cam.width(),
+  if (options_.deliver_latency_s <= 0.0) {
+    deliverFrame(t, robot_T_camera, yuyv_, pose_, placed->position());
+    return;
+  }
+  if (in_flight_count_ == in_flight_.size()) ++frames_dropped_;  // cannot happen: sized for all
+  else {
+    InFlight& f = in_flight_[(in_flight_first_ + in_flight_count_) % in_flight_.size()];
+    f.t = t;
+    f.robot_T_camera = robot_T_camera;
+    f.pose = pose_;
+    f.camera_position = placed->position();
+    f.yuyv.assign(yuyv_.begin(), yuyv_.end());
+    ++in_flight_count_;
+  }
+}
+
+void ClosedLoop::deliverDue(double now) {
+  while (in_flight_count_ > 0) {
+    const InFlight& f = in_flight_[in_flight_first_];
+    if (f.t + options_.deliver_latency_s > now + 1e-9) break;
+    deliverFrame(f.t, f.robot_T_camera, f.yuyv, f.pose, f.camera_position);
+    in_flight_first_ = (in_flight_first_ + 1) % in_flight_.size();
+    --in_flight_count_;
+  }
+}
+
+void ClosedLoop::deliverFrame(double t, const Eigen::Isometry3d& robot_T_camera,
+                              const std::vector<std::uint8_t>& yuyv, const Eigen::Vector3d& pose,
+                              const Eigen::Vector3d& camera_position) {
+  const CameraModel& cam = pipeline().camera();
+  const ImageView view{yuyv.data(), cam.width(), cam.height(), 2 * cam.width(),
                        PixelFormat::kYuyv};
   const auto t0 = std::chrono::steady_clock::now();
-  const Status s = pipeline_->process(view, robot_T_camera, vision_);
+  sonar_->addFrame(t, view, robot_T_camera);
   const auto t1 = std::chrono::steady_clock::now();
-  if (!s) return;
-  (void)model_.visionUpdate(vision_, t);
-  const auto t2 = std::chrono::steady_clock::now();
+  // What the loop reported (odometry jumps, refused frames): counted, the
+  // first few kept for the summary.
+  for (const SonarWarning& w : sonar_->warnings()) {
+    ++warnings_;
+    if (warning_texts_.size() < 5) warning_texts_.push_back(w.text);
+  }
+  sonar_->clearWarnings();
+  if (!sonar_->lastFrameHadVision()) return;
   vision_us_ += std::chrono::duration<double, std::micro>(t1 - t0).count();
-  model_us_ += std::chrono::duration<double, std::micro>(t2 - t1).count();
   ++frames_;
-  // Range error against the truth, for the detections of avoided types.
-  if (options_.truth_every_n_frames > 0 && next_frame_ % options_.truth_every_n_frames == 0) {
-    const Eigen::Vector3d cam_pos = placed->position();
-    for (int k = 0; k < vision_.numRays(); ++k) {
-      const RayResult& ray = vision_.ray(k);
+  // Range error against the truth (where the robot and camera were when the
+  // frame was taken), for the detections of avoided types.
+  const VisionFrame& vision = sonar_->vision();
+  if (options_.truth_every_n_frames > 0 && frames_ % options_.truth_every_n_frames == 0) {
+    for (int k = 0; k < vision.numRays(); ++k) {
+      const RayResult& ray = vision.ray(k);
       if (!ray.in_view) continue;
-      for (int i = 0; i < vision_.numTypes(); ++i) {
-        const Detection& d = vision_.at(k, i);
+      for (int i = 0; i < vision.numTypes(); ++i) {
+        const Detection& d = vision.at(k, i);
         if (!d.valid || !((avoid_mask_ >> i) & 1u) || !std::isfinite(d.range_m)) continue;
         const std::optional<double> truth =
-            trueRangeFrom(world_.scene, cam_pos, pose_.head<2>(), pose_.z() + ray.angle_rad,
-                          pipeline_->objects().typeName(i), d.range_m + 0.5);
+            trueRangeFrom(world_.scene, camera_position, pose.head<2>(), pose.z() + ray.angle_rad,
+                          pipeline().objects().typeName(i), d.range_m + 0.5);
         if (truth) range_errors_.push_back(std::abs(d.range_m - *truth));
       }
     }
@@ -412,11 +466,11 @@ void ClosedLoop::renderFullFrame() {
 }
 
 void ClosedLoop::trueScan(std::vector<double>& out) const {
-  const int n = model_.numAngles();
+  const int n = model().numAngles();
   out.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
   const Eigen::Vector3d cam_pos = world_T_camera_.translation();
   for (int k = 0; k < n; ++k) {
-    const double angle = pose_.z() + k * model_.angleIncrementRad();
+    const double angle = pose_.z() + k * model().angleIncrementRad();
     for (const std::string& type : config_.behavior.avoid_types) {
       const std::optional<double> r = trueRangeFrom(world_.scene, cam_pos, pose_.head<2>(), angle,
                                                     type, config_.scan.max_range_m);
@@ -478,11 +532,12 @@ void ClosedLoop::markMoversSeen(const PlacedCamera& camera) {
 void ClosedLoop::motionStep(double t) {
   const double dt = 1.0 / options_.motion_hz;
   moveMovers(dt);
-  // The behaviour's command from what the robot knows.
-  if (!options_.external_drive) {
-    model_.nearestRanges(avoid_mask_, ranges_);
-    command_ = wander(ranges_, config_.behavior, wander_state_);
-  }
+  // The command of the last frame the sonar saw, slowed as its age asks
+  // (the behaviour itself runs once per frame, in the sonar loop).
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!options_.external_drive) command_ = sonar_->command(t);
+  const auto t1 = std::chrono::steady_clock::now();
+  model_us_ += std::chrono::duration<double, std::micro>(t1 - t0).count();
   const double v = command_.forward_mps, w = command_.turn_rad_s;
   // The step the legs try; against an obstacle, the body cannot move further
   // into what it touches but may move away from it: if the whole step is
@@ -550,7 +605,10 @@ void ClosedLoop::motionStep(double t) {
     markCoverage();
   }
   path_.push_back(pose_);
-  (void)feedOdometry(tracker_, model_, t, odom_.x(), odom_.y(), odom_.z());
+  const auto t2 = std::chrono::steady_clock::now();
+  sonar_->addOdometry(t, odom_.x(), odom_.y(), odom_.z());
+  model_us_ +=
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t2).count();
 }
 
 double ClosedLoop::coverage() const {
@@ -584,6 +642,8 @@ RunMetrics ClosedLoop::metrics() const {
   m.frames = frames_;
   m.vision_us_per_frame = frames_ ? vision_us_ / frames_ : 0.0;
   m.model_us_per_frame = frames_ ? model_us_ / frames_ : 0.0;
+  m.warnings = warnings_;
+  m.frames_dropped = frames_dropped_;
   m.final_odometry_error_m = (odom_.head<2>() - pose_.head<2>()).norm();
   return m;
 }

@@ -20,6 +20,7 @@
 #include "vsonar/radial_model.hpp"
 #include "vsonar/sim/render.hpp"
 #include "vsonar/sim/scene.hpp"
+#include "vsonar/sonar.hpp"
 #include "vsonar/vision.hpp"
 
 namespace vsonar::sim {
@@ -61,6 +62,11 @@ struct SimOptions {
   // work; lastRgb() then holds only those until renderFullFrame(). Under
   // external_drive every frame is rendered whole (someone else reads it).
   bool render_what_vision_reads = true;
+  // Frame starvation (a busy CPU, a slow camera): the sonar gets one frame in
+  // deliver_every_n_frames, each deliver_latency_s after it was taken (stamped
+  // when it was taken; the odometry meanwhile waits in the sonar loop for it).
+  int deliver_every_n_frames = 1;
+  double deliver_latency_s = 0.0;
 
   // The closed loop of issue 5: the plain renderer, a fixed camera, steady light.
   static SimOptions plain();
@@ -103,9 +109,14 @@ struct RunMetrics {
   double range_error_median_m = 0.0;
   double range_error_p95_m = 0.0;
   int range_samples = 0;
-  double vision_us_per_frame = 0.0;  // pipeline, wall clock of this machine
-  double model_us_per_frame = 0.0;   // vision + motion updates of the model
-  int frames = 0;
+  // Wall clock of this machine, per frame the sonar saw: its loop (vision, the
+  // model's updates, the behaviour), and the motion steps' share (odometry
+  // into the sonar, its command).
+  double vision_us_per_frame = 0.0;
+  double model_us_per_frame = 0.0;
+  int frames = 0;         // frames the sonar saw with vision
+  int frames_dropped = 0;  // frames taken but not given to the sonar (deliver_every_n_frames)
+  int warnings = 0;        // the sonar loop's warnings (odometry jumps, refused frames, gaps)
   double final_odometry_error_m = 0.0;  // how far odometry drifted from the truth
 };
 
@@ -155,9 +166,13 @@ class ClosedLoop {
   const std::vector<Obstacle>& obstacles() const { return obstacles_; }
 
   // What the robot knows: its model, the last frame and what vision made of it.
-  const RadialModel& model() const { return model_; }
-  const VisionPipeline& pipeline() const { return *pipeline_; }
-  const VisionFrame& lastVision() const { return vision_; }
+  const RadialModel& model() const { return sonar_->model(); }
+  const VisionPipeline& pipeline() const { return sonar_->pipeline(); }
+  const VisionFrame& lastVision() const { return sonar_->vision(); }
+  // The sonar loop the robot runs (the same as vsonar run's and the ROS node's).
+  const VisualSonar& sonar() const { return *sonar_; }
+  // The first few of the sonar's warnings (metrics().warnings counts them all).
+  const std::vector<std::string>& warningTexts() const { return warning_texts_; }
   const std::vector<std::uint8_t>& lastRgb() const { return rgb_; }  // the camera's frame
   // Renders the last frame whole (for pictures and video) with the last frame's
   // camera, exposure and lights, but the world as it is now: call it before
@@ -197,9 +212,13 @@ class ClosedLoop {
   double coverage() const;
 
  private:
-  ClosedLoop(const Config& config, const ColorTable& table, const World& world,
-             const SimOptions& options, VisionPipeline pipeline);
+  ClosedLoop(const Config& config, const World& world, const SimOptions& options,
+             VisualSonar sonar);
   void visionStep(double t);
+  void deliverDue(double now);  // the frames in flight whose latency has passed
+  void deliverFrame(double t, const Eigen::Isometry3d& robot_T_camera,
+                    const std::vector<std::uint8_t>& yuyv, const Eigen::Vector3d& pose,
+                    const Eigen::Vector3d& camera_position);
   void motionStep(double t);
   Eigen::Isometry3d robotTCamera(double t) const;
   double clearanceAt(const Eigen::Vector3d& pose) const;
@@ -210,14 +229,12 @@ class ClosedLoop {
   Config config_;
   World world_;
   SimOptions options_;
-  std::unique_ptr<VisionPipeline> pipeline_;
+  std::unique_ptr<VisualSonar> sonar_;
   Renderer renderer_;
   FloorLighting lighting_;  // the floor's light of the static world; movers shadow per frame
   CameraResponse camera_;
   LightSchedule light_schedule_;
   double base_brightness_ = 1.0, light_factor_ = 1.0, last_exposure_ = 1.0;
-  RadialModel model_;
-  OdometryTracker tracker_;
   std::uint32_t avoid_mask_ = 0;
   std::vector<Obstacle> obstacles_;
   std::mt19937 rng_;
@@ -227,9 +244,18 @@ class ClosedLoop {
   Eigen::Vector3d pose_{0, 0, 0};  // true
   Eigen::Vector3d odom_{0, 0, 0};  // believed (integrated noisy increments)
   WanderCommand command_;
-  WanderState wander_state_;
-  VisionFrame vision_;
   std::vector<std::uint8_t> rgb_, yuyv_;
+  // Frames taken, on their way to the sonar (deliver_latency_s): a ring.
+  struct InFlight {
+    double t = 0.0;
+    Eigen::Isometry3d robot_T_camera = Eigen::Isometry3d::Identity();
+    Eigen::Vector3d pose{0, 0, 0}, camera_position{0, 0, 0};
+    std::vector<std::uint8_t> yuyv;
+  };
+  std::vector<InFlight> in_flight_;
+  std::size_t in_flight_first_ = 0, in_flight_count_ = 0;
+  int frames_dropped_ = 0, warnings_ = 0;
+  std::vector<std::string> warning_texts_;
   // What the last frame was rendered with, and the pixels vision reads.
   RenderOptions last_render_;
   PlacedCamera last_camera_;
@@ -240,7 +266,6 @@ class ClosedLoop {
   Eigen::Isometry3d world_T_camera_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d robot_T_camera_ = Eigen::Isometry3d::Identity();
   double last_frame_s_ = 0.0;
-  std::vector<double> ranges_;
   std::vector<Eigen::Vector3d> path_;
   std::vector<Eigen::Vector2d> collision_points_;
   bool in_contact_ = false;

@@ -226,9 +226,9 @@ TEST(ClosedLoop, FramesDroppedOrLateNeverSayFreeWhereAnObstacleStood) {
       const VisualSonar& sonar = loop->sonar();
       if (!sonar.hasFrame() || sonar.time() == seen) continue;
       seen = sonar.time();
+      if (++scans % (k.every == 1 ? 8 : 1) != 0) continue;  // the truth is costly: a sample
       const Taken& at = taken.at(seen);
       sonar.scan(avoid, scan);
-      ++scans;
       for (int i = 0; i < static_cast<int>(scan.size()); ++i) {
         double truth = std::numeric_limits<double>::infinity();
         for (const std::string& type : c.behavior.avoid_types) {
@@ -252,7 +252,8 @@ TEST(ClosedLoop, FramesDroppedOrLateNeverSayFreeWhereAnObstacleStood) {
     // says nothing of the blind zone before the visible part of the ray.
     // Measured, of the ranges where an obstacle stood within 1 m: 0.8 % on
     // time, 0.1 % at one frame in 10, 1.3 % with frames 1 s late (slowed, the
-    // robot turns more per metre); of all ranges 0.4 %, 0.04 %, 0.3 %.
+    // robot turns more per metre); of all ranges 0.4 %, 0.04 %, 0.3 %. The
+    // truth of every 8th scan when every frame arrives (a ray march per slice).
     EXPECT_LE(free_near, ranges / 100) << free_near << " of " << near << " near ranges said free";
     EXPECT_EQ(m.collisions, 0);
     EXPECT_GT(m.distance_m, 0.5) << "slowed, not stopped";

@@ -1,5 +1,6 @@
 #include "vsonar/camera.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace vsonar {
@@ -225,6 +226,17 @@ Result<Eigen::Isometry3d> poseFromXyzRpy(const std::array<double, 3>& xyz,
                    .toRotationMatrix();
   t.translation() = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
   return t;
+}
+
+void xyzRpyOfPose(const Eigen::Isometry3d& pose, std::array<double, 3>& xyz,
+                  std::array<double, 3>& rpy) {
+  const Eigen::Matrix3d& r = pose.linear();
+  const Eigen::Vector3d& p = pose.translation();
+  xyz = {p.x(), p.y(), p.z()};
+  // R = Rz(yaw) Ry(pitch) Rx(roll): R(2,0) = -sin(pitch).
+  rpy[1] = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  rpy[0] = std::atan2(r(2, 1), r(2, 2));
+  rpy[2] = std::atan2(r(1, 0), r(0, 0));
 }
 
 Eigen::Isometry3d robotTOptical(const Eigen::Isometry3d& robot_T_camera) {

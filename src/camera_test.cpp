@@ -50,6 +50,24 @@ TEST(CameraPose, PitchDownLooksAtTheFloorInFront) {
   EXPECT_FALSE(poseFromXyzRpy({0, 0, NAN}, {0, 0, 0}).ok());
 }
 
+TEST(CameraPose, XyzRpyRoundTrips) {
+  // Every octant of angles within the pitch range, and the translation.
+  for (double roll : {-170.0, -30.0, 0.0, 45.0, 179.0}) {
+    for (double pitch : {-80.0, -10.0, 0.0, 35.0, 89.0}) {
+      for (double yaw : {-135.0, 0.0, 60.0, 180.0}) {
+        const Eigen::Isometry3d p =
+            poseFromXyzRpy({0.1, -0.2, 0.3}, {roll * kDeg, pitch * kDeg, yaw * kDeg}).value();
+        std::array<double, 3> xyz{}, rpy{};
+        xyzRpyOfPose(p, xyz, rpy);
+        const Eigen::Isometry3d q = poseFromXyzRpy(xyz, rpy).value();
+        EXPECT_TRUE(q.isApprox(p, 1e-12)) << roll << " " << pitch << " " << yaw;
+        EXPECT_NEAR(rpy[1], pitch * kDeg, 1e-12);
+        EXPECT_DOUBLE_EQ(xyz[2], 0.3);
+      }
+    }
+  }
+}
+
 TEST(CameraModel, RejectsBadIntrinsics) {
   CameraIntrinsics k = pinhole();
   k.coefficients = {0.1};

@@ -118,6 +118,13 @@ using testing::CommandRun;
 using testing::slurp;
 using testing::vsonar;
 
+std::vector<std::string> textLines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  return lines;
+}
+
 std::vector<json> readLines(const std::string& path) {
   std::ifstream in(path);
   std::vector<json> lines;
@@ -485,6 +492,62 @@ TEST(SimVideo, IsAVideoOpenCvReadsBack) {
   }
   EXPECT_EQ(frames, 21);  // camera frames 1, 6, ..., 101 of 0 .. 4 s at 25 Hz
   EXPECT_NEAR(video.get(cv::CAP_PROP_FPS), 25.0, 1e-6);
+}
+
+// Issue 14: one sonar loop. The simulator records what its sonar loop got
+// (frames, camera poses, odometry) and answered (sonar.jsonl); vsonar run fed
+// that recording must write the same lines, byte for byte: the same scans,
+// commands, models and odometry, frame by frame. Frames on time (a frame and an
+// odometry sample often share a stamp: the order matters) and frames 0.2 s late
+// (the odometry waits in the loop for its frame), a walker in both.
+TEST(OneLoop, VsonarRunReplaysTheSimulatorsLoopLineForLine) {
+  for (const auto& [late, frames] : {std::pair{"0", 301u}, std::pair{"0.2", 296u}}) {
+    SCOPED_TRACE(std::string("frames ") + late + " s late");
+    ScratchDir dir;
+    const CommandRun sim =
+        vsonar(dir, std::string("sim --seconds 12 --seed 4 --moving-robots 1 --video 0 --record ") +
+                        "--frame-latency " + late + " -o " + (dir / "sim"));
+    ASSERT_EQ(sim.code, 0) << sim.err;
+    const std::string rec = dir / "sim/record";
+    for (const char* f : {"config.yaml", "table.tm", "poses.jsonl", "odometry.csv", "sonar.jsonl",
+                          "replay.sh"})
+      ASSERT_TRUE(fs::exists(rec + "/" + f)) << f;
+    const CommandRun run =
+        vsonar(dir, "run --config " + rec + "/config.yaml --input " + rec +
+                        "/frames --size 176x144 --fps 25 --poses " + rec +
+                        "/poses.jsonl --odometry " + rec + "/odometry.csv --model-png none -o " +
+                        (dir / "run.jsonl"));
+    ASSERT_EQ(run.code, 0) << run.err;
+    const std::vector<std::string> want = textLines(rec + "/sonar.jsonl");
+    const std::vector<std::string> got = textLines(dir / "run.jsonl");
+    // 12 s at 25 Hz, less the frames still on their way at the end.
+    ASSERT_EQ(want.size(), frames);
+    ASSERT_EQ(got.size(), want.size());
+    for (std::size_t i = 0; i < want.size(); ++i) ASSERT_EQ(got[i], want[i]) << "frame " << i;
+    // A sequence worth comparing: the robot walked and turned, saw obstacles,
+    // and the commands changed.
+    const json last = json::parse(want.back());
+    EXPECT_GT(std::hypot(last["odometry"]["x_m"].get<double>(),
+                         last["odometry"]["y_m"].get<double>()),
+              0.5);
+    int finite = 0, turning = 0;
+    for (const std::string& l : want) {
+      const json j = json::parse(l);
+      for (const json& r : j["scan"]["ranges"]) finite += r.is_number();
+      turning += std::abs(j["command"]["turn_rad_s"].get<double>()) > 0.1;
+    }
+    EXPECT_GT(finite, 1000);
+    EXPECT_GT(turning, 10);
+  }
+}
+
+TEST(OneLoop, ARecordingNeedsEveryFrame) {
+  ScratchDir dir;
+  const CommandRun r =
+      vsonar(dir, "sim --seconds 1 --deliver-every 2 --record -o " + (dir / "sim"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--record needs every frame"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "sim"));
 }
 
 }  // namespace

@@ -168,8 +168,6 @@ void runRun(const RunArgs& args) {
     }
   } closer{out};
 
-  const int num_types = sonar.pipeline().objects().numTypes();
-  const std::uint32_t avoid = sonar.avoidMask();
   Reporter report(stderrIsTty());
   StopOnSignal stop_on_signal;
   for (const std::string& m : skipped_poses) report.warn("pose file", m);
@@ -198,13 +196,10 @@ void runRun(const RunArgs& args) {
       lost = message;
       break;
     }
-    io::RunRecord record;
-    record.frame = frame.index;
-    record.t = frame.t;
-    record.name = frame.name;
+    std::vector<std::string> warnings;
     auto warn = [&](const std::string& kind, const std::string& text) {
       report.warn(kind, text);
-      record.warnings.push_back(text);
+      warnings.push_back(text);
     };
     if (read == io::FrameRead::kBadFrame) warn("frame", frame.name + ": " + message);
 
@@ -242,25 +237,9 @@ void runRun(const RunArgs& args) {
       }
     }
     sonar.clearWarnings();
-    if (sonar.lastFrameHadVision()) {
-      record.vision = true;
-      ++with_vision;
-      const VisionFrame& vision = sonar.vision();
-      for (int k = 0; k < vision.numRays(); ++k) {
-        record.rays_in_view += vision.ray(k).in_view;
-        for (int t = 0; t < num_types; ++t) record.detections += vision.at(k, t).valid;
-      }
-    }
-
-    sonar.scan(avoid, scan);
-    record.command = sonar.command(frame.t);
-    record.model = &sonar.model();
-    record.scan = &scan;
-    const OdometryTracker& tracker = sonar.odometry();
-    record.has_odometry = tracker.started();
-    record.odom_x_m = tracker.lastX();
-    record.odom_y_m = tracker.lastY();
-    record.odom_theta_rad = tracker.lastTheta();
+    if (sonar.lastFrameHadVision()) ++with_vision;
+    io::RunRecord record = io::frameRecord(sonar, frame.index, frame.t, frame.name, scan);
+    record.warnings = std::move(warnings);
     const std::string line = io::runJsonLine(record, config.objects) + "\n";
     if (std::fwrite(line.data(), 1, line.size(), out) != line.size() || std::fflush(out) != 0) {
       throw RuntimeError(args.output + ": write failed after " + std::to_string(written) +

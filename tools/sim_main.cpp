@@ -40,6 +40,7 @@ struct SimArgs {
   unsigned calibration_seed = 900001;
   int deliver_every = 1;
   double frame_latency_s = 0.0;
+  bool record = false;
   std::string output;
 };
 
@@ -53,6 +54,9 @@ void runSim(const SimArgs& args) {
   if (args.deliver_every < 1) throw UsageError("--deliver-every must be >= 1");
   if (!(args.frame_latency_s >= 0.0) || !std::isfinite(args.frame_latency_s))
     throw UsageError("--frame-latency must be >= 0");
+  if (args.record && args.deliver_every != 1)
+    throw UsageError("--record needs every frame (vsonar run stamps a folder's frames index / "
+                     "fps): drop --deliver-every");
   const Result<sim::Effects> effects = sim::Effects::without(args.without);
   if (!effects) throw UsageError("--without: " + effects.error());
   sim::HardSceneOptions hard;
@@ -118,6 +122,12 @@ void runSim(const SimArgs& args) {
     io::SimVideo video;
     const bool with_video = r < args.videos;
     if (with_video) orThrow(video.open(dir + "/video.avi", 25.0));
+    std::unique_ptr<io::SonarRecorder> recorder;
+    if (args.record) {
+      recorder =
+          orThrow(io::SonarRecorder::open(dir + "/record", config, table, options.vision_hz));
+      loop->setObserver(recorder.get());
+    }
     int frames_seen = 0;
     double shown = -1.0;
     while (loop->step()) {
@@ -136,6 +146,7 @@ void runSim(const SimArgs& args) {
     }
     const sim::RunMetrics m = loop->metrics();
     all.push_back(m);
+    if (recorder) orThrow(recorder->close());
     loop->renderFullFrame();  // for the pictures of the last frame
     if (with_video) orThrow(video.close());
     orThrow(io::writeFileAtomic(dir + "/metrics.json", io::metricsJson(m)));
@@ -256,6 +267,10 @@ void addSimCommand(CLI::App& app) {
                   "Frame starvation: each frame reaches the sonar this many seconds after it was "
                   "taken (a slow camera), with its own stamp")
       ->capture_default_str();
+  cmd->add_flag("--record", args->record,
+                 "Also write what the sonar loop got and answered to DIR/record (per run): "
+                 "frames/*.yuyv, poses.jsonl, odometry.csv and sonar.jsonl, for vsonar run to "
+                 "replay (README: Replay a simulated run)");
   cmd->add_flag("--headless", args->headless, "No window (accepted for SPEC; there is none)");
   cmd->add_option("-o,--output", args->output, "Output folder")->required();
   cmd->callback([args] { runSim(*args); });

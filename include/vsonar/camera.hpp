@@ -87,6 +87,10 @@ class CameraModel {
 Result<Eigen::Isometry3d> poseFromXyzRpy(const std::array<double, 3>& xyz,
                                          const std::array<double, 3>& rpy);
 
+// The xyz and rpy of a pose (the inverse of poseFromXyzRpy; pitch in [-π/2, π/2]).
+void xyzRpyOfPose(const Eigen::Isometry3d& pose, std::array<double, 3>& xyz,
+                  std::array<double, 3>& rpy);
+
 // robot_T_optical = robot_T_camera · camera_T_optical (z forward, x right, y down).
 Eigen::Isometry3d robotTOptical(const Eigen::Isometry3d& robot_T_camera);
 

@@ -14,6 +14,32 @@ using internal::number;
 using internal::round4;
 using internal::round6;
 
+RunRecord frameRecord(const VisualSonar& sonar, int frame, double t, std::string name,
+                      std::vector<double>& scan) {
+  RunRecord record;
+  record.frame = frame;
+  record.t = t;
+  record.name = std::move(name);
+  if (sonar.lastFrameHadVision()) {
+    record.vision = true;
+    const VisionFrame& vision = sonar.vision();
+    for (int k = 0; k < vision.numRays(); ++k) {
+      record.rays_in_view += vision.ray(k).in_view;
+      for (int i = 0; i < vision.numTypes(); ++i) record.detections += vision.at(k, i).valid;
+    }
+  }
+  sonar.scan(sonar.avoidMask(), scan);
+  record.scan = &scan;
+  record.command = sonar.command(t);
+  record.model = &sonar.model();
+  const OdometryTracker& tracker = sonar.odometry();
+  record.has_odometry = tracker.started();
+  record.odom_x_m = tracker.lastX();
+  record.odom_y_m = tracker.lastY();
+  record.odom_theta_rad = tracker.lastTheta();
+  return record;
+}
+
 std::string runJsonLine(const RunRecord& r, const ObjectOptions& objects) {
   Json j;
   j["frame"] = r.frame;

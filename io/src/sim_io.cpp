@@ -1,12 +1,16 @@
 #include "vsonar/io/sim_io.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "vsonar/io/file_util.hpp"
+#include "vsonar/io/config_io.hpp"
 #include "vsonar/io/run_io.hpp"
+#include "vsonar/io/tm_file.hpp"
 #include "vsonar/io/vision_io.hpp"
 
 #include "cv_image.hpp"
@@ -279,6 +283,117 @@ std::string summaryJson(const std::vector<sim::RunMetrics>& runs) {
   a["range_error_median_m"] = medians.empty() ? 0.0 : round4(medians[medians.size() / 2]);
   root["aggregate"] = a;
   return root.dump(2) + "\n";
+}
+
+// ---- vsonar sim --record ----------------------------------------------------------
+
+Result<std::unique_ptr<SonarRecorder>> SonarRecorder::open(const std::string& dir,
+                                                           const Config& config,
+                                                           const ColorTable& table, double fps) {
+  if (!(fps > 0.0)) return Error{"record: the frame rate must be > 0"};
+  std::error_code ec;
+  std::filesystem::create_directories(dir + "/frames", ec);
+  if (ec) return Error{dir + "/frames: cannot create the folder: " + ec.message()};
+  TmFile tm;
+  tm.table = table;
+  if (Status s = writeTmFile(dir + "/table.tm", tm); !s) return Error{s.error()};
+  Config replay = config;
+  replay.colors.table = "table.tm";  // beside the config
+  replay.colors.col.clear();         // the classes are in the config
+  if (Status s = writeFileAtomic(dir + "/config.yaml", toYaml(replay)); !s) return Error{s.error()};
+  const ImageSize size{config.camera.camera_info.image_width,
+                       config.camera.camera_info.image_height};
+  char command[512];
+  std::snprintf(command, sizeof command,
+                "#!/bin/sh\n# Replays the recorded run through vsonar run: run.jsonl must equal "
+                "sonar.jsonl.\ncd \"$(dirname \"$0\")\" && exec vsonar run --config config.yaml "
+                "--input frames --size %dx%d --fps %.17g --poses poses.jsonl --odometry "
+                "odometry.csv -o run.jsonl \"$@\"\n",
+                size.width, size.height, fps);
+  if (Status s = writeFileAtomic(dir + "/replay.sh", command); !s) return Error{s.error()};
+  std::filesystem::permissions(dir + "/replay.sh", std::filesystem::perms::owner_exec,
+                               std::filesystem::perm_options::add, ec);
+  std::unique_ptr<SonarRecorder> r(new SonarRecorder());
+  r->dir_ = dir;
+  r->objects_ = config.objects;
+  r->fps_ = fps;
+  for (auto [file, name] : {std::pair{&r->poses_, "poses.jsonl"},
+                            std::pair{&r->odometry_, "odometry.csv"},
+                            std::pair{&r->sonar_, "sonar.jsonl"}}) {
+    const std::string path = dir + "/" + name;
+    *file = std::fopen(path.c_str(), "w");
+    if (!*file) return Error{path + ": cannot open for writing"};
+  }
+  std::fputs("t,x,y,theta\n", r->odometry_);
+  return r;
+}
+
+SonarRecorder::~SonarRecorder() {
+  for (std::FILE* f : {poses_, odometry_, sonar_})
+    if (f) std::fclose(f);
+}
+
+void SonarRecorder::fail(std::string message) {
+  if (error_.empty()) error_ = std::move(message);
+}
+
+void SonarRecorder::onOdometry(double t, double x, double y, double theta) {
+  if (!error_.empty()) return;
+  if (std::fprintf(odometry_, "%.17g,%.17g,%.17g,%.17g\n", t, x, y, theta) < 0)
+    fail(dir_ + "/odometry.csv: write failed");
+}
+
+void SonarRecorder::onFrame(double t, const ImageView& image,
+                            const Eigen::Isometry3d& robot_T_camera, const VisualSonar& sonar) {
+  if (!error_.empty()) return;
+  // vsonar run stamps a folder's frames index / fps: the same double only if
+  // every frame is here.
+  if (t != frames_ / fps_) {
+    fail("record: the frame at " + std::to_string(t) + " s is not frame " +
+         std::to_string(frames_) + " at " + std::to_string(fps_) +
+         " fps (a recording needs every frame: no --deliver-every)");
+    return;
+  }
+  char name[32];
+  std::snprintf(name, sizeof name, "%06d.yuyv", frames_);
+  const std::string path = dir_ + "/frames/" + name;
+  std::string bytes;
+  const std::size_t row = static_cast<std::size_t>(2 * image.width);
+  bytes.reserve(row * static_cast<std::size_t>(image.height));
+  for (int v = 0; v < image.height; ++v) {
+    const std::uint8_t* p = image.data + static_cast<std::ptrdiff_t>(v) * image.stride_bytes;
+    bytes.append(reinterpret_cast<const char*>(p), row);
+  }
+  if (Status s = writeFileAtomic(path, bytes); !s) {
+    fail(s.error());
+    return;
+  }
+  std::array<double, 3> xyz{}, rpy{};
+  xyzRpyOfPose(robot_T_camera, xyz, rpy);
+  if (std::fprintf(poses_, "{\"t\": %.17g, \"xyz\": [%.17g, %.17g, %.17g], "
+                           "\"rpy\": [%.17g, %.17g, %.17g]}\n",
+                   t, xyz[0], xyz[1], xyz[2], rpy[0], rpy[1], rpy[2]) < 0) {
+    fail(dir_ + "/poses.jsonl: write failed");
+    return;
+  }
+  RunRecord record = frameRecord(sonar, frames_, t, name, scan_);
+  for (const SonarWarning& w : sonar.warnings()) record.warnings.push_back(w.text);
+  const std::string line = runJsonLine(record, objects_) + "\n";
+  if (std::fwrite(line.data(), 1, line.size(), sonar_) != line.size()) {
+    fail(dir_ + "/sonar.jsonl: write failed");
+    return;
+  }
+  ++frames_;
+}
+
+Status SonarRecorder::close() {
+  for (auto [file, name] : {std::pair{&poses_, "poses.jsonl"}, std::pair{&odometry_, "odometry.csv"},
+                            std::pair{&sonar_, "sonar.jsonl"}}) {
+    if (*file && std::fclose(*file) != 0) fail(dir_ + "/" + name + ": write failed");
+    *file = nullptr;
+  }
+  if (!error_.empty()) return Error{error_};
+  return okStatus();
 }
 
 }  // namespace vsonar::io

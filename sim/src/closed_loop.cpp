@@ -259,8 +259,6 @@ ClosedLoop::ClosedLoop(const Config& config, const World& world, const SimOption
       }
     }
   }
-  // Odometry starts where the robot does (the first frame, at 0, meets it).
-  sonar_->addOdometry(0.0, odom_.x(), odom_.y(), odom_.z());
   // Frames on their way to the sonar (deliver_latency_s): room for all of them.
   if (options_.deliver_latency_s > 0.0) {
     const auto n = static_cast<std::size_t>(
@@ -329,8 +327,12 @@ bool ClosedLoop::step() {
   const double t = std::min(tv, tm);
   if (t > options_.seconds) return false;
   t_ = t;
+  if (!started_) {  // odometry starts where the robot does (the first frame, at 0, meets it)
+    started_ = true;
+    addOdometry(0.0);
+  }
   deliverDue(t);
-  if (tv <= tm) {
+  if (tv < tm) {
     visionStep(tv);
     ++next_frame_;
   } else {
@@ -430,6 +432,7 @@ void ClosedLoop::deliverFrame(double t, const Eigen::Isometry3d& robot_T_camera,
   const auto t0 = std::chrono::steady_clock::now();
   sonar_->addFrame(t, view, robot_T_camera);
   const auto t1 = std::chrono::steady_clock::now();
+  if (observer_) observer_->onFrame(t, view, robot_T_camera, *sonar_);
   // What the loop reported (odometry jumps, refused frames): counted, the
   // first few kept for the summary.
   for (const SonarWarning& w : sonar_->warnings()) {
@@ -457,6 +460,11 @@ void ClosedLoop::deliverFrame(double t, const Eigen::Isometry3d& robot_T_camera,
       }
     }
   }
+}
+
+void ClosedLoop::addOdometry(double t) {
+  sonar_->addOdometry(t, odom_.x(), odom_.y(), odom_.z());
+  if (observer_) observer_->onOdometry(t, odom_.x(), odom_.y(), odom_.z());
 }
 
 void ClosedLoop::renderFullFrame() {
@@ -606,7 +614,7 @@ void ClosedLoop::motionStep(double t) {
   }
   path_.push_back(pose_);
   const auto t2 = std::chrono::steady_clock::now();
-  sonar_->addOdometry(t, odom_.x(), odom_.y(), odom_.z());
+  addOdometry(t);
   model_us_ +=
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t2).count();
 }

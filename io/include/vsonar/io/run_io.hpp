@@ -11,6 +11,7 @@
 #include "vsonar/io/image_io.hpp"
 #include "vsonar/objects.hpp"
 #include "vsonar/radial_model.hpp"
+#include "vsonar/sonar.hpp"
 
 namespace vsonar::io {
 
@@ -28,6 +29,13 @@ struct RunRecord {
   WanderCommand command;
   std::vector<std::string> warnings;
 };
+
+// The record of a frame stamped `t` just given to `sonar` (or refused by it):
+// whether it had vision, its rays in view and detections, the odometry, the
+// model, the avoid set's scan (into `scan`, which the record points to) and the
+// command at `t`. Warnings are the caller's to add.
+RunRecord frameRecord(const VisualSonar& sonar, int frame, double t, std::string name,
+                      std::vector<double>& scan);
 
 // One line (no newline), keys in this order:
 //   {"frame": i, "t": s, "name": "...", "vision": true, "rays_in_view": n, "detections": n,

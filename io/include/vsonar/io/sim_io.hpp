@@ -1,6 +1,7 @@
 // Pictures and JSON of the simulator's closed loop (`vsonar sim`, SPEC §4-5).
 #pragma once
 
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +42,50 @@ class SimVideo {
 
 // One video frame (the three pictures side by side, each scaled to `height`).
 RgbImage drawVideoFrame(const sim::ClosedLoop& loop, int height = 320);
+
+// vsonar sim --record DIR: what the sonar loop received, in the files vsonar
+// run reads, and what it answered, as vsonar run writes it:
+//   DIR/frames/000000.yuyv ...  every frame the sonar got (raw YUYV; --size WxH)
+//   DIR/poses.jsonl             the camera on the robot at each frame (--poses)
+//   DIR/odometry.csv            every odometry sample, in the order given (--odometry)
+//   DIR/sonar.jsonl             the loop's answer per frame (vsonar run's JSON lines)
+//   DIR/config.yaml, table.tm   the config and the colour table the loop ran with
+// so that `vsonar run --config DIR/config.yaml --input DIR/frames --size WxH --fps F
+// --poses DIR/poses.jsonl --odometry DIR/odometry.csv` (F: the camera's rate; the
+// command is in DIR/replay.sh) replays the run and must
+// write the same lines: the test that the front ends share one loop. Frames are
+// stamped index / F, so a recording needs every frame (no --deliver-every).
+class SonarRecorder : public sim::LoopObserver {
+ public:
+  // Creates DIR (and DIR/frames); fails if they cannot be made.
+  static Result<std::unique_ptr<SonarRecorder>> open(const std::string& dir,
+                                                     const Config& config,
+                                                     const ColorTable& table, double fps);
+  ~SonarRecorder() override;
+  SonarRecorder(const SonarRecorder&) = delete;
+  SonarRecorder& operator=(const SonarRecorder&) = delete;
+
+  void onOdometry(double t, double x, double y, double theta) override;
+  void onFrame(double t, const ImageView& image, const Eigen::Isometry3d& robot_T_camera,
+               const VisualSonar& sonar) override;
+  // Flushes and closes the files: the first error of any write, or of a frame
+  // not at index / fps.
+  Status close();
+  int frames() const { return frames_; }
+
+ private:
+  SonarRecorder() = default;
+  void fail(std::string message);
+  std::string dir_;
+  ObjectOptions objects_;
+  double fps_ = 25.0;
+  std::FILE* poses_ = nullptr;
+  std::FILE* odometry_ = nullptr;
+  std::FILE* sonar_ = nullptr;
+  int frames_ = 0;
+  std::vector<double> scan_;
+  std::string error_;
+};
 
 // metrics.json of one run; summary.json of several ("runs" and "aggregate").
 std::string metricsJson(const sim::RunMetrics& m);

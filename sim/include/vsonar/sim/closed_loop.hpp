@@ -145,6 +145,19 @@ double clearance(const Obstacle& obstacle, const Eigen::Vector3d& pose, double l
 // Distance between two obstacles' footprints: > 0 apart, <= 0 touching or overlapping.
 double separation(const Obstacle& a, const Obstacle& b);
 
+// Sees what the sonar loop receives and what it answers, as it happens
+// (vsonar sim --record writes it down for vsonar run and the ROS node to replay).
+class LoopObserver {
+ public:
+  virtual ~LoopObserver() = default;
+  // An odometry sample as the sonar got it (odom frame: x, y, yaw).
+  virtual void onOdometry(double t, double x, double y, double theta) = 0;
+  // A frame just went through the sonar loop: its stamp, its pixels, the camera
+  // on the robot; `sonar` holds the loop's answer (scan, command, warnings).
+  virtual void onFrame(double t, const ImageView& image, const Eigen::Isometry3d& robot_T_camera,
+                       const VisualSonar& sonar) = 0;
+};
+
 class ClosedLoop {
  public:
   // The table classifies the world's colours (e.g. trainOnWorld). Errors: a
@@ -152,8 +165,13 @@ class ClosedLoop {
   static Result<std::unique_ptr<ClosedLoop>> create(const Config& config, const ColorTable& table,
                                                     const World& world, const SimOptions& options);
 
-  // Runs the next event (a frame or a motion step); false once `seconds` are done.
+  // Runs the next event (a frame or a motion step); false once `seconds` are
+  // done. A frame and a motion step at the same time: the motion first (the
+  // frame shows the robot where the step left it).
   bool step();
+  // Told of every input of the sonar loop from the next step() on (null: none);
+  // not owned. Set it before the first step() to see the whole run.
+  void setObserver(LoopObserver* observer) { observer_ = observer; }
   double time() const { return t_; }
   double seconds() const { return options_.seconds; }
   const SimOptions& options() const { return options_; }
@@ -220,6 +238,7 @@ class ClosedLoop {
                     const std::vector<std::uint8_t>& yuyv, const Eigen::Vector3d& pose,
                     const Eigen::Vector3d& camera_position);
   void motionStep(double t);
+  void addOdometry(double t);  // the odometry's belief now, into the sonar
   Eigen::Isometry3d robotTCamera(double t) const;
   double clearanceAt(const Eigen::Vector3d& pose) const;
   void markCoverage();
@@ -230,6 +249,8 @@ class ClosedLoop {
   World world_;
   SimOptions options_;
   std::unique_ptr<VisualSonar> sonar_;
+  LoopObserver* observer_ = nullptr;
+  bool started_ = false;  // the first odometry sample went in
   Renderer renderer_;
   FloorLighting lighting_;  // the floor's light of the static world; movers shadow per frame
   CameraResponse camera_;

@@ -81,8 +81,15 @@ Result<CameraModel> CameraModel::create(const CameraIntrinsics& k) {
   for (double c : k.coefficients) {
     if (!std::isfinite(c)) return Error{"camera: distortion coefficients must be finite"};
   }
-  CameraModel m(k);
-  switch (k.distortion) {
+  // plumb_bob with all five coefficients 0 (what ROS drivers publish for a
+  // camera without distortion) is the pinhole camera: taken as such, exactly,
+  // rather than through the numerical inverse of a distortion that is not there.
+  CameraIntrinsics pinhole = k;
+  if (k.distortion == DistortionModel::kPlumbBob && k.coefficients.size() == 5 &&
+      std::all_of(k.coefficients.begin(), k.coefficients.end(), [](double c) { return c == 0.0; }))
+    pinhole.distortion = DistortionModel::kNone;
+  CameraModel m(pinhole);
+  switch (pinhole.distortion) {
     case DistortionModel::kNone:
       for (double c : k.coefficients) {
         if (c != 0.0) {

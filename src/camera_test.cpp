@@ -108,6 +108,30 @@ TEST(CameraModel, PixelToRayAndBackAreExactInverses) {
   }
 }
 
+// ROS drivers send plumb_bob with five zeros for a camera without distortion:
+// the same camera as distortion_model none, ray for ray, to the last bit (the
+// ROS node and vsonar run must see one camera, not two that differ by 1e-5).
+TEST(CameraModel, PlumbBobWithZeroCoefficientsIsExactlyThePinhole) {
+  CameraIntrinsics zero = pinhole(176, 144, 55.0);
+  zero.distortion = DistortionModel::kPlumbBob;
+  zero.coefficients.assign(5, 0.0);
+  const CameraModel a = CameraModel::create(pinhole(176, 144, 55.0)).value();
+  const CameraModel b = CameraModel::create(zero).value();
+  for (double v = -0.5; v <= 143.5; v += 7.25) {
+    for (double u = -0.5; u <= 175.5; u += 5.5) {
+      const std::optional<Eigen::Vector3d> ra = a.pixelToRay({u, v}), rb = b.pixelToRay({u, v});
+      ASSERT_EQ(ra.has_value(), rb.has_value());
+      if (ra) {
+        EXPECT_EQ(*ra, *rb) << u << "," << v;
+      }
+    }
+  }
+  // A camera with distortion stays one.
+  const CameraModel c = CameraModel::create(plumbBob()).value();
+  const CameraModel d = CameraModel::create(pinhole(640, 480, 70.0)).value();
+  EXPECT_GT((*c.pixelToRay({10, 10}) - *d.pixelToRay({10, 10})).norm(), 1e-3);
+}
+
 TEST(CameraModel, FisheyeSeesBeyondNinetyDegrees) {
   const CameraModel m = CameraModel::create(fisheye()).value();
   EXPECT_GT(m.maxRayAngle(), 95 * kDeg);

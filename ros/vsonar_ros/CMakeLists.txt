@@ -114,13 +114,12 @@ if(CATKIN_ENABLE_TESTING OR NOT DEFINED CATKIN_ENABLE_TESTING)
     target_link_libraries(vsonar_ros_conversions_test PRIVATE vsonar_ros GTest::gtest_main)
     include(GoogleTest)
     gtest_discover_tests(vsonar_ros_conversions_test DISCOVERY_TIMEOUT 60)
-    foreach(t scan_truth turned_away bad_input whole_loop)
+    foreach(t scan_truth turned_away bad_input whole_loop replay)
       add_test(NAME rostest_${t}
         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/run_rostest ${CATKIN_DEVEL_PREFIX}
                 ${CMAKE_CURRENT_SOURCE_DIR}/test/${t}.test)
-      # Alone: sim_node paces its world by the wall clock, so another test
-      # busy on the other core delays frames and fails scan_truth (issue 14
-      # moves it to simulated time; until then the rostests do not share the CPU).
+      # Alone: the sim tests run on simulated time and pass on a busy CPU, but
+      # bad_input runs on the wall clock, and two roscores at once only slow both.
       set_tests_properties(rostest_${t} PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
     endforeach()
   endif()

@@ -7,10 +7,13 @@
 //                     analytic scene in all four encodings, and bad input of every kind
 //                     (a throttled warning, the message skipped, the node alive)
 //   whole_loop.test   vsonar.launch sim:=true nodelet:=true: the loop drives, no collision
+//   replay.test       vsonar_node fed, in lockstep on /clock, what the simulator's own
+//                     sonar loop got: the same scans and commands, frame by frame
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 #include <rosgraph_msgs/Log.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Int32.h>
@@ -29,6 +32,7 @@
 #include "vsonar/io/config_io.hpp"
 #include "vsonar/io/tm_file.hpp"
 #include "vsonar/io/world_io.hpp"
+#include "vsonar/sim/arena.hpp"
 #include "vsonar/sim/closed_loop.hpp"
 #include "vsonar/sim/scene.hpp"
 #include "vsonar/vision.hpp"
@@ -557,6 +561,152 @@ TEST(WholeLoop, TheLaunchFileDrivesTheSimulatedRobotWithoutCollisions) {
   EXPECT_GT(marker_points, 10);
   EXPECT_GT(debug_images, 0);
   EXPECT_GT(ball_scans, 100) << "the per-type scan scan/ball";
+}
+
+// --- replay.test ---------------------------------------------------------------
+
+// What the simulator's sonar loop got and answered, frame by frame (issue 14:
+// one loop; vsonar run's replay of the same is tests/run_test.cpp's OneLoop).
+struct LoopFrame {
+  double t = 0.0;
+  std::vector<std::uint8_t> yuyv;
+  Eigen::Isometry3d robot_T_camera = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d odom{0, 0, 0};  // the odometry sample at t
+  sensor_msgs::LaserScan scan;    // the loop's scan, as the node would publish it
+  geometry_msgs::Twist command;
+};
+
+class Recorder : public vsonar::sim::LoopObserver {
+ public:
+  explicit Recorder(const vsonar::Config& config) : config_(config) {}
+  void onOdometry(double t, double x, double y, double theta) override {
+    odom_t_ = t;
+    odom_ = Eigen::Vector3d(x, y, theta);
+  }
+  void onFrame(double t, const vsonar::ImageView& image, const Eigen::Isometry3d& robot_T_camera,
+               const vsonar::VisualSonar& sonar) override {
+    LoopFrame f;
+    f.t = t;
+    f.yuyv.assign(image.data, image.data + image.stride_bytes * image.height);
+    f.robot_T_camera = robot_T_camera;
+    // The ROS node looks odometry up at the image's stamp: the sample there.
+    EXPECT_EQ(odom_t_, t) << "odometry at every frame's stamp (motion_hz = vision_hz)";
+    f.odom = odom_;
+    std::vector<double> ranges;
+    sonar.scan(sonar.avoidMask(), ranges);
+    vsonar_ros::toLaserScan(ranges, sonar.model().angleIncrementRad(), config_.scan.min_range_m,
+                            config_.scan.max_range_m, f.scan);
+    f.command = vsonar_ros::toTwist(sonar.command(t));
+    frames.push_back(std::move(f));
+  }
+  std::vector<LoopFrame> frames;
+
+ private:
+  vsonar::Config config_;
+  double odom_t_ = -1.0;
+  Eigen::Vector3d odom_{0, 0, 0};
+};
+
+TEST(Replay, TheNodeAnswersAsTheSimulatorsLoopFrameByFrame) {
+  ros::NodeHandle nh, pnh("~");
+  std::string config_path, table_path;
+  pnh.getParam("config", config_path);
+  pnh.getParam("table", table_path);
+  std::vector<std::string> sets;
+  pnh.getParam("sets", sets);  // the same overrides as the node's
+  vsonar::Result<vsonar::io::LoadedConfig> loaded = vsonar::io::loadConfig(config_path, sets);
+  ASSERT_TRUE(loaded.ok()) << loaded.error();
+  const vsonar::Config& config = loaded->config;
+
+  // The simulator's loop: 12 s of the paper's arena with a walker, the head
+  // panning, odometry sampled at the frames' stamps (what the node looks up).
+  const vsonar::sim::World world = vsonar::sim::defaultWorld(4, 8, 1);
+  vsonar::sim::SimOptions options = vsonar::sim::SimOptions::plain();
+  options.seconds = 12.0;
+  options.seed = 4;
+  options.motion_hz = options.vision_hz;
+  vsonar::Result<vsonar::ColorTable> table = vsonar::sim::trainOnWorld(config, world, options);
+  ASSERT_TRUE(table.ok()) << table.error();
+  vsonar::io::TmFile file;
+  file.table = *table;
+  ASSERT_TRUE(vsonar::io::writeTmFile(table_path, file).ok());  // the node loads it lazily
+  auto loop = vsonar::sim::ClosedLoop::create(config, *table, world, options);
+  ASSERT_TRUE(loop.ok()) << loop.error();
+  Recorder recorder(config);
+  (*loop)->setObserver(&recorder);
+  while ((*loop)->step()) {
+  }
+  ASSERT_EQ(recorder.frames.size(), 301u);
+
+  // The node, in lockstep: /clock at the frame's stamp, its tf, camera_info
+  // and image; then its cmd_vel and the scan of that stamp.
+  ros::Publisher clock_pub = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  ros::Publisher image_pub = nh.advertise<sensor_msgs::Image>("/camera/image_raw", 10);
+  ros::Publisher info_pub = nh.advertise<sensor_msgs::CameraInfo>("/camera/camera_info", 10);
+  std::map<std::uint64_t, sensor_msgs::LaserScan> scans;
+  std::vector<geometry_msgs::Twist> commands;
+  ros::Subscriber scan_sub = nh.subscribe<sensor_msgs::LaserScan>(
+      "/scan", 10, [&](const sensor_msgs::LaserScanConstPtr& m) { scans[key(m->header.stamp)] = *m; });
+  ros::Subscriber cmd_sub = nh.subscribe<geometry_msgs::Twist>(
+      "/cmd_vel", 10, [&](const geometry_msgs::TwistConstPtr& m) { commands.push_back(*m); });
+  tf2_ros::TransformBroadcaster tf;
+  const double t0 = 100.0;  // ROS time 0 is "no time": the recording starts at 100 s
+  auto clock = [&](double t) {
+    rosgraph_msgs::Clock c;
+    c.clock = ros::Time(t0 + t);
+    clock_pub.publish(c);
+  };
+  ASSERT_TRUE(spinUntil(
+      [&] {
+        clock(0.0);
+        return image_pub.getNumSubscribers() > 0 && info_pub.getNumSubscribers() > 0 &&
+               cmd_sub.getNumPublishers() > 0 && scan_sub.getNumPublishers() > 0;
+      },
+      30.0))
+      << "vsonar_node did not connect";
+  spinUntil([] { return false; }, 0.5);  // both ends of every connection up
+  int compared = 0, finite = 0, turning = 0;
+  for (const LoopFrame& f : recorder.frames) {
+    const ros::Time stamp(t0 + f.t);
+    clock(f.t);
+    ASSERT_TRUE(spinUntil([&] { return ros::Time::now() == stamp; }, 10.0)) << "no /clock";
+    tf.sendTransform(vsonar_ros::toTransformMsg(vsonar::sim::worldTRobot(f.odom), "odom",
+                                                "base_footprint", stamp));
+    tf.sendTransform(vsonar_ros::toTransformMsg(vsonar::robotTOptical(f.robot_T_camera),
+                                                "base_footprint", "camera_optical_frame", stamp));
+    sensor_msgs::Image image;
+    image.header.stamp = stamp;
+    image.header.frame_id = "camera_optical_frame";
+    image.encoding = "yuv422_yuy2";
+    image.width = static_cast<std::uint32_t>(config.camera.camera_info.image_width);
+    image.height = static_cast<std::uint32_t>(config.camera.camera_info.image_height);
+    image.step = 2 * image.width;
+    image.data = f.yuyv;
+    sensor_msgs::CameraInfo info = vsonar_ros::toCameraInfoMsg(config.camera.camera_info);
+    info.header = image.header;
+    const std::size_t had = commands.size();
+    info_pub.publish(info);
+    image_pub.publish(image);
+    ASSERT_TRUE(spinUntil([&] { return scans.count(key(stamp)) && commands.size() > had; }, 20.0))
+        << "no scan and cmd_vel for the frame at " << f.t << " s";
+    const sensor_msgs::LaserScan& got = scans.at(key(stamp));
+    ASSERT_EQ(got.ranges.size(), f.scan.ranges.size());
+    for (std::size_t k = 0; k < got.ranges.size(); ++k) {
+      const float a = got.ranges[k], b = f.scan.ranges[k];
+      const bool same = (std::isnan(a) && std::isnan(b)) || a == b || std::abs(a - b) <= 1e-5f;
+      ASSERT_TRUE(same) << "frame at " << f.t << " s, slice " << k << ": node " << a
+                        << ", loop " << b;
+      finite += std::isfinite(b);
+    }
+    const geometry_msgs::Twist& c = commands[had];
+    EXPECT_NEAR(c.linear.x, f.command.linear.x, 1e-9) << "frame at " << f.t << " s";
+    EXPECT_NEAR(c.angular.z, f.command.angular.z, 1e-9) << "frame at " << f.t << " s";
+    turning += std::abs(f.command.angular.z) > 0.1;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 301);
+  EXPECT_GT(finite, 1000) << "a sequence with obstacles in it";
+  EXPECT_GT(turning, 5) << "and turns";
 }
 
 }  // namespace

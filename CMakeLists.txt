@@ -103,6 +103,7 @@ if(VSONAR_BUILD_IO)
 
   add_executable(vsonar_cli
     tools/main.cpp
+    tools/cli_parse.cpp
     tools/command.cpp
     tools/train_main.cpp
     tools/classify_main.cpp
@@ -180,6 +181,10 @@ if(VSONAR_BUILD_TESTS)
     target_link_libraries(vsonar_alloc_tests PRIVATE vsonar_io vsonar_sim GTest::gtest_main
                           vsonar_warnings)
     gtest_discover_tests(vsonar_alloc_tests DISCOVERY_TIMEOUT 60)
+
+    add_executable(vsonar_tools_tests tools/cli_parse_test.cpp tools/cli_parse.cpp)
+    target_link_libraries(vsonar_tools_tests PRIVATE vsonar_io GTest::gtest_main vsonar_warnings)
+    gtest_discover_tests(vsonar_tools_tests DISCOVERY_TIMEOUT 60)
 
     add_executable(vsonar_cli_tests tests/cli_test.cpp tests/eval_cli_test.cpp)
     target_compile_definitions(vsonar_cli_tests PRIVATE

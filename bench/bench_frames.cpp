@@ -7,6 +7,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "vsonar/angles.hpp"
 #include "vsonar/io/config_io.hpp"
 #include "vsonar/sim/arena.hpp"
 #include "vsonar/sim/render.hpp"
@@ -21,14 +22,13 @@ Config benchConfig(int width, int height, double step_deg) {
   Config c = loaded->config;
   c.camera.camera_info = toCameraInfo(pinholeIntrinsics(width, height, 60.0));
   c.camera.pose.xyz = {0.0, 0.0, 0.25};
-  c.camera.pose.rpy = {0.0, 20.0 * M_PI / 180.0, 0.0};
+  c.camera.pose.rpy = {0.0, 20.0 * kDeg, 0.0};
   c.scan.angle_increment_deg = step_deg;
   return c;
 }
 
 Eigen::Isometry3d benchPose(double yaw_deg) {
-  return poseFromXyzRpy({0.0, 0.0, 0.25}, {0.0, 20.0 * M_PI / 180.0, yaw_deg * M_PI / 180.0})
-      .value();
+  return poseFromXyzRpy({0.0, 0.0, 0.25}, {0.0, 20.0 * kDeg, yaw_deg * kDeg}).value();
 }
 
 LabelledFrame renderFrame(int width, int height, unsigned seed) {

@@ -16,12 +16,11 @@
 #include <cstring>
 #include <random>
 
+#include "vsonar/angles.hpp"
 #include "vsonar/radial_model.hpp"
 
 namespace vsonar::bench {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // A frame like the camera's: rays within ±30 degrees of `heading` in view,
 // obstacles of a few types on most of them.
@@ -35,7 +34,7 @@ VisionFrame makeFrame(int angles, int types, double heading, unsigned seed) {
     f.ray(k).angle_rad = a;
     for (int t = 0; t < types; ++t) f.at(k, t).valid = false;
     const double diff = std::remainder(a - heading, 2 * kPi);
-    if (std::abs(diff) > 30 * kPi / 180) continue;
+    if (std::abs(diff) > degToRad(30)) continue;
     f.ray(k).in_view = true;
     f.ray(k).visible_start_m = 0.25;
     f.ray(k).visible_end_m = 3.0;

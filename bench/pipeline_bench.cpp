@@ -5,7 +5,8 @@
 //                       (a panning head): scan-line geometry, lazy classification of the
 //                       scan-line pixels only, RLE, objects
 //   pipeline_fixed_pose the same with a fixed pose (geometry computed once and reused)
-//   pipeline_noprefetch the same as pipeline without software prefetch (the plain loop)
+//   pipeline_noprefetch the same stages wired by hand without software prefetch (the
+//                       plain loop; the pipeline itself always prefetches)
 //   full_classify_scan  classify the whole frame, then geometry, RLE of the same scan lines
 //                       from the label image, objects
 //   opencv_baseline     cvtColor YUYV->BGR->HSV, inRange on the floor colour, the first
@@ -45,11 +46,10 @@ Config issue12Config(int w, int h, double step) {
 }
 
 template <bool kCold>
-void BM_Pipeline(benchmark::State& state, int w, int h, double step, Pose pose_mode, bool prefetch,
+void BM_Pipeline(benchmark::State& state, int w, int h, double step, Pose pose_mode,
                  bool issue12) {
   const Config c = issue12 ? issue12Config(w, h, step) : benchConfig(w, h, step);
   VisionPipeline pipeline = VisionPipeline::create(c, benchTable()).value();
-  pipeline.setPrefetch(prefetch);
   const FramePool& pool = kCold ? coldPool(w, h) : hotPool(w, h);
   const Eigen::Isometry3d poses[2] = {benchPose(0.0), benchPose(0.25)};
   VisionFrame out;
@@ -65,6 +65,33 @@ void BM_Pipeline(benchmark::State& state, int w, int h, double step, Pose pose_m
   rays = pipeline.geometry().raysInView();
   state.counters["rays_in_view"] = rays;
   state.counters["pixels_scanned"] = static_cast<double>(pipeline.geometry().numPixels());
+}
+
+// VisionPipeline::process's stages (a new pose every frame) with the plain
+// loops: no software prefetch in the geometry nor in the classification.
+void BM_PipelineNoPrefetch(benchmark::State& state, int w, int h, double step) {
+  const Config c = benchConfig(w, h, step);
+  const CameraModel model = CameraModel::create(toIntrinsics(c.camera.camera_info).value()).value();
+  const ObjectIdentifier objects = ObjectIdentifier::create(c.colors, c.objects).value();
+  const ColorTable& table = benchTable();
+  const FramePool& pool = coldPool(w, h);
+  const Eigen::Isometry3d poses[2] = {benchPose(0.0), benchPose(0.25)};
+  ScanGeometry geometry;
+  geometry.reserve(c.scan.numAngles(), w, h);
+  ScanRuns runs;
+  runs.reserve(geometry);
+  VisionFrame out;
+  const BodyMask mask;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const ImageView frame = pool.frame(i);
+    const PlacedCamera cam = PlacedCamera::create(model, poses[i & 1]).value();
+    (void)computeScanGeometry(cam, c.scan, ImageLayout::of(frame), mask, geometry, nullptr);
+    (void)classifyScanLines(geometry, table, frame, runs, false);
+    objects.identify(geometry, runs, out);
+    ++i;
+    benchmark::DoNotOptimize(out.ray(0));
+  }
 }
 
 template <bool kCold>
@@ -170,15 +197,15 @@ void registerPipelineBenchmarks() {
     for (double step : {5.0, 1.0}) {
       const std::string s = "/" + std::to_string(static_cast<int>(step)) + "deg";
       benchmark::RegisterBenchmark(name("pipeline", "cold", s).c_str(), BM_Pipeline<true>, w, h,
-                                   step, Pose::kMoving, true, false);
+                                   step, Pose::kMoving, false);
       benchmark::RegisterBenchmark(name("pipeline", "hot", s).c_str(), BM_Pipeline<false>, w, h,
-                                   step, Pose::kMoving, true, false);
+                                   step, Pose::kMoving, false);
       benchmark::RegisterBenchmark(name("pipeline_issue12", "cold", s).c_str(), BM_Pipeline<true>,
-                                   w, h, step, Pose::kMoving, true, true);
+                                   w, h, step, Pose::kMoving, true);
       benchmark::RegisterBenchmark(name("pipeline_fixed_pose", "cold", s).c_str(),
-                                   BM_Pipeline<true>, w, h, step, Pose::kFixed, true, false);
+                                   BM_Pipeline<true>, w, h, step, Pose::kFixed, false);
       benchmark::RegisterBenchmark(name("pipeline_noprefetch", "cold", s).c_str(),
-                                   BM_Pipeline<true>, w, h, step, Pose::kMoving, false, false);
+                                   BM_PipelineNoPrefetch, w, h, step);
       benchmark::RegisterBenchmark(name("full_classify_scan", "cold", s).c_str(),
                                    BM_FullClassifyScan<true>, w, h, step);
       benchmark::RegisterBenchmark(name("scan_geometry", "hot", s).c_str(), BM_Geometry, w, h,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include "vsonar/angles.hpp"
 
 namespace vsonar {
 
@@ -34,7 +35,6 @@ namespace {
 // Free length of the corridor the body sweeps, ahead (dir = +1) or behind (−1):
 // the least x − L/2 of the points (from the ranges) with |y| <= W/2 + margin.
 double corridorClear(const std::vector<double>& ranges, const BehaviorOptions& o, double dir) {
-  constexpr double kPi = 3.14159265358979323846;
   const int n = static_cast<int>(ranges.size());
   const double half_w = 0.5 * o.body_width_m + o.body_margin_m, half_l = 0.5 * o.body_length_m;
   double clear = std::numeric_limits<double>::infinity();
@@ -63,7 +63,6 @@ double bodyDistance(double x, double y, double half_l, double half_w) {
 
 Sweep sweep(const std::vector<double>& ranges, const BehaviorOptions& o, double v, double w,
             double horizon_s) {
-  constexpr double kPi = 3.14159265358979323846;
   constexpr int kSteps = 8;
   const int n = static_cast<int>(ranges.size());
   const double half_l = 0.5 * o.body_length_m, half_w = 0.5 * o.body_width_m;
@@ -97,9 +96,8 @@ bool safe(const std::vector<double>& ranges, const BehaviorOptions& o, double v,
 // The paper's rule and vsonar's additions; `commit` false: no commitment.
 WanderCommand wanderWith(const std::vector<double>& ranges, const BehaviorOptions& o,
                          WanderState& state, bool commit) {
-  constexpr double kPi = 3.14159265358979323846;
   const int n = static_cast<int>(ranges.size());
-  const double sigma = o.ahead_sigma_deg * kPi / 180.0;
+  const double sigma = degToRad(o.ahead_sigma_deg);
   double weighted = 0.0, weights = 0.0, left = 0.0, right = 0.0;
   for (int k = 0; k < n; ++k) {
     double angle = 2.0 * kPi * k / n;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include "vsonar/angles.hpp"
 
 namespace vsonar {
 namespace {
@@ -71,7 +72,7 @@ BehaviorOptions withBody() {
 // Ranges with a point obstacle at (x, y) in the robot frame, in its slice.
 std::vector<double> withPoint(double x, double y, std::vector<double> r = {}) {
   if (r.empty()) r.assign(kSlices, kInf);
-  double a = std::atan2(y, x) * 180.0 / M_PI;
+  double a = radToDeg(std::atan2(y, x));
   if (a < 0) a += 360;
   r[static_cast<std::size_t>(std::lround(a / 5.0)) % kSlices] = std::hypot(x, y);
   return r;

@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include "vsonar/angles.hpp"
 
 namespace vsonar {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // r · (1 + k1 r² + k2 r⁴ + k3 r⁶): plumb_bob's radial map of the undistorted radius.
 double radialPlumbBob(const std::vector<double>& d, double r) {
@@ -49,7 +48,7 @@ CameraIntrinsics pinholeIntrinsics(int width, int height, double hfov_deg) {
   CameraIntrinsics k;
   k.width = width;
   k.height = height;
-  k.fx = k.fy = 0.5 * width / std::tan(0.5 * hfov_deg * kPi / 180.0);
+  k.fx = k.fy = 0.5 * width / std::tan(degToRad(0.5 * hfov_deg));
   k.cx = 0.5 * (width - 1);
   k.cy = 0.5 * (height - 1);
   return k;

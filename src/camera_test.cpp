@@ -3,11 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include "vsonar/angles.hpp"
 
 namespace vsonar {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 CameraIntrinsics pinhole(int w = 320, int h = 240, double hfov_deg = 60.0) {
   return pinholeIntrinsics(w, h, hfov_deg);

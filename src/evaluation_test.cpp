@@ -3,11 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include "vsonar/angles.hpp"
 
 namespace vsonar {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 // Classes unknown, floor, white, tape (ignored); types wall, stripe (does not
 // occlude), unknown_obstacle.

@@ -37,16 +37,5 @@ TEST(FillPolygon, MarksPixelsWhoseCentresAreInside) {
   EXPECT_NEAR(n, 40, 4);
 }
 
-TEST(ParsePolygon, ReadsPointsAndRejectsBadText) {
-  const Result<std::vector<Point2>> p = parsePolygon("0,100,320,100,320,240.5");
-  ASSERT_TRUE(p.ok());
-  ASSERT_EQ(p->size(), 3u);
-  EXPECT_DOUBLE_EQ((*p)[2].y, 240.5);
-  EXPECT_FALSE(parsePolygon("1,2,3,4").ok());
-  EXPECT_FALSE(parsePolygon("1,2,3,4,5").ok());
-  EXPECT_FALSE(parsePolygon("1,2,3,x,5,6").ok());
-  EXPECT_FALSE(parsePolygon("").ok());
-}
-
 }  // namespace
 }  // namespace vsonar

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "vsonar/config.hpp"
+
 namespace vsonar {
 
 void VisionFrame::reset(int num_rays, int num_types) {

@@ -1,16 +1,17 @@
 // Object identification on hand-built scan lines: a label image of horizontal
 // bands (so the ray straight ahead, the image's centre column, crosses them in
 // order), each band placed by the ground range of its edges.
+#include "vsonar/config.hpp"
 #include "vsonar/objects.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include "vsonar/angles.hpp"
 
 namespace vsonar {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 constexpr std::uint8_t kUnknown = 0, kFloor = 1, kWhite = 2, kRed = 3;
 enum Type { kWallType = 0, kStripeType, kObstacleType, kRobotType };
 

@@ -1,6 +1,7 @@
 #include "vsonar/odometry.hpp"
 
 #include <cmath>
+#include "vsonar/angles.hpp"
 
 namespace vsonar {
 
@@ -30,7 +31,7 @@ OdometryEvent OdometryTracker::update(double t, double x, double y, double theta
   odom_T_new.rotate(theta);
   const bool first = !started_;
   const double step_m = std::hypot(x - x_, y - y_);
-  const double step_rad = std::abs(std::remainder(theta - theta_, 2.0 * M_PI));
+  const double step_rad = std::abs(wrapAngle(theta - theta_));
   new_T_old = odom_T_new.inverse() * odom_T_robot_;
   started_ = true;
   t_ = t;

@@ -2,13 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include "vsonar/angles.hpp"
 
 namespace vsonar {
-namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-}  // namespace
+namespace {}  // namespace
 
 Status ModelOptions::validate() const {
   if (!(too_old_s > 0.0) || !std::isfinite(too_old_s)) {
@@ -179,7 +176,7 @@ void RadialModel::turnClearMarks(double turn_rad) {
   // as the robot turns (measured in the simulator: a third of the false +inf
   // of marks that only turn, a quarter of marks that stay with the robot).
   if (!std::isfinite(turn_rad)) return;
-  clear_turn_rad_ = std::remainder(clear_turn_rad_ + turn_rad, 2.0 * kPi);
+  clear_turn_rad_ = wrapAngle(clear_turn_rad_ + turn_rad);
   const int shift = static_cast<int>(std::lround(clear_turn_rad_ / increment_));
   if (shift == 0) return;
   clear_turn_rad_ -= shift * increment_;

@@ -6,11 +6,11 @@
 
 #include <cmath>
 #include <random>
+#include "vsonar/angles.hpp"
 
 namespace vsonar {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 constexpr int kAngles = 72, kTypes = 2;
 
 Eigen::Isometry2d motion(double dx, double dy, double dtheta) {
@@ -94,7 +94,7 @@ TEST(RadialModel, VisionUpdateIsFigureThree) {
 
 TEST(RadialModel, EveryPointStaysInsideItsSliceAndTheNearestWins) {
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> r(0.2, 3.0), a(-M_PI, M_PI), small(-0.05, 0.05);
+  std::uniform_real_distribution<double> r(0.2, 3.0), a(-kPi, kPi), small(-0.05, 0.05);
   RadialModel m({}, kAngles, kTypes);
   for (int step = 0; step < 200; ++step) {
     std::vector<std::pair<int, double>> obs;
@@ -106,7 +106,7 @@ TEST(RadialModel, EveryPointStaysInsideItsSliceAndTheNearestWins) {
         const ModelPoint p = m.at(k, t);
         if (!p.valid) continue;
         const double angle = std::atan2(p.y_m, p.x_m);
-        const double diff = std::remainder(angle - k * 5 * kDeg, 2 * M_PI);
+        const double diff = std::remainder(angle - k * 5 * kDeg, 2 * kPi);
         ASSERT_LE(std::abs(diff), 2.5 * kDeg + 1e-9) << "slice " << k;
       }
     }
@@ -121,7 +121,7 @@ TEST(RadialModel, SliceOfPointAgreesWithAtan2) {
     for (int i = 0; i < 20000; ++i) {
       const double x = c(rng), y = c(rng);
       const int want = m.sliceOf(std::atan2(y, x));
-      const double frac = std::atan2(y, x) / (2 * M_PI / n);
+      const double frac = std::atan2(y, x) / (2 * kPi / n);
       if (std::abs(frac - std::floor(frac) - 0.5) < 1e-9) continue;  // exactly on a boundary
       ASSERT_EQ(m.sliceOfPoint(x, y), want) << x << "," << y << " n " << n;
     }
@@ -174,7 +174,7 @@ TEST(RadialModel, RemembersWhatItTurnedAwayFrom) {
   for (int k = -2; k <= 2; ++k) box.push_back({k, 1.0 / std::cos(k * 5 * kDeg)});
   ASSERT_TRUE(m.visionUpdate(frameSeeing(-5, 5, 0.2, 3.0, box), 0.0).ok());
   // Turn 90 degrees left (the camera now looks left) and walk 0.3 m forward.
-  m.motionUpdate(motion(0.0, 0.0, M_PI / 2), 0.5);
+  m.motionUpdate(motion(0.0, 0.0, kPi / 2), 0.5);
   m.motionUpdate(motion(0.3, 0.0, 0.0), 1.0);
   ASSERT_TRUE(m.visionUpdate(frameSeeing(13, 23, 0.2, 3.0, {}), 1.0).ok());  // sees only the left
   // In the new frame the box centre is at (1, 0) of the old frame: rotated by
@@ -271,7 +271,8 @@ TEST(RadialModel, SeenClearTurnsWithTheRobot) {
   }
   // Whatever still says clear lies where the clear directions went (-100°..-80°).
   for (int k = 0; k < kAngles; ++k) {
-    if (!(std::isinf(s[static_cast<std::size_t>(k)]) && s[static_cast<std::size_t>(k)] > 0)) continue;
+    if (!(std::isinf(s[static_cast<std::size_t>(k)]) && s[static_cast<std::size_t>(k)] > 0))
+      continue;
     EXPECT_GE(k, kAngles - 20) << k;
     EXPECT_LE(k, kAngles - 16) << k;
   }
@@ -280,7 +281,8 @@ TEST(RadialModel, SeenClearTurnsWithTheRobot) {
   ASSERT_TRUE(small.visionUpdate(frameSeeing(-2, 2, 0.2, 3.0, {}), 0.0).ok());
   small.motionUpdate(motion(0, 0, 2 * kDeg), 0.05);
   small.scan(1u, 0.1, s);
-  for (int k = -2; k <= 2; ++k) EXPECT_TRUE(std::isinf(s[static_cast<std::size_t>((k + kAngles) % kAngles)])) << k;
+  for (int k = -2; k <= 2; ++k)
+    EXPECT_TRUE(std::isinf(s[static_cast<std::size_t>((k + kAngles) % kAngles)])) << k;
   // 6° left in all: the clear directions move a slice to the right; slice 2
   // now looks where the camera never looked, slice -1 where it did.
   small.motionUpdate(motion(0, 0, 4 * kDeg), 0.1);

@@ -4,14 +4,11 @@
 #include <cmath>
 #include <cstring>
 
+#include "vsonar/angles.hpp"
 #include "vsonar/labels.hpp"
 
 namespace vsonar {
-namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-}  // namespace
+namespace {}  // namespace
 
 Status ScanOptions::validate() const {
   if (!(angle_increment_deg > 0.0) || !(angle_increment_deg <= 90.0)) {
@@ -42,7 +39,7 @@ int ScanOptions::numAngles() const {
   return static_cast<int>(std::lround(360.0 / angle_increment_deg));
 }
 
-double ScanOptions::angleIncrementRad() const { return angle_increment_deg * kPi / 180.0; }
+double ScanOptions::angleIncrementRad() const { return degToRad(angle_increment_deg); }
 
 double ScanOptions::angleRad(int k) const {
   double a = k * angleIncrementRad();

@@ -3,11 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include "vsonar/angles.hpp"
 
 namespace vsonar {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 CameraIntrinsics pinhole(int w = 320, int h = 240, double hfov_deg = 60.0) {
   return pinholeIntrinsics(w, h, hfov_deg);
@@ -168,7 +167,7 @@ TEST(ScanGeometry, PanTurnsTheRaysInView) {
   for (double yaw : {90.0, -90.0, 150.0}) {
     const ScanGeometry g = geometryFor(m, pose(0.25, 30, yaw), o);
     for (const ScanRay& r : g.rays()) {
-      double diff = std::remainder(r.angle_rad - yaw * kDeg, 2 * M_PI);
+      double diff = std::remainder(r.angle_rad - yaw * kDeg, 2 * kPi);
       if (std::abs(diff) > 60 * kDeg) {
         EXPECT_FALSE(r.in_view) << yaw << " " << r.angle_rad / kDeg;
       }

@@ -46,14 +46,14 @@ Status VisionPipeline::process(const ImageView& image, const Eigen::Isometry3d& 
     Result<PlacedCamera> placed = PlacedCamera::create(*camera_, robot_T_camera);
     if (!placed) return Error{placed.error()};
     if (Status s = computeScanGeometry(*placed, scan_, layout, mask_, geometry_,
-                                       prefetch_ ? image.data : nullptr);
+                                       image.data);
         !s) {
       return s;
     }
     have_geometry_ = true;
     geometry_pose_ = robot_T_camera;
   }
-  if (Status s = classifyScanLines(geometry_, table_, image, runs_, prefetch_); !s) return s;
+  if (Status s = classifyScanLines(geometry_, table_, image, runs_, true); !s) return s;
   objects_.identify(geometry_, runs_, out);
   return okStatus();
 }

@@ -30,7 +30,7 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace vsonar {
 namespace {
 
-using testing::kDeg;
+
 
 TEST(Allocation, VisionPipelineAllocatesNothingPerFrame) {
   for (double step_deg : {5.0, 1.0}) {

@@ -14,6 +14,7 @@
 
 #include "../io/src/test_paths.hpp"
 #include "cli_runner.hpp"
+#include "vsonar/angles.hpp"
 #include "vsonar/io/file_util.hpp"
 #include "vsonar/io/image_io.hpp"
 #include "vsonar/io/tm_file.hpp"
@@ -366,7 +367,7 @@ TEST(Cli, DetectWritesJsonAndOverlay) {
   const nlohmann::json j = nlohmann::json::parse(io::readFileBytes(dir / "d.json").value());
   EXPECT_EQ(j["width"], 176);
   EXPECT_EQ(j["height"], 144);
-  EXPECT_NEAR(j["angle_increment_rad"].get<double>(), 5 * M_PI / 180, 1e-6);
+  EXPECT_NEAR(j["angle_increment_rad"].get<double>(), degToRad(5), 1e-6);
   ASSERT_GE(j["rays"].size(), 8u);
   double last = -10;
   std::set<std::string> types;

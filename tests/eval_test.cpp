@@ -12,7 +12,7 @@
 namespace vsonar::sim {
 namespace {
 
-using testing::kDeg;
+
 
 const Eigen::Vector3d kCamera(0.0, 0.0, 0.2);  // the camera, above the ray's origin
 

@@ -16,7 +16,7 @@
 namespace vsonar::sim {
 namespace {
 
-using testing::kDeg;
+
 
 // A grey floor lit by one area light 2 m above the origin, a box beside it.
 Scene litRoom(bool with_box = true) {

@@ -26,6 +26,7 @@
 #include "../io/src/test_paths.hpp"
 #include "cli_runner.hpp"
 #include "sim_fixture.hpp"
+#include "vsonar/angles.hpp"
 #include "vsonar/io/image_io.hpp"
 #include "vsonar/io/tm_file.hpp"
 #include "vsonar/sim/closed_loop.hpp"
@@ -164,7 +165,7 @@ void expectWellFormed(const std::vector<json>& lines) {
     for (const char* key : {"frame", "t", "name", "vision", "scan", "command", "model", "odometry"})
       ASSERT_TRUE(l.contains(key)) << "line " << i << " lacks " << key;
     ASSERT_EQ(l["scan"]["ranges"].size(), 72u) << i;
-    EXPECT_NEAR(l["scan"]["angle_increment_rad"].get<double>(), 5 * M_PI / 180, 1e-6);
+    EXPECT_NEAR(l["scan"]["angle_increment_rad"].get<double>(), degToRad(5), 1e-6);
   }
 }
 
@@ -194,11 +195,11 @@ TEST_F(RunSequence, FolderWithOdometryRemembersTheBoxItTurnedAwayFrom) {
   const Eigen::Vector3d p = robotPose(t_last);
   const Eigen::Vector2d rel = Eigen::Rotation2Dd(-p.z()) * (kBox - p.head<2>());
   const double box_angle = std::atan2(rel.y(), rel.x());
-  EXPECT_LT(box_angle, -70 * M_PI / 180);
+  EXPECT_LT(box_angle, degToRad(-70));
   // ... but remembered where it now is, moved by odometry (the paper's Figure 5).
   EXPECT_TRUE(modelHasBox(last, t_last)) << last["model"].dump();
   // The scan reports it: finite range towards the box.
-  int k = static_cast<int>(std::lround(box_angle / (5 * M_PI / 180)));
+  int k = static_cast<int>(std::lround(box_angle / degToRad(5)));
   k = (k % 72 + 72) % 72;
   bool finite = false;
   for (int d = -2; d <= 2; ++d)
@@ -282,8 +283,8 @@ TEST_F(RunSequence, BadOdometryIsSkippedOrResetsTheModelAndTheStreamGoesOn) {
   // lies in the camera's view (about ±28 degrees), the older memory is gone.
   for (const auto& [type, points] : lines[73]["model"].items()) {
     for (const json& q : points) {
-      const double a = std::remainder(q[0].get<double>(), 2 * M_PI);
-      EXPECT_LT(std::abs(a), 35 * M_PI / 180) << type;
+      const double a = wrapAngle(q[0].get<double>());
+      EXPECT_LT(std::abs(a), degToRad(35)) << type;
     }
   }
   // Tracking goes on from the good rows after the jump.
@@ -509,14 +510,13 @@ TEST(OneLoop, VsonarRunReplaysTheSimulatorsLoopLineForLine) {
                         "--frame-latency " + late + " -o " + (dir / "sim"));
     ASSERT_EQ(sim.code, 0) << sim.err;
     const std::string rec = dir / "sim/record";
-    for (const char* f : {"config.yaml", "table.tm", "poses.jsonl", "odometry.csv", "sonar.jsonl",
-                          "replay.sh"})
+    for (const char* f :
+         {"config.yaml", "table.tm", "poses.jsonl", "odometry.csv", "sonar.jsonl", "replay.sh"})
       ASSERT_TRUE(fs::exists(rec + "/" + f)) << f;
-    const CommandRun run =
-        vsonar(dir, "run --config " + rec + "/config.yaml --input " + rec +
-                        "/frames --size 176x144 --fps 25 --poses " + rec +
-                        "/poses.jsonl --odometry " + rec + "/odometry.csv --model-png none -o " +
-                        (dir / "run.jsonl"));
+    const CommandRun run = vsonar(
+        dir, "run --config " + rec + "/config.yaml --input " + rec +
+                 "/frames --size 176x144 --fps 25 --poses " + rec + "/poses.jsonl --odometry " +
+                 rec + "/odometry.csv --model-png none -o " + (dir / "run.jsonl"));
     ASSERT_EQ(run.code, 0) << run.err;
     const std::vector<std::string> want = textLines(rec + "/sonar.jsonl");
     const std::vector<std::string> got = textLines(dir / "run.jsonl");
@@ -527,9 +527,9 @@ TEST(OneLoop, VsonarRunReplaysTheSimulatorsLoopLineForLine) {
     // A sequence worth comparing: the robot walked and turned, saw obstacles,
     // and the commands changed.
     const json last = json::parse(want.back());
-    EXPECT_GT(std::hypot(last["odometry"]["x_m"].get<double>(),
-                         last["odometry"]["y_m"].get<double>()),
-              0.5);
+    EXPECT_GT(
+        std::hypot(last["odometry"]["x_m"].get<double>(), last["odometry"]["y_m"].get<double>()),
+        0.5);
     int finite = 0, turning = 0;
     for (const std::string& l : want) {
       const json j = json::parse(l);

@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "vsonar/angles.hpp"
 #include "vsonar/config.hpp"
 #include "vsonar/io/config_io.hpp"
 #include "vsonar/sim/render.hpp"
@@ -14,8 +15,6 @@
 #include "vsonar/training.hpp"
 
 namespace vsonar::testing {
-
-constexpr double kDeg = M_PI / 180.0;
 
 inline Config robocupConfig(int width = 320, int height = 240, double hfov_deg = 60.0) {
   Config c = io::loadConfig(std::string(VSONAR_SOURCE_DIR) + "/config/robocup_aibo.yaml", {})

@@ -12,6 +12,7 @@
 #include "vsonar/sim/render.hpp"
 
 #include <algorithm>
+#include "vsonar/angles.hpp"
 
 namespace vsonar::sim {
 namespace {
@@ -21,8 +22,8 @@ TEST(Clearance, BoxesAndCirclesAgainstTheFootprint) {
   box.centre = {1.0, 0.0};
   box.half = {0.1, 0.1};
   EXPECT_NEAR(clearance(box, {0, 0, 0}, 0.2, 0.15), 0.8, 1e-12);
-  EXPECT_NEAR(clearance(box, {0, 0, M_PI / 2}, 0.2, 0.15), 0.825, 1e-12);  // turned: narrower ahead
-  EXPECT_LE(clearance(box, {0.85, 0, 0}, 0.2, 0.15), 0.0);                 // overlapping
+  EXPECT_NEAR(clearance(box, {0, 0, kPi / 2}, 0.2, 0.15), 0.825, 1e-12);  // turned: narrower ahead
+  EXPECT_LE(clearance(box, {0.85, 0, 0}, 0.2, 0.15), 0.0);                // overlapping
   Obstacle can;
   can.shape = Obstacle::Shape::kCircle;
   can.centre = {0.0, 0.5};
@@ -32,7 +33,7 @@ TEST(Clearance, BoxesAndCirclesAgainstTheFootprint) {
   Obstacle diamond;
   diamond.centre = {0.5, 0.0};
   diamond.half = {0.1, 0.1};
-  diamond.yaw = M_PI / 4;
+  diamond.yaw = kPi / 4;
   EXPECT_NEAR(clearance(diamond, {0, 0, 0}, 0.2, 0.15), 0.5 - 0.1 * std::sqrt(2.0) - 0.1, 1e-12);
   // A cross: a long thin box across the footprint, no corner of either inside
   // the other, still overlaps.
@@ -48,7 +49,7 @@ TEST(Separation, BetweenObstacles) {
   a.half = b.half = {0.1, 0.1};
   b.centre = {0.5, 0.0};
   EXPECT_NEAR(separation(a, b), 0.3, 1e-12);
-  b.yaw = M_PI / 4;  // a corner towards a
+  b.yaw = kPi / 4;  // a corner towards a
   EXPECT_NEAR(separation(a, b), 0.5 - 0.1 * std::sqrt(2.0) - 0.1, 1e-12);
   Obstacle c;
   c.shape = Obstacle::Shape::kCircle;
@@ -77,7 +78,7 @@ TEST(Renderer, CullsOnlyWhatIsOutOfViewAndMatchesOneRayPerPixel) {
   int checked = 0;
   for (double yaw : {0.0, 1.3, 2.6, -2.0}) {
     const Eigen::Isometry3d pose =
-        poseFromXyzRpy({0.0, 0.0, 0.2}, {0.0, 20 * testing::kDeg, yaw}).value();
+        poseFromXyzRpy({0.0, 0.0, 0.2}, {0.0, 20 * kDeg, yaw}).value();
     const PlacedCamera cam = PlacedCamera::create(model, pose).value();
     renderer.render(scene, cam, ro, rgb, &labels, names);
     for (int v = 0; v < model.height(); ++v) {
@@ -239,8 +240,8 @@ TEST(ClosedLoop, FramesDroppedOrLateNeverSayFreeWhereAnObstacleStood) {
         }
         ++ranges;
         near += truth < 1.0;
-        free_near += truth < 1.0 && scan[static_cast<std::size_t>(i)] ==
-                                        std::numeric_limits<double>::infinity();
+        free_near += truth < 1.0 &&
+                     scan[static_cast<std::size_t>(i)] == std::numeric_limits<double>::infinity();
       }
     }
     const RunMetrics m = loop->metrics();
@@ -334,7 +335,7 @@ TEST(ClosedLoop, ACameraThatSeesNoFloorIsAnError) {
   Config c = robocup();
   const World world = arenaWorld(1);
   const ColorTable table = trainOnWorld(c, world, SimOptions::plain()).value();
-  c.camera.pose.rpy = {0.0, -40 * testing::kDeg, 0.0};  // looking up at the ceiling
+  c.camera.pose.rpy = {0.0, -40 * kDeg, 0.0};  // looking up at the ceiling
   const auto loop = ClosedLoop::create(c, table, world, SimOptions::plain());
   ASSERT_FALSE(loop.ok());
   EXPECT_NE(loop.error().find("sees no floor"), std::string::npos) << loop.error();
@@ -405,11 +406,11 @@ movers: [{waypoints: [[-1.5, -1.5], [1.5, -1.5]], speed_mps: 0.1}]
                                    "w.yaml", 1)
                             .value();
   const sim::Scene& s = w.world.scene;
-  EXPECT_NEAR(w.world.start.z(), M_PI / 2, 1e-12);
+  EXPECT_NEAR(w.world.start.z(), kPi / 2, 1e-12);
   ASSERT_EQ(s.regions.size(), 1u);
   EXPECT_EQ(s.regions[0].surface.object_type, "tape");
   ASSERT_EQ(s.boxes.size(), 3u);  // the box, the table's top, the mover
-  EXPECT_NEAR(s.boxes[0].yaw, M_PI / 6, 1e-12);
+  EXPECT_NEAR(s.boxes[0].yaw, kPi / 6, 1e-12);
   EXPECT_NEAR(s.boxes[1].z_min, 0.37, 1e-12);  // the top: 3 cm thick by default
   EXPECT_EQ(s.cylinders.size(), 5u);           // the pole and four legs
   EXPECT_EQ(s.spheres.size(), 1u);

@@ -14,7 +14,7 @@
 namespace vsonar {
 namespace {
 
-using testing::kDeg;
+
 
 constexpr double kFrameS = 0.04;  // 25 Hz
 constexpr double kOdomS = 0.032;  // 31.25 Hz

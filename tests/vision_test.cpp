@@ -12,7 +12,7 @@ namespace vsonar {
 namespace {
 
 using testing::arena;
-using testing::kDeg;
+
 using testing::render;
 using testing::robocupConfig;
 

@@ -1,5 +1,7 @@
 #include "command.hpp"
 
+#include "cli_parse.hpp"
+
 #include <filesystem>
 
 #include <unistd.h>
@@ -45,7 +47,7 @@ ParsedImageArgs parseImageArgs(const ImageArgs& args) {
   ParsedImageArgs out;
   out.format = *format;
   if (!args.size.empty()) {
-    Result<io::ImageSize> parsed = io::parseImageSize(args.size);
+    Result<io::ImageSize> parsed = parseImageSize(args.size);
     if (!parsed) throw UsageError("--size: " + parsed.error());
     out.size = *parsed;
   }

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <regex>
 
+#include "cli_parse.hpp"
 #include "command.hpp"
 #include "vsonar/io/dataset_io.hpp"
 #include "vsonar/io/file_util.hpp"
@@ -35,7 +36,7 @@ void runDataset(const DatasetArgs& args) {
   if (config_args.path.empty()) config_args.path = defaultPresetPath();
   Config config = loadConfigOrThrow(config_args).config;
   if (!args.size.empty()) {
-    const Result<io::ImageSize> size = io::parseImageSize(args.size);
+    const Result<io::ImageSize> size = parseImageSize(args.size);
     if (!size) throw UsageError("--size: " + size.error());
     config.camera.camera_info =
         cameraInfoAtSize(config.camera.camera_info, size->width, size->height);

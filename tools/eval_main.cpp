@@ -10,6 +10,7 @@
 #include <regex>
 
 #include "command.hpp"
+#include "vsonar/angles.hpp"
 #include "vsonar/evaluation.hpp"
 #include "vsonar/io/dataset_io.hpp"
 #include "vsonar/io/file_util.hpp"
@@ -58,7 +59,7 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 
 std::string degrees(double rad) {
   char b[32];
-  std::snprintf(b, sizeof b, "%g", std::round(rad * 180.0 / M_PI * 1e4) / 1e4);
+  std::snprintf(b, sizeof b, "%g", std::round(radToDeg(rad) * 1e4) / 1e4);
   return b;
 }
 

@@ -28,7 +28,7 @@ struct SimArgs {
   double seconds = 50.0;
   unsigned seed = 1;
   int runs = 1;
-  int obstacles = 8;
+  int obstacles = sim::ArenaOptions{}.obstacles;
   int moving_robots = 0;
   std::string world;
   sim::RobotOptions robot;

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "cli_parse.hpp"
 #include "command.hpp"
 #include "vsonar/io/file_util.hpp"
 #include "vsonar/io/tm_file.hpp"

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "vsonar/config.hpp"
+#include "vsonar/color_options.hpp"
 #include "vsonar/result.hpp"
 #include "vsonar/training.hpp"
 
@@ -32,8 +32,5 @@ struct Point2 {
 // the polygon (even-odd rule, image coordinates, vertices in order).
 // Returns the number of pixels marked.
 int fillPolygon(LabelImage& labels, const std::vector<Point2>& polygon, std::uint8_t class_id);
-
-// "x1,y1,x2,y2,x3,y3[,...]" → vertices (at least three).
-Result<std::vector<Point2>> parsePolygon(const std::string& text);
 
 }  // namespace vsonar

@@ -18,7 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "vsonar/config.hpp"
+#include "vsonar/color_options.hpp"
+#include "vsonar/object_options.hpp"
+#include "vsonar/result.hpp"
 #include "vsonar/scan_lines.hpp"
 
 namespace vsonar {

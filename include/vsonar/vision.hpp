@@ -38,9 +38,6 @@ class VisionPipeline {
   const ScanRuns& runs() const { return runs_; }
   const Eigen::Isometry3d& configuredPose() const { return configured_pose_; }
 
-  // Software prefetch along scan lines (default on; off for the side-by-side bench).
-  void setPrefetch(bool on) { prefetch_ = on; }
-
  private:
   VisionPipeline(std::shared_ptr<const CameraModel> camera, ScanOptions scan,
                  ObjectIdentifier objects, ColorTable table, Eigen::Isometry3d pose);
@@ -55,7 +52,6 @@ class VisionPipeline {
   ScanRuns runs_;
   bool have_geometry_ = false;
   Eigen::Isometry3d geometry_pose_ = Eigen::Isometry3d::Identity();
-  bool prefetch_ = true;
 };
 
 }  // namespace vsonar

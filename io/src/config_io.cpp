@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "vsonar/angles.hpp"
 #include "vsonar/io/tm_file.hpp"
 #include "yaml_util.hpp"
 
@@ -259,7 +260,7 @@ struct Decoder {
     known.insert(deg);
     if (const YAML::Node n = node[deg]; n && !n.IsNull()) {
       decodeValue(n, child(deg), base_dir, out);
-      for (double& a : out) a *= M_PI / 180.0;
+      for (double& a : out) a *= kDeg;
     }
   }
 

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "test_paths.hpp"
+#include "vsonar/angles.hpp"
 #include "vsonar/io/file_util.hpp"
 
 namespace vsonar::io {
@@ -43,7 +44,7 @@ TEST(ShippedConfigs, RobocupPresetHasThePapersClassesAndObjects) {
   for (const ObjectRule& r : c.objects.types) types.push_back(r.name);
   EXPECT_EQ(types, (std::vector<std::string>{"wall", "stripe", "unknown_obstacle", "red_robot",
                                              "blue_robot", "ball", "cyan_goal", "yellow_goal"}));
-  EXPECT_NEAR(c.camera.pose.rpy[1], 20.0 * M_PI / 180.0, 1e-12);  // rpy_deg
+  EXPECT_NEAR(c.camera.pose.rpy[1], 20.0 * kDeg, 1e-12);  // rpy_deg
 }
 
 TEST(ConfigYaml, PrintedConfigLoadsBackUnchanged) {
@@ -94,7 +95,7 @@ TEST(ConfigSet, OverridesNestedKeysSequenceItemsAndDegrees) {
   Config c = applySet(base, "camera.pose.rpy=[0,0.35,0]", "/cwd").value();
   EXPECT_DOUBLE_EQ(c.camera.pose.rpy[1], 0.35);
   c = applySet(c, "camera.pose.rpy_deg=[0,45,0]", "/cwd").value();
-  EXPECT_NEAR(c.camera.pose.rpy[1], M_PI / 4, 1e-12);
+  EXPECT_NEAR(c.camera.pose.rpy[1], kPi / 4, 1e-12);
   c = applySet(c, "colors.classes.2.confidence=0.9", "/cwd").value();
   EXPECT_DOUBLE_EQ(c.colors.classes[2].confidence, 0.9);
   c = applySet(c, "colors.table=my.tm", "/cwd").value();

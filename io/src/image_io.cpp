@@ -62,16 +62,6 @@ ImageFileFormat resolveImageFileFormat(ImageFileFormat format, const std::string
   return ImageFileFormat::kRgb;
 }
 
-Result<ImageSize> parseImageSize(const std::string& text) {
-  ImageSize s;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &s.width, &x, &s.height, &extra) != 3 ||
-      (x != 'x' && x != 'X') || s.width <= 0 || s.height <= 0) {
-    return Error{"size '" + text + "' is not WIDTHxHEIGHT with positive numbers, e.g. 640x480"};
-  }
-  return s;
-}
-
 YuvImage::YuvImage(int width, int height, PixelFormat format, std::vector<std::uint8_t> bytes)
     : width_(width), height_(height), format_(format), bytes_(std::move(bytes)) {}
 

@@ -99,13 +99,9 @@ TEST(ImageIo, RawFramesNeedTheirSizeAndExactLength) {
   expectError(readImage(dir / "f.nv12", ImageFileFormat::kNv12, ImageSize{8, 3}), "even height");
 }
 
-TEST(ImageIo, FormatAndSizeParsing) {
+TEST(ImageIo, FormatParsing) {
   EXPECT_EQ(parseImageFileFormat("yuv-png").value(), ImageFileFormat::kYuvPng);
   EXPECT_FALSE(parseImageFileFormat("bmp").ok());
-  EXPECT_EQ(parseImageSize("640x480")->height, 480);
-  EXPECT_FALSE(parseImageSize("640x").ok());
-  EXPECT_FALSE(parseImageSize("0x480").ok());
-  EXPECT_FALSE(parseImageSize("640x480x3").ok());
   EXPECT_EQ(resolveImageFileFormat(ImageFileFormat::kAuto, "a.UYVY"), ImageFileFormat::kUyvy);
   EXPECT_EQ(resolveImageFileFormat(ImageFileFormat::kAuto, "a.jpeg"), ImageFileFormat::kRgb);
 }

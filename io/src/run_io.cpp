@@ -6,6 +6,7 @@
 
 #include "cv_image.hpp"
 #include "json_util.hpp"
+#include "vsonar/angles.hpp"
 
 namespace vsonar::io {
 
@@ -157,7 +158,7 @@ RgbImage drawModel(const RadialModel& model, const ObjectOptions& objects, doubl
     if (std::abs(r - std::round(r)) < 1e-9) {
       char label[16];
       std::snprintf(label, sizeof label, "%.0f m", r);
-      const cv::Point2d at = px(r * std::cos(-M_PI / 4), r * std::sin(-M_PI / 4));
+      const cv::Point2d at = px(r * std::cos(-kPi / 4), r * std::sin(-kPi / 4));
       cv::putText(canvas, label, cv::Point(static_cast<int>(at.x) + 3, static_cast<int>(at.y) - 3),
                   cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(150, 150, 150), 1, cv::LINE_AA);
     }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include "vsonar/angles.hpp"
 
 namespace vsonar::io {
 namespace {
@@ -24,7 +25,7 @@ RadialModel modelWithBall() {
   VisionFrame f;
   f.reset(72, 2);
   for (int k = 0; k < 72; ++k) {
-    f.ray(k).angle_rad = k * M_PI / 36;
+    f.ray(k).angle_rad = k * kPi / 36;
     for (int t = 0; t < 2; ++t) f.at(k, t).valid = false;
   }
   for (int k : {71, 0, 1}) {

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "vsonar/angles.hpp"
 #include "vsonar/io/file_util.hpp"
 #include "vsonar/sim/arena.hpp"
 #include "vsonar/sim/render.hpp"
@@ -19,8 +20,6 @@ using internal::describe;
 using internal::fail;
 using internal::scalarAs;
 using internal::YamlError;
-
-constexpr double kPi = 3.14159265358979323846;
 
 bool absent(const YAML::Node& n) { return !n || n.IsNull(); }
 
@@ -255,7 +254,7 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     fail("base", "expected paper_arena or none, got '" + base + "'");
   // The start first: the random clutter keeps clear of it.
   if (std::optional<Map> s = top.section("start")) {
-    w.start = {s->number("x", 0.0), s->number("y", 0.0), s->number("yaw_deg", 0.0) * kPi / 180};
+    w.start = {s->number("x", 0.0), s->number("y", 0.0), degToRad(s->number("yaw_deg", 0.0))};
     s->done();
   }
   std::vector<Solid> solids;  // the file's own, checked against each other
@@ -303,7 +302,7 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     for (double v : size)
       if (!(v > 0)) fail(m.child("size"), "sizes must be > 0 (a degenerate shape)");
     b.size = {size[0], size[1], size[2]};
-    b.yaw = m.number("yaw_deg", 0.0) * kPi / 180;
+    b.yaw = degToRad(m.number("yaw_deg", 0.0));
     b.z_min = m.number("z_min", 0.0);
     if (b.z_min < 0) fail(m.child("z_min"), "must be >= 0 (the floor is z = 0)");
     b.surface = surfaceOf(m, {110, 60, 140}, "unknown", "unknown_obstacle");
@@ -338,7 +337,7 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     const double height = m.positive("height", 0.35);
     const double top_thickness = m.positive("top_thickness", 0.03);
     const double leg = m.positive("leg_radius", 0.012);
-    const double yaw = m.number("yaw_deg", 0.0) * kPi / 180;
+    const double yaw = degToRad(m.number("yaw_deg", 0.0));
     if (top_thickness >= height) fail(m.child("top_thickness"), "must be less than the height");
     if (2 * leg >= std::min(size[0], size[1]))
       fail(m.child("leg_radius"), "legs wider than the top");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include "vsonar/angles.hpp"
 
 namespace vsonar::sim {
 namespace {
@@ -63,7 +64,7 @@ Scene buildArena(const ArenaOptions& o, std::vector<Mover>* movers) {
   if (!o.clutter) return scene;
   std::mt19937 rng(o.clutter_seed);
   std::uniform_real_distribution<double> ux(-hl + 0.3, hl - 0.3), uy(-hw + 0.3, hw - 0.3),
-      uyaw(0, M_PI);
+      uyaw(0, kPi);
   std::uniform_real_distribution<double> ur(o.in_view_min_m, o.in_view_max_m),
       ua(-o.in_view_half_angle_rad, o.in_view_half_angle_rad);
   std::vector<Eigen::Vector2d> placed;

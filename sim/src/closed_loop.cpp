@@ -7,13 +7,13 @@
 #include <limits>
 
 #include "training_frames.hpp"
+#include "vsonar/angles.hpp"
 #include "vsonar/behavior.hpp"
 #include "vsonar/training.hpp"
 
 namespace vsonar::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kCell = 0.1;      // coverage cells (m)
 constexpr double kMoverGap = 0.1;  // movers stop this short of the robot (m)
 
@@ -261,9 +261,10 @@ ClosedLoop::ClosedLoop(const Config& config, const World& world, const SimOption
   }
   // Frames on their way to the sonar (deliver_latency_s): room for all of them.
   if (options_.deliver_latency_s > 0.0) {
-    const auto n = static_cast<std::size_t>(
-        std::ceil(options_.deliver_latency_s * options_.vision_hz / options_.deliver_every_n_frames) +
-        2);
+    const auto n =
+        static_cast<std::size_t>(std::ceil(options_.deliver_latency_s * options_.vision_hz /
+                                           options_.deliver_every_n_frames) +
+                                 2);
     in_flight_.resize(n);
     const std::size_t bytes =
         2 * static_cast<std::size_t>(pipeline().camera().width()) * pipeline().camera().height();
@@ -285,7 +286,7 @@ ClosedLoop::ClosedLoop(const Config& config, const World& world, const SimOption
 
 Eigen::Isometry3d ClosedLoop::robotTCamera(double t) const {
   const RobotOptions& r = options_.robot;
-  const double pan = r.head_pan_period_s > 0 ? r.head_pan_amplitude_deg * kPi / 180 *
+  const double pan = r.head_pan_period_s > 0 ? degToRad(r.head_pan_amplitude_deg) *
                                                    std::sin(2 * kPi * t / r.head_pan_period_s)
                                              : 0.0;
   return Eigen::Isometry3d(Eigen::AngleAxisd(pan, Eigen::Vector3d::UnitZ())) *
@@ -401,7 +402,8 @@ void ClosedLoop::visionStep(double t) {
     deliverFrame(t, robot_T_camera, yuyv_, pose_, placed->position());
     return;
   }
-  if (in_flight_count_ == in_flight_.size()) ++frames_dropped_;  // cannot happen: sized for all
+  if (in_flight_count_ == in_flight_.size())
+    ++frames_dropped_;  // cannot happen: sized for all
   else {
     InFlight& f = in_flight_[(in_flight_first_ + in_flight_count_) % in_flight_.size()];
     f.t = t;
@@ -427,8 +429,7 @@ void ClosedLoop::deliverFrame(double t, const Eigen::Isometry3d& robot_T_camera,
                               const std::vector<std::uint8_t>& yuyv, const Eigen::Vector3d& pose,
                               const Eigen::Vector3d& camera_position) {
   const CameraModel& cam = pipeline().camera();
-  const ImageView view{yuyv.data(), cam.width(), cam.height(), 2 * cam.width(),
-                       PixelFormat::kYuyv};
+  const ImageView view{yuyv.data(), cam.width(), cam.height(), 2 * cam.width(), PixelFormat::kYuyv};
   const auto t0 = std::chrono::steady_clock::now();
   sonar_->addFrame(t, view, robot_T_camera);
   const auto t1 = std::chrono::steady_clock::now();
@@ -675,8 +676,8 @@ Result<ColorTable> trainOnWorld(const Config& config, const World& world,
   for (double yaw_deg = 0; yaw_deg < 360; yaw_deg += 45) {
     for (double tilt_deg : {0.0, 10.0}) {
       const Eigen::Isometry3d pose =
-          worldTRobot(world.start + Eigen::Vector3d(0, 0, yaw_deg * kPi / 180)) *
-          Eigen::Isometry3d(Eigen::AngleAxisd(tilt_deg * kPi / 180, Eigen::Vector3d::UnitY())) *
+          worldTRobot(world.start + Eigen::Vector3d(0, 0, degToRad(yaw_deg))) *
+          Eigen::Isometry3d(Eigen::AngleAxisd(degToRad(tilt_deg), Eigen::Vector3d::UnitY())) *
           *mount;
       Result<PlacedCamera> placed = PlacedCamera::create(*cam, pose);
       if (!placed) continue;

@@ -5,13 +5,12 @@
 #include <random>
 
 #include "training_frames.hpp"
+#include "vsonar/angles.hpp"
 #include "vsonar/scan_lines.hpp"
 #include "vsonar/training.hpp"
 
 namespace vsonar::sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 class Draw {
  public:
@@ -114,7 +113,7 @@ double distanceToSolids(const Scene& s, const Eigen::Vector2d& p) {
 // white balance of the camera.
 void randomCamera(HardScene& hs, const Eigen::Isometry3d& mount, double pan, Draw& draw,
                   const HardSceneOptions& o) {
-  const double deg = kPi / 180;
+  const double deg = kDeg;
   const double tilt = draw.uniform(-o.max_tilt_jitter_deg, o.max_tilt_jitter_deg) * deg;
   const double roll = draw.uniform(-o.max_roll_jitter_deg, o.max_roll_jitter_deg) * deg;
   hs.robot_T_camera = Eigen::Isometry3d(Eigen::AngleAxisd(pan, Eigen::Vector3d::UnitZ())) * mount *
@@ -296,13 +295,13 @@ void addSun(Scene& scene, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, 
   Draw sun(stream(seed, 9));
   if (!(o.sun_share > 0) || !sun.chance(o.sun_share)) return;
   const Eigen::Vector2d mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
-  const double az = sun.uniform(-kPi, kPi), el = sun.uniform(25, 50) * kPi / 180;
+  const double az = sun.uniform(-kPi, kPi), el = degToRad(sun.uniform(25, 50));
   const Eigen::Vector2d dir(std::cos(az), std::sin(az)), along(-dir.y(), dir.x());
   constexpr double kFar = 40.0;
   AreaLight L;
   L.centre = Eigen::Vector3d(mid.x(), mid.y(), 0) +
              kFar * Eigen::Vector3d(std::cos(el) * dir.x(), std::cos(el) * dir.y(), std::sin(el));
-  L.radius_m = kFar * std::tan(0.27 * kPi / 180);  // the sun's disc: sharp shadows
+  L.radius_m = kFar * std::tan(degToRad(0.27));  // the sun's disc: sharp shadows
   L.shadow_samples = 4;
   L.temperature_k = sun.uniform(5000, 6000);
   L.rgb = lightColour(L.temperature_k);
@@ -455,8 +454,8 @@ HardScene randomHardScene(const SceneRoles& roles, const Eigen::Isometry3d& moun
   // and half of what stands on the floor is placed in front of it.
   const Eigen::Vector2d at(draw.uniform(-hl + 0.4, hl - 0.4), draw.uniform(-hw + 0.4, hw - 0.4));
   const double yaw = std::atan2(-at.y(), -at.x()) + draw.uniform(-1.3, 1.3);
-  w.start = {at.x(), at.y(), std::remainder(yaw, 2 * kPi)};
-  const double pan = draw.uniform(-o.max_head_pan_deg, o.max_head_pan_deg) * kPi / 180;
+  w.start = {at.x(), at.y(), wrapAngle(yaw)};
+  const double pan = degToRad(draw.uniform(-o.max_head_pan_deg, o.max_head_pan_deg));
   const double view = w.start.z() + pan;  // where the camera looks
   std::vector<Eigen::Vector3d> placed{{w.start.x(), w.start.y(), 0.3}};
   auto freeSpot = [&](double radius, Eigen::Vector2d& p) {
@@ -661,8 +660,7 @@ HardScene randomView(const World& world, const Eigen::Isometry3d& mount, unsigne
   hs.world = world;
   addRandomLighting(hs.world.scene, draw.seed(), o);
   hs.world.start = randomPose(hs.world, draw, 0.25);
-  randomCamera(hs, mount, draw.uniform(-o.max_head_pan_deg, o.max_head_pan_deg) * kPi / 180, draw,
-               o);
+  randomCamera(hs, mount, degToRad(draw.uniform(-o.max_head_pan_deg, o.max_head_pan_deg)), draw, o);
   const Scene& s = hs.world.scene;
   hs.conditions.obstacles =
       static_cast<int>(s.boxes.size() + s.cylinders.size() + s.spheres.size());

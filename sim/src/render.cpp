@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "raycast.hpp"
+#include "vsonar/angles.hpp"
 
 namespace vsonar::sim {
 namespace {
@@ -17,7 +18,6 @@ using internal::Prepared;
 using internal::PreparedBox;
 using internal::PreparedHit;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxShadowSamples = 32;
 constexpr int kDynamicSamples = 8;
 

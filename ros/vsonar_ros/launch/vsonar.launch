@@ -16,7 +16,7 @@
   <!-- the simulator -->
   <arg name="world" default="" doc="a world file (docs/worlds.md); empty: the paper's arena"/>
   <arg name="seed" default="1"/>
-  <arg name="obstacles" default="8"/>
+  <arg name="obstacles" default="" doc="random obstacles in the paper's arena; empty: sim_node's default (8)"/>
   <arg name="moving_robots" default="0"/>
   <arg name="encoding" default="yuv422_yuy2" doc="the simulated camera's encoding"/>
   <arg name="head_pan_deg" default="45"/>
@@ -43,7 +43,7 @@
       <param name="config" value="$(arg config)"/>
       <param name="world" value="$(arg world)"/>
       <param name="seed" value="$(arg seed)"/>
-      <param name="obstacles" value="$(arg obstacles)"/>
+      <param if="$(eval arg('obstacles') != '')" name="obstacles" value="$(arg obstacles)"/>
       <param name="moving_robots" value="$(arg moving_robots)"/>
       <param name="encoding" value="$(arg encoding)"/>
       <param name="head_pan_deg" value="$(arg head_pan_deg)"/>

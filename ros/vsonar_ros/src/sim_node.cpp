@@ -45,7 +45,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
     throw std::runtime_error(s.error());
   }
   const vsonar::Config config = orThrow(vsonar::io::loadConfig(config_path, sets)).config;
-  int seed = 1, obstacles = 8, moving_robots = 0;
+  int seed = 1, obstacles = vsonar::sim::ArenaOptions{}.obstacles, moving_robots = 0;
   // The hard renderer (area lights, soft shadows, a lagging automatic camera, a
   // light that changes) and a colour table calibrated on other scenes, as
   // `vsonar sim`; "plain" and ~train_on_world give issue 5's simulator.

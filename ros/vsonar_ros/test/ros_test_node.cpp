@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "vsonar/angles.hpp"
 #include "vsonar/camera.hpp"
 #include "vsonar/io/config_io.hpp"
 #include "vsonar/io/tm_file.hpp"
@@ -40,8 +41,7 @@
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+using vsonar::kDeg;
 
 // Spins the callbacks until `done` or `timeout_s` of wall time.
 bool spinUntil(const std::function<bool()>& done, double timeout_s) {
@@ -646,7 +646,8 @@ TEST(Replay, TheNodeAnswersAsTheSimulatorsLoopFrameByFrame) {
   std::map<std::uint64_t, sensor_msgs::LaserScan> scans;
   std::vector<geometry_msgs::Twist> commands;
   ros::Subscriber scan_sub = nh.subscribe<sensor_msgs::LaserScan>(
-      "/scan", 10, [&](const sensor_msgs::LaserScanConstPtr& m) { scans[key(m->header.stamp)] = *m; });
+      "/scan", 10,
+      [&](const sensor_msgs::LaserScanConstPtr& m) { scans[key(m->header.stamp)] = *m; });
   ros::Subscriber cmd_sub = nh.subscribe<geometry_msgs::Twist>(
       "/cmd_vel", 10, [&](const geometry_msgs::TwistConstPtr& m) { commands.push_back(*m); });
   tf2_ros::TransformBroadcaster tf;
@@ -694,8 +695,8 @@ TEST(Replay, TheNodeAnswersAsTheSimulatorsLoopFrameByFrame) {
     for (std::size_t k = 0; k < got.ranges.size(); ++k) {
       const float a = got.ranges[k], b = f.scan.ranges[k];
       const bool same = (std::isnan(a) && std::isnan(b)) || a == b || std::abs(a - b) <= 1e-5f;
-      ASSERT_TRUE(same) << "frame at " << f.t << " s, slice " << k << ": node " << a
-                        << ", loop " << b;
+      ASSERT_TRUE(same) << "frame at " << f.t << " s, slice " << k << ": node " << a << ", loop "
+                        << b;
       finite += std::isfinite(b);
     }
     const geometry_msgs::Twist& c = commands[had];

@@ -29,8 +29,6 @@ struct ImageSize {
   int width = 0;
   int height = 0;
 };
-// "640x480" → {640, 480}.
-Result<ImageSize> parseImageSize(const std::string& text);
 
 class YuvImage {
  public:

@@ -15,7 +15,9 @@ struct ArenaOptions {
   double robot_y = 0.0;
   double robot_yaw = 0.0;
   unsigned clutter_seed = 1;
-  int obstacles = 4;
+  // Random unknown obstacles: the one default of vsonar sim --obstacles, the
+  // ROS sim_node's ~obstacles and vsonar.launch's obstacles.
+  int obstacles = 8;
   bool robots_and_ball = true;  // the red and the blue robot standing, the ball
   // Robots (red, blue, ...) walking to and fro on lines clear of the rest
   // (paperWorld only: a Scene cannot move).

@@ -1,0 +1,72 @@
+// The objects section of the config (SPEC §2.5, §3): floor classes and the
+// per-type rules of object identification. Defaults live here (config.hpp
+// gathers the sections).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vsonar {
+
+// Identification rule of one object type (SPEC §2.5, the paper's section II
+// "Object detection"): the first continuous run of pixels made only of `ok`
+// classes with at least `k` more pixels of `best` than of the other classes.
+// Extra filters decide between types made of the same colours (the paper's
+// wall / stripe test); `peek_types` re-labels an obstacle when one of those
+// types starts within `peek_px` pixels (and `peek_m` of ground) after its end
+// (the robot peek-ahead).
+struct ObjectRule {
+  std::string name;
+  std::vector<std::string> ok;
+  std::string best;
+  int k = 5;
+  // Ground width (m along the ray, as if the set lay flat) the run set must
+  // cover at least: with a small k, the minimum size in metres, so that a far
+  // object of few pixels counts and speckle near the robot does not.
+  double min_width_m = 0.0;
+  // The same, relative to the set's range (0: off). Upright things rise in the
+  // image: a surface of height H at range d, seen from a camera at height h,
+  // covers at least d·H/(h−H) of ground as if flat; a flat line only its width.
+  double min_width_rel = 0.0;
+  // The set is flat, not of this type, when more than this share of the pixels
+  // right after it (as many as the set has, at least k) is floor: beyond a line
+  // lies floor, above a wall stands whatever is behind it (1: off).
+  double max_floor_after = 1.0;
+  // `best` pixels of the set must be >= this times the floor pixels after it to
+  // the end of the scan line (0: off; the rule before max_floor_after).
+  double min_best_to_floor_after = 0.0;
+  // A run of other classes of at most this many pixels between two runs of the
+  // set is bridged: it joins the set, its pixels counted against `best` (sensor
+  // noise inside an object; 0: the paper's sets, which any other pixel ends).
+  int bridge_px = 0;
+  // A set of at most `edge_px` pixels touching a run of one of `edge_of`
+  // classes is that run's blurred edge (mixed pixels), not of this type.
+  std::vector<std::string> edge_of;
+  int edge_px = 0;
+  // A set that would be of this other type is not of this type (stripe: unless wall).
+  std::string unless;
+  // Whether the type hides what is behind it (ends the ray's visible part).
+  bool occludes = true;
+  std::vector<std::string> peek_types;
+  int peek_px = 0;
+  // Peek-ahead also needs the two sets close on the ground: the floor between
+  // the end of this set and the start of the other is at most this (m; < 0: off).
+  double peek_m = -1.0;
+  // Colour of the type in overlays and pictures.
+  std::array<std::uint8_t, 3> display_rgb{255, 0, 255};
+};
+
+struct ObjectOptions {
+  // Classes that are free floor. A floor may have several colours.
+  std::vector<std::string> floor_classes;
+  // Classes that neither block nor are floor (tape, field lines, ...).
+  std::vector<std::string> ignore_classes;
+  std::vector<ObjectRule> types;
+};
+
+// Index of an object type by name, or -1.
+int objectTypeId(const ObjectOptions& objects, const std::string& name);
+
+}  // namespace vsonar

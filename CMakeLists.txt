@@ -84,22 +84,34 @@ if(VSONAR_BUILD_IO)
     io/src/file_util.cpp
     io/src/image_io.cpp
     io/src/run_io.cpp
-    io/src/sim_io.cpp
     io/src/stream_io.cpp
     io/src/tm_file.cpp
-    io/src/vision_io.cpp
-    io/src/world_io.cpp)
+    io/src/vision_io.cpp)
   add_library(vsonar::io ALIAS vsonar_io)
   target_include_directories(vsonar_io PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/io/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   # yaml-cpp and OpenCV stay out of the public headers.
-  target_link_libraries(vsonar_io PUBLIC vsonar vsonar_sim
+  target_link_libraries(vsonar_io PUBLIC vsonar
     PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
     nlohmann_json::nlohmann_json
     $<BUILD_INTERFACE:vsonar_warnings>)
   set_target_properties(vsonar_io PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME io)
   list(APPEND vsonar_install_targets vsonar_io)
+
+  # --- sim_io: the simulator's files (world files, its pictures, video and
+  # recordings), so that io does not depend on the simulator -----------------
+  add_library(vsonar_sim_io sim_io/src/outputs.cpp sim_io/src/world_io.cpp)
+  add_library(vsonar::sim_io ALIAS vsonar_sim_io)
+  target_include_directories(vsonar_sim_io PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/sim_io/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${PROJECT_SOURCE_DIR}/io/src)  # io's private helpers (OpenCV images, JSON, YAML)
+  target_link_libraries(vsonar_sim_io PUBLIC vsonar_io vsonar_sim
+    PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json
+    $<BUILD_INTERFACE:vsonar_warnings>)
+  set_target_properties(vsonar_sim_io PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME sim_io)
+  list(APPEND vsonar_install_targets vsonar_sim_io)
 
   add_executable(vsonar_cli
     tools/main.cpp
@@ -116,13 +128,13 @@ if(VSONAR_BUILD_IO)
   set_target_properties(vsonar_cli PROPERTIES OUTPUT_NAME vsonar)
   target_compile_definitions(vsonar_cli PRIVATE VSONAR_VERSION="${PROJECT_VERSION}"
     VSONAR_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  target_link_libraries(vsonar_cli PRIVATE vsonar_io CLI11::CLI11 opencv_core vsonar_warnings)
+  target_link_libraries(vsonar_cli PRIVATE vsonar_sim_io CLI11::CLI11 opencv_core vsonar_warnings)
   list(APPEND vsonar_install_targets vsonar_cli)
 
   # Makes the example scene of examples/data (kept in git; rerun to regenerate).
   add_executable(vsonar_example_scene examples/data/make_example_scene.cpp)
   target_compile_definitions(vsonar_example_scene PRIVATE VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(vsonar_example_scene PRIVATE vsonar_io vsonar_sim vsonar_warnings)
+  target_link_libraries(vsonar_example_scene PRIVATE vsonar_sim_io vsonar_warnings)
 endif()
 
 # --- tests -------------------------------------------------------------------
@@ -166,19 +178,19 @@ if(VSONAR_BUILD_TESTS)
 
     add_executable(vsonar_vision_tests tests/vision_test.cpp tests/sonar_test.cpp)
     target_compile_definitions(vsonar_vision_tests PRIVATE VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    target_link_libraries(vsonar_vision_tests PRIVATE vsonar_io vsonar_sim GTest::gtest_main
+    target_link_libraries(vsonar_vision_tests PRIVATE vsonar_sim_io GTest::gtest_main
                           vsonar_warnings)
     gtest_discover_tests(vsonar_vision_tests DISCOVERY_TIMEOUT 60)
 
     add_executable(vsonar_sim_tests tests/sim_test.cpp tests/render_test.cpp tests/eval_test.cpp)
     target_compile_definitions(vsonar_sim_tests PRIVATE VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    target_link_libraries(vsonar_sim_tests PRIVATE vsonar_io vsonar_sim GTest::gtest_main
+    target_link_libraries(vsonar_sim_tests PRIVATE vsonar_sim_io GTest::gtest_main
                           vsonar_warnings)
     gtest_discover_tests(vsonar_sim_tests DISCOVERY_TIMEOUT 60)
 
     add_executable(vsonar_alloc_tests tests/alloc_test.cpp)
     target_compile_definitions(vsonar_alloc_tests PRIVATE VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    target_link_libraries(vsonar_alloc_tests PRIVATE vsonar_io vsonar_sim GTest::gtest_main
+    target_link_libraries(vsonar_alloc_tests PRIVATE vsonar_sim_io GTest::gtest_main
                           vsonar_warnings)
     gtest_discover_tests(vsonar_alloc_tests DISCOVERY_TIMEOUT 60)
 
@@ -199,7 +211,7 @@ if(VSONAR_BUILD_TESTS)
     target_compile_definitions(vsonar_run_tests PRIVATE
       VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VSONAR_DATA_DIR="${VSONAR_DATA_DIR}"
       VSONAR_CLI="$<TARGET_FILE:vsonar_cli>")
-    target_link_libraries(vsonar_run_tests PRIVATE vsonar_io vsonar_sim GTest::gtest_main
+    target_link_libraries(vsonar_run_tests PRIVATE vsonar_sim_io GTest::gtest_main
                           nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs
                           opencv_videoio Threads::Threads vsonar_warnings)
     add_dependencies(vsonar_run_tests vsonar_cli)
@@ -213,7 +225,7 @@ if(VSONAR_BUILD_BENCH AND VSONAR_BUILD_IO)
   add_executable(vsonar_bench bench/bench_main.cpp bench/bench_frames.cpp
     bench/color_table_bench.cpp bench/model_bench.cpp bench/pipeline_bench.cpp bench/sim_bench.cpp)
   target_compile_definitions(vsonar_bench PRIVATE VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(vsonar_bench PRIVATE vsonar_io vsonar_sim benchmark::benchmark opencv_core
+  target_link_libraries(vsonar_bench PRIVATE vsonar_sim_io benchmark::benchmark opencv_core
                         opencv_imgproc vsonar_warnings)
 endif()
 
@@ -231,6 +243,7 @@ install(DIRECTORY include/vsonar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY sim/include/vsonar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 if(VSONAR_BUILD_IO)
   install(DIRECTORY io/include/vsonar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY sim_io/include/vsonar DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vsonar/config)
 endif()
 install(EXPORT vsonarTargets NAMESPACE vsonar:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vsonar)

@@ -7,7 +7,7 @@
 #include <map>
 
 #include "sim_fixture.hpp"
-#include "vsonar/io/world_io.hpp"
+#include "vsonar/sim_io/world_io.hpp"
 #include "vsonar/sim/arena.hpp"
 #include "vsonar/sim/render.hpp"
 

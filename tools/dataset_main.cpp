@@ -9,7 +9,7 @@
 #include "command.hpp"
 #include "vsonar/io/dataset_io.hpp"
 #include "vsonar/io/file_util.hpp"
-#include "vsonar/io/world_io.hpp"
+#include "vsonar/sim_io/world_io.hpp"
 #include "vsonar/sim/hard_scene.hpp"
 
 namespace vsonar::tools {

@@ -12,9 +12,9 @@
 #include "command.hpp"
 #include "vsonar/io/file_util.hpp"
 #include "vsonar/io/run_io.hpp"
-#include "vsonar/io/sim_io.hpp"
+#include "vsonar/sim_io/outputs.hpp"
 #include "vsonar/io/vision_io.hpp"
-#include "vsonar/io/world_io.hpp"
+#include "vsonar/sim_io/world_io.hpp"
 #include "vsonar/sim/arena.hpp"
 #include "vsonar/sim/hard_scene.hpp"
 

@@ -13,7 +13,7 @@
 #include "vsonar/camera.hpp"
 #include "vsonar/io/config_io.hpp"
 #include "vsonar/io/tm_file.hpp"
-#include "vsonar/io/world_io.hpp"
+#include "vsonar/sim_io/world_io.hpp"
 #include "vsonar/sim/arena.hpp"
 #include "vsonar/sim/hard_scene.hpp"
 #include "vsonar_ros/conversions.hpp"

@@ -32,7 +32,7 @@
 #include "vsonar/camera.hpp"
 #include "vsonar/io/config_io.hpp"
 #include "vsonar/io/tm_file.hpp"
-#include "vsonar/io/world_io.hpp"
+#include "vsonar/sim_io/world_io.hpp"
 #include "vsonar/sim/arena.hpp"
 #include "vsonar/sim/closed_loop.hpp"
 #include "vsonar/sim/scene.hpp"

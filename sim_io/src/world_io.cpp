@@ -1,4 +1,4 @@
-#include "vsonar/io/world_io.hpp"
+#include "vsonar/sim_io/world_io.hpp"
 
 #include <yaml-cpp/yaml.h>
 

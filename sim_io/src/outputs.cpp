@@ -1,4 +1,4 @@
-#include "vsonar/io/sim_io.hpp"
+#include "vsonar/sim_io/outputs.hpp"
 
 #include <algorithm>
 #include <array>
@@ -7,8 +7,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "vsonar/io/file_util.hpp"
 #include "vsonar/io/config_io.hpp"
+#include "vsonar/io/file_util.hpp"
 #include "vsonar/io/run_io.hpp"
 #include "vsonar/io/tm_file.hpp"
 #include "vsonar/io/vision_io.hpp"
@@ -317,9 +317,9 @@ Result<std::unique_ptr<SonarRecorder>> SonarRecorder::open(const std::string& di
   r->dir_ = dir;
   r->objects_ = config.objects;
   r->fps_ = fps;
-  for (auto [file, name] : {std::pair{&r->poses_, "poses.jsonl"},
-                            std::pair{&r->odometry_, "odometry.csv"},
-                            std::pair{&r->sonar_, "sonar.jsonl"}}) {
+  for (auto [file, name] :
+       {std::pair{&r->poses_, "poses.jsonl"}, std::pair{&r->odometry_, "odometry.csv"},
+        std::pair{&r->sonar_, "sonar.jsonl"}}) {
     const std::string path = dir + "/" + name;
     *file = std::fopen(path.c_str(), "w");
     if (!*file) return Error{path + ": cannot open for writing"};
@@ -370,8 +370,9 @@ void SonarRecorder::onFrame(double t, const ImageView& image,
   }
   std::array<double, 3> xyz{}, rpy{};
   xyzRpyOfPose(robot_T_camera, xyz, rpy);
-  if (std::fprintf(poses_, "{\"t\": %.17g, \"xyz\": [%.17g, %.17g, %.17g], "
-                           "\"rpy\": [%.17g, %.17g, %.17g]}\n",
+  if (std::fprintf(poses_,
+                   "{\"t\": %.17g, \"xyz\": [%.17g, %.17g, %.17g], "
+                   "\"rpy\": [%.17g, %.17g, %.17g]}\n",
                    t, xyz[0], xyz[1], xyz[2], rpy[0], rpy[1], rpy[2]) < 0) {
     fail(dir_ + "/poses.jsonl: write failed");
     return;
@@ -387,8 +388,9 @@ void SonarRecorder::onFrame(double t, const ImageView& image,
 }
 
 Status SonarRecorder::close() {
-  for (auto [file, name] : {std::pair{&poses_, "poses.jsonl"}, std::pair{&odometry_, "odometry.csv"},
-                            std::pair{&sonar_, "sonar.jsonl"}}) {
+  for (auto [file, name] :
+       {std::pair{&poses_, "poses.jsonl"}, std::pair{&odometry_, "odometry.csv"},
+        std::pair{&sonar_, "sonar.jsonl"}}) {
     if (*file && std::fclose(*file) != 0) fail(dir_ + "/" + name + ": write failed");
     *file = nullptr;
   }

@@ -58,8 +58,7 @@ RgbImage drawVideoFrame(const sim::ClosedLoop& loop, int height = 320);
 class SonarRecorder : public sim::LoopObserver {
  public:
   // Creates DIR (and DIR/frames); fails if they cannot be made.
-  static Result<std::unique_ptr<SonarRecorder>> open(const std::string& dir,
-                                                     const Config& config,
+  static Result<std::unique_ptr<SonarRecorder>> open(const std::string& dir, const Config& config,
                                                      const ColorTable& table, double fps);
   ~SonarRecorder() override;
   SonarRecorder(const SonarRecorder&) = delete;

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
 #include "vsonar/angles.hpp"
+#include "vsonar/box.hpp"
 
 namespace vsonar {
 
@@ -56,11 +58,6 @@ struct Sweep {
   double least = std::numeric_limits<double>::infinity();
 };
 
-double bodyDistance(double x, double y, double half_l, double half_w) {
-  const double dx = std::abs(x) - half_l, dy = std::abs(y) - half_w;
-  return std::hypot(std::max(dx, 0.0), std::max(dy, 0.0)) + std::min(std::max(dx, dy), 0.0);
-}
-
 Sweep sweep(const std::vector<double>& ranges, const BehaviorOptions& o, double v, double w,
             double horizon_s) {
   constexpr int kSteps = 8;
@@ -72,7 +69,7 @@ Sweep sweep(const std::vector<double>& ranges, const BehaviorOptions& o, double 
     if (!std::isfinite(r) || r > o.max_avoid_dist_m) continue;
     const double angle = 2.0 * kPi * k / n;
     const double px = r * std::cos(angle), py = r * std::sin(angle);
-    out.start = std::min(out.start, bodyDistance(px, py, half_l, half_w));
+    out.start = std::min(out.start, boxDistance(px, py, half_l, half_w));
     for (int s = 1; s <= kSteps; ++s) {
       const double t = horizon_s * s / kSteps, th = w * t;
       // The pose after t of the arc (v, w), then the point in that pose's frame.
@@ -80,7 +77,7 @@ Sweep sweep(const std::vector<double>& ranges, const BehaviorOptions& o, double 
       const double by = std::abs(w) > 1e-9 ? v / w * (1.0 - std::cos(th)) : 0.0;
       const double c = std::cos(th), sn = std::sin(th);
       const double qx = c * (px - bx) + sn * (py - by), qy = -sn * (px - bx) + c * (py - by);
-      out.least = std::min(out.least, bodyDistance(qx, qy, half_l, half_w));
+      out.least = std::min(out.least, boxDistance(qx, qy, half_l, half_w));
     }
   }
   return out;

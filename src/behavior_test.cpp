@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <limits>
+
 #include "vsonar/angles.hpp"
+#include "vsonar/box.hpp"
 
 namespace vsonar {
 namespace {
@@ -21,6 +23,17 @@ std::vector<double> withObstacle(double from_deg, double to_deg, double range) {
     if (a >= from_deg && a <= to_deg) r[static_cast<std::size_t>(k)] = range;
   }
   return r;
+}
+
+// The one rectangle distance: Euclidean outside (to an edge, to a corner),
+// minus the depth inside.
+TEST(BoxDistance, OutsideInsideAndCorners) {
+  EXPECT_DOUBLE_EQ(boxDistance(2.0, 0.0, 1.0, 0.5), 1.0);   // beyond the end
+  EXPECT_DOUBLE_EQ(boxDistance(0.0, -1.5, 1.0, 0.5), 1.0);  // beside it
+  EXPECT_DOUBLE_EQ(boxDistance(4.0, 4.5, 1.0, 0.5), 5.0);   // off a corner: 3-4-5
+  EXPECT_DOUBLE_EQ(boxDistance(0.0, 0.0, 1.0, 0.5), -0.5);  // centre: the nearer border
+  EXPECT_DOUBLE_EQ(boxDistance(0.9, 0.0, 1.0, 0.5), -0.1);
+  EXPECT_DOUBLE_EQ(boxDistance(1.0, 0.5, 1.0, 0.5), 0.0);   // on the corner
 }
 
 TEST(Wander, FreeMeansFullSpeedStraight) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+
 #include "vsonar/angles.hpp"
 
 namespace vsonar {

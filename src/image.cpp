@@ -31,6 +31,23 @@ std::ptrdiff_t minStrideBytes(PixelFormat format, int width) {
   return 0;
 }
 
+void rgbToYuv422(const std::uint8_t* rgb, int width, int height, PixelFormat format,
+                 std::uint8_t* out) {
+  const bool yuyv = format == PixelFormat::kYuyv;
+  const std::size_t pairs = static_cast<std::size_t>(width / 2) * static_cast<std::size_t>(height);
+  for (std::size_t i = 0; i < pairs; ++i, rgb += 6, out += 4) {
+    const Yuv a = rgbToYuv(rgb[0], rgb[1], rgb[2]);
+    const Yuv b = rgbToYuv(rgb[3], rgb[4], rgb[5]);
+    const auto u = static_cast<std::uint8_t>((a.u + b.u + 1) / 2);
+    const auto v = static_cast<std::uint8_t>((a.v + b.v + 1) / 2);
+    if (yuyv) {
+      out[0] = a.y, out[1] = u, out[2] = b.y, out[3] = v;
+    } else {
+      out[0] = u, out[1] = a.y, out[2] = v, out[3] = b.y;
+    }
+  }
+}
+
 Status validate(const ImageView& image) {
   const std::string name = pixelFormatName(image.format);
   if (image.width <= 0 || image.height <= 0) {

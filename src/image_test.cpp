@@ -87,5 +87,32 @@ TEST(RgbToYuv, MatchesBt601FullRangeWithinRounding) {
   EXPECT_EQ(grey.v, 128);
 }
 
+// The one 4:2:2 packer: both byte orders, luma per pixel, chroma the rounded
+// mean of the pair's, row after row.
+TEST(RgbToYuv422, PacksBothOrdersWithThePairsMeanChroma) {
+  const std::vector<std::uint8_t> rgb = {255, 0, 0, 0, 0, 255,     // row 0: red, blue
+                                         10, 200, 30, 10, 200, 31};  // row 1: two greens
+  std::vector<std::uint8_t> yuyv(8), uyvy(8);
+  rgbToYuv422(rgb.data(), 2, 2, PixelFormat::kYuyv, yuyv.data());
+  rgbToYuv422(rgb.data(), 2, 2, PixelFormat::kUyvy, uyvy.data());
+  for (int row = 0; row < 2; ++row) {
+    const std::uint8_t* p = rgb.data() + 6 * row;
+    const Yuv a = rgbToYuv(p[0], p[1], p[2]), b = rgbToYuv(p[3], p[4], p[5]);
+    const int u = (a.u + b.u + 1) / 2, v = (a.v + b.v + 1) / 2;
+    const std::uint8_t* q = yuyv.data() + 4 * row;
+    EXPECT_EQ(q[0], a.y);
+    EXPECT_EQ(q[1], u);
+    EXPECT_EQ(q[2], b.y);
+    EXPECT_EQ(q[3], v);
+    const std::uint8_t* r = uyvy.data() + 4 * row;
+    EXPECT_EQ(r[0], u);
+    EXPECT_EQ(r[1], a.y);
+    EXPECT_EQ(r[2], v);
+    EXPECT_EQ(r[3], b.y);
+  }
+  EXPECT_NE(yuyv[1], yuyv[5]) << "each row its own chroma";
+  EXPECT_GT(yuyv[0], yuyv[2]) << "red is brighter than blue";
+}
+
 }  // namespace
 }  // namespace vsonar

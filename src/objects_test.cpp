@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+
 #include "vsonar/angles.hpp"
 
 namespace vsonar {

@@ -1,6 +1,7 @@
 #include "vsonar/odometry.hpp"
 
 #include <cmath>
+
 #include "vsonar/angles.hpp"
 
 namespace vsonar {

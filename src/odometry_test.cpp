@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+
 #include "vsonar/angles.hpp"
 
 namespace vsonar {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <random>
+
 #include "vsonar/angles.hpp"
 
 namespace vsonar {

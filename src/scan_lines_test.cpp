@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+
 #include "vsonar/angles.hpp"
 
 namespace vsonar {

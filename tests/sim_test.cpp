@@ -4,15 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 #include "sim_fixture.hpp"
-#include "vsonar/sim_io/world_io.hpp"
+#include "vsonar/angles.hpp"
 #include "vsonar/sim/arena.hpp"
 #include "vsonar/sim/render.hpp"
-
-#include <algorithm>
-#include "vsonar/angles.hpp"
+#include "vsonar/sim_io/world_io.hpp"
 
 namespace vsonar::sim {
 namespace {
@@ -42,6 +41,25 @@ TEST(Clearance, BoxesAndCirclesAgainstTheFootprint) {
   bar.half = {0.02, 0.5};
   EXPECT_LT(clearance(bar, {0, 0, 0}, 0.2, 0.15), 0.0);
   EXPECT_NEAR(clearance(bar, {0.2, 0, 0}, 0.2, 0.15), 0.08, 1e-12);
+}
+
+// Boost.Geometry's polygons: either order of the vertices, concave shapes,
+// the border counts as inside; the area whichever the order.
+TEST(Polygons, ContainmentAndAreaInEitherOrder) {
+  // An L: the unit square's upper right quarter cut away.
+  std::vector<Eigen::Vector2d> l = {{0, 0}, {1, 0}, {1, 0.5}, {0.5, 0.5}, {0.5, 1}, {0, 1}};
+  for (int order = 0; order < 2; ++order) {
+    SCOPED_TRACE(order ? "clockwise" : "counter-clockwise");
+    EXPECT_TRUE(insidePolygon(l, {0.25, 0.25}));
+    EXPECT_TRUE(insidePolygon(l, {0.25, 0.9}));
+    EXPECT_FALSE(insidePolygon(l, {0.75, 0.75})) << "the cut-away quarter";
+    EXPECT_FALSE(insidePolygon(l, {1.5, 0.25}));
+    EXPECT_TRUE(insidePolygon(l, {1.0, 0.25})) << "on the border";
+    EXPECT_NEAR(polygonArea(l), 0.75, 1e-12);
+    std::reverse(l.begin(), l.end());
+  }
+  EXPECT_FALSE(insidePolygon({{0, 0}, {1, 1}}, {0.5, 0.5})) << "two points enclose nothing";
+  EXPECT_EQ(polygonArea({{0, 0}, {1, 0}, {2, 0}}), 0.0) << "a degenerate triangle";
 }
 
 TEST(Separation, BetweenObstacles) {

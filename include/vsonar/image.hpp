@@ -87,6 +87,13 @@ inline Yuv rgbToYuv(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
   return {clamp(y), clamp(u), clamp(v)};
 }
 
+// Packed 4:2:2 (kYuyv: Y0 U Y1 V; kUyvy: U Y0 V Y1) from tightly packed RGB
+// rows, with rgbToYuv; each pixel pair shares the mean of its chroma, rounded.
+// `width` must be even; `out` holds height rows of 2 * width bytes. The one
+// packer of vsonar (the simulator's camera, the ROS node's test images).
+void rgbToYuv422(const std::uint8_t* rgb, int width, int height, PixelFormat format,
+                 std::uint8_t* out);
+
 // The inverse of rgbToYuv (BT.601, full range), rounded and clamped.
 inline void yuvToRgb(Yuv p, std::uint8_t& r, std::uint8_t& g, std::uint8_t& b) {
   const double y = p.y, u = p.u - 128.0, v = p.v - 128.0;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+
 #include "vsonar/angles.hpp"
 
 namespace vsonar::io {

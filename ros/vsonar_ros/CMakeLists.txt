@@ -50,7 +50,8 @@ catkin_package(
 # Conversions + the node classes: what the executables and the nodelets share.
 add_library(vsonar_ros STATIC src/conversions.cpp src/params.cpp src/sonar_node.cpp src/sim_node.cpp)
 target_include_directories(vsonar_ros PUBLIC include ${catkin_INCLUDE_DIRS})
-target_link_libraries(vsonar_ros PUBLIC vsonar::sim_io ${catkin_LIBRARIES})
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(vsonar_ros PUBLIC vsonar::sim_io ${catkin_LIBRARIES} PRIVATE yaml-cpp)
 target_compile_features(vsonar_ros PUBLIC cxx_std_17)
 set_target_properties(vsonar_ros PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(TARGET vsonar_warnings)

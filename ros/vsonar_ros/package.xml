@@ -24,6 +24,7 @@
   <depend>tf2_ros</depend>
   <depend>tf2_eigen</depend>
   <depend>rosgraph_msgs</depend>
+  <depend>yaml-cpp</depend>
   <test_depend>rostest</test_depend>
 
   <export>

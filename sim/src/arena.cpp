@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+
 #include "vsonar/angles.hpp"
 
 namespace vsonar::sim {

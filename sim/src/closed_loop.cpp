@@ -9,6 +9,7 @@
 #include "training_frames.hpp"
 #include "vsonar/angles.hpp"
 #include "vsonar/behavior.hpp"
+#include "vsonar/box.hpp"
 #include "vsonar/training.hpp"
 
 namespace vsonar::sim {
@@ -26,9 +27,7 @@ Eigen::Vector2d rotate(const Eigen::Vector2d& v, double a) {
 double boxDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& centre,
                    const Eigen::Vector2d& half, double yaw) {
   const Eigen::Vector2d q = rotate(p - centre, -yaw);
-  const Eigen::Vector2d d(std::abs(q.x()) - half.x(), std::abs(q.y()) - half.y());
-  const double outside = Eigen::Vector2d(std::max(d.x(), 0.0), std::max(d.y(), 0.0)).norm();
-  return outside + std::min(std::max(d.x(), d.y()), 0.0);
+  return vsonar::boxDistance(q.x(), q.y(), half.x(), half.y());
 }
 
 // An oriented rectangle's corners.

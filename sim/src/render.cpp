@@ -944,14 +944,7 @@ std::vector<std::uint8_t> rgbToYuyv(const std::vector<std::uint8_t>& rgb, int wi
 void rgbToYuyv(const std::vector<std::uint8_t>& rgb, int width, int height,
                std::vector<std::uint8_t>& out) {
   out.resize(static_cast<std::size_t>(width) * height * 2);
-  for (std::size_t p = 0; p + 1 < static_cast<std::size_t>(width) * height; p += 2) {
-    const Yuv a = rgbToYuv(rgb[3 * p], rgb[3 * p + 1], rgb[3 * p + 2]);
-    const Yuv b = rgbToYuv(rgb[3 * p + 3], rgb[3 * p + 4], rgb[3 * p + 5]);
-    out[2 * p] = a.y;
-    out[2 * p + 1] = static_cast<std::uint8_t>((a.u + b.u + 1) / 2);
-    out[2 * p + 2] = b.y;
-    out[2 * p + 3] = static_cast<std::uint8_t>((a.v + b.v + 1) / 2);
-  }
+  rgbToYuv422(rgb.data(), width, height, PixelFormat::kYuyv, out.data());
 }
 
 }  // namespace vsonar::sim

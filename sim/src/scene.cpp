@@ -1,10 +1,47 @@
 #include "vsonar/sim/scene.hpp"
 
 #include <algorithm>
+#include <boost/geometry/algorithms/area.hpp>
+#include <boost/geometry/algorithms/covered_by.hpp>
+#include <boost/geometry/core/cs.hpp>
+#include <boost/geometry/geometries/register/ring.hpp>
+#include <boost/mpl/int.hpp>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "raycast.hpp"
+
+// Eigen::Vector2d as a Boost.Geometry point and a vector of them as an open
+// ring (the last vertex is not repeated), in whichever order the user gave.
+namespace boost::geometry::traits {
+template <>
+struct tag<Eigen::Vector2d> {
+  using type = point_tag;
+};
+template <>
+struct coordinate_type<Eigen::Vector2d> {
+  using type = double;
+};
+template <>
+struct coordinate_system<Eigen::Vector2d> {
+  using type = cs::cartesian;
+};
+template <>
+struct dimension<Eigen::Vector2d> : boost::mpl::int_<2> {};
+template <std::size_t D>
+struct access<Eigen::Vector2d, D> {
+  static double get(const Eigen::Vector2d& p) { return p[D]; }
+  static void set(Eigen::Vector2d& p, double v) { p[D] = v; }
+};
+}  // namespace boost::geometry::traits
+BOOST_GEOMETRY_REGISTER_RING(std::vector<Eigen::Vector2d>)
+namespace boost::geometry::traits {
+template <>
+struct closure<std::vector<Eigen::Vector2d>> {
+  static const closure_selector value = open;
+};
+}  // namespace boost::geometry::traits
 
 namespace vsonar::sim {
 
@@ -26,16 +63,13 @@ TruthKind kindOf(const Surface& surface) {
 }
 
 bool insidePolygon(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Eigen::Vector2d& a = poly[i];
-    const Eigen::Vector2d& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-      in = !in;
-    }
-  }
-  return in;
+  if (poly.size() < 3) return false;
+  return boost::geometry::covered_by(p, poly);
+}
+
+double polygonArea(const std::vector<Eigen::Vector2d>& poly) {
+  if (poly.size() < 3) return 0.0;
+  return std::abs(boost::geometry::area(poly));  // signed by the vertices' order
 }
 
 Hit castRay(const Scene& scene, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {

@@ -152,12 +152,6 @@ void eachOf(Map& parent, const std::string& key, F&& f) {
   }
 }
 
-double polygonArea(const std::vector<Eigen::Vector2d>& p) {
-  double a = 0;
-  for (std::size_t i = 0, j = p.size() - 1; i < p.size(); j = i++)
-    a += p[j].x() * p[i].y() - p[i].x() * p[j].y();
-  return 0.5 * std::abs(a);
-}
 
 sim::Surface surfaceOf(Map& m, const Eigen::Vector3d& rgb, const std::string& color_class,
                        const std::string& type) {
@@ -282,7 +276,7 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
   eachOf(top, "regions", [&](Map& m) {
     sim::FloorRegion r;
     r.polygon = m.points("polygon", 3);
-    if (polygonArea(r.polygon) < 1e-6) fail(m.child("polygon"), "has no area (a degenerate shape)");
+    if (sim::polygonArea(r.polygon) < 1e-6) fail(m.child("polygon"), "has no area (a degenerate shape)");
     r.surface = surfaceOf(m, {236, 236, 236}, "white", "");
     scene.regions.push_back(r);
   });
@@ -446,7 +440,7 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
   } else {
     if (scene.floor_extent.empty())
       fail("floor_extent", "missing: a world without a base needs its floor's polygon");
-    if (polygonArea(scene.floor_extent) < 1e-6) fail("floor_extent", "has no area");
+    if (sim::polygonArea(scene.floor_extent) < 1e-6) fail("floor_extent", "has no area");
     w.scene = scene;
     w.movers = movers;
   }

@@ -1,10 +1,11 @@
 #include "vsonar_ros/conversions.hpp"
 
+#include <tf2/utils.h>
 #include <tf2_eigen/tf2_eigen.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 #include "vsonar/camera.hpp"
 
@@ -120,20 +121,9 @@ vsonar::Status fromRgb(const std::vector<std::uint8_t>& rgb, int width, int heig
       out.data[i + 2] = rgb[i];
     }
   } else {
-    // 4:2:2: each pair of pixels shares the mean of their chroma.
-    const bool yuyv = encoding == kYuyv;
-    for (std::size_t p = 0, o = 0; p < rgb.size(); p += 6, o += 4) {
-      const vsonar::Yuv a = vsonar::rgbToYuv(rgb[p], rgb[p + 1], rgb[p + 2]);
-      const vsonar::Yuv b = vsonar::rgbToYuv(rgb[p + 3], rgb[p + 4], rgb[p + 5]);
-      const auto u = static_cast<std::uint8_t>((a.u + b.u + 1) / 2);
-      const auto v = static_cast<std::uint8_t>((a.v + b.v + 1) / 2);
-      std::uint8_t* q = out.data.data() + o;
-      if (yuyv) {
-        q[0] = a.y, q[1] = u, q[2] = b.y, q[3] = v;
-      } else {
-        q[0] = u, q[1] = a.y, q[2] = v, q[3] = b.y;
-      }
-    }
+    vsonar::rgbToYuv422(rgb.data(), width, height,
+                        encoding == kYuyv ? vsonar::PixelFormat::kYuyv : vsonar::PixelFormat::kUyvy,
+                        out.data.data());
   }
   return vsonar::okStatus();
 }
@@ -199,8 +189,9 @@ geometry_msgs::TransformStamped toTransformMsg(const Eigen::Isometry3d& parent_T
 }
 
 Eigen::Vector3d planarPose(const Eigen::Isometry3d& odom_T_robot) {
-  const Eigen::Vector3d x = odom_T_robot.linear().col(0);
-  return {odom_T_robot.translation().x(), odom_T_robot.translation().y(), std::atan2(x.y(), x.x())};
+  const Eigen::Quaterniond q(odom_T_robot.linear());
+  return {odom_T_robot.translation().x(), odom_T_robot.translation().y(),
+          tf2::getYaw(tf2::toMsg(q))};
 }
 
 void toLaserScan(const std::vector<double>& ranges, double angle_increment_rad, double range_min_m,
@@ -259,39 +250,44 @@ geometry_msgs::Twist toTwist(const vsonar::WanderCommand& command) {
   return t;
 }
 
-vsonar::Result<std::string> yamlOfParam(const XmlRpc::XmlRpcValue& value) {
-  XmlRpc::XmlRpcValue v = value;  // the accessors are not const
-  std::ostringstream os;
-  os.precision(17);
+namespace {
+
+vsonar::Status emitParam(XmlRpc::XmlRpcValue& v, YAML::Emitter& out) {
   switch (v.getType()) {
     case XmlRpc::XmlRpcValue::TypeBoolean:
-      return std::string(static_cast<bool>(v) ? "true" : "false");
+      out << static_cast<bool>(v);
+      return vsonar::okStatus();
     case XmlRpc::XmlRpcValue::TypeInt:
-      return std::to_string(static_cast<int>(v));
+      out << static_cast<int>(v);
+      return vsonar::okStatus();
     case XmlRpc::XmlRpcValue::TypeDouble:
-      os << static_cast<double>(v);
-      return os.str();
-    case XmlRpc::XmlRpcValue::TypeString: {
+      out << static_cast<double>(v);
+      return vsonar::okStatus();
+    case XmlRpc::XmlRpcValue::TypeString:
       // Quoted, so that a name like "on" or "1e3" stays a string.
-      std::string s = "\"";
-      for (char c : static_cast<std::string>(v)) {
-        if (c == '"' || c == '\\') s += '\\';
-        s += c;
-      }
-      return s + "\"";
-    }
-    case XmlRpc::XmlRpcValue::TypeArray: {
-      std::string s = "[";
+      out << YAML::DoubleQuoted << static_cast<std::string>(v);
+      return vsonar::okStatus();
+    case XmlRpc::XmlRpcValue::TypeArray:
+      out << YAML::Flow << YAML::BeginSeq;
       for (int i = 0; i < v.size(); ++i) {
-        vsonar::Result<std::string> item = yamlOfParam(v[i]);
-        if (!item) return item;
-        s += (i ? ", " : "") + *item;
+        if (vsonar::Status s = emitParam(v[i], out); !s) return s;
       }
-      return s + "]";
-    }
+      out << YAML::EndSeq;
+      return vsonar::okStatus();
     default:
       return vsonar::Error{"not a value (a bool, number, string or list)"};
   }
+}
+
+}  // namespace
+
+vsonar::Result<std::string> yamlOfParam(const XmlRpc::XmlRpcValue& value) {
+  XmlRpc::XmlRpcValue v = value;  // the accessors are not const
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);  // a double comes back as the same double
+  if (vsonar::Status s = emitParam(v, out); !s) return vsonar::Error{s.error()};
+  if (!out.good()) return vsonar::Error{"cannot write as YAML: " + out.GetLastError()};
+  return std::string(out.c_str());
 }
 
 }  // namespace vsonar_ros

@@ -140,8 +140,11 @@ struct Scene {
   double lamp_falloff = 0.03;
 };
 
-// Whether p lies inside the polygon (even-odd rule).
+// Whether p lies inside the polygon or on its border (vertices in either
+// order, the last not repeated; Boost.Geometry's covered_by).
 bool insidePolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p);
+// The polygon's area (m², whichever the vertices' order; Boost.Geometry).
+double polygonArea(const std::vector<Eigen::Vector2d>& polygon);
 
 struct Hit {
   double t = 0.0;  // distance along the (unit) ray

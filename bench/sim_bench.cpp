@@ -101,7 +101,7 @@ void simRender(benchmark::State& state, Kind kind) {
   for (auto _ : state) {
     yaw += 0.1;
     const PlacedCamera placed =
-        PlacedCamera::create(cam, sim::worldTRobot({0.0, 0.0, yaw}) * mount).value();
+        PlacedCamera::create(cam, sim::worldTRobot(sim::makePose(0.0, 0.0, yaw)) * mount).value();
     ro.seed = seed++;
     renderer.render(scene, placed, ro, rgb, nullptr, {}, &lighting);
     benchmark::DoNotOptimize(rgb.data());

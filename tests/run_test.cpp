@@ -77,9 +77,11 @@ class RunSequence : public ::testing::Test {
     std::ofstream poses(path("poses.jsonl"));
     for (int i = 0; i < kFrames; ++i) {
       const double t = i * kFramePeriod;
+      const Eigen::Vector3d p = robotPose(t);  // x, y, yaw
+      const Eigen::Isometry3d world_T_camera =
+          sim::worldTRobot(sim::makePose(p.x(), p.y(), p.z())) * robot_T_camera;
       const testing::Frame f =
-          testing::render(scene, model, sim::worldTRobot(robotPose(t)) * robot_T_camera, c,
-                          1000 + static_cast<unsigned>(i));
+          testing::render(scene, model, world_T_camera, c, 1000 + static_cast<unsigned>(i));
       io::RgbImage rgb{model.width(), model.height(), f.rgb};
       char name[32];
       std::snprintf(name, sizeof name, "frames/%04d.png", i);

@@ -20,27 +20,29 @@ TEST(Clearance, BoxesAndCirclesAgainstTheFootprint) {
   Obstacle box;
   box.centre = {1.0, 0.0};
   box.half = {0.1, 0.1};
-  EXPECT_NEAR(clearance(box, {0, 0, 0}, 0.2, 0.15), 0.8, 1e-12);
-  EXPECT_NEAR(clearance(box, {0, 0, kPi / 2}, 0.2, 0.15), 0.825, 1e-12);  // turned: narrower ahead
-  EXPECT_LE(clearance(box, {0.85, 0, 0}, 0.2, 0.15), 0.0);                // overlapping
+  EXPECT_NEAR(clearance(box, makePose(0, 0, 0), 0.2, 0.15), 0.8, 1e-12);
+  EXPECT_NEAR(clearance(box, makePose(0, 0, kPi / 2), 0.2, 0.15), 0.825,
+              1e-12);                                               // turned: narrower ahead
+  EXPECT_LE(clearance(box, makePose(0.85, 0, 0), 0.2, 0.15), 0.0);  // overlapping
   Obstacle can;
   can.shape = Obstacle::Shape::kCircle;
   can.centre = {0.0, 0.5};
   can.radius = 0.1;
-  EXPECT_NEAR(clearance(can, {0, 0, 0}, 0.2, 0.15), 0.325, 1e-9);
+  EXPECT_NEAR(clearance(can, makePose(0, 0, 0), 0.2, 0.15), 0.325, 1e-9);
   // A box rotated 45 degrees whose corner points at the robot.
   Obstacle diamond;
   diamond.centre = {0.5, 0.0};
   diamond.half = {0.1, 0.1};
   diamond.yaw = kPi / 4;
-  EXPECT_NEAR(clearance(diamond, {0, 0, 0}, 0.2, 0.15), 0.5 - 0.1 * std::sqrt(2.0) - 0.1, 1e-12);
+  EXPECT_NEAR(clearance(diamond, makePose(0, 0, 0), 0.2, 0.15), 0.5 - 0.1 * std::sqrt(2.0) - 0.1,
+              1e-12);
   // A cross: a long thin box across the footprint, no corner of either inside
   // the other, still overlaps.
   Obstacle bar;
   bar.centre = {0.0, 0.0};
   bar.half = {0.02, 0.5};
-  EXPECT_LT(clearance(bar, {0, 0, 0}, 0.2, 0.15), 0.0);
-  EXPECT_NEAR(clearance(bar, {0.2, 0, 0}, 0.2, 0.15), 0.08, 1e-12);
+  EXPECT_LT(clearance(bar, makePose(0, 0, 0), 0.2, 0.15), 0.0);
+  EXPECT_NEAR(clearance(bar, makePose(0.2, 0, 0), 0.2, 0.15), 0.08, 1e-12);
 }
 
 // Boost.Geometry's polygons: either order of the vertices, concave shapes,
@@ -95,8 +97,7 @@ TEST(Renderer, CullsOnlyWhatIsOutOfViewAndMatchesOneRayPerPixel) {
   const std::vector<std::string> names = testing::classNames(c);
   int checked = 0;
   for (double yaw : {0.0, 1.3, 2.6, -2.0}) {
-    const Eigen::Isometry3d pose =
-        poseFromXyzRpy({0.0, 0.0, 0.2}, {0.0, 20 * kDeg, yaw}).value();
+    const Eigen::Isometry3d pose = poseFromXyzRpy({0.0, 0.0, 0.2}, {0.0, 20 * kDeg, yaw}).value();
     const PlacedCamera cam = PlacedCamera::create(model, pose).value();
     renderer.render(scene, cam, ro, rgb, &labels, names);
     for (int v = 0; v < model.height(); ++v) {
@@ -186,7 +187,7 @@ TEST(ClosedLoop, AShortRunDrivesSeesAndMeasures) {
 TEST(ClosedLoop, AStartOnAnObstacleIsAnError) {
   const Config c = robocup();
   World world = arenaWorld(1);
-  world.start = {2.3, 0.0, 0.0};  // inside the cyan goal
+  world.start = makePose(2.3, 0.0, 0.0);  // inside the cyan goal
   const ColorTable table = trainOnWorld(c, arenaWorld(1), SimOptions::plain()).value();
   const auto loop = ClosedLoop::create(c, table, world, SimOptions::plain());
   ASSERT_FALSE(loop.ok());
@@ -234,7 +235,8 @@ TEST(ClosedLoop, FramesDroppedOrLateNeverSayFreeWhereAnObstacleStood) {
     auto loop = ClosedLoop::create(c, table, world, o).value();
     const std::uint32_t avoid = avoidTypeMask(c);
     struct Taken {
-      Eigen::Vector3d pose, camera;
+      Eigen::Isometry2d pose;
+      Eigen::Vector3d camera;
     };
     std::map<double, Taken> taken;  // frames by their stamp
     double seen = -1.0;
@@ -252,8 +254,8 @@ TEST(ClosedLoop, FramesDroppedOrLateNeverSayFreeWhereAnObstacleStood) {
         double truth = std::numeric_limits<double>::infinity();
         for (const std::string& type : c.behavior.avoid_types) {
           const std::optional<double> r =
-              trueRangeFrom(world.scene, at.camera, at.pose.head<2>(),
-                            at.pose.z() + i * sonar.model().angleIncrementRad(), type, 3.0);
+              trueRangeFrom(world.scene, at.camera, at.pose.translation(),
+                            yawOf(at.pose) + i * sonar.model().angleIncrementRad(), type, 3.0);
           if (r) truth = std::min(truth, *r);
         }
         ++ranges;
@@ -391,7 +393,7 @@ TEST(WorldFiles, TheShippedWorldsLoad) {
   }
   const LoadedWorld clutter = loadWorld(worldPath("robocup_clutter.yaml"), 1).value();
   EXPECT_EQ(clutter.world.movers.size(), 2u);
-  EXPECT_NEAR(clutter.world.start.x(), -1.4, 1e-12);
+  EXPECT_NEAR(clutter.world.start.translation().x(), -1.4, 1e-12);
 }
 
 TEST(WorldFiles, PaperArenaFileIsTheDefaultWorld) {
@@ -424,7 +426,7 @@ movers: [{waypoints: [[-1.5, -1.5], [1.5, -1.5]], speed_mps: 0.1}]
                                    "w.yaml", 1)
                             .value();
   const sim::Scene& s = w.world.scene;
-  EXPECT_NEAR(w.world.start.z(), kPi / 2, 1e-12);
+  EXPECT_NEAR(sim::yawOf(w.world.start), kPi / 2, 1e-12);
   ASSERT_EQ(s.regions.size(), 1u);
   EXPECT_EQ(s.regions[0].surface.object_type, "tape");
   ASSERT_EQ(s.boxes.size(), 3u);  // the box, the table's top, the mover

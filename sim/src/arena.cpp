@@ -152,7 +152,7 @@ World paperWorld(const ArenaOptions& options) {
   World w;
   w.scene = buildArena(options, &w.movers);
   // The arena in the robot's frame: the start is its origin.
-  w.start = {0.0, 0.0, 0.0};
+  w.start = Eigen::Isometry2d::Identity();
   const double hl = kLength / 2, hw = kWidth / 2;
   const double c = std::cos(options.robot_yaw), s = std::sin(options.robot_yaw);
   for (const Eigen::Vector2d& p : {Eigen::Vector2d(-hl, -hw), Eigen::Vector2d(hl, -hw),

@@ -71,10 +71,21 @@ double rectDistance(const Eigen::Vector2d& ca, const Eigen::Vector2d& ha, double
 
 }  // namespace
 
-Eigen::Isometry3d worldTRobot(const Eigen::Vector3d& pose) {
+Eigen::Isometry2d makePose(double x, double y, double yaw) {
+  Eigen::Isometry2d T = Eigen::Isometry2d::Identity();
+  T.translate(Eigen::Vector2d(x, y));
+  T.rotate(yaw);
+  return T;
+}
+
+double yawOf(const Eigen::Isometry2d& pose) {
+  return std::atan2(pose.linear()(1, 0), pose.linear()(0, 0));
+}
+
+Eigen::Isometry3d worldTRobot(const Eigen::Isometry2d& pose) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translate(Eigen::Vector3d(pose.x(), pose.y(), 0.0));
-  T.rotate(Eigen::AngleAxisd(pose.z(), Eigen::Vector3d::UnitZ()));
+  T.linear().topLeftCorner<2, 2>() = pose.linear();
+  T.translation().head<2>() = pose.translation();
   return T;
 }
 
@@ -107,12 +118,13 @@ std::vector<Obstacle> obstaclesOf(const Scene& scene, const std::vector<std::str
   return out;
 }
 
-double clearance(const Obstacle& o, const Eigen::Vector3d& pose, double length_m, double width_m) {
-  const Eigen::Vector2d centre = pose.head<2>(), half(length_m / 2, width_m / 2);
-  if (o.shape == Obstacle::Shape::kCircle) {
-    return boxDistance(o.centre, centre, half, pose.z()) - o.radius;
-  }
-  return rectDistance(centre, half, pose.z(), o.centre, o.half, o.yaw);
+double clearance(const Obstacle& o, const Eigen::Isometry2d& pose, double length_m,
+                 double width_m) {
+  const Eigen::Vector2d centre = pose.translation(), half(length_m / 2, width_m / 2);
+  const double yaw = yawOf(pose);
+  if (o.shape == Obstacle::Shape::kCircle)
+    return boxDistance(o.centre, centre, half, yaw) - o.radius;
+  return rectDistance(centre, half, yaw, o.centre, o.half, o.yaw);
 }
 
 double separation(const Obstacle& a, const Obstacle& b) {
@@ -187,8 +199,8 @@ Result<std::unique_ptr<ClosedLoop>> ClosedLoop::create(const Config& config,
       new ClosedLoop(config, world, options, std::move(sonar).value()));
   for (const Obstacle& o : loop->obstacles_) {
     if (clearance(o, world.start, options.robot.length_m, options.robot.width_m) <= 0.0) {
-      return Error{"the robot's start (" + std::to_string(world.start.x()) + ", " +
-                   std::to_string(world.start.y()) + ") overlaps a " + o.type};
+      return Error{"the robot's start (" + std::to_string(world.start.translation().x()) + ", " +
+                   std::to_string(world.start.translation().y()) + ") overlaps a " + o.type};
     }
   }
   return loop;
@@ -292,7 +304,7 @@ Eigen::Isometry3d ClosedLoop::robotTCamera(double t) const {
          pipeline().configuredPose();
 }
 
-double ClosedLoop::clearanceAt(const Eigen::Vector3d& pose) const {
+double ClosedLoop::clearanceAt(const Eigen::Isometry2d& pose) const {
   double d = 1e9;
   for (const Obstacle& o : obstacles_) {
     d = std::min(d, clearance(o, pose, options_.robot.length_m, options_.robot.width_m));
@@ -303,7 +315,8 @@ double ClosedLoop::clearanceAt(const Eigen::Vector3d& pose) const {
 void ClosedLoop::markCoverage() {
   if (grid_w_ == 0) return;
   const double hl = options_.robot.length_m / 2, hw = options_.robot.width_m / 2;
-  const Eigen::Vector2d centre = pose_.head<2>();
+  const Eigen::Vector2d centre = pose_.translation();
+  const double yaw = yawOf(pose_);
   const double reach = std::hypot(hl, hw) + kCell;
   const int i0 = std::max(0, static_cast<int>((centre.x() - reach - grid_origin_.x()) / kCell));
   const int i1 =
@@ -316,7 +329,7 @@ void ClosedLoop::markCoverage() {
       const Eigen::Vector2d c =
           grid_origin_ + Eigen::Vector2d((i + 0.5) * kCell, (j + 0.5) * kCell);
       // Visited: some of the cell is under the footprint.
-      if (rectDistance(c, {0.5 * kCell, 0.5 * kCell}, 0.0, centre, {hl, hw}, pose_.z()) < 0.0)
+      if (rectDistance(c, {0.5 * kCell, 0.5 * kCell}, 0.0, centre, {hl, hw}, yaw) < 0.0)
         visited_cell_[static_cast<std::size_t>(j) * grid_w_ + i] = 1;
     }
   }
@@ -425,7 +438,7 @@ void ClosedLoop::deliverDue(double now) {
 }
 
 void ClosedLoop::deliverFrame(double t, const Eigen::Isometry3d& robot_T_camera,
-                              const std::vector<std::uint8_t>& yuyv, const Eigen::Vector3d& pose,
+                              const std::vector<std::uint8_t>& yuyv, const Eigen::Isometry2d& pose,
                               const Eigen::Vector3d& camera_position) {
   const CameraModel& cam = pipeline().camera();
   const ImageView view{yuyv.data(), cam.width(), cam.height(), 2 * cam.width(), PixelFormat::kYuyv};
@@ -453,9 +466,9 @@ void ClosedLoop::deliverFrame(double t, const Eigen::Isometry3d& robot_T_camera,
       for (int i = 0; i < vision.numTypes(); ++i) {
         const Detection& d = vision.at(k, i);
         if (!d.valid || !((avoid_mask_ >> i) & 1u) || !std::isfinite(d.range_m)) continue;
-        const std::optional<double> truth =
-            trueRangeFrom(world_.scene, camera_position, pose.head<2>(), pose.z() + ray.angle_rad,
-                          pipeline().objects().typeName(i), d.range_m + 0.5);
+        const std::optional<double> truth = trueRangeFrom(
+            world_.scene, camera_position, pose.translation(), yawOf(pose) + ray.angle_rad,
+            pipeline().objects().typeName(i), d.range_m + 0.5);
         if (truth) range_errors_.push_back(std::abs(d.range_m - *truth));
       }
     }
@@ -463,8 +476,10 @@ void ClosedLoop::deliverFrame(double t, const Eigen::Isometry3d& robot_T_camera,
 }
 
 void ClosedLoop::addOdometry(double t) {
-  sonar_->addOdometry(t, odom_.x(), odom_.y(), odom_.z());
-  if (observer_) observer_->onOdometry(t, odom_.x(), odom_.y(), odom_.z());
+  const Eigen::Vector2d p = odom_.translation();
+  const double yaw = yawOf(odom_);
+  sonar_->addOdometry(t, p.x(), p.y(), yaw);
+  if (observer_) observer_->onOdometry(t, p.x(), p.y(), yaw);
 }
 
 void ClosedLoop::renderFullFrame() {
@@ -478,10 +493,10 @@ void ClosedLoop::trueScan(std::vector<double>& out) const {
   out.assign(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
   const Eigen::Vector3d cam_pos = world_T_camera_.translation();
   for (int k = 0; k < n; ++k) {
-    const double angle = pose_.z() + k * model().angleIncrementRad();
+    const double angle = yawOf(pose_) + k * model().angleIncrementRad();
     for (const std::string& type : config_.behavior.avoid_types) {
-      const std::optional<double> r = trueRangeFrom(world_.scene, cam_pos, pose_.head<2>(), angle,
-                                                    type, config_.scan.max_range_m);
+      const std::optional<double> r = trueRangeFrom(world_.scene, cam_pos, pose_.translation(),
+                                                    angle, type, config_.scan.max_range_m);
       if (r && *r < out[static_cast<std::size_t>(k)]) out[static_cast<std::size_t>(k)] = *r;
     }
   }
@@ -550,20 +565,19 @@ void ClosedLoop::motionStep(double t) {
   // The step the legs try; against an obstacle, the body cannot move further
   // into what it touches but may move away from it: if the whole step is
   // refused, its translation alone, then its rotation alone (the body slides).
-  auto stepped = [&](double vv, double ww) {
-    Eigen::Vector3d next = pose_;
-    next.z() += ww * dt;
-    const double mid = pose_.z() + 0.5 * ww * dt;
-    next.x() += vv * dt * std::cos(mid);
-    next.y() += vv * dt * std::sin(mid);
-    return next;
+  // A step of the body: its translation along the heading halfway through the
+  // turn (the midpoint rule), then the turn.
+  auto step = [](const Eigen::Isometry2d& from, double ds, double dth) {
+    return from * Eigen::Translation2d(ds * std::cos(0.5 * dth), ds * std::sin(0.5 * dth)) *
+           Eigen::Rotation2Dd(dth);
   };
+  auto stepped = [&](double vv, double ww) { return step(pose_, vv * dt, ww * dt); };
   const double now = clearanceAt(pose_);
-  Eigen::Vector3d next = pose_;
+  Eigen::Isometry2d next = pose_;
   bool moved = false;
   double c = now;
   for (const auto& [vv, ww] : {std::pair{v, w}, std::pair{v, 0.0}, std::pair{0.0, w}}) {
-    const Eigen::Vector3d candidate = stepped(vv, ww);
+    const Eigen::Isometry2d candidate = stepped(vv, ww);
     const double cc = clearanceAt(candidate);
     if (cc > 0.0 || cc >= now) {
       next = candidate;
@@ -577,8 +591,8 @@ void ClosedLoop::motionStep(double t) {
     if (!in_contact_) {
       ++collisions_;
       if (first_collision_s_ < 0) first_collision_s_ = t;
-      const Eigen::Vector3d into = stepped(v, w);
-      collision_points_.push_back(into.head<2>());
+      const Eigen::Isometry2d into = stepped(v, w);
+      collision_points_.push_back(into.translation());
       // What it touched: a mover?
       int nearest = -1;
       double least = 1e9;
@@ -605,10 +619,9 @@ void ClosedLoop::motionStep(double t) {
   // blocked robot's legs still report the step: that is how walking robots err).
   std::normal_distribution<double> noise(0.0, options_.robot.odometry_noise);
   const double ds = v * dt * (1.0 + noise(rng_)), dth = w * dt * (1.0 + noise(rng_));
-  const double omid = odom_.z() + 0.5 * dth;
-  odom_ += Eigen::Vector3d(ds * std::cos(omid), ds * std::sin(omid), dth);
+  odom_ = step(odom_, ds, dth);
   if (moved) {
-    distance_m_ += (next.head<2>() - pose_.head<2>()).norm();
+    distance_m_ += (next.translation() - pose_.translation()).norm();
     pose_ = next;
     markCoverage();
   }
@@ -652,7 +665,7 @@ RunMetrics ClosedLoop::metrics() const {
   m.model_us_per_frame = frames_ ? model_us_ / frames_ : 0.0;
   m.warnings = warnings_;
   m.frames_dropped = frames_dropped_;
-  m.final_odometry_error_m = (odom_.head<2>() - pose_.head<2>()).norm();
+  m.final_odometry_error_m = (odom_.translation() - pose_.translation()).norm();
   return m;
 }
 
@@ -675,7 +688,7 @@ Result<ColorTable> trainOnWorld(const Config& config, const World& world,
   for (double yaw_deg = 0; yaw_deg < 360; yaw_deg += 45) {
     for (double tilt_deg : {0.0, 10.0}) {
       const Eigen::Isometry3d pose =
-          worldTRobot(world.start + Eigen::Vector3d(0, 0, degToRad(yaw_deg))) *
+          worldTRobot(world.start * Eigen::Rotation2Dd(degToRad(yaw_deg))) *
           Eigen::Isometry3d(Eigen::AngleAxisd(degToRad(tilt_deg), Eigen::Vector3d::UnitY())) *
           *mount;
       Result<PlacedCamera> placed = PlacedCamera::create(*cam, pose);

@@ -135,7 +135,7 @@ void randomCamera(HardScene& hs, const Eigen::Isometry3d& mount, double pan, Dra
 }
 
 // Somewhere on the free area, at least `clear_m` from anything solid.
-Eigen::Vector3d randomPose(const World& w, Draw& draw, double clear_m) {
+Eigen::Isometry2d randomPose(const World& w, Draw& draw, double clear_m) {
   const std::vector<Eigen::Vector2d>& area =
       w.free_area.empty() ? w.scene.floor_extent : w.free_area;
   Eigen::Vector2d lo(-2, -2), hi(2, 2);
@@ -150,7 +150,7 @@ Eigen::Vector3d randomPose(const World& w, Draw& draw, double clear_m) {
     const Eigen::Vector2d p(draw.uniform(lo.x(), hi.x()), draw.uniform(lo.y(), hi.y()));
     if (!area.empty() && !insidePolygon(area, p)) continue;
     if (distanceToSolids(w.scene, p) < clear_m) continue;
-    return {p.x(), p.y(), draw.uniform(-kPi, kPi)};
+    return makePose(p.x(), p.y(), draw.uniform(-kPi, kPi));
   }
   return w.start;
 }
@@ -454,10 +454,11 @@ HardScene randomHardScene(const SceneRoles& roles, const Eigen::Isometry3d& moun
   // and half of what stands on the floor is placed in front of it.
   const Eigen::Vector2d at(draw.uniform(-hl + 0.4, hl - 0.4), draw.uniform(-hw + 0.4, hw - 0.4));
   const double yaw = std::atan2(-at.y(), -at.x()) + draw.uniform(-1.3, 1.3);
-  w.start = {at.x(), at.y(), wrapAngle(yaw)};
+  const double start_yaw = wrapAngle(yaw);
+  w.start = makePose(at.x(), at.y(), start_yaw);
   const double pan = degToRad(draw.uniform(-o.max_head_pan_deg, o.max_head_pan_deg));
-  const double view = w.start.z() + pan;  // where the camera looks
-  std::vector<Eigen::Vector3d> placed{{w.start.x(), w.start.y(), 0.3}};
+  const double view = start_yaw + pan;  // where the camera looks
+  std::vector<Eigen::Vector3d> placed{{at.x(), at.y(), 0.3}};
   auto freeSpot = [&](double radius, Eigen::Vector2d& p) {
     const bool ahead = objects.chance(0.5);
     for (int tries = 0; tries < 300; ++tries) {
@@ -508,7 +509,7 @@ HardScene randomHardScene(const SceneRoles& roles, const Eigen::Isometry3d& moun
     if (i == 0 && o.line_along_view) {
       const double a = view + line_draw.uniform(-0.15, 0.15);
       d = {std::cos(a), std::sin(a)};
-      p = w.start.head<2>() + Eigen::Vector2d(-d.y(), d.x()) * line_draw.uniform(-0.08, 0.08);
+      p = at + Eigen::Vector2d(-d.y(), d.x()) * line_draw.uniform(-0.08, 0.08);
       t0 = line_draw.uniform(-0.3, 0.4);
       t1 = t0 + line_draw.uniform(1.5, 4.0);
     } else if (i == 1 && o.border_lines) {
@@ -726,8 +727,8 @@ Result<SceneTruth> hardSceneTruth(const HardScene& hs, const CameraModel& model,
   for (const ScanRay& ray : geometry.rays()) {
     RayTruth rt;
     if (ray.in_view) {
-      rt = rayTruth(hs.world.scene, cam, hs.world.start.head<2>(),
-                    hs.world.start.z() + ray.angle_rad, ray.near_m, ray.far_m);
+      rt = rayTruth(hs.world.scene, cam, hs.world.start.translation(),
+                    yawOf(hs.world.start) + ray.angle_rad, ray.near_m, ray.far_m);
     }
     rt.angle_rad = ray.angle_rad;
     truth.rays.push_back(std::move(rt));

@@ -35,9 +35,9 @@ RgbImage drawPath(const sim::ClosedLoop& loop, double ppm) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  for (const Eigen::Vector3d& p : loop.path()) {
-    lo = lo.cwiseMin(p.head<2>());
-    hi = hi.cwiseMax(p.head<2>());
+  for (const Eigen::Isometry2d& p : loop.path()) {
+    lo = lo.cwiseMin(p.translation());
+    hi = hi.cwiseMax(p.translation());
   }
   lo -= Eigen::Vector2d(0.3, 0.3);
   hi += Eigen::Vector2d(0.3, 0.3);
@@ -100,26 +100,27 @@ RgbImage drawPath(const sim::ClosedLoop& loop, double ppm) {
                bgrOf(s.surface.rgb), cv::FILLED, cv::LINE_AA, kShift);
   }
   // The path, darkening from start to end, the arrow at its end.
-  const std::vector<Eigen::Vector3d>& path = loop.path();
+  const std::vector<Eigen::Isometry2d>& path = loop.path();
   for (std::size_t i = 1; i < path.size(); ++i) {
     const double f = static_cast<double>(i) / path.size();
     const cv::Scalar c(40 + 160 * (1 - f), 40 + 160 * (1 - f), 255);
-    cv::line(canvas, px(path[i - 1].head<2>()), px(path[i].head<2>()), c, 2, cv::LINE_AA, kShift);
+    cv::line(canvas, px(path[i - 1].translation()), px(path[i].translation()), c, 2, cv::LINE_AA,
+             kShift);
   }
   if (!path.empty()) {
-    const Eigen::Vector3d& e = path.back();
-    const Eigen::Vector2d d(std::cos(e.z()), std::sin(e.z())), n(-d.y(), d.x());
-    const Eigen::Vector2d tip = e.head<2>() + 0.15 * d;
-    std::vector<cv::Point> arrow = {px(tip), px(e.head<2>() - 0.05 * d + 0.07 * n),
-                                    px(e.head<2>() - 0.05 * d - 0.07 * n)};
+    const Eigen::Vector2d e = path.back().translation();
+    const double yaw = sim::yawOf(path.back());
+    const Eigen::Vector2d d = path.back().linear().col(0), n(-d.y(), d.x());
+    const Eigen::Vector2d tip = e + 0.15 * d;
+    std::vector<cv::Point> arrow = {px(tip), px(e - 0.05 * d + 0.07 * n),
+                                    px(e - 0.05 * d - 0.07 * n)};
     std::vector<cv::Point> body;  // the footprint where the robot is now
     const sim::RobotOptions& robot = loop.options().robot;
-    for (const Eigen::Vector2d& k :
-         rotated(e.head<2>(), {robot.length_m / 2, robot.width_m / 2}, e.z()))
+    for (const Eigen::Vector2d& k : rotated(e, {robot.length_m / 2, robot.width_m / 2}, yaw))
       body.push_back(px(k));
     cv::polylines(canvas, body, true, cv::Scalar(30, 30, 200), 2, cv::LINE_AA, kShift);
     cv::fillConvexPoly(canvas, arrow, cv::Scalar(30, 30, 200), cv::LINE_AA, kShift);
-    const Eigen::Vector2d s = path.front().head<2>();
+    const Eigen::Vector2d s = path.front().translation();
     cv::circle(canvas, px(s), static_cast<int>(0.04 * ppm * kSub), cv::Scalar(30, 30, 200), 2,
                cv::LINE_AA, kShift);
   }

@@ -152,7 +152,6 @@ void eachOf(Map& parent, const std::string& key, F&& f) {
   }
 }
 
-
 sim::Surface surfaceOf(Map& m, const Eigen::Vector3d& rgb, const std::string& color_class,
                        const std::string& type) {
   sim::Surface s;
@@ -248,13 +247,15 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     fail("base", "expected paper_arena or none, got '" + base + "'");
   // The start first: the random clutter keeps clear of it.
   if (std::optional<Map> s = top.section("start")) {
-    w.start = {s->number("x", 0.0), s->number("y", 0.0), degToRad(s->number("yaw_deg", 0.0))};
+    w.start = sim::makePose(s->number("x", 0.0), s->number("y", 0.0),
+                            degToRad(s->number("yaw_deg", 0.0)));
     s->done();
   }
   std::vector<Solid> solids;  // the file's own, checked against each other
   sim::Scene scene;
   std::vector<sim::Mover> movers;
-  std::vector<Eigen::Vector3d> keep_clear{{w.start.x(), w.start.y(), 0.45}};
+  const Eigen::Vector2d start = w.start.translation();
+  std::vector<Eigen::Vector3d> keep_clear{{start.x(), start.y(), 0.45}};
 
   if (std::optional<Map> f = top.section("floor")) {
     scene.floor.rgb = f->rgb("rgb", scene.floor.rgb);
@@ -276,7 +277,8 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
   eachOf(top, "regions", [&](Map& m) {
     sim::FloorRegion r;
     r.polygon = m.points("polygon", 3);
-    if (sim::polygonArea(r.polygon) < 1e-6) fail(m.child("polygon"), "has no area (a degenerate shape)");
+    if (sim::polygonArea(r.polygon) < 1e-6)
+      fail(m.child("polygon"), "has no area (a degenerate shape)");
     r.surface = surfaceOf(m, {236, 236, 236}, "white", "");
     scene.regions.push_back(r);
   });
@@ -462,8 +464,8 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
   all.insert(all.end(), base_solids.begin(), base_solids.end());
   for (const Solid& s : all) {
     if (sim::clearance(s.shape, w.start, robot.length_m, robot.width_m) <= 0.0)
-      fail(s.name, "overlaps the robot's start (" + Map::fmt(w.start.x()) + ", " +
-                       Map::fmt(w.start.y()) + "): move it or the start");
+      fail(s.name, "overlaps the robot's start (" + Map::fmt(w.start.translation().x()) + ", " +
+                       Map::fmt(w.start.translation().y()) + "): move it or the start");
   }
   for (const auto& [path, size, name] : mover_paths) {
     for (std::size_t k = 0; k < path.size(); ++k) {
@@ -484,7 +486,7 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     // Outside the floor the robot cannot start.
     const std::vector<Eigen::Vector2d>& p =
         w.free_area.empty() ? w.scene.floor_extent : w.free_area;
-    const bool inside = sim::insidePolygon(p, w.start.head<2>());
+    const bool inside = sim::insidePolygon(p, w.start.translation());
     if (!inside) fail("start", "is outside the floor");
   }
   if (base == "paper_arena" && arena.clutter &&

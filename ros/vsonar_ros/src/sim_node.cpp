@@ -13,9 +13,9 @@
 #include "vsonar/camera.hpp"
 #include "vsonar/io/config_io.hpp"
 #include "vsonar/io/tm_file.hpp"
-#include "vsonar/sim_io/world_io.hpp"
 #include "vsonar/sim/arena.hpp"
 #include "vsonar/sim/hard_scene.hpp"
+#include "vsonar/sim_io/world_io.hpp"
 #include "vsonar_ros/conversions.hpp"
 #include "vsonar_ros/params.hpp"
 
@@ -228,8 +228,7 @@ void SimNode::publishClock() {
 void SimNode::publishOdometry(const ros::Time& stamp) {
   if (stamp == last_odom_stamp_) return;  // tf2 refuses a repeated stamp
   last_odom_stamp_ = stamp;
-  const Eigen::Vector3d odom = loop_->odometryPose();
-  const Eigen::Isometry3d odom_T_base = vsonar::sim::worldTRobot(odom);
+  const Eigen::Isometry3d odom_T_base = vsonar::sim::worldTRobot(loop_->odometryPose());
   const Eigen::Isometry3d world_T_base = vsonar::sim::worldTRobot(loop_->truePose());
   tf_.sendTransform(
       toTransformMsg(world_T_base * odom_T_base.inverse(), world_frame_, odom_frame_, stamp));

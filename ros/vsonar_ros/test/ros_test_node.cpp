@@ -32,10 +32,10 @@
 #include "vsonar/camera.hpp"
 #include "vsonar/io/config_io.hpp"
 #include "vsonar/io/tm_file.hpp"
-#include "vsonar/sim_io/world_io.hpp"
 #include "vsonar/sim/arena.hpp"
 #include "vsonar/sim/closed_loop.hpp"
 #include "vsonar/sim/scene.hpp"
+#include "vsonar/sim_io/world_io.hpp"
 #include "vsonar/vision.hpp"
 #include "vsonar_ros/conversions.hpp"
 
@@ -278,7 +278,7 @@ class Feeder {
     double best = std::numeric_limits<double>::infinity();
     for (const std::string& type : config_.behavior.avoid_types) {
       const std::optional<double> r =
-          vsonar::sim::trueRangeFrom(world_.scene, camera_position_, world_.start.head<2>(),
+          vsonar::sim::trueRangeFrom(world_.scene, camera_position_, world_.start.translation(),
                                      k * 5 * kDeg, type, config_.scan.max_range_m);
       if (r) best = std::min(best, *r);
     }
@@ -671,8 +671,9 @@ TEST(Replay, TheNodeAnswersAsTheSimulatorsLoopFrameByFrame) {
     const ros::Time stamp(t0 + f.t);
     clock(f.t);
     ASSERT_TRUE(spinUntil([&] { return ros::Time::now() == stamp; }, 10.0)) << "no /clock";
-    tf.sendTransform(vsonar_ros::toTransformMsg(vsonar::sim::worldTRobot(f.odom), "odom",
-                                                "base_footprint", stamp));
+    tf.sendTransform(vsonar_ros::toTransformMsg(
+        vsonar::sim::worldTRobot(vsonar::sim::makePose(f.odom.x(), f.odom.y(), f.odom.z())), "odom",
+        "base_footprint", stamp));
     tf.sendTransform(vsonar_ros::toTransformMsg(vsonar::robotTOptical(f.robot_T_camera),
                                                 "base_footprint", "camera_optical_frame", stamp));
     sensor_msgs::Image image;

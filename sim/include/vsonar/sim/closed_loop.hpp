@@ -86,8 +86,8 @@ struct Mover {
 // starts, the floor it may drive on (for coverage), who else walks there.
 struct World {
   Scene scene;
-  Eigen::Vector3d start{0, 0, 0};          // x, y, yaw
-  std::vector<Eigen::Vector2d> free_area;  // polygon; empty: scene.floor_extent
+  Eigen::Isometry2d start = Eigen::Isometry2d::Identity();  // the robot's pose in the world
+  std::vector<Eigen::Vector2d> free_area;                   // polygon; empty: scene.floor_extent
   std::vector<Mover> movers;
 };
 
@@ -114,14 +114,17 @@ struct RunMetrics {
   // into the sonar, its command).
   double vision_us_per_frame = 0.0;
   double model_us_per_frame = 0.0;
-  int frames = 0;         // frames the sonar saw with vision
+  int frames = 0;          // frames the sonar saw with vision
   int frames_dropped = 0;  // frames taken but not given to the sonar (deliver_every_n_frames)
   int warnings = 0;        // the sonar loop's warnings (odometry jumps, refused frames, gaps)
   double final_odometry_error_m = 0.0;  // how far odometry drifted from the truth
 };
 
-// The robot's frame in the world for a planar pose (x, y, yaw).
-Eigen::Isometry3d worldTRobot(const Eigen::Vector3d& pose);
+// A planar pose (x, y in m, yaw in rad) as the core's type, its yaw, and the
+// robot's frame in the world it stands for.
+Eigen::Isometry2d makePose(double x, double y, double yaw);
+double yawOf(const Eigen::Isometry2d& pose);
+Eigen::Isometry3d worldTRobot(const Eigen::Isometry2d& pose);
 
 // Footprints of what the robot must not touch: the avoid types of the config
 // (a stripe or a ball does not count) standing lower than the robot's height.
@@ -137,9 +140,9 @@ struct Obstacle {
 std::vector<Obstacle> obstaclesOf(const Scene& scene, const std::vector<std::string>& avoid_types,
                                   double robot_height_m);
 
-// Distance from the robot's footprint (length × width at pose x, y, yaw) to the
+// Distance from the robot's footprint (length × width at `pose`) to the
 // obstacle: > 0 apart, <= 0 touching or overlapping.
-double clearance(const Obstacle& obstacle, const Eigen::Vector3d& pose, double length_m,
+double clearance(const Obstacle& obstacle, const Eigen::Isometry2d& pose, double length_m,
                  double width_m);
 
 // Distance between two obstacles' footprints: > 0 apart, <= 0 touching or overlapping.
@@ -176,9 +179,9 @@ class ClosedLoop {
   double seconds() const { return options_.seconds; }
   const SimOptions& options() const { return options_; }
 
-  // The world as it is: the true pose (x, y, yaw), the path so far.
-  const Eigen::Vector3d& truePose() const { return pose_; }
-  const std::vector<Eigen::Vector3d>& path() const { return path_; }
+  // The world as it is: the true pose, the path so far.
+  const Eigen::Isometry2d& truePose() const { return pose_; }
+  const std::vector<Eigen::Isometry2d>& path() const { return path_; }
   const std::vector<Eigen::Vector2d>& collisionPoints() const { return collision_points_; }
   const World& world() const { return world_; }
   const std::vector<Obstacle>& obstacles() const { return obstacles_; }
@@ -209,9 +212,9 @@ class ClosedLoop {
   // Under external_drive: the velocity the robot walks at from now on
   // (m/s forward, rad/s counter-clockwise); its own behaviour otherwise.
   void setCommand(double forward_mps, double turn_rad_s);
-  // The odometry's belief of the pose (x, y, yaw in the world; drifts from
-  // truePose() by the odometry noise), as a robot's odom frame reports it.
-  const Eigen::Vector3d& odometryPose() const { return odom_; }
+  // The odometry's belief of the pose (in the world; drifts from truePose()
+  // by the odometry noise), as a robot's odom frame reports it.
+  const Eigen::Isometry2d& odometryPose() const { return odom_; }
   // The camera's pose on the robot (the panning head) at the last frame, and
   // that frame's time.
   const Eigen::Isometry3d& lastRobotTCamera() const { return robot_T_camera_; }
@@ -235,12 +238,12 @@ class ClosedLoop {
   void visionStep(double t);
   void deliverDue(double now);  // the frames in flight whose latency has passed
   void deliverFrame(double t, const Eigen::Isometry3d& robot_T_camera,
-                    const std::vector<std::uint8_t>& yuyv, const Eigen::Vector3d& pose,
+                    const std::vector<std::uint8_t>& yuyv, const Eigen::Isometry2d& pose,
                     const Eigen::Vector3d& camera_position);
   void motionStep(double t);
   void addOdometry(double t);  // the odometry's belief now, into the sonar
   Eigen::Isometry3d robotTCamera(double t) const;
-  double clearanceAt(const Eigen::Vector3d& pose) const;
+  double clearanceAt(const Eigen::Isometry2d& pose) const;
   void markCoverage();
   void moveMovers(double dt);
   void markMoversSeen(const PlacedCamera& camera);
@@ -262,15 +265,16 @@ class ClosedLoop {
 
   double t_ = 0.0;
   int next_frame_ = 0, next_motion_ = 1;
-  Eigen::Vector3d pose_{0, 0, 0};  // true
-  Eigen::Vector3d odom_{0, 0, 0};  // believed (integrated noisy increments)
+  Eigen::Isometry2d pose_ = Eigen::Isometry2d::Identity();  // true
+  Eigen::Isometry2d odom_ = Eigen::Isometry2d::Identity();  // believed (noisy increments)
   WanderCommand command_;
   std::vector<std::uint8_t> rgb_, yuyv_;
   // Frames taken, on their way to the sonar (deliver_latency_s): a ring.
   struct InFlight {
     double t = 0.0;
     Eigen::Isometry3d robot_T_camera = Eigen::Isometry3d::Identity();
-    Eigen::Vector3d pose{0, 0, 0}, camera_position{0, 0, 0};
+    Eigen::Isometry2d pose = Eigen::Isometry2d::Identity();
+    Eigen::Vector3d camera_position{0, 0, 0};
     std::vector<std::uint8_t> yuyv;
   };
   std::vector<InFlight> in_flight_;
@@ -287,7 +291,7 @@ class ClosedLoop {
   Eigen::Isometry3d world_T_camera_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d robot_T_camera_ = Eigen::Isometry3d::Identity();
   double last_frame_s_ = 0.0;
-  std::vector<Eigen::Vector3d> path_;
+  std::vector<Eigen::Isometry2d> path_;
   std::vector<Eigen::Vector2d> collision_points_;
   bool in_contact_ = false;
   struct MoverState {

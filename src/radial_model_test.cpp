@@ -224,18 +224,31 @@ TEST(RadialModel, AStraightWallStaysConnectedAsTheRobotApproaches) {
 }
 
 // Without connectivity (every gap too large to fill), the same approach leaves
-// holes: the fill-in is what keeps the wall whole.
+// holes: the fill-in is what keeps the wall whole. At 0.6 m the wall spans the
+// 23 slices -11..11; without fill-in the model holds only the 11 points seen
+// (moved, still on the wall), with it the wall's whole width.
 TEST(RadialModel, WithoutFillInTheWallFragments) {
-  ModelOptions o;
-  o.max_gap_m = 1e-6;
-  RadialModel m(o, kAngles, kTypes);
   std::vector<std::pair<int, double>> wall;
   for (int k = -5; k <= 5; ++k) wall.push_back({k, 2.0 / std::cos(k * 5 * kDeg)});
-  ASSERT_TRUE(m.visionUpdate(frameSeeing(-6, 6, 0.2, 3.0, wall), 0.0).ok());
-  for (int step = 1; step <= 14; ++step) m.motionUpdate(motion(0.1, 0.0, 0.0), step * 0.1);
-  int holes = 0;
-  for (int k = -10; k <= 10; ++k) holes += !m.at((k + kAngles) % kAngles, 0).valid;
-  EXPECT_GT(holes, 0);
+  auto approach = [&](double max_gap_m) {
+    ModelOptions o;
+    o.max_gap_m = max_gap_m;
+    RadialModel m(o, kAngles, kTypes);
+    EXPECT_TRUE(m.visionUpdate(frameSeeing(-6, 6, 0.2, 3.0, wall), 0.0).ok());
+    for (int step = 1; step <= 14; ++step) m.motionUpdate(motion(0.1, 0.0, 0.0), step * 0.1);
+    int on_wall = 0;
+    for (int k = -11; k <= 11; ++k) {
+      const ModelPoint p = m.at((k + kAngles) % kAngles, 0);
+      if (!p.valid) continue;
+      ++on_wall;
+      EXPECT_NEAR(p.x_m, 0.6, 0.02) << "slice " << k;
+    }
+    return on_wall;
+  };
+  const int without = approach(1e-6), with = approach(ModelOptions{}.max_gap_m);
+  EXPECT_LE(without, 11) << "no fill-in: only the points seen";
+  EXPECT_GE(without, 9) << "and they are kept";
+  EXPECT_GE(with, 21) << "the fill-in covers the wall's width";
 }
 
 TEST(RadialModel, Rep117Scan) {

@@ -15,6 +15,9 @@
 #include "../io/src/test_paths.hpp"
 #include "cli_runner.hpp"
 #include "vsonar/angles.hpp"
+#include "vsonar/camera.hpp"
+#include "vsonar/config.hpp"
+#include "vsonar/io/config_io.hpp"
 #include "vsonar/io/file_util.hpp"
 #include "vsonar/io/image_io.hpp"
 #include "vsonar/io/tm_file.hpp"
@@ -40,6 +43,20 @@ std::string trainArgs(const std::string& out) {
 
 using Rgb = std::array<std::uint8_t, 3>;
 const Rgb kGreen{0, 160, 0};
+
+int pixelsOf(const io::RgbImage& image, const Rgb& c) {
+  int n = 0;
+  for (std::size_t i = 0; i + 2 < image.rgb.size(); i += 3)
+    n += image.rgb[i] == c[0] && image.rgb[i + 1] == c[1] && image.rgb[i + 2] == c[2];
+  return n;
+}
+
+int distinctColours(const io::RgbImage& image) {
+  std::set<std::uint32_t> colours;
+  for (std::size_t i = 0; i + 2 < image.rgb.size(); i += 3)
+    colours.insert(image.rgb[i] << 16 | image.rgb[i + 1] << 8 | image.rgb[i + 2]);
+  return static_cast<int>(colours.size());
+}
 
 TEST(Cli, TrainsOnTheShippedExampleAndSegmentsAnotherImage) {
   ScratchDir dir;
@@ -372,6 +389,13 @@ TEST(Cli, DetectWritesJsonAndOverlay) {
   double last = -10;
   std::set<std::string> types;
   double nearest_wall = 1e9;
+  const Config config = io::loadConfig(kConfig, {}).value().config;
+  const CameraModel model =
+      CameraModel::create(toIntrinsics(config.camera.camera_info).value()).value();
+  const PlacedCamera camera =
+      PlacedCamera::create(model,
+                           poseFromXyzRpy(config.camera.pose.xyz, config.camera.pose.rpy).value())
+          .value();
   for (const auto& ray : j["rays"]) {
     const double a = ray["angle_rad"];
     EXPECT_GT(a, last);  // by increasing angle
@@ -385,8 +409,13 @@ TEST(Cli, DetectWritesJsonAndOverlay) {
       EXPECT_LE(range, 20.0 + 1e-3);  // the preset's scan.max_range_m
       if (type == "wall") nearest_wall = std::min(nearest_wall, range);
       EXPECT_NEAR(std::atan2(o["y_m"].get<double>(), o["x_m"].get<double>()), a, 1e-3);
-      EXPECT_LT(o["u"].get<int>(), 176);
-      EXPECT_LT(o["v"].get<int>(), 144);
+      // The ground point lies where its closest pixel sees the floor: the
+      // boundary of that pixel, so within a pixel and a half of its centre.
+      const std::optional<Eigen::Vector2d> uv =
+          camera.pointToPixel({o["x_m"].get<double>(), o["y_m"].get<double>(), 0.0});
+      ASSERT_TRUE(uv.has_value()) << type << " at " << a;
+      EXPECT_NEAR(uv->x(), o["u"].get<int>(), 1.5) << type << " at " << a;
+      EXPECT_NEAR(uv->y(), o["v"].get<int>(), 1.5) << type << " at " << a;
     }
   }
   // The test scene has robots, a ball and unknown obstacles in front of the camera.
@@ -451,9 +480,35 @@ TEST(Cli, SimWritesSummaryMetricsAndPictures) {
   EXPECT_EQ(summary["aggregate"]["runs"], 2);
   EXPECT_EQ(summary["runs"][1]["seed"], 4);
   EXPECT_GT(summary["runs"][0]["distance_m"].get<double>(), 0.1);
+  // Each run's pictures show that run: the arena from above with the robot's
+  // footprint (its colour, 200 30 30) and path; the model with points of the
+  // types it saw (the legend names each type drawn, in its display_rgb);
+  // the camera's frame at 4x with the scan lines drawn.
+  const Config config = io::loadConfig(kConfig, {}).value().config;
   for (const char* run : {"run_3", "run_4"}) {
-    for (const char* file : {"metrics.json", "path.png", "model.png", "camera.png"})
-      EXPECT_TRUE(fs::exists(dir / ("sim/" + std::string(run) + "/" + file))) << run << file;
+    SCOPED_TRACE(run);
+    const std::string d = dir / ("sim/" + std::string(run) + "/");
+    const nlohmann::json metrics = nlohmann::json::parse(slurp(d + "metrics.json"));
+    EXPECT_EQ(metrics["seed"], run == std::string("run_3") ? 3 : 4);
+    const io::RgbImage path = io::readRgbImage(d + "path.png").value();
+    EXPECT_GT(path.width, 600);  // the 4.2 m arena at 150 px/m
+    EXPECT_GT(path.width, path.height);
+    EXPECT_GT(pixelsOf(path, {200, 30, 30}), 30) << "the robot's footprint and arrow";
+    const io::RgbImage model = io::readRgbImage(d + "model.png").value();
+    EXPECT_EQ(model.width, 640);
+    EXPECT_EQ(model.height, 640);
+    int types_drawn = 0;
+    for (const ObjectRule& t : config.objects.types) {
+      const int n = pixelsOf(model, t.display_rgb);
+      if (n == 0) continue;
+      ++types_drawn;
+      EXPECT_GE(n, 100) << t.name << ": its legend square (10 x 10), there only if drawn";
+    }
+    EXPECT_GE(types_drawn, 2);
+    const io::RgbImage camera = io::readRgbImage(d + "camera.png").value();
+    EXPECT_EQ(camera.width, 176 * 4);
+    EXPECT_EQ(camera.height, 144 * 4);
+    EXPECT_GT(distinctColours(camera), 200) << "a rendered frame, not a blank one";
   }
   // The last frame and its labels train a colour table.
   const CommandRun train = vsonar(

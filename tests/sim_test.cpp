@@ -205,9 +205,28 @@ TEST(ClosedLoop, ThirtySecondsInAClutteredArenaWithoutACollision) {
   auto loop = runToEnd(c, table, world, o);
   const RunMetrics m = loop->metrics();
   EXPECT_EQ(m.collisions, 0);
-  EXPECT_GT(m.min_clearance_m, 0.0);
-  EXPECT_GT(m.coverage, 0.05);
+  // The metrics against the path itself: every pose of it clear of every
+  // obstacle by the least clearance reported, the distance its length.
+  double least = 1e9, length = 0.0;
+  const std::vector<Eigen::Isometry2d>& path = loop->path();
+  ASSERT_GT(path.size(), 900u);  // 30 s of 31.25 Hz motion steps
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    for (const Obstacle& ob : loop->obstacles())
+      least = std::min(least, clearance(ob, path[i], o.robot.length_m, o.robot.width_m));
+    if (i > 0) length += (path[i].translation() - path[i - 1].translation()).norm();
+  }
+  EXPECT_GT(least, 0.0) << "the path touches an obstacle";
+  EXPECT_NEAR(least, m.min_clearance_m, 1e-9);
+  EXPECT_NEAR(length, m.distance_m, 1e-9);
   EXPECT_GT(m.distance_m, 2.0);
+  // It went places: the path spans more than a metre of the arena.
+  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+  for (const Eigen::Isometry2d& p : path) {
+    lo = lo.cwiseMin(p.translation());
+    hi = hi.cwiseMax(p.translation());
+  }
+  EXPECT_GT((hi - lo).maxCoeff(), 1.0);
+  EXPECT_GT(m.coverage, 0.05);
   // Vision against the exact truth, over hundreds of detections.
   EXPECT_GT(m.range_samples, 200);
   EXPECT_LT(m.range_error_median_m, 0.02);

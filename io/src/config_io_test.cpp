@@ -101,10 +101,20 @@ TEST(ConfigSet, OverridesNestedKeysSequenceItemsAndDegrees) {
   c = applySet(c, "colors.table=my.tm", "/cwd").value();
   EXPECT_EQ(c.colors.table, "/cwd/my.tm");
   c = applySet(c, "objects.floor_classes=[floor_green, white]", "/cwd").value();
-  EXPECT_EQ(c.objects.floor_classes.size(), 2u);
-  // Everything not set stays.
-  EXPECT_EQ(c.colors.classes.size(), base.colors.classes.size());
-  EXPECT_EQ(c.camera.pose.xyz, base.camera.pose.xyz);
+  EXPECT_EQ(c.objects.floor_classes, (std::vector<std::string>{"floor_green", "white"}));
+  // Everything not set stays: with the five keys put back, the whole config
+  // is the one loaded, key for key.
+  EXPECT_NE(toYaml(c), toYaml(base));
+  Config back = c;
+  back.camera.pose.rpy = base.camera.pose.rpy;
+  back.colors.classes[2].confidence = base.colors.classes[2].confidence;
+  back.colors.table = base.colors.table;
+  back.objects.floor_classes = base.objects.floor_classes;
+  EXPECT_EQ(toYaml(back), toYaml(base));
+  // And a set of a key to its own value changes nothing.
+  const Config same =
+      applySet(base, "scan.max_range_m=" + std::to_string(base.scan.max_range_m), "/cwd").value();
+  EXPECT_EQ(toYaml(same), toYaml(base));
 }
 
 TEST(ConfigSet, BadAssignmentsAreRejectedAndNothingChanges) {

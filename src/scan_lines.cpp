@@ -215,17 +215,159 @@ bool inImage(const std::optional<Eigen::Vector2d>& p, int width, int height) {
   return p && p->x() >= 0.0 && p->x() <= width - 1 && p->y() >= 0.0 && p->y() <= height - 1;
 }
 
-}  // namespace
-
-Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& options,
-                           const ImageLayout& layout, const BodyMask& mask, ScanGeometry& out,
-                           const std::uint8_t* prefetch) {
+// The options are valid and the layout is the camera's image.
+Status checkScanInputs(const PlacedCamera& camera, const ScanOptions& options,
+                       const ImageLayout& layout) {
   if (Status s = options.validate(); !s) return s;
   const int w = camera.model().width(), h = camera.model().height();
   if (layout.width != w || layout.height != h) {
     return Error{"image is " + std::to_string(layout.width) + "x" + std::to_string(layout.height) +
                  " but the camera_info is for " + std::to_string(w) + "x" + std::to_string(h)};
   }
+  return okStatus();
+}
+
+// Each ray's cosine and sine, computed again only for a new angle set.
+void cacheAngles(const ScanOptions& options, int n, std::vector<double>& cosines,
+                 std::vector<double>& sines, double& increment_deg) {
+  if (cosines.size() == static_cast<std::size_t>(n) && increment_deg == options.angle_increment_deg)
+    return;
+  cosines.resize(static_cast<std::size_t>(n));  // once per angle set
+  sines.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    cosines[static_cast<std::size_t>(k)] = std::cos(options.angleRad(k));
+    sines[static_cast<std::size_t>(k)] = std::sin(options.angleRad(k));
+  }
+  increment_deg = options.angle_increment_deg;
+}
+
+// Where one ray's pixels go (rasterise()'s buffer arguments): the geometry's
+// pixels from `start`, the ray's first.
+struct RayPixels {
+  ScanPixel* pixels;
+  std::size_t& used;
+  std::size_t capacity;
+  const ImageLayout& layout;
+  std::size_t start;
+  const std::uint8_t* prefetch;
+};
+
+// The floor point at range s along the ray.
+Eigen::Vector3d groundAt(const ScanRay& ray, double s) {
+  return Eigen::Vector3d(s * ray.cos, s * ray.sin, 0.0);
+}
+
+// Pinhole: the visible interval [near, far] in closed form, its exact image
+// segment into the ray, and the segment's pixels. False when no part is in view.
+bool tracePinhole(const PlacedCamera& camera, const PinholeSetup& setup, double lo, double hi,
+                  int w, int h, ScanRay& ray, RayPixels& out, double& s_near, double& s_far) {
+  double s0 = 0, s1 = 0;
+  if (!pinholeInterval(setup, ray.cos, ray.sin, lo, hi, w, h, s0, s1)) return false;
+  s_near = s0;
+  s_far = s1;
+  const std::optional<Eigen::Vector2d> p0 = camera.pointToPixel(groundAt(ray, s0));
+  const std::optional<Eigen::Vector2d> p1 = camera.pointToPixel(groundAt(ray, s1));
+  if (!p0 || !p1) return false;
+  ray.u_near = p0->x();
+  ray.v_near = p0->y();
+  ray.u_far = p1->x();
+  ray.v_far = p1->y();
+  rasterise({p0->x(), p0->y()}, {p1->x(), p1->y()}, w, h, out.pixels, out.used, out.capacity,
+            out.layout, out.start, out.prefetch);
+  return true;
+}
+
+// Any other camera: sample s geometrically, find the first visible stretch,
+// refine its ends by bisection. False when no stretch is visible.
+bool sampledInterval(const PlacedCamera& camera, const ScanRay& ray, double lo, double hi, int w,
+                     int h, double& s_near, double& s_far) {
+  constexpr int kSamples = 64;
+  auto visible = [&](double s) { return inImage(camera.pointToPixel(groundAt(ray, s)), w, h); };
+  const double ratio = std::pow(hi / lo, 1.0 / (kSamples - 1));
+  double prev = lo, s0 = -1, s1 = -1;
+  for (int i = 0; i < kSamples; ++i) {
+    const double s = i == kSamples - 1 ? hi : lo * std::pow(ratio, i);
+    const bool vis = visible(s);
+    if (vis && s0 < 0) {
+      double a = prev, b = s;
+      if (i > 0) {
+        for (int it = 0; it < 40; ++it) (visible(0.5 * (a + b)) ? b : a) = 0.5 * (a + b);
+      }
+      s0 = i == 0 ? s : b;
+    } else if (!vis && s0 >= 0) {
+      double a = prev, b = s;
+      for (int it = 0; it < 40; ++it) (visible(0.5 * (a + b)) ? a : b) = 0.5 * (a + b);
+      s1 = a;
+      break;
+    }
+    if (vis && i == kSamples - 1) s1 = s;
+    prev = s;
+  }
+  if (s0 < 0 || s1 < s0) return false;
+  s_near = s0;
+  s_far = s1;
+  return true;
+}
+
+// The pixels of the curve s0..s1 (any camera): a polyline through it, split
+// until each chord's midpoint is within 0.15 px of the chord.
+void rasteriseCurve(const PlacedCamera& camera, const ScanRay& ray, double s0, double s1, int w,
+                    int h, RayPixels& out) {
+  struct Node {
+    double s;
+    Eigen::Vector2d p;
+  };
+  Node stack[64];
+  int top = 0;
+  auto proj = [&](double s) { return *camera.pointToPixel(groundAt(ray, s)); };
+  Node a{s0, proj(s0)};
+  stack[top++] = {s1, proj(s1)};
+  while (top > 0) {
+    const Node b = stack[top - 1];
+    const double sm = std::sqrt(a.s * b.s);  // geometric midpoint: even in the image
+    const Eigen::Vector2d pm = proj(sm);
+    const Eigen::Vector2d chord = b.p - a.p;
+    const double len = chord.norm();
+    const double dev =
+        len > 0 ? std::abs(chord.x() * (pm.y() - a.p.y()) - chord.y() * (pm.x() - a.p.x())) / len
+                : (pm - a.p).norm();
+    if ((dev > 0.15 || len > 8.0) && len > 1.0 && top < 63) {  // short chords: no S-bends
+      stack[top++] = {sm, pm};
+      continue;
+    }
+    rasterise({a.p.x(), a.p.y()}, {b.p.x(), b.p.y()}, w, h, out.pixels, out.used, out.capacity,
+              out.layout, out.start, out.prefetch);
+    a = b;
+    --top;
+  }
+}
+
+// The robot's body: the ray's pixels from `start` lose those on the body
+// before the floor and end where the ray enters it.
+void trimBodyMask(const BodyMask& mask, std::vector<ScanPixel>& pixels, std::size_t start,
+                  std::size_t& used) {
+  if (mask.empty()) return;
+  std::size_t first = start;
+  while (first < used && mask.contains(pixels[first].u, pixels[first].v)) {
+    ++first;
+  }
+  std::size_t last = first;
+  while (last < used && !mask.contains(pixels[last].u, pixels[last].v)) {
+    ++last;
+  }
+  std::copy(pixels.begin() + static_cast<std::ptrdiff_t>(first),
+            pixels.begin() + static_cast<std::ptrdiff_t>(last),
+            pixels.begin() + static_cast<std::ptrdiff_t>(start));
+  used = start + (last - first);
+}
+
+}  // namespace
+
+Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& options,
+                           const ImageLayout& layout, const BodyMask& mask, ScanGeometry& out,
+                           const std::uint8_t* prefetch) {
+  if (Status s = checkScanInputs(camera, options, layout); !s) return s;
+  const int w = camera.model().width(), h = camera.model().height();
   const int n = options.numAngles();
   if (out.capacity_ < static_cast<std::size_t>(n) * (static_cast<std::size_t>(w) + h + 4) ||
       out.rays_.capacity() < static_cast<std::size_t>(n)) {
@@ -238,16 +380,7 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
   const double lo = std::max(options.min_range_m, 1e-4), hi = options.max_range_m;
   const bool pinhole = camera.model().isPinhole();
   const PinholeSetup setup = pinhole ? pinholeSetup(camera) : PinholeSetup{};
-  if (out.cos_.size() != static_cast<std::size_t>(n) ||
-      out.increment_deg_ != options.angle_increment_deg) {
-    out.cos_.resize(static_cast<std::size_t>(n));  // once per angle set
-    out.sin_.resize(static_cast<std::size_t>(n));
-    for (int k = 0; k < n; ++k) {
-      out.cos_[static_cast<std::size_t>(k)] = std::cos(options.angleRad(k));
-      out.sin_[static_cast<std::size_t>(k)] = std::sin(options.angleRad(k));
-    }
-    out.increment_deg_ = options.angle_increment_deg;
-  }
+  cacheAngles(options, n, out.cos_, out.sin_, out.increment_deg_);
 
   for (int k = 0; k < n; ++k) {
     ScanRay& ray = out.rays_[static_cast<std::size_t>(k)];
@@ -257,97 +390,17 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
     ray.sin = out.sin_[static_cast<std::size_t>(k)];
     ray.first_pixel = static_cast<std::uint32_t>(out.used_);
     const std::size_t start = out.used_;
-    auto ground = [&](double s) { return Eigen::Vector3d(s * ray.cos, s * ray.sin, 0.0); };
+    RayPixels pixels{out.pixels_.data(), out.used_, out.capacity_, layout, start, prefetch};
 
-    double exact_near = -1, exact_far = -1;  // pinhole: the interval's ends
+    double exact_near = -1, exact_far = -1;  // the visible interval's ends
     if (pinhole) {
-      double s0 = 0, s1 = 0;
-      if (!pinholeInterval(setup, ray.cos, ray.sin, lo, hi, w, h, s0, s1)) continue;
-      exact_near = s0;
-      exact_far = s1;
-      const std::optional<Eigen::Vector2d> p0 = camera.pointToPixel(ground(s0));
-      const std::optional<Eigen::Vector2d> p1 = camera.pointToPixel(ground(s1));
-      if (!p0 || !p1) continue;
-      ray.u_near = p0->x();
-      ray.v_near = p0->y();
-      ray.u_far = p1->x();
-      ray.v_far = p1->y();
-      rasterise({p0->x(), p0->y()}, {p1->x(), p1->y()}, w, h, out.pixels_.data(), out.used_,
-                out.capacity_, layout, start, prefetch);
+      if (!tracePinhole(camera, setup, lo, hi, w, h, ray, pixels, exact_near, exact_far)) continue;
     } else {
-      // Sample s geometrically, find the first visible stretch, refine its ends
-      // by bisection, then follow the curve with a subdivided polyline.
-      constexpr int kSamples = 64;
-      auto visible = [&](double s) { return inImage(camera.pointToPixel(ground(s)), w, h); };
-      const double ratio = std::pow(hi / lo, 1.0 / (kSamples - 1));
-      double prev = lo, s0 = -1, s1 = -1;
-      for (int i = 0; i < kSamples; ++i) {
-        const double s = i == kSamples - 1 ? hi : lo * std::pow(ratio, i);
-        const bool vis = visible(s);
-        if (vis && s0 < 0) {
-          double a = prev, b = s;
-          if (i > 0) {
-            for (int it = 0; it < 40; ++it) (visible(0.5 * (a + b)) ? b : a) = 0.5 * (a + b);
-          }
-          s0 = i == 0 ? s : b;
-        } else if (!vis && s0 >= 0) {
-          double a = prev, b = s;
-          for (int it = 0; it < 40; ++it) (visible(0.5 * (a + b)) ? a : b) = 0.5 * (a + b);
-          s1 = a;
-          break;
-        }
-        if (vis && i == kSamples - 1) s1 = s;
-        prev = s;
-      }
-      if (s0 < 0 || s1 < s0) continue;
-      exact_near = s0;
-      exact_far = s1;
-      // Polyline through the curve: split until the midpoint is within 0.15 px of the chord.
-      struct Node {
-        double s;
-        Eigen::Vector2d p;
-      };
-      Node stack[64];
-      int top = 0;
-      auto proj = [&](double s) { return *camera.pointToPixel(ground(s)); };
-      Node a{s0, proj(s0)};
-      stack[top++] = {s1, proj(s1)};
-      while (top > 0) {
-        const Node b = stack[top - 1];
-        const double sm = std::sqrt(a.s * b.s);  // geometric midpoint: even in the image
-        const Eigen::Vector2d pm = proj(sm);
-        const Eigen::Vector2d chord = b.p - a.p;
-        const double len = chord.norm();
-        const double dev =
-            len > 0
-                ? std::abs(chord.x() * (pm.y() - a.p.y()) - chord.y() * (pm.x() - a.p.x())) / len
-                : (pm - a.p).norm();
-        if ((dev > 0.15 || len > 8.0) && len > 1.0 && top < 63) {  // short chords: no S-bends
-          stack[top++] = {sm, pm};
-          continue;
-        }
-        rasterise({a.p.x(), a.p.y()}, {b.p.x(), b.p.y()}, w, h, out.pixels_.data(), out.used_,
-                  out.capacity_, layout, start, prefetch);
-        a = b;
-        --top;
-      }
+      if (!sampledInterval(camera, ray, lo, hi, w, h, exact_near, exact_far)) continue;
+      rasteriseCurve(camera, ray, exact_near, exact_far, w, h, pixels);
     }
 
-    // The robot's body: skip it before the floor, stop where the ray enters it.
-    if (!mask.empty()) {
-      std::size_t first = start;
-      while (first < out.used_ && mask.contains(out.pixels_[first].u, out.pixels_[first].v)) {
-        ++first;
-      }
-      std::size_t last = first;
-      while (last < out.used_ && !mask.contains(out.pixels_[last].u, out.pixels_[last].v)) {
-        ++last;
-      }
-      std::copy(out.pixels_.begin() + static_cast<std::ptrdiff_t>(first),
-                out.pixels_.begin() + static_cast<std::ptrdiff_t>(last),
-                out.pixels_.begin() + static_cast<std::ptrdiff_t>(start));
-      out.used_ = start + (last - first);
-    }
+    trimBodyMask(mask, out.pixels_, start, out.used_);
     ray.num_pixels = static_cast<std::uint32_t>(out.used_ - start);
     if (ray.num_pixels == 0) continue;
     ray.in_view = true;

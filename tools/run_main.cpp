@@ -125,10 +125,173 @@ class Reporter {
   std::chrono::steady_clock::time_point last_{};
 };
 
-void runRun(const RunArgs& args) {
-  // OpenCV and FFmpeg print their own diagnostics; vsonar reports in one line.
+// OpenCV and FFmpeg print their own diagnostics; vsonar reports in one line.
+void quietLibraries() {
   ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);  // AV_LOG_QUIET
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+}
+
+// The recorded camera poses (the unusable ones said as warnings once the run
+// starts) and odometry; empty when not given.
+struct Recorded {
+  std::vector<io::PoseSample> poses;
+  std::vector<std::string> skipped_poses;
+  std::vector<io::OdometrySample> odometry;
+};
+
+Recorded readRecorded(const RunArgs& args) {
+  Recorded r;
+  if (!args.poses.empty()) {
+    r.poses = io::usablePoses(orThrow(io::readPosesJsonl(args.poses)), args.poses, r.skipped_poses);
+  }
+  if (!args.odometry.empty()) r.odometry = orThrow(io::readOdometryCsv(args.odometry));
+  return r;
+}
+
+// Where model.png goes: --model-png, else beside the output; empty for 'none'.
+std::string modelPngPath(const RunArgs& args) {
+  std::string model_png = args.model_png;
+  if (model_png.empty()) model_png = (fs::path(args.output).parent_path() / "model.png").string();
+  if (model_png == "none") model_png.clear();
+  return model_png;
+}
+
+// The JSON lines' file: each line written whole and flushed; closed on the way
+// out if close() was not reached.
+class LineFile {
+ public:
+  explicit LineFile(const std::string& path) : path_(path), f_(std::fopen(path.c_str(), "w")) {
+    if (!f_) throw RuntimeError(path_ + ": cannot open for writing");
+  }
+  ~LineFile() {
+    if (f_) std::fclose(f_);
+  }
+  LineFile(const LineFile&) = delete;
+  LineFile& operator=(const LineFile&) = delete;
+
+  // `written`: the lines before this one, for the message.
+  void write(const std::string& line, int written) {
+    if (std::fwrite(line.data(), 1, line.size(), f_) != line.size() || std::fflush(f_) != 0) {
+      throw RuntimeError(path_ + ": write failed after " + std::to_string(written) + " lines");
+    }
+  }
+  void close() {
+    std::FILE* f = f_;
+    f_ = nullptr;
+    if (std::fclose(f) != 0) throw RuntimeError(path_ + ": write failed");
+  }
+
+ private:
+  std::string path_;
+  std::FILE* f_;
+};
+
+// One frame's warnings: reported, and kept for its JSON line.
+struct FrameWarnings {
+  Reporter& report;
+  std::vector<std::string> texts;
+  void operator()(const std::string& kind, const std::string& text) {
+    report.warn(kind, text);
+    texts.push_back(text);
+  }
+};
+
+// The odometry up to this frame's stamp, then the frame (the sonar loop holds
+// samples for the frame they come before): with vision at its camera pose (the
+// recorded one, else the config's), without when it is bad or has no pose.
+void feedFrame(VisualSonar& sonar, const io::Frame& frame, io::FrameRead read,
+               const Recorded& recorded, std::size_t& next_odometry, const RunArgs& args,
+               FrameWarnings& warn) {
+  const std::vector<io::OdometrySample>& odometry = recorded.odometry;
+  while (next_odometry < odometry.size() && !(odometry[next_odometry].t > frame.t)) {
+    const io::OdometrySample& s = odometry[next_odometry++];
+    sonar.addOdometry(s.t, s.x, s.y, s.theta, s.line);
+  }
+  std::optional<Eigen::Isometry3d> pose;
+  if (read == io::FrameRead::kFrame) {
+    pose = sonar.pipeline().configuredPose();
+    if (!args.poses.empty()) {
+      pose = io::poseAt(recorded.poses, frame.t, args.pose_tolerance_s);
+      if (!pose) {
+        warn("pose", frame.name + ": no camera pose within " +
+                         std::to_string(args.pose_tolerance_s) + " s of its stamp " +
+                         std::to_string(frame.t) + " s; vision skipped");
+      }
+    }
+  }
+  if (pose) {
+    sonar.addFrame(frame.t, frame.image.view(), *pose);
+  } else {
+    sonar.addFrameWithoutVision(frame.t);
+  }
+}
+
+// The sonar loop's warnings of this frame, each named by what it is about.
+void reportSonarWarnings(VisualSonar& sonar, const io::Frame& frame, const RunArgs& args,
+                         FrameWarnings& warn) {
+  for (const SonarWarning& w : sonar.warnings()) {
+    if (w.kind == SonarWarning::Kind::kOdometry) {
+      warn("odometry", args.odometry + ":" + std::to_string(w.id) + ": t = " + std::to_string(w.t) +
+                           ": " + describe(w.event));
+    } else if (w.kind == SonarWarning::Kind::kVision) {
+      warn("frame", frame.name + ": " + w.text);
+    } else {
+      warn(kindName(w.kind), frame.name + ": " + w.text);
+    }
+  }
+  sonar.clearWarnings();
+}
+
+// How the stream went.
+struct StreamEnd {
+  int written = 0, with_vision = 0;
+  double last_t = 0.0;  // the last frame's stamp
+  std::string lost;     // why a live camera was lost, if it was
+  bool interrupted = false;
+};
+
+// The frames through the sonar loop, one JSON line each, until the stream
+// ends, a camera is lost, a signal or --max-frames stops it.
+StreamEnd streamFrames(const RunArgs& args, const Config& config, const Recorded& recorded,
+                       VisualSonar& sonar, io::FrameSource& source, LineFile& out,
+                       Reporter& report) {
+  StreamEnd end;
+  std::vector<double> scan;
+  io::Frame frame;
+  std::size_t next_odometry = 0;
+  while (true) {
+    if (g_stop) {
+      end.interrupted = true;
+      break;
+    }
+    if (args.max_frames > 0 && end.written >= args.max_frames) break;
+    std::string message;
+    const io::FrameRead read = source.next(frame, message);
+    if (read == io::FrameRead::kEnd) {
+      if (!message.empty()) report.warn("video", message);
+      break;
+    }
+    if (read == io::FrameRead::kLost) {
+      end.lost = message;
+      break;
+    }
+    FrameWarnings warn{report, {}};
+    if (read == io::FrameRead::kBadFrame) warn("frame", frame.name + ": " + message);
+    feedFrame(sonar, frame, read, recorded, next_odometry, args, warn);
+    reportSonarWarnings(sonar, frame, args, warn);
+    if (sonar.lastFrameHadVision()) ++end.with_vision;
+    io::RunRecord record = io::frameRecord(sonar, frame.index, frame.t, frame.name, scan);
+    record.warnings = std::move(warn.texts);
+    out.write(io::runJsonLine(record, config.objects) + "\n", end.written);
+    ++end.written;
+    end.last_t = frame.t;
+    report.progress(end.written, source.frameCount(), frame.t);
+  }
+  return end;
+}
+
+void runRun(const RunArgs& args) {
+  quietLibraries();
   if (args.max_frames < 0) throw UsageError("--max-frames must be >= 0");
   if (!(args.pose_tolerance_s >= 0.0)) throw UsageError("--pose-tolerance must be >= 0");
   const ParsedImageArgs image_args = parseImageArgs(args.image);
@@ -141,134 +304,36 @@ void runRun(const RunArgs& args) {
   SonarOptions sonar_options;
   if (args.fps > 0) sonar_options.max_frame_gap_s = std::max(0.5, 2.5 / args.fps);
   VisualSonar sonar = orThrow(VisualSonar::create(config, table, sonar_options));
-  std::vector<io::PoseSample> poses;
-  std::vector<std::string> skipped_poses;
-  if (!args.poses.empty()) {
-    poses = io::usablePoses(orThrow(io::readPosesJsonl(args.poses)), args.poses, skipped_poses);
-  }
-  std::vector<io::OdometrySample> odometry;
-  if (!args.odometry.empty()) odometry = orThrow(io::readOdometryCsv(args.odometry));
+  const Recorded recorded = readRecorded(args);
   io::FrameSourceOptions source_options;
   source_options.fps = args.fps;
   source_options.format = image_args.format;
   source_options.size = image_args.size;
   std::unique_ptr<io::FrameSource> source =
       orThrow(io::FrameSource::open(args.input, source_options));
+  const std::string model_png = modelPngPath(args);
 
-  std::string model_png = args.model_png;
-  if (model_png.empty()) model_png = (fs::path(args.output).parent_path() / "model.png").string();
-  if (model_png == "none") model_png.clear();
-
-  std::FILE* out = std::fopen(args.output.c_str(), "w");
-  if (!out) throw RuntimeError(args.output + ": cannot open for writing");
-  struct Closer {
-    std::FILE* f;
-    ~Closer() {
-      if (f) std::fclose(f);
-    }
-  } closer{out};
-
+  LineFile out(args.output);
   Reporter report(stderrIsTty());
   StopOnSignal stop_on_signal;
-  for (const std::string& m : skipped_poses) report.warn("pose file", m);
-
-  std::vector<double> scan;
-  io::Frame frame;
-  std::size_t next_odometry = 0;
-  int written = 0, with_vision = 0;
-  double last_t = 0.0;
-  std::string lost;
-  bool interrupted = false;
-
-  while (true) {
-    if (g_stop) {
-      interrupted = true;
-      break;
-    }
-    if (args.max_frames > 0 && written >= args.max_frames) break;
-    std::string message;
-    const io::FrameRead read = source->next(frame, message);
-    if (read == io::FrameRead::kEnd) {
-      if (!message.empty()) report.warn("video", message);
-      break;
-    }
-    if (read == io::FrameRead::kLost) {
-      lost = message;
-      break;
-    }
-    std::vector<std::string> warnings;
-    auto warn = [&](const std::string& kind, const std::string& text) {
-      report.warn(kind, text);
-      warnings.push_back(text);
-    };
-    if (read == io::FrameRead::kBadFrame) warn("frame", frame.name + ": " + message);
-
-    // The odometry up to this frame's stamp, then the frame (the sonar loop
-    // holds samples for the frame they come before).
-    while (next_odometry < odometry.size() && !(odometry[next_odometry].t > frame.t)) {
-      const io::OdometrySample& s = odometry[next_odometry++];
-      sonar.addOdometry(s.t, s.x, s.y, s.theta, s.line);
-    }
-    std::optional<Eigen::Isometry3d> pose;
-    if (read == io::FrameRead::kFrame) {
-      pose = sonar.pipeline().configuredPose();
-      if (!args.poses.empty()) {
-        pose = io::poseAt(poses, frame.t, args.pose_tolerance_s);
-        if (!pose) {
-          warn("pose", frame.name + ": no camera pose within " +
-                           std::to_string(args.pose_tolerance_s) + " s of its stamp " +
-                           std::to_string(frame.t) + " s; vision skipped");
-        }
-      }
-    }
-    if (pose) {
-      sonar.addFrame(frame.t, frame.image.view(), *pose);
-    } else {
-      sonar.addFrameWithoutVision(frame.t);
-    }
-    for (const SonarWarning& w : sonar.warnings()) {
-      if (w.kind == SonarWarning::Kind::kOdometry) {
-        warn("odometry", args.odometry + ":" + std::to_string(w.id) +
-                             ": t = " + std::to_string(w.t) + ": " + describe(w.event));
-      } else if (w.kind == SonarWarning::Kind::kVision) {
-        warn("frame", frame.name + ": " + w.text);
-      } else {
-        warn(kindName(w.kind), frame.name + ": " + w.text);
-      }
-    }
-    sonar.clearWarnings();
-    if (sonar.lastFrameHadVision()) ++with_vision;
-    io::RunRecord record = io::frameRecord(sonar, frame.index, frame.t, frame.name, scan);
-    record.warnings = std::move(warnings);
-    const std::string line = io::runJsonLine(record, config.objects) + "\n";
-    if (std::fwrite(line.data(), 1, line.size(), out) != line.size() || std::fflush(out) != 0) {
-      throw RuntimeError(args.output + ": write failed after " + std::to_string(written) +
-                         " lines");
-    }
-    ++written;
-    last_t = frame.t;
-    report.progress(written, source->frameCount(), frame.t);
-  }
+  for (const std::string& m : recorded.skipped_poses) report.warn("pose file", m);
+  const StreamEnd end = streamFrames(args, config, recorded, sonar, *source, out, report);
   report.clearProgress();
-  if (std::fclose(out) != 0) {
-    closer.f = nullptr;
-    throw RuntimeError(args.output + ": write failed");
-  }
-  closer.f = nullptr;
+  out.close();
 
   if (!model_png.empty()) {
     const io::RgbImage picture =
-        io::drawModel(sonar.model(), config.objects, last_t, config.model.too_old_s,
+        io::drawModel(sonar.model(), config.objects, end.last_t, config.model.too_old_s,
                       sonar.hasVision() ? &sonar.vision() : nullptr);
     orThrow(io::writePng(model_png, picture));
   }
-  std::cout << "wrote " << args.output << " (" << written << " frames, " << with_vision
+  std::cout << "wrote " << args.output << " (" << end.written << " frames, " << end.with_vision
             << " with vision, " << report.total() << " warnings)\n";
   if (!model_png.empty()) std::cout << "wrote " << model_png << "\n";
-  if (interrupted) std::cout << "stopped by a signal after " << written << " frames\n";
-  if (!lost.empty()) {
-    throw RuntimeError(lost + "; the " + std::to_string(written) + " frames before are in " +
-                       args.output);
+  if (end.interrupted) std::cout << "stopped by a signal after " << end.written << " frames\n";
+  if (!end.lost.empty()) {
+    throw RuntimeError(end.lost + "; the " + std::to_string(end.written) +
+                       " frames before are in " + args.output);
   }
 }
 

@@ -3,8 +3,8 @@
 // metrics.json, path.png (Figure 7), model.png (Figure 6), camera.png (Figure
 // 1); summary.json over all runs.
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -12,11 +12,11 @@
 #include "command.hpp"
 #include "vsonar/io/file_util.hpp"
 #include "vsonar/io/run_io.hpp"
-#include "vsonar/sim_io/outputs.hpp"
 #include "vsonar/io/vision_io.hpp"
-#include "vsonar/sim_io/world_io.hpp"
 #include "vsonar/sim/arena.hpp"
 #include "vsonar/sim/hard_scene.hpp"
+#include "vsonar/sim_io/outputs.hpp"
+#include "vsonar/sim_io/world_io.hpp"
 
 namespace vsonar::tools {
 namespace {
@@ -44,7 +44,8 @@ struct SimArgs {
   std::string output;
 };
 
-void runSim(const SimArgs& args) {
+// What CLI11 cannot check of the arguments.
+void checkSimArgs(const SimArgs& args) {
   if (!(args.seconds > 0)) throw UsageError("--seconds must be > 0");
   if (args.runs < 1) throw UsageError("--runs must be >= 1");
   if (args.obstacles < 0) throw UsageError("--obstacles must be >= 0");
@@ -55,133 +56,185 @@ void runSim(const SimArgs& args) {
   if (!(args.frame_latency_s >= 0.0) || !std::isfinite(args.frame_latency_s))
     throw UsageError("--frame-latency must be >= 0");
   if (args.record && args.deliver_every != 1)
-    throw UsageError("--record needs every frame (vsonar run stamps a folder's frames index / "
-                     "fps): drop --deliver-every");
+    throw UsageError(
+        "--record needs every frame (vsonar run stamps a folder's frames index / "
+        "fps): drop --deliver-every");
+}
+
+// What every run shares.
+struct SimSetup {
+  sim::HardSceneOptions hard;  // the renderer's effects, for the calibration scenes and lights
+  sim::SimOptions base;        // each run's options but its length, seed and body
+  sim::RobotOptions robot;
+  std::optional<ColorTable> calibrated;  // none with --train-on-world
+};
+
+// The effects --without leaves on, and the frame starvation of --deliver-every
+// and --frame-latency.
+void setEffects(const SimArgs& args, SimSetup& setup) {
   const Result<sim::Effects> effects = sim::Effects::without(args.without);
   if (!effects) throw UsageError("--without: " + effects.error());
-  sim::HardSceneOptions hard;
-  effects->apply(hard);
-  sim::SimOptions base;
+  effects->apply(setup.hard);
+  sim::SimOptions& base = setup.base;
   base.deliver_every_n_frames = args.deliver_every;
   base.deliver_latency_s = args.frame_latency_s;
   effects->apply(base.render);
   if (!effects->auto_camera) base.camera.auto_exposure = base.camera.auto_white_balance = false;
   if (!effects->light_changes) base.light_changes.enabled = false;
+}
+
+void createFolder(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw RuntimeError(dir + ": cannot create the folder: " + ec.message());
+}
+
+// The body the config's behaviour plans with is the body that collides.
+sim::RobotOptions robotFor(const SimArgs& args, const Config& config) {
+  sim::RobotOptions robot = args.robot;
+  if (config.behavior.body_length_m > 0) robot.length_m = config.behavior.body_length_m;
+  if (config.behavior.body_width_m > 0) robot.width_m = config.behavior.body_width_m;
+  return robot;
+}
+
+// The colour table calibrated once, in other rooms and other light (random
+// hard scenes), as a user would.
+ColorTable calibrate(const SimArgs& args, const Config& config, const sim::HardSceneOptions& hard,
+                     bool tty) {
+  if (tty)
+    std::fprintf(stderr, "\rvsonar sim: calibrating the colour table on %d other scenes",
+                 args.calibration_scenes);
+  ColorTable table =
+      orThrow(sim::trainOnHardScenes(config, args.calibration_seed, args.calibration_scenes, hard));
+  if (tty) std::fprintf(stderr, "\r\033[K");
+  return table;
+}
+
+// Run r's world: the default arena from its seed, or the world file (its
+// warnings said once, on the first run).
+sim::World worldFor(const SimArgs& args, unsigned seed, int r, const sim::RobotOptions& robot) {
+  if (args.world.empty()) return sim::defaultWorld(seed, args.obstacles, args.moving_robots);
+  io::LoadedWorld loaded_world = orThrow(io::loadWorld(args.world, seed, robot));
+  if (r == 0)
+    for (const std::string& w : loaded_world.warnings)
+      std::fprintf(stderr, "vsonar: warning: %s: %s\n", args.world.c_str(), w.c_str());
+  return std::move(loaded_world.world);
+}
+
+// Steps the loop to its end: every 5th camera frame into the video (if any),
+// the progress on a terminal once per simulated second.
+void stepToEnd(sim::ClosedLoop& loop, io::SimVideo* video, const SimArgs& args, int r,
+               unsigned seed, bool tty) {
+  int frames_seen = 0;
+  double shown = -1.0;
+  while (loop.step()) {
+    if (video != nullptr && loop.frames() != frames_seen) {
+      frames_seen = loop.frames();
+      if (frames_seen % 5 == 1) {
+        loop.renderFullFrame();  // the loop renders only what vision reads
+        orThrow(video->add(loop));
+      }
+    }
+    if (tty && loop.time() - shown >= 1.0) {
+      shown = loop.time();
+      std::fprintf(stderr, "\rvsonar sim: run %d/%d (seed %u)  t = %5.1f / %.0f s", r + 1,
+                   args.runs, seed, loop.time(), args.seconds);
+    }
+  }
+}
+
+// The last frame and its exact labels (classes' display_rgb; black: no
+// class), ready for `vsonar train --image frame.png --labels frame_labels.png`,
+// and the frame with the scan lines and detections (camera.png).
+void writeLastFrame(const std::string& dir, const sim::ClosedLoop& loop, const Config& config) {
+  const CameraModel& cam = loop.pipeline().camera();
+  io::RgbImage frame{cam.width(), cam.height(), loop.lastRgb()};
+  orThrow(io::writePng(dir + "/frame.png", frame));
+  {
+    std::vector<std::string> names;
+    for (const ColorClass& k : config.colors.classes) names.push_back(k.name);
+    const PlacedCamera placed = orThrow(PlacedCamera::create(cam, loop.lastWorldTCamera()));
+    std::vector<std::uint8_t> rgb, labels;
+    sim::renderRgb(loop.world().scene, placed, sim::RenderOptions::plain(), rgb, &labels, names);
+    orThrow(
+        io::writePng(dir + "/frame_labels.png",
+                     io::renderLabels(labels, cam.width(), cam.height(), config.colors.classes)));
+  }
+  orThrow(io::writePng(dir + "/camera.png",
+                       io::drawOverlay(frame, loop.pipeline().geometry(), loop.lastVision(),
+                                       config.objects, io::overlayScale(cam.width()))));
+}
+
+// A finished run's files: metrics.json, path.png, model.png and the last frame's pictures.
+void writeRunFiles(const std::string& dir, const sim::ClosedLoop& loop, const sim::RunMetrics& m,
+                   const Config& config) {
+  orThrow(io::writeFileAtomic(dir + "/metrics.json", io::metricsJson(m)));
+  orThrow(io::writePng(dir + "/path.png", io::drawPath(loop)));
+  orThrow(
+      io::writePng(dir + "/model.png", io::drawModel(loop.model(), config.objects, loop.time(),
+                                                     config.model.too_old_s, &loop.lastVision())));
+  if (loop.hasFrame()) writeLastFrame(dir, loop, config);
+}
+
+// Run r: its world and light, its table (once calibrated, or trained on the
+// world), the loop to its end with the video and recording, then its files.
+sim::RunMetrics simulateRun(const SimArgs& args, const Config& config, const SimSetup& setup, int r,
+                            bool tty) {
+  const unsigned seed = args.seed + static_cast<unsigned>(r);
+  sim::World world = worldFor(args, seed, r, setup.robot);
+  // The room's lights (and a floor texture), unless the world has its own.
+  sim::addRandomLighting(world.scene, seed * 31u + 7u, setup.hard);
+  sim::SimOptions options = setup.base;
+  const ColorTable table =
+      setup.calibrated ? *setup.calibrated : orThrow(sim::trainOnWorld(config, world, options));
+  options.seconds = args.seconds;
+  options.seed = seed;
+  options.robot = setup.robot;
+  std::unique_ptr<sim::ClosedLoop> loop =
+      orThrow(sim::ClosedLoop::create(config, table, world, options));
+  const std::string dir =
+      args.runs == 1 ? args.output : args.output + "/run_" + std::to_string(seed);
+  createFolder(dir);
+  // The video: every 5th camera frame, played at 25 fps (5x real time).
+  io::SimVideo video;
+  const bool with_video = r < args.videos;
+  if (with_video) orThrow(video.open(dir + "/video.avi", 25.0));
+  std::unique_ptr<io::SonarRecorder> recorder;
+  if (args.record) {
+    recorder = orThrow(io::SonarRecorder::open(dir + "/record", config, table, options.vision_hz));
+    loop->setObserver(recorder.get());
+  }
+  stepToEnd(*loop, with_video ? &video : nullptr, args, r, seed, tty);
+  const sim::RunMetrics m = loop->metrics();
+  if (recorder) orThrow(recorder->close());
+  loop->renderFullFrame();  // for the pictures of the last frame
+  if (with_video) orThrow(video.close());
+  writeRunFiles(dir, *loop, m, config);
+  if (tty) std::fprintf(stderr, "\r\033[K");
+  std::printf(
+      "run %d (seed %u): %.0f s, %d collisions, coverage %.0f%%, %.1f m at %.2f m/s, "
+      "min clearance %.3f m, range error median %.3f m / p95 %.3f m\n",
+      r + 1, seed, m.seconds, m.collisions, 100 * m.coverage, m.distance_m, m.mean_speed_mps,
+      m.min_clearance_m, m.range_error_median_m, m.range_error_p95_m);
+  return m;
+}
+
+void runSim(const SimArgs& args) {
+  checkSimArgs(args);
+  SimSetup setup;
+  setEffects(args, setup);
   ConfigArgs config_args = args.config;
   if (config_args.path.empty()) config_args.path = defaultPresetPath();  // the paper's robot
   const io::LoadedConfig loaded = loadConfigOrThrow(config_args);
   const Config& config = loaded.config;
-  std::error_code ec;
-  fs::create_directories(args.output, ec);
-  if (ec) throw RuntimeError(args.output + ": cannot create the folder: " + ec.message());
-  // The body the config's behaviour plans with is the body that collides.
-  sim::RobotOptions robot = args.robot;
-  if (config.behavior.body_length_m > 0) robot.length_m = config.behavior.body_length_m;
-  if (config.behavior.body_width_m > 0) robot.width_m = config.behavior.body_width_m;
+  createFolder(args.output);
+  setup.robot = robotFor(args, config);
   const bool tty = stderrIsTty();
-  // The colour table: calibrated once, in other rooms and other light (random
-  // hard scenes), as a user would; or (--train-on-world) on each run's own world.
-  std::optional<ColorTable> calibrated;
-  if (!args.train_on_world) {
-    if (tty)
-      std::fprintf(stderr, "\rvsonar sim: calibrating the colour table on %d other scenes",
-                   args.calibration_scenes);
-    calibrated = orThrow(
-        sim::trainOnHardScenes(config, args.calibration_seed, args.calibration_scenes, hard));
-    if (tty) std::fprintf(stderr, "\r\033[K");
-  }
+  // The colour table: calibrated once, or (--train-on-world) on each run's own world.
+  if (!args.train_on_world) setup.calibrated = calibrate(args, config, setup.hard, tty);
   std::vector<sim::RunMetrics> all;
   const auto wall0 = std::chrono::steady_clock::now();
-  for (int r = 0; r < args.runs; ++r) {
-    const unsigned seed = args.seed + static_cast<unsigned>(r);
-    sim::World world;
-    if (args.world.empty()) {
-      world = sim::defaultWorld(seed, args.obstacles, args.moving_robots);
-    } else {
-      io::LoadedWorld loaded_world = orThrow(io::loadWorld(args.world, seed, robot));
-      if (r == 0)
-        for (const std::string& w : loaded_world.warnings)
-          std::fprintf(stderr, "vsonar: warning: %s: %s\n", args.world.c_str(), w.c_str());
-      world = std::move(loaded_world.world);
-    }
-    // The room's lights (and a floor texture), unless the world has its own.
-    sim::addRandomLighting(world.scene, seed * 31u + 7u, hard);
-    sim::SimOptions options = base;
-    const ColorTable table =
-        calibrated ? *calibrated : orThrow(sim::trainOnWorld(config, world, options));
-    options.seconds = args.seconds;
-    options.seed = seed;
-    options.robot = robot;
-    std::unique_ptr<sim::ClosedLoop> loop =
-        orThrow(sim::ClosedLoop::create(config, table, world, options));
-    const std::string dir =
-        args.runs == 1 ? args.output : args.output + "/run_" + std::to_string(seed);
-    fs::create_directories(dir, ec);
-    if (ec) throw RuntimeError(dir + ": cannot create the folder: " + ec.message());
-    // The video: every 5th camera frame, played at 25 fps (5x real time).
-    io::SimVideo video;
-    const bool with_video = r < args.videos;
-    if (with_video) orThrow(video.open(dir + "/video.avi", 25.0));
-    std::unique_ptr<io::SonarRecorder> recorder;
-    if (args.record) {
-      recorder =
-          orThrow(io::SonarRecorder::open(dir + "/record", config, table, options.vision_hz));
-      loop->setObserver(recorder.get());
-    }
-    int frames_seen = 0;
-    double shown = -1.0;
-    while (loop->step()) {
-      if (with_video && loop->frames() != frames_seen) {
-        frames_seen = loop->frames();
-        if (frames_seen % 5 == 1) {
-          loop->renderFullFrame();  // the loop renders only what vision reads
-          orThrow(video.add(*loop));
-        }
-      }
-      if (tty && loop->time() - shown >= 1.0) {
-        shown = loop->time();
-        std::fprintf(stderr, "\rvsonar sim: run %d/%d (seed %u)  t = %5.1f / %.0f s", r + 1,
-                     args.runs, seed, loop->time(), args.seconds);
-      }
-    }
-    const sim::RunMetrics m = loop->metrics();
-    all.push_back(m);
-    if (recorder) orThrow(recorder->close());
-    loop->renderFullFrame();  // for the pictures of the last frame
-    if (with_video) orThrow(video.close());
-    orThrow(io::writeFileAtomic(dir + "/metrics.json", io::metricsJson(m)));
-    orThrow(io::writePng(dir + "/path.png", io::drawPath(*loop)));
-    orThrow(io::writePng(dir + "/model.png",
-                         io::drawModel(loop->model(), config.objects, loop->time(),
-                                       config.model.too_old_s, &loop->lastVision())));
-    if (loop->hasFrame()) {
-      const CameraModel& cam = loop->pipeline().camera();
-      io::RgbImage frame{cam.width(), cam.height(), loop->lastRgb()};
-      // The last frame and its exact labels (classes' display_rgb; black: no
-      // class), ready for `vsonar train --image frame.png --labels frame_labels.png`.
-      orThrow(io::writePng(dir + "/frame.png", frame));
-      {
-        std::vector<std::string> names;
-        for (const ColorClass& k : config.colors.classes) names.push_back(k.name);
-        const PlacedCamera placed = orThrow(PlacedCamera::create(cam, loop->lastWorldTCamera()));
-        std::vector<std::uint8_t> rgb, labels;
-        sim::renderRgb(loop->world().scene, placed, sim::RenderOptions::plain(), rgb, &labels,
-                       names);
-        orThrow(io::writePng(
-            dir + "/frame_labels.png",
-            io::renderLabels(labels, cam.width(), cam.height(), config.colors.classes)));
-      }
-      orThrow(io::writePng(dir + "/camera.png",
-                           io::drawOverlay(frame, loop->pipeline().geometry(), loop->lastVision(),
-                                           config.objects, io::overlayScale(cam.width()))));
-    }
-    if (tty) std::fprintf(stderr, "\r\033[K");
-    std::printf(
-        "run %d (seed %u): %.0f s, %d collisions, coverage %.0f%%, %.1f m at %.2f m/s, "
-        "min clearance %.3f m, range error median %.3f m / p95 %.3f m\n",
-        r + 1, seed, m.seconds, m.collisions, 100 * m.coverage, m.distance_m, m.mean_speed_mps,
-        m.min_clearance_m, m.range_error_median_m, m.range_error_p95_m);
-  }
+  for (int r = 0; r < args.runs; ++r) all.push_back(simulateRun(args, config, setup, r, tty));
   orThrow(io::writeFileAtomic(args.output + "/summary.json", io::summaryJson(all)));
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -268,9 +321,9 @@ void addSimCommand(CLI::App& app) {
                   "taken (a slow camera), with its own stamp")
       ->capture_default_str();
   cmd->add_flag("--record", args->record,
-                 "Also write what the sonar loop got and answered to DIR/record (per run): "
-                 "frames/*.yuyv, poses.jsonl, odometry.csv and sonar.jsonl, for vsonar run to "
-                 "replay (README: Replay a simulated run)");
+                "Also write what the sonar loop got and answered to DIR/record (per run): "
+                "frames/*.yuyv, poses.jsonl, odometry.csv and sonar.jsonl, for vsonar run to "
+                "replay (README: Replay a simulated run)");
   cmd->add_flag("--headless", args->headless, "No window (accepted for SPEC; there is none)");
   cmd->add_option("-o,--output", args->output, "Output folder")->required();
   cmd->callback([args] { runSim(*args); });

@@ -168,7 +168,9 @@ void printClaims(const PixelBoxes& px, const Config& config, const ColorTable& t
   }
 }
 
-void runTrain(const TrainArgs& given) {
+// What CLI11 cannot check of the arguments: examples given, and one mask per
+// image unless regions label them.
+void checkTrainArgs(const TrainArgs& given) {
   if (given.images.empty() && given.datasets.empty())
     throw UsageError("give the examples: --image (with --labels or --floor-region) or --dataset");
   if (given.labels.size() != given.images.size() &&
@@ -181,17 +183,12 @@ void runTrain(const TrainArgs& given) {
   if (!given.datasets.empty() && given.labels.empty() && !given.images.empty())
     throw UsageError(
         "--dataset folders come with their masks: give --labels for every --image too");
-  TrainArgs args = given;
-  for (const std::string& d : given.datasets) addDatasetPairs(d, args.images, args.labels);
-  const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
-  const Config& config = loaded.config;
-  const ColorOptions& colors = config.colors;
-  if (colors.classes.empty()) {
-    throw UsageError("no colour classes: define colors.classes or colors.col in the config");
-  }
+}
 
-  // --floor-region and --region CLASS=POLYGON: examples from image regions,
-  // for the --image they follow, or every image when given before any.
+// --floor-region and --region CLASS=POLYGON: examples from image regions,
+// for the --image they follow, or every image when given before any.
+std::vector<ClassRegion> parseRegions(const TrainArgs& args, const Config& config) {
+  const ColorOptions& colors = config.colors;
   std::vector<ClassRegion> regions;
   for (std::size_t i = 0; i < args.floor_regions.size(); ++i) {
     std::string floor_name = args.floor_class;
@@ -221,28 +218,33 @@ void runTrain(const TrainArgs& given) {
     regions.push_back({static_cast<std::uint8_t>(id), *parsed,
                        i < args.region_image.size() ? args.region_image[i] : -1});
   }
+  return regions;
+}
 
+// The table to add to (--init-table): each of its boxes that a class holds is
+// one example of that class, so it stays where the new examples do not outweigh it.
+void addInitTable(const std::string& path, const ColorOptions& colors, ColorExamples& examples) {
   const int num_classes = static_cast<int>(colors.classes.size());
-  ColorExamples examples(num_classes);
-  if (!args.init_table.empty()) {
-    // The table to add to: each of its boxes that a class holds is one example
-    // of that class, so it stays where the new examples do not outweigh it.
-    const io::TmFile init = orThrow(io::readTmFile(args.init_table));
-    const int unknown = unknownClassId(colors);
-    for (int b = 0; b < ColorTable::kSize; ++b) {
-      const int c = init.table.data()[b];
-      if (c == unknown) continue;
-      if (c >= num_classes) {
-        throw RuntimeError(args.init_table + ": class id " + std::to_string(c) +
-                           " is not one of the config's " + std::to_string(num_classes) +
-                           " classes");
-      }
-      examples.add(c, ColorTable::boxCentre(b));
+  const io::TmFile init = orThrow(io::readTmFile(path));
+  const int unknown = unknownClassId(colors);
+  for (int b = 0; b < ColorTable::kSize; ++b) {
+    const int c = init.table.data()[b];
+    if (c == unknown) continue;
+    if (c >= num_classes) {
+      throw RuntimeError(path + ": class id " + std::to_string(c) + " is not one of the config's " +
+                         std::to_string(num_classes) + " classes");
     }
+    examples.add(c, ColorTable::boxCentre(b));
   }
+}
+
+// Every image's labelled pixels as examples (and counted per table box);
+// returns the images that gave none.
+std::vector<std::string> addImages(const TrainArgs& args, const ColorOptions& colors,
+                                   const std::vector<ClassRegion>& regions, ColorExamples& examples,
+                                   PixelBoxes& pixel_boxes) {
   const bool progress = stderrIsTty();
-  PixelBoxes pixel_boxes(num_classes);
-  std::vector<std::string> empty_images;  // said once training goes ahead
+  std::vector<std::string> empty_images;
   for (std::size_t i = 0; i < args.images.size(); ++i) {
     if (progress) {
       std::cerr << "\rtrain: reading image " << (i + 1) << "/" << args.images.size() << std::flush;
@@ -257,7 +259,13 @@ void runTrain(const TrainArgs& given) {
     pixel_boxes.add(image.view(), labels);
   }
   if (progress) std::cerr << "\r\033[K" << std::flush;
+  return empty_images;
+}
 
+// No example pixels at all is an error (naming the colours a mask must use);
+// images without examples are warned of once training goes ahead.
+void checkExamples(const ColorExamples& examples, const ColorOptions& colors,
+                   const std::vector<std::string>& empty_images) {
   if (examples.total() <= 0) {
     std::string known;
     for (const ColorClass& c : colors.classes) {
@@ -272,16 +280,12 @@ void runTrain(const TrainArgs& given) {
     std::cerr << "warning: " << image
               << ": no examples (no mask, and no --floor-region or --region applies to it)\n";
   }
+}
 
-  const ColorTable table = orThrow(trainColorTable(examples, colors));
-
-  io::TmFile file;
-  file.table = table;
-  orThrow(io::writeTmFile(args.output, file));
-  if (!args.col_output.empty()) {
-    orThrow(io::writeFileAtomic(args.col_output, io::serializeCol(io::colEntries(colors.classes))));
-  }
-
+// The examples per class and the table's boxes per class.
+void printTrained(const TrainArgs& args, const ColorExamples& examples, const ColorTable& table,
+                  const ColorOptions& colors) {
+  const int num_classes = static_cast<int>(colors.classes.size());
   std::cout << "trained on " << args.images.size() << " image(s), "
             << static_cast<long long>(examples.total()) << " example pixels:";
   for (int c = 0; c < num_classes; ++c) {
@@ -299,6 +303,37 @@ void runTrain(const TrainArgs& given) {
   }
   std::cout << ")\n";
   if (!args.col_output.empty()) std::cout << "wrote " << args.col_output << "\n";
+}
+
+void runTrain(const TrainArgs& given) {
+  checkTrainArgs(given);
+  TrainArgs args = given;
+  for (const std::string& d : given.datasets) addDatasetPairs(d, args.images, args.labels);
+  const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
+  const Config& config = loaded.config;
+  const ColorOptions& colors = config.colors;
+  if (colors.classes.empty()) {
+    throw UsageError("no colour classes: define colors.classes or colors.col in the config");
+  }
+  const std::vector<ClassRegion> regions = parseRegions(args, config);
+
+  const int num_classes = static_cast<int>(colors.classes.size());
+  ColorExamples examples(num_classes);
+  if (!args.init_table.empty()) addInitTable(args.init_table, colors, examples);
+  PixelBoxes pixel_boxes(num_classes);
+  const std::vector<std::string> empty_images =
+      addImages(args, colors, regions, examples, pixel_boxes);
+  checkExamples(examples, colors, empty_images);
+
+  const ColorTable table = orThrow(trainColorTable(examples, colors));
+
+  io::TmFile file;
+  file.table = table;
+  orThrow(io::writeTmFile(args.output, file));
+  if (!args.col_output.empty()) {
+    orThrow(io::writeFileAtomic(args.col_output, io::serializeCol(io::colEntries(colors.classes))));
+  }
+  printTrained(args, examples, table, colors);
   printClaims(pixel_boxes, config, table);
 }
 

@@ -83,96 +83,123 @@ std::string runJsonLine(const RunRecord& r, const ObjectOptions& objects) {
   return j.dump();
 }
 
-RgbImage drawModel(const RadialModel& model, const ObjectOptions& objects, double time_s,
-                   double too_old_s, const VisionFrame* last_frame, const ModelPictureOptions& o) {
-  const int size = std::max(200, o.size_px);
-  double radius = o.radius_m;
-  if (!(radius > 0.0)) {
-    radius = 1.0;
-    for (int t = 0; t < model.numTypes(); ++t) {
-      for (int k = 0; k < model.numAngles(); ++k) {
-        const ModelPoint p = model.at(k, t);
-        if (p.valid) radius = std::max(radius, p.range());
-      }
+namespace {
+
+// The model picture's colours (BGR).
+const cv::Scalar kBackground(38, 38, 38), kRing(95, 95, 95), kView(60, 110, 120);
+// Sub-pixel drawing: OpenCV coordinates with kShift fractional bits.
+constexpr int kShift = 4;
+constexpr double kSub = 1 << kShift;
+
+// The radius that shows every remembered point and everything the camera
+// sees, in whole 0.5 m rings (1 m at least).
+double fittingRadius(const RadialModel& model, const VisionFrame* last_frame) {
+  double radius = 1.0;
+  for (int t = 0; t < model.numTypes(); ++t) {
+    for (int k = 0; k < model.numAngles(); ++k) {
+      const ModelPoint p = model.at(k, t);
+      if (p.valid) radius = std::max(radius, p.range());
     }
-    if (last_frame) {
-      for (int k = 0; k < last_frame->numRays(); ++k) {
-        const RayResult& ray = last_frame->ray(k);
-        if (ray.in_view && std::isfinite(ray.visible_end_m))
-          radius = std::max(radius, ray.visible_end_m);
-      }
-    }
-    radius = std::ceil(radius / 0.5 + 0.05) * 0.5;
   }
-  const cv::Scalar background(38, 38, 38), ring(95, 95, 95), view(60, 110, 120);
-  cv::Mat canvas(size, size, CV_8UC3, background);
-  const double scale = (size / 2.0 - 12.0) / radius;  // pixels per metre
-  const cv::Point2d centre(size / 2.0, size / 2.0);
+  if (last_frame) {
+    for (int k = 0; k < last_frame->numRays(); ++k) {
+      const RayResult& ray = last_frame->ray(k);
+      if (ray.in_view && std::isfinite(ray.visible_end_m))
+        radius = std::max(radius, ray.visible_end_m);
+    }
+  }
+  return std::ceil(radius / 0.5 + 0.05) * 0.5;
+}
+
+// The square canvas with the robot at its centre, `radius` metres to its edges.
+struct ModelCanvas {
+  ModelCanvas(int size, double radius_m)
+      : canvas(size, size, CV_8UC3, kBackground),
+        radius(radius_m),
+        scale((size / 2.0 - 12.0) / radius_m),
+        centre(size / 2.0, size / 2.0) {}
+
   // Robot frame (x forward, y left) to pixels: forward up, left to the left.
-  auto px = [&](double x, double y) {
+  cv::Point2d px(double x, double y) const {
     return cv::Point2d(centre.x - y * scale, centre.y - x * scale);
-  };
-  // Sub-pixel drawing: OpenCV coordinates with kShift fractional bits.
-  constexpr int kShift = 4;
-  constexpr double kSub = 1 << kShift;
-  auto ipx = [&](double x, double y) {
+  }
+  // The same in sub-pixel coordinates (kShift fractional bits).
+  cv::Point ipx(double x, double y) const {
     const cv::Point2d p = px(x, y);
     return cv::Point(static_cast<int>(std::lround(p.x * kSub)),
                      static_cast<int>(std::lround(p.y * kSub)));
-  };
+  }
 
-  // What the camera sees now: the visible part of every ray in view.
-  const double inc = model.angleIncrementRad();
-  if (last_frame) {
-    cv::Mat shade = canvas.clone();
-    for (int k = 0; k < last_frame->numRays(); ++k) {
-      const RayResult& ray = last_frame->ray(k);
-      if (!ray.in_view || !std::isfinite(ray.visible_start_m)) continue;
-      const double a = ray.angle_rad, s = ray.visible_start_m;
-      const double e = std::isfinite(ray.visible_end_m) ? ray.visible_end_m : radius;
-      std::vector<cv::Point> wedge;
-      for (double b : {a - inc / 2, a + inc / 2})
-        wedge.push_back(ipx(s * std::cos(b), s * std::sin(b)));
-      for (double b : {a + inc / 2, a - inc / 2})
-        wedge.push_back(ipx(e * std::cos(b), e * std::sin(b)));
-      cv::fillConvexPoly(shade, wedge, view, cv::LINE_AA, kShift);
-    }
-    cv::addWeighted(shade, 0.55, canvas, 0.45, 0.0, canvas);
-    // The field of view's edges: where rays in view meet rays out of view.
-    const int n = last_frame->numRays();
-    for (int k = 0; k < n; ++k) {
-      if (!last_frame->ray(k).in_view) continue;
-      const double a = last_frame->ray(k).angle_rad;
-      for (int side : {-1, 1}) {
-        if (last_frame->ray(((k + side) % n + n) % n).in_view) continue;
-        const double b = a + side * inc / 2;
-        cv::line(canvas, ipx(0, 0), ipx(radius * std::cos(b), radius * std::sin(b)),
-                 cv::Scalar(120, 200, 220), 1, cv::LINE_AA, kShift);
-      }
+  cv::Mat canvas;
+  double radius;
+  double scale;  // pixels per metre
+  cv::Point2d centre;
+};
+
+// What the camera sees now: the visible part of every ray in view, shaded,
+// and the field of view's edges, where rays in view meet rays out of view.
+void drawView(ModelCanvas& m, const VisionFrame& last_frame, double inc) {
+  cv::Mat& canvas = m.canvas;
+  cv::Mat shade = canvas.clone();
+  for (int k = 0; k < last_frame.numRays(); ++k) {
+    const RayResult& ray = last_frame.ray(k);
+    if (!ray.in_view || !std::isfinite(ray.visible_start_m)) continue;
+    const double a = ray.angle_rad, s = ray.visible_start_m;
+    const double e = std::isfinite(ray.visible_end_m) ? ray.visible_end_m : m.radius;
+    std::vector<cv::Point> wedge;
+    for (double b : {a - inc / 2, a + inc / 2})
+      wedge.push_back(m.ipx(s * std::cos(b), s * std::sin(b)));
+    for (double b : {a + inc / 2, a - inc / 2})
+      wedge.push_back(m.ipx(e * std::cos(b), e * std::sin(b)));
+    cv::fillConvexPoly(shade, wedge, kView, cv::LINE_AA, kShift);
+  }
+  cv::addWeighted(shade, 0.55, canvas, 0.45, 0.0, canvas);
+  const int n = last_frame.numRays();
+  for (int k = 0; k < n; ++k) {
+    if (!last_frame.ray(k).in_view) continue;
+    const double a = last_frame.ray(k).angle_rad;
+    for (int side : {-1, 1}) {
+      if (last_frame.ray(((k + side) % n + n) % n).in_view) continue;
+      const double b = a + side * inc / 2;
+      cv::line(canvas, m.ipx(0, 0), m.ipx(m.radius * std::cos(b), m.radius * std::sin(b)),
+               cv::Scalar(120, 200, 220), 1, cv::LINE_AA, kShift);
     }
   }
-  // Rings every 0.5 m, labelled every metre.
+}
+
+// Rings every 0.5 m, labelled every metre, and the axes.
+void drawRings(ModelCanvas& m) {
+  cv::Mat& canvas = m.canvas;
+  const double radius = m.radius;
   for (double r = 0.5; r <= radius + 1e-9; r += 0.5) {
-    cv::circle(canvas, ipx(0, 0), static_cast<int>(std::lround(r * scale * kSub)), ring, 1,
+    cv::circle(canvas, m.ipx(0, 0), static_cast<int>(std::lround(r * m.scale * kSub)), kRing, 1,
                cv::LINE_AA, kShift);
     if (std::abs(r - std::round(r)) < 1e-9) {
       char label[16];
       std::snprintf(label, sizeof label, "%.0f m", r);
-      const cv::Point2d at = px(r * std::cos(-kPi / 4), r * std::sin(-kPi / 4));
+      const cv::Point2d at = m.px(r * std::cos(-kPi / 4), r * std::sin(-kPi / 4));
       cv::putText(canvas, label, cv::Point(static_cast<int>(at.x) + 3, static_cast<int>(at.y) - 3),
                   cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(150, 150, 150), 1, cv::LINE_AA);
     }
   }
-  cv::line(canvas, ipx(radius, 0), ipx(-radius, 0), ring, 1, cv::LINE_AA, kShift);
-  cv::line(canvas, ipx(0, radius), ipx(0, -radius), ring, 1, cv::LINE_AA, kShift);
-  // The robot: its box, and an arrow forward.
-  const double hl = o.robot_length_m / 2, hw = o.robot_width_m / 2;
-  std::vector<cv::Point> body = {ipx(hl, hw), ipx(hl, -hw), ipx(-hl, -hw), ipx(-hl, hw)};
-  cv::fillConvexPoly(canvas, body, cv::Scalar(150, 150, 150), cv::LINE_AA, kShift);
-  cv::polylines(canvas, body, true, cv::Scalar(230, 230, 230), 1, cv::LINE_AA, kShift);
-  std::vector<cv::Point> nose = {ipx(hl + 0.06, 0), ipx(hl, 0.04), ipx(hl, -0.04)};
-  cv::fillConvexPoly(canvas, nose, cv::Scalar(230, 230, 230), cv::LINE_AA, kShift);
-  // The remembered points, fading with age.
+  cv::line(canvas, m.ipx(radius, 0), m.ipx(-radius, 0), kRing, 1, cv::LINE_AA, kShift);
+  cv::line(canvas, m.ipx(0, radius), m.ipx(0, -radius), kRing, 1, cv::LINE_AA, kShift);
+}
+
+// The robot: its box, and an arrow forward.
+void drawRobot(ModelCanvas& m, double length_m, double width_m) {
+  const double hl = length_m / 2, hw = width_m / 2;
+  std::vector<cv::Point> body = {m.ipx(hl, hw), m.ipx(hl, -hw), m.ipx(-hl, -hw), m.ipx(-hl, hw)};
+  cv::fillConvexPoly(m.canvas, body, cv::Scalar(150, 150, 150), cv::LINE_AA, kShift);
+  cv::polylines(m.canvas, body, true, cv::Scalar(230, 230, 230), 1, cv::LINE_AA, kShift);
+  std::vector<cv::Point> nose = {m.ipx(hl + 0.06, 0), m.ipx(hl, 0.04), m.ipx(hl, -0.04)};
+  cv::fillConvexPoly(m.canvas, nose, cv::Scalar(230, 230, 230), cv::LINE_AA, kShift);
+}
+
+// The remembered points in their type's colour, fading with age; returns
+// which types have any, for the legend.
+std::vector<bool> drawPoints(ModelCanvas& m, const RadialModel& model, const ObjectOptions& objects,
+                             double time_s, double too_old_s, int size) {
   std::vector<bool> drawn(static_cast<std::size_t>(model.numTypes()), false);
   const int dot = std::max(3, size / 160);
   for (int t = 0; t < model.numTypes(); ++t) {
@@ -183,13 +210,19 @@ RgbImage drawModel(const RadialModel& model, const ObjectOptions& objects, doubl
       drawn[static_cast<std::size_t>(t)] = true;
       const double age = std::clamp((time_s - p.last_seen_s) / too_old_s, 0.0, 1.0);
       const double keep = 1.0 - 0.7 * age;
-      const cv::Scalar faded = c * keep + background * (1.0 - keep);
-      cv::circle(canvas, ipx(p.x_m, p.y_m), (dot + 1) * static_cast<int>(kSub), cv::Scalar(0, 0, 0),
-                 cv::FILLED, cv::LINE_AA, kShift);
-      cv::circle(canvas, ipx(p.x_m, p.y_m), dot * static_cast<int>(kSub), faded, cv::FILLED,
+      const cv::Scalar faded = c * keep + kBackground * (1.0 - keep);
+      cv::circle(m.canvas, m.ipx(p.x_m, p.y_m), (dot + 1) * static_cast<int>(kSub),
+                 cv::Scalar(0, 0, 0), cv::FILLED, cv::LINE_AA, kShift);
+      cv::circle(m.canvas, m.ipx(p.x_m, p.y_m), dot * static_cast<int>(kSub), faded, cv::FILLED,
                  cv::LINE_AA, kShift);
     }
   }
+  return drawn;
+}
+
+// The legend of the types drawn, and the time in the bottom corner.
+void drawLegendAndCaption(cv::Mat& canvas, const ObjectOptions& objects,
+                          const std::vector<bool>& drawn, double time_s, int size) {
   std::vector<std::pair<std::string, std::array<std::uint8_t, 3>>> legend;
   for (std::size_t t = 0; t < objects.types.size() && t < drawn.size(); ++t) {
     if (drawn[t]) legend.emplace_back(objects.types[t].name, objects.types[t].display_rgb);
@@ -198,7 +231,21 @@ RgbImage drawModel(const RadialModel& model, const ObjectOptions& objects, doubl
   char caption[64];
   std::snprintf(caption, sizeof caption, "t = %.2f s   rings 0.5 m", time_s);
   internal::drawLabel(canvas, caption, cv::Point(8, size - 10));
-  return internal::rgbFromBgr(canvas);
+}
+
+}  // namespace
+
+RgbImage drawModel(const RadialModel& model, const ObjectOptions& objects, double time_s,
+                   double too_old_s, const VisionFrame* last_frame, const ModelPictureOptions& o) {
+  const int size = std::max(200, o.size_px);
+  const double radius = o.radius_m > 0.0 ? o.radius_m : fittingRadius(model, last_frame);
+  ModelCanvas m(size, radius);
+  if (last_frame) drawView(m, *last_frame, model.angleIncrementRad());
+  drawRings(m);
+  drawRobot(m, o.robot_length_m, o.robot_width_m);
+  const std::vector<bool> drawn = drawPoints(m, model, objects, time_s, too_old_s, size);
+  drawLegendAndCaption(m.canvas, objects, drawn, time_s, size);
+  return internal::rgbFromBgr(m.canvas);
 }
 
 }  // namespace vsonar::io

@@ -26,122 +26,182 @@ double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
   return (a + t * ab - p).norm();
 }
 
-Scene buildArena(const ArenaOptions& o, std::vector<Mover>* movers) {
-  // Arena → robot frame.
-  const double c = std::cos(o.robot_yaw), s = std::sin(o.robot_yaw);
-  auto toRobot = [&](double x, double y) {
-    const double dx = x - o.robot_x, dy = y - o.robot_y;
-    return Eigen::Vector2d(c * dx + s * dy, -s * dx + c * dy);
-  };
-  Scene scene;
-  const double hl = kLength / 2, hw = kWidth / 2;
-  scene.floor_extent = {toRobot(-hl - kWall, -hw - kWall), toRobot(hl + kWall, -hw - kWall),
-                        toRobot(hl + kWall, hw + kWall), toRobot(-hl - kWall, hw + kWall)};
-  scene.outside = surf({105, 98, 92}, "unknown", "unknown_obstacle");
-  auto box = [&](double x, double y, double lx, double ly, double h, double yaw, Surface sf) {
+// The scene being built, and the arena's coordinates (origin at its centre, x
+// along its length) turned into the robot's frame.
+class ArenaScene {
+ public:
+  explicit ArenaScene(const ArenaOptions& o)
+      : o_(o), c_(std::cos(o.robot_yaw)), s_(std::sin(o.robot_yaw)) {}
+
+  Eigen::Vector2d toRobot(double x, double y) const {
+    const double dx = x - o_.robot_x, dy = y - o_.robot_y;
+    return Eigen::Vector2d(c_ * dx + s_ * dy, -s_ * dx + c_ * dy);
+  }
+  // A box at arena (x, y) of size lx x ly x h, turned by yaw in the arena.
+  void box(double x, double y, double lx, double ly, double h, double yaw, Surface sf) {
     Box b;
     b.centre = toRobot(x, y);
     b.size = {lx, ly, h};
-    b.yaw = yaw - o.robot_yaw;
+    b.yaw = yaw - o_.robot_yaw;
     b.surface = std::move(sf);
     scene.boxes.push_back(b);
-  };
+  }
+
+  Scene scene;
+
+ private:
+  const ArenaOptions& o_;
+  double c_, s_;
+};
+
+// The floor, the walls with a goal in each short one, and the centre stripe.
+void addWallsAndGoals(ArenaScene& a) {
+  Scene& scene = a.scene;
+  const double hl = kLength / 2, hw = kWidth / 2;
+  scene.floor_extent = {a.toRobot(-hl - kWall, -hw - kWall), a.toRobot(hl + kWall, -hw - kWall),
+                        a.toRobot(hl + kWall, hw + kWall), a.toRobot(-hl - kWall, hw + kWall)};
+  scene.outside = surf({105, 98, 92}, "unknown", "unknown_obstacle");
   const Surface white = surf({238, 238, 232}, "white", "wall");
-  box(0, hw + kWall / 2, kLength + 2 * kWall, kWall, kWallHeight, 0, white);
-  box(0, -hw - kWall / 2, kLength + 2 * kWall, kWall, kWallHeight, 0, white);
+  a.box(0, hw + kWall / 2, kLength + 2 * kWall, kWall, kWallHeight, 0, white);
+  a.box(0, -hw - kWall / 2, kLength + 2 * kWall, kWall, kWallHeight, 0, white);
   for (double side : {-1.0, 1.0}) {  // short walls with a goal in the middle
-    box(side * (hl + kWall / 2), 0.85, kWall, 1.0, kWallHeight, 0, white);
-    box(side * (hl + kWall / 2), -0.85, kWall, 1.0, kWallHeight, 0, white);
-    box(side * (hl + 0.2), 0, 0.2, 0.7, 0.3, 0,
-        side > 0 ? surf({52, 186, 208}, "cyan", "cyan_goal")
-                 : surf({232, 206, 44}, "yellow", "yellow_goal"));
+    a.box(side * (hl + kWall / 2), 0.85, kWall, 1.0, kWallHeight, 0, white);
+    a.box(side * (hl + kWall / 2), -0.85, kWall, 1.0, kWallHeight, 0, white);
+    a.box(side * (hl + 0.2), 0, 0.2, 0.7, 0.3, 0,
+          side > 0 ? surf({52, 186, 208}, "cyan", "cyan_goal")
+                   : surf({232, 206, 44}, "yellow", "yellow_goal"));
   }
   FloorRegion stripe;  // the centre line, 25 mm wide
-  stripe.polygon = {toRobot(-0.0125, -hw), toRobot(0.0125, -hw), toRobot(0.0125, hw),
-                    toRobot(-0.0125, hw)};
+  stripe.polygon = {a.toRobot(-0.0125, -hw), a.toRobot(0.0125, -hw), a.toRobot(0.0125, hw),
+                    a.toRobot(-0.0125, hw)};
   stripe.surface = surf({236, 236, 236}, "white", "stripe");
   scene.regions.push_back(stripe);
+}
 
-  if (!o.clutter) return scene;
-  std::mt19937 rng(o.clutter_seed);
-  std::uniform_real_distribution<double> ux(-hl + 0.3, hl - 0.3), uy(-hw + 0.3, hw - 0.3),
-      uyaw(0, kPi);
-  std::uniform_real_distribution<double> ur(o.in_view_min_m, o.in_view_max_m),
-      ua(-o.in_view_half_angle_rad, o.in_view_half_angle_rad);
-  std::vector<Eigen::Vector2d> placed;
-  auto freeSpot = [&](Eigen::Vector2d& p) {
+// The random clutter's generator and the spots taken so far. Every draw comes
+// from the one generator, in the order the objects are placed, so a seed
+// gives one arena.
+class Clutter {
+ public:
+  explicit Clutter(const ArenaOptions& o)
+      : rng(o.clutter_seed),
+        o_(o),
+        ux_(-kLength / 2 + 0.3, kLength / 2 - 0.3),
+        uy_(-kWidth / 2 + 0.3, kWidth / 2 - 0.3),
+        ur_(o.in_view_min_m, o.in_view_max_m),
+        ua_(-o.in_view_half_angle_rad, o.in_view_half_angle_rad) {}
+
+  // Takes a spot clear of the robot, the keep-clear circles and the spots
+  // taken so far (after 200 tries, the last one tried).
+  void freeSpot(Eigen::Vector2d& p) {
+    const double hl = kLength / 2, hw = kWidth / 2;
     for (int tries = 0; tries < 200; ++tries) {
-      if (o.in_view) {
-        const double r = ur(rng), a = ua(rng) + o.robot_yaw;
-        p = {o.robot_x + r * std::cos(a), o.robot_y + r * std::sin(a)};
+      if (o_.in_view) {
+        const double r = ur_(rng), a = ua_(rng) + o_.robot_yaw;
+        p = {o_.robot_x + r * std::cos(a), o_.robot_y + r * std::sin(a)};
         if (std::abs(p.x()) > hl - 0.2 || std::abs(p.y()) > hw - 0.2) continue;
       } else {
-        p = {ux(rng), uy(rng)};
+        p = {ux_(rng), uy_(rng)};
       }
-      bool clear = std::hypot(p.x() - o.robot_x, p.y() - o.robot_y) > 0.45;
-      for (const Eigen::Vector3d& k : o.keep_clear)
+      bool clear = std::hypot(p.x() - o_.robot_x, p.y() - o_.robot_y) > 0.45;
+      for (const Eigen::Vector3d& k : o_.keep_clear)
         clear = clear && std::hypot(p.x() - k.x(), p.y() - k.y()) > k.z();
       for (const Eigen::Vector2d& q : placed) clear = clear && (p - q).norm() > 0.35;
       if (clear) break;
     }
     placed.push_back(p);
-  };
-  Eigen::Vector2d p;
-  if (o.robots_and_ball) {
-    freeSpot(p);
-    box(p.x(), p.y(), 0.28, 0.16, 0.22, uyaw(rng), surf({200, 30, 40}, "red", "red_robot"));
-    freeSpot(p);
-    box(p.x(), p.y(), 0.28, 0.16, 0.22, uyaw(rng), surf({40, 60, 180}, "blue", "blue_robot"));
-    freeSpot(p);
-    Sphere ball;
-    ball.centre = {toRobot(p.x(), p.y()).x(), toRobot(p.x(), p.y()).y(), 0.04};
-    ball.radius = 0.04;
-    ball.surface = surf({250, 120, 30}, "orange", "ball");
-    scene.spheres.push_back(ball);
   }
-  // Robots walking to and fro on a straight line clear of everything placed.
-  for (int i = 0; movers != nullptr && i < o.moving_robots; ++i) {
+
+  std::mt19937 rng;
+  std::uniform_real_distribution<double> uyaw{0, kPi};
+  std::vector<Eigen::Vector2d> placed;
+
+ private:
+  const ArenaOptions& o_;
+  std::uniform_real_distribution<double> ux_, uy_, ur_, ua_;
+};
+
+// The red and the blue robot standing, and the ball.
+void addRobotsAndBall(ArenaScene& a, Clutter& clutter) {
+  std::mt19937& rng = clutter.rng;
+  Eigen::Vector2d p;
+  clutter.freeSpot(p);
+  a.box(p.x(), p.y(), 0.28, 0.16, 0.22, clutter.uyaw(rng), surf({200, 30, 40}, "red", "red_robot"));
+  clutter.freeSpot(p);
+  a.box(p.x(), p.y(), 0.28, 0.16, 0.22, clutter.uyaw(rng),
+        surf({40, 60, 180}, "blue", "blue_robot"));
+  clutter.freeSpot(p);
+  Sphere ball;
+  ball.centre = {a.toRobot(p.x(), p.y()).x(), a.toRobot(p.x(), p.y()).y(), 0.04};
+  ball.radius = 0.04;
+  ball.surface = surf({250, 120, 30}, "orange", "ball");
+  a.scene.spheres.push_back(ball);
+}
+
+// Robots walking to and fro on a straight line clear of everything placed,
+// red and blue in turn, as many as find a line.
+void addMovers(ArenaScene& a, Clutter& clutter, const ArenaOptions& o, std::vector<Mover>& movers) {
+  const double hl = kLength / 2, hw = kWidth / 2;
+  std::mt19937& rng = clutter.rng;
+  for (int i = 0; i < o.moving_robots; ++i) {
     std::uniform_real_distribution<double> mx(-hl + 0.35, hl - 0.35), my(-hw + 0.35, hw - 0.35);
-    Eigen::Vector2d a, b;
+    Eigen::Vector2d p, q;
     bool found = false;
     for (int tries = 0; tries < 500 && !found; ++tries) {
-      a = {mx(rng), my(rng)};
-      b = {mx(rng), my(rng)};
-      if ((b - a).norm() < 0.8) continue;
-      found = segmentDistance({o.robot_x, o.robot_y}, a, b) > 0.7;
+      p = {mx(rng), my(rng)};
+      q = {mx(rng), my(rng)};
+      if ((q - p).norm() < 0.8) continue;
+      found = segmentDistance({o.robot_x, o.robot_y}, p, q) > 0.7;
       for (const Eigen::Vector3d& k : o.keep_clear)
-        found = found && segmentDistance(k.head<2>(), a, b) > k.z();
-      for (const Eigen::Vector2d& q : placed) found = found && segmentDistance(q, a, b) > 0.45;
+        found = found && segmentDistance(k.head<2>(), p, q) > k.z();
+      for (const Eigen::Vector2d& r : clutter.placed)
+        found = found && segmentDistance(r, p, q) > 0.45;
     }
     if (!found) break;
-    for (int k = 0; k <= 10; ++k) placed.push_back(a + (b - a) * (k / 10.0));
+    for (int k = 0; k <= 10; ++k) clutter.placed.push_back(p + (q - p) * (k / 10.0));
     Mover m;
-    m.box = static_cast<int>(scene.boxes.size());
-    m.waypoints = {toRobot(a.x(), a.y()), toRobot(b.x(), b.y())};
+    m.box = static_cast<int>(a.scene.boxes.size());
+    m.waypoints = {a.toRobot(p.x(), p.y()), a.toRobot(q.x(), q.y())};
     m.speed_mps = 0.1;
-    box(a.x(), a.y(), 0.28, 0.16, 0.22, 0,
-        i % 2 == 0 ? surf({200, 30, 40}, "red", "red_robot")
-                   : surf({40, 60, 180}, "blue", "blue_robot"));
-    movers->push_back(m);
+    a.box(p.x(), p.y(), 0.28, 0.16, 0.22, 0,
+          i % 2 == 0 ? surf({200, 30, 40}, "red", "red_robot")
+                     : surf({40, 60, 180}, "blue", "blue_robot"));
+    movers.push_back(m);
   }
+}
+
+// The unknown obstacles: boxes and cylinders in turn, of four colours.
+void addObstacles(ArenaScene& a, Clutter& clutter, int obstacles) {
+  std::mt19937& rng = clutter.rng;
   const Eigen::Vector3d unknown_colours[] = {
       {120, 82, 52}, {110, 60, 140}, {60, 60, 66}, {150, 120, 100}};
-  for (int i = 0; i < o.obstacles; ++i) {
-    freeSpot(p);
+  Eigen::Vector2d p;
+  for (int i = 0; i < obstacles; ++i) {
+    clutter.freeSpot(p);
     const Surface sf = surf(unknown_colours[i % 4], "unknown", "unknown_obstacle");
     if (i % 2 == 0) {
       std::uniform_real_distribution<double> size(0.08, 0.3);
-      box(p.x(), p.y(), size(rng), size(rng), 0.05 + size(rng), uyaw(rng), sf);
+      a.box(p.x(), p.y(), size(rng), size(rng), 0.05 + size(rng), clutter.uyaw(rng), sf);
     } else {
       Cylinder cy;
-      cy.centre = toRobot(p.x(), p.y());
+      cy.centre = a.toRobot(p.x(), p.y());
       cy.radius = 0.03 + 0.05 * (rng() % 100) / 100.0;
       cy.height = 0.1 + 0.3 * (rng() % 100) / 100.0;
       cy.surface = sf;
-      scene.cylinders.push_back(cy);
+      a.scene.cylinders.push_back(cy);
     }
   }
-  return scene;
+}
+
+Scene buildArena(const ArenaOptions& o, std::vector<Mover>* movers) {
+  ArenaScene a(o);
+  addWallsAndGoals(a);
+  if (!o.clutter) return a.scene;
+  Clutter clutter(o);
+  if (o.robots_and_ball) addRobotsAndBall(a, clutter);
+  if (movers != nullptr) addMovers(a, clutter, o, *movers);
+  addObstacles(a, clutter, o.obstacles);
+  return a.scene;
 }
 
 }  // namespace

@@ -238,25 +238,41 @@ sim::Obstacle circleFootprint(const Eigen::Vector2d& c, double radius) {
   return o;
 }
 
-LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions& robot) {
-  LoadedWorld out;
-  sim::World& w = out.world;
-  Map top(root, "");
-  const std::string base = top.text("base", "none");
+// A mover's walk, for the check that it walks through nothing.
+struct MoverPath {
+  std::vector<Eigen::Vector2d> waypoints;
+  Eigen::Vector2d size;  // its footprint
+  std::string name;
+};
+
+// What the file itself adds to the world, gathered while its keys are read.
+struct FileObjects {
+  sim::Scene scene;
+  std::vector<sim::Mover> movers;
+  std::vector<Solid> solids;  // the file's own, checked against each other
+  std::vector<MoverPath> mover_paths;
+  std::vector<Eigen::Vector3d> keep_clear;  // (x, y, radius) the random clutter keeps clear of
+};
+
+// `base: paper_arena | none`.
+std::string readBase(Map& top) {
+  std::string base = top.text("base", "none");
   if (base != "none" && base != "paper_arena")
     fail("base", "expected paper_arena or none, got '" + base + "'");
-  // The start first: the random clutter keeps clear of it.
+  return base;
+}
+
+// `start: {x, y, yaw_deg}`.
+void readStart(Map& top, sim::World& w) {
   if (std::optional<Map> s = top.section("start")) {
     w.start = sim::makePose(s->number("x", 0.0), s->number("y", 0.0),
                             degToRad(s->number("yaw_deg", 0.0)));
     s->done();
   }
-  std::vector<Solid> solids;  // the file's own, checked against each other
-  sim::Scene scene;
-  std::vector<sim::Mover> movers;
-  const Eigen::Vector2d start = w.start.translation();
-  std::vector<Eigen::Vector3d> keep_clear{{start.x(), start.y(), 0.45}};
+}
 
+// The floor and its light: `floor`, `floor_extent`, `lighting`, `floor_texture`, `lamp`.
+void readFloorAndLight(Map& top, sim::Scene& scene) {
   if (std::optional<Map> f = top.section("floor")) {
     scene.floor.rgb = f->rgb("rgb", scene.floor.rgb);
     scene.floor.color_class = f->text("class", scene.floor.color_class);
@@ -274,6 +290,10 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     if (scene.lamp_falloff < 0) fail("lamp.falloff", "must be >= 0");
     l->done();
   }
+}
+
+// What is painted on the floor: `regions` (polygons) and `rings`.
+void readFloorMarks(Map& top, sim::Scene& scene) {
   eachOf(top, "regions", [&](Map& m) {
     sim::FloorRegion r;
     r.polygon = m.points("polygon", 3);
@@ -291,6 +311,49 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     r.surface = surfaceOf(m, {236, 236, 236}, "white", "stripe");
     scene.regions.push_back(r);
   });
+}
+
+// One entry of `tables`: a top on four legs at its corners. The robot walks
+// under the top if it is higher than the robot; the legs are thin poles.
+void addTable(Map& m, const sim::RobotOptions& robot, FileObjects& file) {
+  const Eigen::Vector2d c = m.xy("centre");
+  const std::vector<double> size = m.numbers("size", 2, true);
+  if (!(size[0] > 0 && size[1] > 0)) fail(m.child("size"), "sizes must be > 0");
+  const double height = m.positive("height", 0.35);
+  const double top_thickness = m.positive("top_thickness", 0.03);
+  const double leg = m.positive("leg_radius", 0.012);
+  const double yaw = degToRad(m.number("yaw_deg", 0.0));
+  if (top_thickness >= height) fail(m.child("top_thickness"), "must be less than the height");
+  if (2 * leg >= std::min(size[0], size[1])) fail(m.child("leg_radius"), "legs wider than the top");
+  const sim::Surface s = surfaceOf(m, {150, 120, 100}, "unknown", "unknown_obstacle");
+  sim::Box top_box;
+  top_box.centre = c;
+  top_box.size = {size[0], size[1], top_thickness};
+  top_box.yaw = yaw;
+  top_box.z_min = height - top_thickness;
+  top_box.surface = s;
+  file.scene.boxes.push_back(top_box);
+  if (top_box.z_min < robot.height_m)
+    file.solids.push_back(
+        {boxFootprint(c, {size[0], size[1]}, yaw), m.path() + " (its top)", m.path()});
+  const double cs = std::cos(yaw), sn = std::sin(yaw);
+  for (const Eigen::Vector2d& k : {Eigen::Vector2d(1, 1), Eigen::Vector2d(-1, 1),
+                                   Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1)}) {
+    const Eigen::Vector2d local(k.x() * (size[0] / 2 - leg), k.y() * (size[1] / 2 - leg));
+    sim::Cylinder l;
+    l.centre =
+        c + Eigen::Vector2d(cs * local.x() - sn * local.y(), sn * local.x() + cs * local.y());
+    l.radius = leg;
+    l.height = height - top_thickness;
+    l.surface = s;
+    file.solids.push_back({circleFootprint(l.centre, leg), m.path() + " (a leg)", m.path()});
+    file.scene.cylinders.push_back(l);
+  }
+}
+
+// The objects that stand still: `boxes`, `cylinders`, `balls`, `tables`. Each
+// one the robot can hit is a solid for the checks.
+void readObjects(Map& top, const sim::RobotOptions& robot, FileObjects& file) {
   eachOf(top, "boxes", [&](Map& m) {
     sim::Box b;
     b.centre = m.xy("centre");
@@ -303,8 +366,8 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     if (b.z_min < 0) fail(m.child("z_min"), "must be >= 0 (the floor is z = 0)");
     b.surface = surfaceOf(m, {110, 60, 140}, "unknown", "unknown_obstacle");
     if (b.z_min < robot.height_m)
-      solids.push_back({boxFootprint(b.centre, b.size.head<2>(), b.yaw), m.path(), m.path()});
-    scene.boxes.push_back(b);
+      file.solids.push_back({boxFootprint(b.centre, b.size.head<2>(), b.yaw), m.path(), m.path()});
+    file.scene.boxes.push_back(b);
   });
   eachOf(top, "cylinders", [&](Map& m) {
     sim::Cylinder c;
@@ -312,8 +375,8 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     c.radius = m.positive("radius", 0.05);
     c.height = m.positive("height", 0.2);
     c.surface = surfaceOf(m, {60, 60, 66}, "unknown", "unknown_obstacle");
-    solids.push_back({circleFootprint(c.centre, c.radius), m.path(), m.path()});
-    scene.cylinders.push_back(c);
+    file.solids.push_back({circleFootprint(c.centre, c.radius), m.path(), m.path()});
+    file.scene.cylinders.push_back(c);
   });
   eachOf(top, "balls", [&](Map& m) {
     sim::Sphere s;
@@ -321,53 +384,15 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     s.radius = m.positive("radius", 0.04);
     s.centre = {c.x(), c.y(), s.radius};
     s.surface = surfaceOf(m, {250, 120, 30}, "orange", "ball");
-    solids.push_back({circleFootprint(c, s.radius), m.path(), m.path()});
-    scene.spheres.push_back(s);
+    file.solids.push_back({circleFootprint(c, s.radius), m.path(), m.path()});
+    file.scene.spheres.push_back(s);
   });
-  eachOf(top, "tables", [&](Map& m) {
-    // A top on four legs at its corners: the robot walks under the top if it is
-    // higher than the robot; the legs are thin poles.
-    const Eigen::Vector2d c = m.xy("centre");
-    const std::vector<double> size = m.numbers("size", 2, true);
-    if (!(size[0] > 0 && size[1] > 0)) fail(m.child("size"), "sizes must be > 0");
-    const double height = m.positive("height", 0.35);
-    const double top_thickness = m.positive("top_thickness", 0.03);
-    const double leg = m.positive("leg_radius", 0.012);
-    const double yaw = degToRad(m.number("yaw_deg", 0.0));
-    if (top_thickness >= height) fail(m.child("top_thickness"), "must be less than the height");
-    if (2 * leg >= std::min(size[0], size[1]))
-      fail(m.child("leg_radius"), "legs wider than the top");
-    const sim::Surface s = surfaceOf(m, {150, 120, 100}, "unknown", "unknown_obstacle");
-    sim::Box top_box;
-    top_box.centre = c;
-    top_box.size = {size[0], size[1], top_thickness};
-    top_box.yaw = yaw;
-    top_box.z_min = height - top_thickness;
-    top_box.surface = s;
-    scene.boxes.push_back(top_box);
-    if (top_box.z_min < robot.height_m)
-      solids.push_back(
-          {boxFootprint(c, {size[0], size[1]}, yaw), m.path() + " (its top)", m.path()});
-    const double cs = std::cos(yaw), sn = std::sin(yaw);
-    for (const Eigen::Vector2d& k : {Eigen::Vector2d(1, 1), Eigen::Vector2d(-1, 1),
-                                     Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1)}) {
-      const Eigen::Vector2d local(k.x() * (size[0] / 2 - leg), k.y() * (size[1] / 2 - leg));
-      sim::Cylinder l;
-      l.centre =
-          c + Eigen::Vector2d(cs * local.x() - sn * local.y(), sn * local.x() + cs * local.y());
-      l.radius = leg;
-      l.height = height - top_thickness;
-      l.surface = s;
-      solids.push_back({circleFootprint(l.centre, leg), m.path() + " (a leg)", m.path()});
-      scene.cylinders.push_back(l);
-    }
-  });
-  struct MoverPath {
-    std::vector<Eigen::Vector2d> waypoints;
-    Eigen::Vector2d size;  // its footprint
-    std::string name;
-  };
-  std::vector<MoverPath> mover_paths;
+  eachOf(top, "tables", [&](Map& m) { addTable(m, robot, file); });
+}
+
+// `movers`: robots walking their waypoints; the random clutter keeps clear of
+// the waypoints.
+void readMovers(Map& top, FileObjects& file) {
   eachOf(top, "movers", [&](Map& m) {
     sim::Box b;
     const std::vector<double> size = m.numbers("size", 3, false);
@@ -379,12 +404,17 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     mv.speed_mps = m.positive("speed_mps", 0.1);
     b.centre = mv.waypoints[0];
     b.surface = surfaceOf(m, {200, 30, 40}, "red", "red_robot");
-    mv.box = static_cast<int>(scene.boxes.size());
-    scene.boxes.push_back(b);
-    movers.push_back(mv);
-    mover_paths.push_back({mv.waypoints, b.size.head<2>(), m.path()});
-    for (const Eigen::Vector2d& p : mv.waypoints) keep_clear.emplace_back(p.x(), p.y(), 0.5);
+    mv.box = static_cast<int>(file.scene.boxes.size());
+    file.scene.boxes.push_back(b);
+    file.movers.push_back(mv);
+    file.mover_paths.push_back({mv.waypoints, b.size.head<2>(), m.path()});
+    for (const Eigen::Vector2d& p : mv.waypoints) file.keep_clear.emplace_back(p.x(), p.y(), 0.5);
   });
+}
+
+// `clutter: {obstacles, moving_robots, robots_and_ball}`: the paper arena's
+// random objects (none without the section).
+sim::ArenaOptions readClutter(Map& top, const std::string& base, unsigned seed) {
   sim::ArenaOptions arena;
   arena.robot_x = arena.robot_y = arena.robot_yaw = 0.0;  // the world's frame is the arena's
   arena.clutter_seed = seed;
@@ -398,56 +428,72 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     arena.robots_and_ball = c->flag("robots_and_ball", true);
     c->done();
   }
-  top.done();
+  return arena;
+}
 
-  // The base world, then the file's objects added to it.
-  std::vector<Solid> base_solids;
-  if (base == "paper_arena") {
-    if (!scene.floor_extent.empty())
-      fail("floor_extent", "the paper_arena base has its own (4.2 m x 2.7 m); remove it");
-    for (const Solid& s : solids) {
-      const double r =
-          s.shape.shape == sim::Obstacle::Shape::kCircle ? s.shape.radius : s.shape.half.norm();
-      // Random objects are up to ~0.2 m from centre to corner.
-      keep_clear.emplace_back(s.shape.centre.x(), s.shape.centre.y(), r + 0.3);
-    }
-    arena.keep_clear = keep_clear;
-    sim::World a = sim::paperWorld(arena);
-    for (const sim::Box& b : a.scene.boxes) {
-      if (b.z_min < robot.height_m && b.surface.object_type == "wall")
-        base_solids.push_back(
-            {boxFootprint(b.centre, b.size.head<2>(), b.yaw), "the arena's wall", "base"});
-      if (b.z_min < robot.height_m &&
-          (b.surface.object_type == "cyan_goal" || b.surface.object_type == "yellow_goal"))
-        base_solids.push_back({boxFootprint(b.centre, b.size.head<2>(), b.yaw), "a goal", "base"});
-    }
-    const int offset = static_cast<int>(a.scene.boxes.size());
-    w.free_area = a.free_area;
-    for (sim::Mover& m : movers) m.box += offset;
-    a.scene.boxes.insert(a.scene.boxes.end(), scene.boxes.begin(), scene.boxes.end());
-    a.scene.cylinders.insert(a.scene.cylinders.end(), scene.cylinders.begin(),
-                             scene.cylinders.end());
-    a.scene.spheres.insert(a.scene.spheres.end(), scene.spheres.begin(), scene.spheres.end());
-    a.scene.regions.insert(a.scene.regions.end(), scene.regions.begin(), scene.regions.end());
-    if (root["floor"]) a.scene.floor = scene.floor;
-    if (root["lamp"]) {
-      a.scene.lamp_xy = scene.lamp_xy;
-      a.scene.lamp_falloff = scene.lamp_falloff;
-    }
-    a.scene.lighting = scene.lighting;
-    a.scene.floor_texture = scene.floor_texture;
-    w.scene = a.scene;
-    w.movers = a.movers;
-    w.movers.insert(w.movers.end(), movers.begin(), movers.end());
-  } else {
-    if (scene.floor_extent.empty())
-      fail("floor_extent", "missing: a world without a base needs its floor's polygon");
-    if (sim::polygonArea(scene.floor_extent) < 1e-6) fail("floor_extent", "has no area");
-    w.scene = scene;
-    w.movers = movers;
+// The arena's walls and goals the robot can hit, for the checks.
+std::vector<Solid> arenaSolids(const sim::Scene& arena, const sim::RobotOptions& robot) {
+  std::vector<Solid> solids;
+  for (const sim::Box& b : arena.boxes) {
+    if (b.z_min < robot.height_m && b.surface.object_type == "wall")
+      solids.push_back(
+          {boxFootprint(b.centre, b.size.head<2>(), b.yaw), "the arena's wall", "base"});
+    if (b.z_min < robot.height_m &&
+        (b.surface.object_type == "cyan_goal" || b.surface.object_type == "yellow_goal"))
+      solids.push_back({boxFootprint(b.centre, b.size.head<2>(), b.yaw), "a goal", "base"});
   }
+  return solids;
+}
 
-  // The checks: shapes that overlap, an object on the start, a walk through something.
+// base: paper_arena. The arena (with its random clutter clear of the file's
+// objects), then the file's objects added to it; the file's floor and lamp
+// replace the arena's if it has them. Returns the arena's solids.
+std::vector<Solid> buildOnPaperArena(const YAML::Node& root, const sim::RobotOptions& robot,
+                                     sim::ArenaOptions arena, FileObjects& file, sim::World& w) {
+  const sim::Scene& scene = file.scene;
+  if (!scene.floor_extent.empty())
+    fail("floor_extent", "the paper_arena base has its own (4.2 m x 2.7 m); remove it");
+  for (const Solid& s : file.solids) {
+    const double r =
+        s.shape.shape == sim::Obstacle::Shape::kCircle ? s.shape.radius : s.shape.half.norm();
+    // Random objects are up to ~0.2 m from centre to corner.
+    file.keep_clear.emplace_back(s.shape.centre.x(), s.shape.centre.y(), r + 0.3);
+  }
+  arena.keep_clear = file.keep_clear;
+  sim::World a = sim::paperWorld(arena);
+  std::vector<Solid> base_solids = arenaSolids(a.scene, robot);
+  const int offset = static_cast<int>(a.scene.boxes.size());
+  w.free_area = a.free_area;
+  for (sim::Mover& m : file.movers) m.box += offset;
+  a.scene.boxes.insert(a.scene.boxes.end(), scene.boxes.begin(), scene.boxes.end());
+  a.scene.cylinders.insert(a.scene.cylinders.end(), scene.cylinders.begin(), scene.cylinders.end());
+  a.scene.spheres.insert(a.scene.spheres.end(), scene.spheres.begin(), scene.spheres.end());
+  a.scene.regions.insert(a.scene.regions.end(), scene.regions.begin(), scene.regions.end());
+  if (root["floor"]) a.scene.floor = scene.floor;
+  if (root["lamp"]) {
+    a.scene.lamp_xy = scene.lamp_xy;
+    a.scene.lamp_falloff = scene.lamp_falloff;
+  }
+  a.scene.lighting = scene.lighting;
+  a.scene.floor_texture = scene.floor_texture;
+  w.scene = a.scene;
+  w.movers = a.movers;
+  w.movers.insert(w.movers.end(), file.movers.begin(), file.movers.end());
+  return base_solids;
+}
+
+// base: none. The file's objects are the world; it must give its floor.
+void buildOnOwnFloor(const FileObjects& file, sim::World& w) {
+  if (file.scene.floor_extent.empty())
+    fail("floor_extent", "missing: a world without a base needs its floor's polygon");
+  if (sim::polygonArea(file.scene.floor_extent) < 1e-6) fail("floor_extent", "has no area");
+  w.scene = file.scene;
+  w.movers = file.movers;
+}
+
+// The file's solids must not overlap each other (a table's top and legs
+// excepted) nor the base's.
+void checkOverlaps(const std::vector<Solid>& solids, const std::vector<Solid>& base_solids) {
   for (std::size_t i = 0; i < solids.size(); ++i) {
     for (std::size_t j = i + 1; j < solids.size(); ++j) {
       if (solids[i].entry == solids[j].entry) continue;  // one table's top and legs
@@ -460,13 +506,20 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
         fail(solids[i].name, "overlaps " + b.name);
     }
   }
-  std::vector<Solid> all = solids;
-  all.insert(all.end(), base_solids.begin(), base_solids.end());
+}
+
+// No solid on the robot's footprint at the start.
+void checkStartClear(const std::vector<Solid>& all, const Eigen::Isometry2d& start,
+                     const sim::RobotOptions& robot) {
   for (const Solid& s : all) {
-    if (sim::clearance(s.shape, w.start, robot.length_m, robot.width_m) <= 0.0)
-      fail(s.name, "overlaps the robot's start (" + Map::fmt(w.start.translation().x()) + ", " +
-                       Map::fmt(w.start.translation().y()) + "): move it or the start");
+    if (sim::clearance(s.shape, start, robot.length_m, robot.width_m) <= 0.0)
+      fail(s.name, "overlaps the robot's start (" + Map::fmt(start.translation().x()) + ", " +
+                       Map::fmt(start.translation().y()) + "): move it or the start");
   }
+}
+
+// Each mover's footprint, every 5 cm along its closed walk, must touch no solid.
+void checkMoverPaths(const std::vector<MoverPath>& mover_paths, const std::vector<Solid>& all) {
   for (const auto& [path, size, name] : mover_paths) {
     for (std::size_t k = 0; k < path.size(); ++k) {
       const Eigen::Vector2d a = path[k], b = path[(k + 1) % path.size()];
@@ -482,18 +535,55 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
       }
     }
   }
-  if (!w.scene.floor_extent.empty()) {
-    // Outside the floor the robot cannot start.
-    const std::vector<Eigen::Vector2d>& p =
-        w.free_area.empty() ? w.scene.floor_extent : w.free_area;
-    const bool inside = sim::insidePolygon(p, w.start.translation());
-    if (!inside) fail("start", "is outside the floor");
+}
+
+// Outside the floor the robot cannot start.
+void checkStartOnFloor(const sim::World& w) {
+  if (w.scene.floor_extent.empty()) return;
+  const std::vector<Eigen::Vector2d>& p = w.free_area.empty() ? w.scene.floor_extent : w.free_area;
+  const bool inside = sim::insidePolygon(p, w.start.translation());
+  if (!inside) fail("start", "is outside the floor");
+}
+
+LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions& robot) {
+  LoadedWorld out;
+  sim::World& w = out.world;
+  Map top(root, "");
+  const std::string base = readBase(top);
+  // The start first: the random clutter keeps clear of it.
+  readStart(top, w);
+  FileObjects file;
+  const Eigen::Vector2d start = w.start.translation();
+  file.keep_clear.emplace_back(start.x(), start.y(), 0.45);
+  readFloorAndLight(top, file.scene);
+  readFloorMarks(top, file.scene);
+  readObjects(top, robot, file);
+  readMovers(top, file);
+  const sim::ArenaOptions arena = readClutter(top, base, seed);
+  top.done();
+
+  // The base world, then the file's objects added to it.
+  std::vector<Solid> base_solids;
+  if (base == "paper_arena") {
+    base_solids = buildOnPaperArena(root, robot, arena, file, w);
+  } else {
+    buildOnOwnFloor(file, w);
   }
+
+  // The checks: shapes that overlap, an object on the start, a walk through something.
+  checkOverlaps(file.solids, base_solids);
+  std::vector<Solid> all = file.solids;
+  all.insert(all.end(), base_solids.begin(), base_solids.end());
+  checkStartClear(all, w.start, robot);
+  checkMoverPaths(file.mover_paths, all);
+  checkStartOnFloor(w);
+  const int own_movers = static_cast<int>(file.movers.size());
   if (base == "paper_arena" && arena.clutter &&
-      static_cast<int>(w.movers.size()) - static_cast<int>(movers.size()) < arena.moving_robots) {
-    out.warnings.push_back(
-        "clutter.moving_robots: only " + std::to_string(w.movers.size() - movers.size()) + " of " +
-        std::to_string(arena.moving_robots) + " walking robots found a free line; placed those");
+      static_cast<int>(w.movers.size()) - own_movers < arena.moving_robots) {
+    out.warnings.push_back("clutter.moving_robots: only " +
+                           std::to_string(w.movers.size() - file.movers.size()) + " of " +
+                           std::to_string(arena.moving_robots) +
+                           " walking robots found a free line; placed those");
   }
   return out;
 }

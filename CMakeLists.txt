@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(vsonar VERSION 0.1.0 DESCRIPTION "Visual sonar: camera-only obstacle sensing" LANGUAGES CXX)
+project(vsonar VERSION 0.2.0 DESCRIPTION "Visual sonar: camera-only obstacle sensing" LANGUAGES CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -59,7 +59,7 @@ target_link_libraries(vsonar PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:vson
 set_target_properties(vsonar PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set(vsonar_install_targets vsonar)
 
-# --- sim: analytic scenes, ray-cast rendering, ground truth (core only) -----
+# --- sim: analytic scenes, ray-cast rendering, ground truth (core + Boost) --
 add_library(vsonar_sim sim/src/arena.cpp sim/src/closed_loop.cpp sim/src/hard_scene.cpp
   sim/src/raycast.cpp
   sim/src/render.cpp sim/src/scene.cpp)
@@ -67,7 +67,10 @@ add_library(vsonar::sim ALIAS vsonar_sim)
 target_include_directories(vsonar_sim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/sim/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(vsonar_sim PUBLIC vsonar PRIVATE $<BUILD_INTERFACE:vsonar_warnings>)
+# Boost.Geometry (headers only, used inside sim/src) for polygons.
+find_package(Boost 1.71 REQUIRED)
+target_link_libraries(vsonar_sim PUBLIC vsonar
+  PRIVATE $<BUILD_INTERFACE:Boost::headers> $<BUILD_INTERFACE:vsonar_warnings>)
 set_target_properties(vsonar_sim PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME sim)
 list(APPEND vsonar_install_targets vsonar_sim)
 

@@ -39,6 +39,7 @@ LabelledFrame renderFrame(int width, int height, unsigned seed) {
   arena.robot_x = -1.0;
   arena.robot_y = 0.2;
   arena.clutter_seed = seed;
+  arena.obstacles = 4;  // the frames docs/benchmarks.md's tables were measured on
   arena.in_view = true;
   arena.in_view_min_m = 0.5;
   arena.in_view_max_m = 2.2;

@@ -6,7 +6,6 @@
 #include "vsonar/angles.hpp"
 
 namespace vsonar {
-namespace {}  // namespace
 
 Status ModelOptions::validate() const {
   if (!(too_old_s > 0.0) || !std::isfinite(too_old_s)) {

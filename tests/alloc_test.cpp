@@ -30,8 +30,6 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace vsonar {
 namespace {
 
-
-
 TEST(Allocation, VisionPipelineAllocatesNothingPerFrame) {
   for (double step_deg : {5.0, 1.0}) {
     Config config = testing::robocupConfig(320, 240, 60.0);

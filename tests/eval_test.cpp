@@ -12,8 +12,6 @@
 namespace vsonar::sim {
 namespace {
 
-
-
 const Eigen::Vector3d kCamera(0.0, 0.0, 0.2);  // the camera, above the ray's origin
 
 Scene field() {

@@ -16,8 +16,6 @@
 namespace vsonar::sim {
 namespace {
 
-
-
 // A grey floor lit by one area light 2 m above the origin, a box beside it.
 Scene litRoom(bool with_box = true) {
   Scene s;

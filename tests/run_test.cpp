@@ -30,6 +30,8 @@
 #include "vsonar/io/image_io.hpp"
 #include "vsonar/io/tm_file.hpp"
 #include "vsonar/sim/closed_loop.hpp"
+#include "vsonar/sim_io/outputs.hpp"
+#include "vsonar/sonar.hpp"
 
 extern char** environ;
 
@@ -541,6 +543,53 @@ TEST(OneLoop, VsonarRunReplaysTheSimulatorsLoopLineForLine) {
     EXPECT_GT(finite, 1000);
     EXPECT_GT(turning, 10);
   }
+}
+
+// The loop's warnings are part of its answer: a recording whose odometry
+// jumps and turns NaN replays with the same warning texts (the odometry's by
+// its line in odometry.csv), and a recording is whole only once replay.sh is.
+TEST(OneLoop, WarningsReplayAsTheLoopSaidThem) {
+  ScratchDir dir;
+  const Config config = io::loadConfig(configPath(), {}).value().config;
+  const ColorTable table(0);  // every colour class 0, unknown
+  VisualSonar sonar = VisualSonar::create(config, table).value();
+  const std::string rec = dir / "rec";
+  auto recorder = io::SonarRecorder::open(rec, config, table, 25.0).value();
+  const int w = config.camera.camera_info.image_width, h = config.camera.camera_info.image_height;
+  const std::vector<std::uint8_t> grey(static_cast<std::size_t>(2 * w * h), 128);
+  const ImageView image{grey.data(), w, h, 2 * w, PixelFormat::kYuyv};
+  const Eigen::Isometry3d pose = sonar.pipeline().configuredPose();
+  int warned = 0;
+  for (int k = 0; k < 20; ++k) {
+    const double t = k / 25.0;
+    const double x = k == 7 ? std::nan("") : 0.01 * k + (k >= 12 ? 5.0 : 0.0);  // NaN, a jump
+    sonar.addOdometry(t, x, 0.0, 0.0);
+    recorder->onOdometry(t, x, 0.0, 0.0);
+    ASSERT_TRUE(sonar.addFrame(t, image, pose));
+    warned += !sonar.warnings().empty();
+    recorder->onFrame(t, image, pose, sonar);
+    sonar.clearWarnings();
+  }
+  EXPECT_EQ(warned, 2);
+  EXPECT_FALSE(fs::exists(rec + "/replay.sh")) << "not whole before close()";
+  ASSERT_TRUE(recorder->close().ok());
+  ASSERT_TRUE(fs::exists(rec + "/replay.sh"));
+  const CommandRun run = vsonar(dir, "run --config " + rec + "/config.yaml --input " + rec +
+                                         "/frames --size " + std::to_string(w) + "x" +
+                                         std::to_string(h) + " --fps 25 --poses " + rec +
+                                         "/poses.jsonl --odometry " + rec +
+                                         "/odometry.csv --model-png none -o " + (dir / "run.jsonl"));
+  ASSERT_EQ(run.code, 0) << run.err;
+  const std::vector<std::string> want = textLines(rec + "/sonar.jsonl");
+  const std::vector<std::string> got = textLines(dir / "run.jsonl");
+  ASSERT_EQ(want.size(), 20u);
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) ASSERT_EQ(got[i], want[i]) << "frame " << i;
+  // Line 1 is the header: the sample of frame 7 is line 9, the jump line 14.
+  EXPECT_NE(want[7].find("odometry.csv:9: t = 0.280000: a value is not finite"), std::string::npos)
+      << want[7];
+  EXPECT_NE(want[12].find("odometry.csv:14: t = 0.480000: the robot jumped"), std::string::npos)
+      << want[12];
 }
 
 TEST(OneLoop, ARecordingNeedsEveryFrame) {

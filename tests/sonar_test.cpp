@@ -14,8 +14,6 @@
 namespace vsonar {
 namespace {
 
-
-
 constexpr double kFrameS = 0.04;  // 25 Hz
 constexpr double kOdomS = 0.032;  // 31.25 Hz
 

@@ -229,15 +229,10 @@ void feedFrame(VisualSonar& sonar, const io::Frame& frame, io::FrameRead read,
 // The sonar loop's warnings of this frame, each named by what it is about.
 void reportSonarWarnings(VisualSonar& sonar, const io::Frame& frame, const RunArgs& args,
                          FrameWarnings& warn) {
+  const std::string odometry_name = fs::path(args.odometry).filename().string();
   for (const SonarWarning& w : sonar.warnings()) {
-    if (w.kind == SonarWarning::Kind::kOdometry) {
-      warn("odometry", args.odometry + ":" + std::to_string(w.id) + ": t = " + std::to_string(w.t) +
-                           ": " + describe(w.event));
-    } else if (w.kind == SonarWarning::Kind::kVision) {
-      warn("frame", frame.name + ": " + w.text);
-    } else {
-      warn(kindName(w.kind), frame.name + ": " + w.text);
-    }
+    const char* kind = w.kind == SonarWarning::Kind::kVision ? "frame" : kindName(w.kind);
+    warn(kind, io::sonarWarningText(w, frame.name, odometry_name));
   }
   sonar.clearWarnings();
 }

@@ -41,6 +41,15 @@ RunRecord frameRecord(const VisualSonar& sonar, int frame, double t, std::string
   return record;
 }
 
+std::string sonarWarningText(const SonarWarning& w, const std::string& frame_name,
+                             const std::string& odometry_name) {
+  if (w.kind == SonarWarning::Kind::kOdometry) {
+    return odometry_name + ":" + std::to_string(w.id) + ": t = " + std::to_string(w.t) + ": " +
+           describe(w.event);
+  }
+  return frame_name + ": " + w.text;
+}
+
 std::string runJsonLine(const RunRecord& r, const ObjectOptions& objects) {
   Json j;
   j["frame"] = r.frame;

@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <package format="2">
   <name>vsonar_ros</name>
-  <version>0.1.0</version>
+  <version>0.2.0</version>
   <description>
     Visual sonar (Lenser and Veloso) for ROS 1: one colour camera as a sonar-like range sensor
     with memory. Publishes a REP-117 LaserScan of the obstacles around the robot, the radial model

@@ -302,22 +302,13 @@ Result<std::unique_ptr<SonarRecorder>> SonarRecorder::open(const std::string& di
   replay.colors.table = "table.tm";  // beside the config
   replay.colors.col.clear();         // the classes are in the config
   if (Status s = writeFileAtomic(dir + "/config.yaml", toYaml(replay)); !s) return Error{s.error()};
-  const ImageSize size{config.camera.camera_info.image_width,
-                       config.camera.camera_info.image_height};
-  char command[512];
-  std::snprintf(command, sizeof command,
-                "#!/bin/sh\n# Replays the recorded run through vsonar run: run.jsonl must equal "
-                "sonar.jsonl.\ncd \"$(dirname \"$0\")\" && exec vsonar run --config config.yaml "
-                "--input frames --size %dx%d --fps %.17g --poses poses.jsonl --odometry "
-                "odometry.csv -o run.jsonl \"$@\"\n",
-                size.width, size.height, fps);
-  if (Status s = writeFileAtomic(dir + "/replay.sh", command); !s) return Error{s.error()};
-  std::filesystem::permissions(dir + "/replay.sh", std::filesystem::perms::owner_exec,
-                               std::filesystem::perm_options::add, ec);
   std::unique_ptr<SonarRecorder> r(new SonarRecorder());
   r->dir_ = dir;
   r->objects_ = config.objects;
   r->fps_ = fps;
+  r->width_ = config.camera.camera_info.image_width;
+  r->height_ = config.camera.camera_info.image_height;
+  std::filesystem::remove(dir + "/replay.sh", ec);  // written by close(): the recording is whole
   for (auto [file, name] :
        {std::pair{&r->poses_, "poses.jsonl"}, std::pair{&r->odometry_, "odometry.csv"},
         std::pair{&r->sonar_, "sonar.jsonl"}}) {
@@ -340,6 +331,7 @@ void SonarRecorder::fail(std::string message) {
 
 void SonarRecorder::onOdometry(double t, double x, double y, double theta) {
   if (!error_.empty()) return;
+  odometry_t_.push_back(t);
   if (std::fprintf(odometry_, "%.17g,%.17g,%.17g,%.17g\n", t, x, y, theta) < 0)
     fail(dir_ + "/odometry.csv: write failed");
 }
@@ -365,8 +357,12 @@ void SonarRecorder::onFrame(double t, const ImageView& image,
     const std::uint8_t* p = image.data + static_cast<std::ptrdiff_t>(v) * image.stride_bytes;
     bytes.append(reinterpret_cast<const char*>(p), row);
   }
-  if (Status s = writeFileAtomic(path, bytes); !s) {
-    fail(s.error());
+  // Plain writes (one sync would be per frame with writeFileAtomic): a
+  // recording is whole only once close() wrote replay.sh.
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  const bool written = f && std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  if (!f || std::fclose(f) != 0 || !written) {
+    fail(path + ": write failed");
     return;
   }
   std::array<double, 3> xyz{}, rpy{};
@@ -379,7 +375,15 @@ void SonarRecorder::onFrame(double t, const ImageView& image,
     return;
   }
   RunRecord record = frameRecord(sonar, frames_, t, name, scan_);
-  for (const SonarWarning& w : sonar.warnings()) record.warnings.push_back(w.text);
+  // The warnings as vsonar run says them: an odometry sample's by its line in
+  // odometry.csv (the header is line 1).
+  for (SonarWarning w : sonar.warnings()) {
+    if (w.kind == SonarWarning::Kind::kOdometry) {
+      const auto at = std::find(odometry_t_.begin(), odometry_t_.end(), w.t);
+      if (at != odometry_t_.end()) w.id = static_cast<long>(at - odometry_t_.begin()) + 2;
+    }
+    record.warnings.push_back(sonarWarningText(w, name, "odometry.csv"));
+  }
   const std::string line = runJsonLine(record, objects_) + "\n";
   if (std::fwrite(line.data(), 1, line.size(), sonar_) != line.size()) {
     fail(dir_ + "/sonar.jsonl: write failed");
@@ -396,6 +400,20 @@ Status SonarRecorder::close() {
     *file = nullptr;
   }
   if (!error_.empty()) return Error{error_};
+  // Last: the command that replays it, the mark of a whole recording.
+  char command[512];
+  std::snprintf(command, sizeof command,
+                "#!/bin/sh\n# Replays the recorded run through vsonar run: run.jsonl must equal "
+                "sonar.jsonl.\ncd \"$(dirname \"$0\")\" && exec vsonar run --config config.yaml "
+                "--input frames --size %dx%d --fps %.17g --poses poses.jsonl --odometry "
+                "odometry.csv -o run.jsonl \"$@\"\n",
+                width_, height_, fps_);
+  const std::string script = dir_ + "/replay.sh";
+  if (Status s = writeFileAtomic(script, command); !s) return Error{s.error()};
+  std::error_code ec;
+  std::filesystem::permissions(script, std::filesystem::perms::owner_exec,
+                               std::filesystem::perm_options::add, ec);
+  if (ec) return Error{script + ": cannot make it executable: " + ec.message()};
   return okStatus();
 }
 

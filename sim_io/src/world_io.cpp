@@ -423,7 +423,7 @@ sim::ArenaOptions readClutter(Map& top, const std::string& base, unsigned seed) 
   if (std::optional<Map> c = top.section("clutter")) {
     if (base != "paper_arena") fail("clutter", "random clutter needs base: paper_arena");
     arena.clutter = true;
-    arena.obstacles = c->count("obstacles", 8);
+    arena.obstacles = c->count("obstacles", sim::ArenaOptions{}.obstacles);
     arena.moving_robots = c->count("moving_robots", 0);
     arena.robots_and_ball = c->flag("robots_and_ball", true);
     c->done();

@@ -37,6 +37,13 @@ struct RunRecord {
 RunRecord frameRecord(const VisualSonar& sonar, int frame, double t, std::string name,
                       std::vector<double>& scan);
 
+// A warning of the sonar loop as vsonar run says it (on stderr and in the JSON
+// lines) and vsonar sim --record writes it: "FRAME: text" for a frame's, and
+// "ODOMETRY:LINE: t = T: what" for an odometry sample's (LINE: the warning's id,
+// ODOMETRY: the odometry file's name).
+std::string sonarWarningText(const SonarWarning& warning, const std::string& frame_name,
+                             const std::string& odometry_name);
+
 // One line (no newline), keys in this order:
 //   {"frame": i, "t": s, "name": "...", "vision": true, "rays_in_view": n, "detections": n,
 //    "odometry": {"x_m", "y_m", "theta_rad"} | null,

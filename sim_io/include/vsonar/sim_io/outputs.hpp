@@ -67,8 +67,9 @@ class SonarRecorder : public sim::LoopObserver {
   void onOdometry(double t, double x, double y, double theta) override;
   void onFrame(double t, const ImageView& image, const Eigen::Isometry3d& robot_T_camera,
                const VisualSonar& sonar) override;
-  // Flushes and closes the files: the first error of any write, or of a frame
-  // not at index / fps.
+  // Flushes and closes the files, then writes replay.sh (so a recording with
+  // replay.sh is whole): the first error of any write, or of a frame not at
+  // index / fps.
   Status close();
   int frames() const { return frames_; }
 
@@ -78,6 +79,8 @@ class SonarRecorder : public sim::LoopObserver {
   std::string dir_;
   ObjectOptions objects_;
   double fps_ = 25.0;
+  int width_ = 0, height_ = 0;
+  std::vector<double> odometry_t_;  // the stamps of odometry.csv's lines
   std::FILE* poses_ = nullptr;
   std::FILE* odometry_ = nullptr;
   std::FILE* sonar_ = nullptr;

@@ -182,13 +182,20 @@ void RadialModel::turnClearMarks(double turn_rad) {
   clear_turn_rad_ -= shift * increment_;
   const int n = num_angles_;
   const int side = clear_turn_rad_ >= 0.0 ? -1 : 1;  // the other old slice overlapped
+  // New slice k comes from old slice k - shift (and its neighbour on `side`),
+  // indices wrapped by a compare, not a division, in this loop over every mark.
+  const int first = (n - ((shift % n) + n) % n) % n;  // (0 - shift) mod n
+  const float* old = clear_scratch_.data();
   for (int i = 0; i < num_types_; ++i) {
     float* row = &clear_seen_[static_cast<std::size_t>(i) * n];
-    for (int a = 0; a < n; ++a) clear_scratch_[static_cast<std::size_t>(a)] = row[a];
+    std::copy(row, row + n, clear_scratch_.begin());
+    int from = first;
     for (int k = 0; k < n; ++k) {
-      const int from = ((k - shift) % n + n) % n, next = ((from + side) % n + n) % n;
-      row[k] = std::min(clear_scratch_[static_cast<std::size_t>(from)],
-                        clear_scratch_[static_cast<std::size_t>(next)]);
+      int next = from + side;
+      if (next < 0) next += n;
+      if (next >= n) next -= n;
+      row[k] = std::min(old[from], old[next]);
+      if (++from == n) from = 0;
     }
   }
 }

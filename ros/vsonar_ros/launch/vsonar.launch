@@ -19,7 +19,7 @@
   <arg name="obstacles" default="" doc="random obstacles in the paper's arena; empty: sim_node's default (8)"/>
   <arg name="moving_robots" default="0"/>
   <arg name="encoding" default="yuv422_yuy2" doc="the simulated camera's encoding"/>
-  <arg name="head_pan_deg" default="45"/>
+  <arg name="head_pan_deg" default="" doc="the head's pan amplitude; empty: sim_node's default (45)"/>
   <arg name="render" default="hard" doc="the simulated camera: hard (real light, docs/dataset.md) or plain"/>
   <arg name="train_on_world" default="false"
        doc="train the table on the simulated world itself (else on other scenes, in other light)"/>
@@ -46,7 +46,7 @@
       <param if="$(eval arg('obstacles') != '')" name="obstacles" value="$(arg obstacles)"/>
       <param name="moving_robots" value="$(arg moving_robots)"/>
       <param name="encoding" value="$(arg encoding)"/>
-      <param name="head_pan_deg" value="$(arg head_pan_deg)"/>
+      <param if="$(eval arg('head_pan_deg') != '')" name="head_pan_deg" value="$(arg head_pan_deg)"/>
       <param name="table_out" value="$(arg table)"/>
       <param name="render" value="$(arg render)"/>
       <param name="train_on_world" value="$(arg train_on_world)"/>

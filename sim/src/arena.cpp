@@ -180,8 +180,12 @@ void addObstacles(ArenaScene& a, Clutter& clutter, int obstacles) {
     clutter.freeSpot(p);
     const Surface sf = surf(unknown_colours[i % 4], "unknown", "unknown_obstacle");
     if (i % 2 == 0) {
+      // The draws named, in the order GCC made them as arguments (right to
+      // left; C++ leaves it open), so that every compiler builds these worlds.
       std::uniform_real_distribution<double> size(0.08, 0.3);
-      a.box(p.x(), p.y(), size(rng), size(rng), 0.05 + size(rng), clutter.uyaw(rng), sf);
+      const double yaw = clutter.uyaw(rng), height = 0.05 + size(rng);
+      const double width = size(rng), length = size(rng);
+      a.box(p.x(), p.y(), length, width, height, yaw, sf);
     } else {
       Cylinder cy;
       cy.centre = a.toRobot(p.x(), p.y());

@@ -10,6 +10,11 @@
 #include "vsonar/training.hpp"
 
 namespace vsonar::sim {
+
+// Random draws are named before they are used together: C++ leaves the order
+// of a call's arguments open, and a scene must be the same on every compiler
+// (each is named in the order GCC drew them as arguments, right to left, so
+// the scenes are those made before).
 namespace {
 
 class Draw {
@@ -147,7 +152,8 @@ Eigen::Isometry2d randomPose(const World& w, Draw& draw, double clear_m) {
     }
   }
   for (int tries = 0; tries < 2000; ++tries) {
-    const Eigen::Vector2d p(draw.uniform(lo.x(), hi.x()), draw.uniform(lo.y(), hi.y()));
+    const double y = draw.uniform(lo.y(), hi.y()), x = draw.uniform(lo.x(), hi.x());
+    const Eigen::Vector2d p(x, y);
     if (!area.empty() && !insidePolygon(area, p)) continue;
     if (distanceToSolids(w.scene, p) < clear_m) continue;
     return makePose(p.x(), p.y(), draw.uniform(-kPi, kPi));
@@ -366,7 +372,8 @@ void addRandomLighting(Scene& scene, unsigned seed, const HardSceneOptions& o) {
     if (i > 0 && draw.chance(0.25)) {
       // A window: low, beside the field, large and cool (long soft shadows).
       const int side = draw.integer(0, 3);
-      Eigen::Vector2d p(draw.uniform(lo.x(), hi.x()), draw.uniform(lo.y(), hi.y()));
+      const double y = draw.uniform(lo.y(), hi.y()), x = draw.uniform(lo.x(), hi.x());
+      Eigen::Vector2d p(x, y);
       if (side == 0) p.x() = lo.x() - 0.4;
       if (side == 1) p.x() = hi.x() + 0.4;
       if (side == 2) p.y() = lo.y() - 0.4;
@@ -422,8 +429,8 @@ HardScene randomHardScene(const SceneRoles& roles, const Eigen::Isometry3d& moun
   // Walls, off-white, and the goals behind gaps in the short walls.
   auto offWhiteOf = [](Draw& d, double lo, double hi) {
     const double v = d.uniform(lo, hi);
-    return clampRgb(
-        Eigen::Vector3d(v + d.uniform(-8, 8), v + d.uniform(-8, 8), v + d.uniform(-8, 8)));
+    const double b = v + d.uniform(-8, 8), g = v + d.uniform(-8, 8), r = v + d.uniform(-8, 8);
+    return clampRgb(Eigen::Vector3d(r, g, b));
   };
   auto offWhite = [&](double lo, double hi) { return offWhiteOf(draw, lo, hi); };
   const Surface wall(offWhite(215, 245), roles.wall.color_class, roles.wall.object_type,
@@ -452,7 +459,8 @@ HardScene randomHardScene(const SceneRoles& roles, const Eigen::Isometry3d& moun
 
   // Where the robot stands and looks, first: everything else keeps clear of it,
   // and half of what stands on the floor is placed in front of it.
-  const Eigen::Vector2d at(draw.uniform(-hl + 0.4, hl - 0.4), draw.uniform(-hw + 0.4, hw - 0.4));
+  const double at_y = draw.uniform(-hw + 0.4, hw - 0.4), at_x = draw.uniform(-hl + 0.4, hl - 0.4);
+  const Eigen::Vector2d at(at_x, at_y);
   const double yaw = std::atan2(-at.y(), -at.x()) + draw.uniform(-1.3, 1.3);
   const double start_yaw = wrapAngle(yaw);
   w.start = makePose(at.x(), at.y(), start_yaw);
@@ -559,14 +567,15 @@ HardScene randomHardScene(const SceneRoles& roles, const Eigen::Isometry3d& moun
   for (int i = 0; i < tapes; ++i) {
     const double a = tape_draw.uniform(0, kPi);
     const Eigen::Vector2d d(std::cos(a), std::sin(a));
-    const Eigen::Vector2d p(tape_draw.uniform(-hl, hl), tape_draw.uniform(-hw, hw));
+    const double py = tape_draw.uniform(-hw, hw), px = tape_draw.uniform(-hl, hl);
+    const Eigen::Vector2d p(px, py);
     double t0 = -tape_draw.uniform(0.15, 0.6), t1 = tape_draw.uniform(0.15, 0.6);
     if (!clipToRect(p, d, hl - 0.02, hw - 0.02, t0, t1) || t1 - t0 < 0.15) continue;
     FloorRegion t;
     t.polygon = rectangle(p + 0.5 * (t0 + t1) * d, t1 - t0, tape_draw.uniform(0.02, 0.05), a);
-    t.surface = Surface(
-        hsv(tape_draw.uniform(0, 360), tape_draw.uniform(0.2, 1.0), tape_draw.uniform(0.15, 0.95)),
-        roles.tape.color_class, roles.tape.object_type, TruthKind::kTape);
+    const double tv = tape_draw.uniform(0.15, 0.95), ts = tape_draw.uniform(0.2, 1.0);
+    t.surface = Surface(hsv(tape_draw.uniform(0, 360), ts, tv), roles.tape.color_class,
+                        roles.tape.object_type, TruthKind::kTape);
     s.regions.push_back(t);
   }
 
@@ -595,14 +604,15 @@ HardScene randomHardScene(const SceneRoles& roles, const Eigen::Isometry3d& moun
       rgb = {colours.uniform(220, 255), colours.uniform(95, 145), colours.uniform(15, 50)};
       cls = roles.ball.color_class;
     } else if (o.hard_colours) {
-      rgb = hsv(colours.uniform(0, 360), colours.uniform(0.15, 1.0), colours.uniform(0.12, 0.9));
+      const double v = colours.uniform(0.12, 0.9), sat = colours.uniform(0.15, 1.0);
+      rgb = hsv(colours.uniform(0, 360), sat, v);
     } else {
       rgb = easy_colours[i % 4];
     }
     const Surface sf(clampRgb(rgb), cls, roles.obstacle.object_type, TruthKind::kObstacle);
     if (shape < 0.5) {
-      const Eigen::Vector3d size(objects.uniform(0.06, 0.35), objects.uniform(0.06, 0.35),
-                                 objects.uniform(0.05, 0.4));
+      const double sz = objects.uniform(0.05, 0.4), sy = objects.uniform(0.06, 0.35);
+      const Eigen::Vector3d size(objects.uniform(0.06, 0.35), sy, sz);
       s.boxes.push_back(makeBox(p, size, objects.uniform(0, kPi), 0, sf));
     } else {
       Cylinder c;

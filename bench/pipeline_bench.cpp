@@ -46,8 +46,7 @@ Config issue12Config(int w, int h, double step) {
 }
 
 template <bool kCold>
-void BM_Pipeline(benchmark::State& state, int w, int h, double step, Pose pose_mode,
-                 bool issue12) {
+void BM_Pipeline(benchmark::State& state, int w, int h, double step, Pose pose_mode, bool issue12) {
   const Config c = issue12 ? issue12Config(w, h, step) : benchConfig(w, h, step);
   VisionPipeline pipeline = VisionPipeline::create(c, benchTable()).value();
   const FramePool& pool = kCold ? coldPool(w, h) : hotPool(w, h);
@@ -67,58 +66,60 @@ void BM_Pipeline(benchmark::State& state, int w, int h, double step, Pose pose_m
   state.counters["pixels_scanned"] = static_cast<double>(pipeline.geometry().numPixels());
 }
 
+// The pipeline's stages wired by hand, set up as VisionPipeline sets them up.
+struct Stages {
+  Stages(int w, int h, double step)
+      : c(benchConfig(w, h, step)),
+        model(CameraModel::create(toIntrinsics(c.camera.camera_info).value()).value()),
+        objects(ObjectIdentifier::create(c.colors, c.objects).value()),
+        table(benchTable()) {
+    geometry.reserve(c.scan.numAngles(), w, h);
+    runs.reserve(geometry);
+  }
+  const Config c;
+  const CameraModel model;
+  const ObjectIdentifier objects;
+  const ColorTable& table;
+  const Eigen::Isometry3d poses[2] = {benchPose(0.0), benchPose(0.25)};
+  const BodyMask mask;
+  ScanGeometry geometry;
+  ScanRuns runs;
+  VisionFrame out;
+};
+
 // VisionPipeline::process's stages (a new pose every frame) with the plain
 // loops: no software prefetch in the geometry nor in the classification.
 void BM_PipelineNoPrefetch(benchmark::State& state, int w, int h, double step) {
-  const Config c = benchConfig(w, h, step);
-  const CameraModel model = CameraModel::create(toIntrinsics(c.camera.camera_info).value()).value();
-  const ObjectIdentifier objects = ObjectIdentifier::create(c.colors, c.objects).value();
-  const ColorTable& table = benchTable();
+  Stages st(w, h, step);
   const FramePool& pool = coldPool(w, h);
-  const Eigen::Isometry3d poses[2] = {benchPose(0.0), benchPose(0.25)};
-  ScanGeometry geometry;
-  geometry.reserve(c.scan.numAngles(), w, h);
-  ScanRuns runs;
-  runs.reserve(geometry);
-  VisionFrame out;
-  const BodyMask mask;
   std::size_t i = 0;
   for (auto _ : state) {
     const ImageView frame = pool.frame(i);
-    const PlacedCamera cam = PlacedCamera::create(model, poses[i & 1]).value();
-    (void)computeScanGeometry(cam, c.scan, ImageLayout::of(frame), mask, geometry, nullptr);
-    (void)classifyScanLines(geometry, table, frame, runs, false);
-    objects.identify(geometry, runs, out);
+    const PlacedCamera cam = PlacedCamera::create(st.model, st.poses[i & 1]).value();
+    (void)computeScanGeometry(cam, st.c.scan, ImageLayout::of(frame), st.mask, st.geometry,
+                              nullptr);
+    (void)classifyScanLines(st.geometry, st.table, frame, st.runs, false);
+    st.objects.identify(st.geometry, st.runs, st.out);
     ++i;
-    benchmark::DoNotOptimize(out.ray(0));
+    benchmark::DoNotOptimize(st.out.ray(0));
   }
 }
 
 template <bool kCold>
 void BM_FullClassifyScan(benchmark::State& state, int w, int h, double step) {
-  const Config c = benchConfig(w, h, step);
-  const CameraModel model = CameraModel::create(toIntrinsics(c.camera.camera_info).value()).value();
-  const ObjectIdentifier objects = ObjectIdentifier::create(c.colors, c.objects).value();
-  const ColorTable& table = benchTable();
+  Stages st(w, h, step);
   const FramePool& pool = kCold ? coldPool(w, h) : hotPool(w, h);
-  const Eigen::Isometry3d poses[2] = {benchPose(0.0), benchPose(0.25)};
   std::vector<std::uint8_t> labels(static_cast<std::size_t>(w) * h);
-  ScanGeometry geometry;
-  geometry.reserve(c.scan.numAngles(), w, h);
-  ScanRuns runs;
-  runs.reserve(geometry);
-  VisionFrame out;
-  const BodyMask mask;
   std::size_t i = 0;
   for (auto _ : state) {
     const ImageView frame = pool.frame(kCold ? i : 0);
-    (void)classifyImage(table, frame, labels.data(), w);
-    const PlacedCamera cam = PlacedCamera::create(model, poses[i & 1]).value();
-    (void)computeScanGeometry(cam, c.scan, ImageLayout::of(frame), mask, geometry);
-    (void)runLengthEncodeLabels(geometry, labels.data(), w, runs);
-    objects.identify(geometry, runs, out);
+    (void)classifyImage(st.table, frame, labels.data(), w);
+    const PlacedCamera cam = PlacedCamera::create(st.model, st.poses[i & 1]).value();
+    (void)computeScanGeometry(cam, st.c.scan, ImageLayout::of(frame), st.mask, st.geometry);
+    (void)runLengthEncodeLabels(st.geometry, labels.data(), w, st.runs);
+    st.objects.identify(st.geometry, st.runs, st.out);
     ++i;
-    benchmark::DoNotOptimize(out.ray(0));
+    benchmark::DoNotOptimize(st.out.ray(0));
   }
 }
 

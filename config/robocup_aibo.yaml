@@ -47,14 +47,20 @@ scan:
   # and ~10 m at 20 m, so far walls are still found (recall of walls 25% at
   # 3 m, 70% at 20 m on hard scenes) for ~10 more pixels per scan line.
   max_range_m: 20.0
+  # Sensor noise splits runs under k (hard scenes: recall 60% -> 67% with it):
+  # each scan pixel is classified from its mean with its neighbours left and
+  # right (across the scan line), so boundaries along the line stay in place.
+  smooth_px: 1
 
 # The paper's object types (section II "Object detection"): the first set of
 # runs made only of `ok` classes with at least k more pixels of `best` than of
 # all the others. A white set is a wall when it rises in the image as upright
 # things do (as if flat, it covers at least 50 mm and a quarter of its range of
-# floor: a wall of 4 cm or more seen from 0.2 m) and no more than half of the
-# pixels right after it are carpet (beyond a line lies floor); otherwise a
-# stripe, which does not hide what lies behind it. An unknown set of 1-2 pixels
+# floor: a wall of 4 cm or more seen from 0.2 m), no more than half of the
+# pixels right after it are carpet (beyond a line lies floor) and, walked across
+# the scan line, it covers at least 10 cm of floor (a line seen end-on is long
+# along the ray but only 2.5-5 cm across); otherwise a stripe, which does not
+# hide what lies behind it. An unknown set of 1-2 pixels
 # beside white is a blurred line edge. Robots, the ball and goals bridge noise
 # of up to 2 pixels inside them. An unknown obstacle followed within 20
 # pixels and 0.1 m of floor by a robot's uniform becomes that robot.
@@ -78,7 +84,7 @@ objects:
   floor_classes: [floor_green]
   types:
     - {name: wall, ok: [white], best: white, k: 3, min_width_m: 0.05, min_width_rel: 0.25,
-       max_floor_after: 0.5, display_rgb: [255, 255, 255]}
+       max_floor_after: 0.5, min_across_m: 0.1, display_rgb: [255, 255, 255]}
     - {name: stripe, ok: [white], best: white, k: 5, unless: wall, occludes: false,
        display_rgb: [180, 180, 255]}
     - {name: unknown_obstacle, ok: [unknown], best: unknown, k: 5, edge_of: [white], edge_px: 2,

@@ -194,10 +194,11 @@ Status validate(const Config& config) {
     if (rule.k < 0) return Error{key + ".k: must be >= 0, got " + std::to_string(rule.k)};
     if (!(rule.min_width_m >= 0.0) || !(rule.min_best_to_floor_after >= 0.0) ||
         !(rule.min_width_rel >= 0.0) || !std::isfinite(rule.min_width_m) ||
-        !std::isfinite(rule.min_width_rel) || !std::isfinite(rule.min_best_to_floor_after)) {
+        !std::isfinite(rule.min_width_rel) || !std::isfinite(rule.min_best_to_floor_after) ||
+        !(rule.min_across_m >= 0.0) || !std::isfinite(rule.min_across_m)) {
       return Error{key +
-                   ": min_width_m, min_width_rel and min_best_to_floor_after must be "
-                   "finite and >= 0"};
+                   ": min_width_m, min_width_rel, min_across_m and min_best_to_floor_after must "
+                   "be finite and >= 0"};
     }
     if (!(rule.max_floor_after >= 0.0 && rule.max_floor_after <= 1.0)) {
       return Error{key + ".max_floor_after: must lie in [0, 1], got " +

@@ -183,7 +183,8 @@ SceneScore Scorer::score(const std::string& name, const ScanGeometry& geometry,
       const int type = closestAt(t, true);
       if (type < 0) {
         ++s.confusion[truthKindName(t.kind)]["none"];
-        s.marks.push_back({EvalMark::What::kMissed, k, t.range_m, truthKindName(t.kind)});
+        s.marks.push_back(
+            {EvalMark::What::kMissed, k, rt.angle_rad, t.range_m, truthKindName(t.kind), false});
         continue;
       }
       ++s.found;
@@ -212,10 +213,12 @@ SceneScore Scorer::score(const std::string& name, const ScanGeometry& geometry,
     });
     if (on_line) {
       ++s.lines_as_obstacles;
-      s.marks.push_back({EvalMark::What::kLineAsObstacle, k, d.range_m, reported});
+      s.marks.push_back(
+          {EvalMark::What::kLineAsObstacle, k, rt.angle_rad, d.range_m, reported, d.at_near_edge});
     } else {
       ++s.confusion["floor"][reported];
-      s.marks.push_back({EvalMark::What::kFalseObstacle, k, d.range_m, reported});
+      s.marks.push_back(
+          {EvalMark::What::kFalseObstacle, k, rt.angle_rad, d.range_m, reported, d.at_near_edge});
     }
   }
   return s;

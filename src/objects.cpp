@@ -1,6 +1,7 @@
 #include "vsonar/objects.hpp"
 
 #include <algorithm>
+#include <optional>
 
 #include "vsonar/config.hpp"
 
@@ -27,6 +28,7 @@ Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
     rule.k = r.k;
     rule.min_width_m = r.min_width_m;
     rule.min_width_rel = r.min_width_rel;
+    rule.min_across_m = r.min_across_m;
     rule.max_floor_after = r.max_floor_after;
     rule.min_best_to_floor_after = r.min_best_to_floor_after;
     for (const std::string& c : r.edge_of) rule.edge_of[classId(colors, c)] = true;
@@ -43,8 +45,9 @@ Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
   return id;
 }
 
-bool ObjectIdentifier::passes(const Rule& rule, const ScanGeometry& g, const ScanRay& ray,
-                              RayRuns r, Candidate c, int floor_after, int bridge_px) const {
+bool ObjectIdentifier::passes(const Rule& rule, Frame f, const ScanRay& ray, RayRuns r,
+                              Candidate c, int floor_after, int bridge_px) const {
+  const ScanGeometry& g = f.g;
   const Run* runs = r.runs;
   int best = 0, other = 0;
   for (std::uint32_t j = c.first_run; j <= c.last_run; ++j) {
@@ -77,6 +80,10 @@ bool ObjectIdentifier::passes(const Rule& rule, const ScanGeometry& g, const Sca
       return false;
     }
   }
+  if (rule.min_across_m > 0.0 && f.pixels.known() &&
+      !wideAcross(rule, f, ray, (first + end - 1) / 2)) {
+    return false;
+  }
   if (rule.max_floor_after < 1.0) {
     // The pixels right after the set: as many as it has (at least k); those
     // beyond the end of the view are not floor.
@@ -93,14 +100,121 @@ bool ObjectIdentifier::passes(const Rule& rule, const ScanGeometry& g, const Sca
     return false;
   }
   if (rule.unless >= 0 &&
-      passes(rules_[static_cast<std::size_t>(rule.unless)], g, ray, r, c, floor_after, bridge_px)) {
+      passes(rules_[static_cast<std::size_t>(rule.unless)], f, ray, r, c, floor_after, bridge_px)) {
     return false;
   }
   return true;
 }
 
-void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan,
-                                VisionFrame& out) const {
+
+namespace {
+
+constexpr int kMaxGap = 2;  // other pixels (noise) a walk across steps over
+
+// How many pixels a walk across may take from scan pixel p to cover `metres`
+// of floor at the floor's scale there (the ground step of one pixel across),
+// gaps included; -1 when the step leaves the floor (the horizon): wide.
+int reachPx(const PlacedCamera& camera, const ScanRay& ray, const ScanPixel& p, double metres) {
+  const std::optional<Eigen::Vector3d> a = camera.pixelToGround(Eigen::Vector2d(p.u, p.v));
+  const std::optional<Eigen::Vector3d> b =
+      camera.pixelToGround(Eigen::Vector2d(p.u + ray.across_u, p.v + ray.across_v));
+  if (!a || !b) return -1;
+  const double step = (*b - *a).norm();
+  const double n = step > 0.0 ? std::ceil(metres / step) : 1e9;
+  return static_cast<int>(std::min(n, 4096.0)) + kMaxGap;
+}
+
+}  // namespace
+
+void ObjectIdentifier::walkStarts(const ScanGeometry& g, const ScanRuns& scan,
+                                  std::vector<WalkStart>& out) const {
+  out.clear();
+  double metres = 0.0;
+  for (const Rule& r : rules_) metres = std::max(metres, r.min_across_m);
+  // A rule's sets are walked if it or a rule in its `unless` chain walks
+  // (validate() keeps the chains free of cycles).
+  auto walks = [&](const Rule& r) {
+    for (const Rule* x = &r;; x = &rules_[static_cast<std::size_t>(x->unless)]) {
+      if (x->min_across_m > 0.0) return true;
+      if (x->unless < 0) return false;
+    }
+  };
+  for (const Rule& rule : rules_) {
+    if (!walks(rule)) continue;
+    for (std::size_t k = 0; k < g.rays().size(); ++k) {
+      const Run* runs = scan.runs(static_cast<int>(k));
+      const std::uint32_t n = scan.numRuns(static_cast<int>(k));
+      const ScanRay& ray = g.rays()[k];
+      auto middle = [&](std::uint32_t a, std::uint32_t b) {
+        const std::uint32_t i = (runs[a].first + runs[b].first + runs[b].count - 1) / 2;
+        out.push_back({static_cast<int>(k), i, reachPx(g.camera(), ray, g.pixels(ray)[i], metres)});
+      };
+      // The sets identify() forms: maximal across bridged runs, and the
+      // unbridged pieces within them.
+      for (std::uint32_t j = 0; j < n; ++j) {
+        if (!rule.ok[runs[j].class_id]) continue;
+        std::uint32_t last = j;
+        for (;;) {
+          if (last + 1 < n && rule.ok[runs[last + 1].class_id]) {
+            ++last;
+          } else if (last + 2 < n && runs[last + 1].count <= rule.bridge_px &&
+                     rule.ok[runs[last + 2].class_id]) {
+            last += 2;
+          } else {
+            break;
+          }
+        }
+        middle(j, last);
+        for (std::uint32_t q = j; q <= last; ++q) {
+          if (!rule.ok[runs[q].class_id]) continue;
+          const std::uint32_t first = q;
+          while (q + 1 <= last && rule.ok[runs[q + 1].class_id]) ++q;
+          middle(first, q);
+        }
+        j = last;
+      }
+    }
+  }
+}
+
+bool ObjectIdentifier::wideAcross(const Rule& rule, Frame f, const ScanRay& ray,
+                                  std::uint32_t i) {
+  const ScanPixel& p = f.g.pixels(ray)[i];
+  const PlacedCamera& camera = f.g.camera();
+  const int reach = reachPx(camera, ray, p, rule.min_across_m);
+  if (reach < 0) return true;  // rises above the horizon: not flat
+  const int w = f.pixels.width(), h = f.pixels.height();
+  const int au = ray.across_u, av = ray.across_v;
+  // The two walks' last pixels of the set's classes, and their floor points.
+  const Eigen::Vector3d centre = *camera.pixelToGround(Eigen::Vector2d(p.u, p.v));
+  Eigen::Vector3d ends[2] = {centre, centre};
+  for (int side = 0; side < 2; ++side) {
+    const int step = side == 0 ? -1 : 1;
+    int gap = 0;
+    bool closed = false;
+    for (int t = 1; t <= reach && !closed; ++t) {
+      const int u = p.u + step * t * au, v = p.v + step * t * av;
+      if (u < 0 || v < 0 || u >= w || v >= h) break;  // runs out of the image: open
+      if (!rule.ok[f.pixels.classOf(u, v, au, av)]) {
+        closed = ++gap > kMaxGap;
+        continue;
+      }
+      gap = 0;
+      const std::optional<Eigen::Vector3d> q = camera.pixelToGround(Eigen::Vector2d(u, v));
+      if (!q) break;  // rises above the horizon: open
+      ends[side] = *q;
+      if ((ends[1] - ends[0]).norm() >= rule.min_across_m) return true;
+    }
+    // Open (the image's side, the horizon, or as far as the floor's scale
+    // says is enough): wide.
+    if (!closed) return true;
+  }
+  return (ends[1] - ends[0]).norm() >= rule.min_across_m;
+}
+
+void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, VisionFrame& out,
+                                const PixelClasses& pixels) const {
+  const Frame frame{g, pixels};
   const int num_types = numTypes();
   out.reset(static_cast<int>(g.rays().size()), num_types);
   for (std::size_t k = 0; k < g.rays().size(); ++k) {
@@ -149,7 +263,7 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan,
           floor_through += floor_[runs[q].class_id] ? runs[q].count : 0;
         Candidate c{j, last};
         bool found =
-            passes(rule, g, ray, {runs, n}, c, floor_total - floor_through, rule.bridge_px);
+            passes(rule, frame, ray, {runs, n}, c, floor_total - floor_through, rule.bridge_px);
         if (!found && last > j + 1) {  // it bridged something
           int through = floor_before;  // floor pixels up to the piece's end
           for (std::uint32_t q = j; q <= last && !found; ++q) {
@@ -161,7 +275,7 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan,
               through += floor_[runs[q].class_id] ? runs[q].count : 0;
             }
             c = Candidate{first, q};
-            found = passes(rule, g, ray, {runs, n}, c, floor_total - through, 0);
+            found = passes(rule, frame, ray, {runs, n}, c, floor_total - through, 0);
           }
         }
         if (found) {

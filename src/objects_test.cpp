@@ -33,6 +33,7 @@ Config config() {
   wall.min_width_m = 0.05;
   wall.min_width_rel = 0.25;
   wall.max_floor_after = 0.5;
+  wall.min_across_m = 0.1;
   ObjectRule stripe;
   stripe.name = "stripe";
   stripe.ok = {"white"};
@@ -94,13 +95,28 @@ class Bands {
     for (int v = v0; v > v0 - n; --v) std::fill_n(labels_.begin() + v * 320, 320, cls);
     return *this;
   }
-  // What the identifier reports straight ahead for `type`.
-  Detection detect(int type) {
+  // Paints the floor points straight ahead between the two ranges and within
+  // `half_width_m` of the ray: a flat strip along it, seen end-on.
+  Bands& paintStrip(double near_m, double far_m, double half_width_m, std::uint8_t cls) {
+    for (int v = 0; v < 240; ++v) {
+      for (int u = 0; u < 320; ++u) {
+        const std::optional<Eigen::Vector3d> g = camera_.pixelToGround(Eigen::Vector2d(u, v));
+        if (g && g->x() >= near_m && g->x() < far_m && std::abs(g->y()) <= half_width_m)
+          labels_[v * 320 + u] = cls;
+      }
+    }
+    return *this;
+  }
+  void set(int u, int v, std::uint8_t cls) { labels_[v * 320 + u] = cls; }
+  // What the identifier reports straight ahead for `type`; `beside`: with the
+  // frame's pixels off the scan line (ObjectRule::min_across_m).
+  Detection detect(int type, bool beside = true) {
     ScanRuns runs;
     EXPECT_TRUE(runLengthEncodeLabels(geometry_, labels_.data(), 320, runs).ok());
     const ObjectIdentifier id = ObjectIdentifier::create(config_.colors, config_.objects).value();
     VisionFrame out;
-    id.identify(geometry_, runs, out);
+    id.identify(geometry_, runs, out,
+                beside ? PixelClasses(geometry_, labels_.data(), 320) : PixelClasses{});
     return out.at(0, type);  // ray 0: straight ahead
   }
 
@@ -175,6 +191,46 @@ TEST(WallOrStripe, ASetRunningToTheEndOfTheViewNeedsOnlyItsAbsoluteWidth) {
   c.paint(2.3, 2.6, kWhite).paint(2.6, 1e9, kUnknown);
   EXPECT_FALSE(c.detect(kWallType).valid);
   EXPECT_TRUE(c.detect(kStripeType).valid);
+}
+
+TEST(WallOrStripe, ALineSeenEndOnIsThinAcrossTheRayAndSoAStripe) {
+  // A 5 cm line from 0.6 to 2.5 m straight ahead, a box beyond it: along the
+  // ray it rises like a wall and no floor follows it; across, it is 5 cm.
+  Bands b;
+  b.paintStrip(0.6, 2.5, 0.025, kWhite).paint(2.5, 1e9, kUnknown);
+  EXPECT_TRUE(b.detect(kWallType, false).valid) << "without looking beside the line";
+  EXPECT_FALSE(b.detect(kWallType).valid);
+  const Detection s = b.detect(kStripeType);
+  ASSERT_TRUE(s.valid);
+  EXPECT_NEAR(s.range_m, 0.6, kRowTol);
+  // 30 cm across is no line: a wall (a white box) as before.
+  Bands w;
+  w.paintStrip(0.6, 2.5, 0.15, kWhite).paint(2.5, 1e9, kUnknown);
+  EXPECT_TRUE(w.detect(kWallType).valid);
+}
+
+TEST(WallOrStripe, TheWalkAcrossStepsOverNoiseAndCountsTheImageSideAsWide) {
+  // A wall of full rows with unknown speckle: columns of 1-2 pixels beside the
+  // ray do not end the walk across it.
+  Bands b;
+  b.paint(1.0, 1.5, kWhite).paint(1.5, 1e9, kUnknown);
+  for (int v = 0; v < 240; ++v) {
+    for (int u : {157, 158, 163, 170, 171}) b.set(u, v, kUnknown);
+  }
+  EXPECT_TRUE(b.detect(kWallType).valid);
+  // Three unknown columns in a row end it on that side: 4 cm of white between
+  // them, and the other side reaches the image's border: still wide.
+  Bands c;
+  c.paint(1.0, 1.5, kWhite).paint(1.5, 1e9, kUnknown);
+  for (int v = 0; v < 240; ++v) {
+    for (int u : {163, 164, 165}) c.set(u, v, kUnknown);
+  }
+  EXPECT_TRUE(c.detect(kWallType).valid);
+  // Closed on both sides within 5 cm: a line.
+  for (int v = 0; v < 240; ++v) {
+    for (int u : {153, 154, 155}) c.set(u, v, kUnknown);
+  }
+  EXPECT_FALSE(c.detect(kWallType).valid);
 }
 
 TEST(MinimumSize, AWidthInMetresCountsFarPixelsAndNotNearSpeckle) {
@@ -295,6 +351,11 @@ TEST(ObjectRules, NewKeysAreValidated) {
   c = config();
   c.objects.types[kRobotType].bridge_px = -2;
   EXPECT_NE(validate(c).error().find("bridge_px"), std::string::npos);
+  c = config();
+  c.objects.types[kWallType].min_across_m = -0.1;
+  EXPECT_NE(validate(c).error().find("min_across_m"), std::string::npos);
+  c.objects.types[kWallType].min_across_m = std::nan("");
+  EXPECT_NE(validate(c).error().find("min_across_m"), std::string::npos);
   EXPECT_TRUE(validate(config()).ok());
 }
 

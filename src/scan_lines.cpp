@@ -24,6 +24,9 @@ Status ScanOptions::validate() const {
     return Error{"scan: need 0 <= min_range_m < max_range_m < inf, got " +
                  std::to_string(min_range_m) + " and " + std::to_string(max_range_m)};
   }
+  if (!(smooth_px >= 0 && smooth_px <= 3)) {
+    return Error{"scan.smooth_px must lie in [0, 3], got " + std::to_string(smooth_px)};
+  }
   if (!body_mask.empty() && body_mask.size() < 3) {
     return Error{"scan.body_mask: a polygon needs at least 3 vertices"};
   }
@@ -375,6 +378,7 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
   }
   out.layout_ = layout;
   out.camera_ = camera;
+  out.smooth_px_ = options.smooth_px;
   out.rays_.resize(static_cast<std::size_t>(n));
   out.used_ = 0;
   const double lo = std::max(options.min_range_m, 1e-4), hi = options.max_range_m;
@@ -404,6 +408,11 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
     ray.num_pixels = static_cast<std::uint32_t>(out.used_ - start);
     if (ray.num_pixels == 0) continue;
     ray.in_view = true;
+    const ScanPixel& p0 = out.pixels_[start];
+    const ScanPixel& p1 = out.pixels_[out.used_ - 1];
+    const bool steep = std::abs(p1.v - p0.v) >= std::abs(p1.u - p0.u);
+    ray.across_u = steep ? 1 : 0;
+    ray.across_v = steep ? 0 : 1;
     const bool masked = !mask.empty();
     ray.near_m = exact_near >= 0 && !masked ? exact_near : out.rangeAt(ray, 0);
     ray.far_m = exact_far >= 0 && !masked ? exact_far : out.rangeAt(ray, ray.num_pixels - 1);
@@ -508,7 +517,91 @@ void scanAll(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t*
   encodeAll(g, classOf, runs, first, count);
 }
 
+// The Y, U and V of pixel (u, v), in any of the layouts.
+template <PixelFormat kFormat>
+inline void yuvAt(const std::uint8_t* data, const ImageLayout& l, int u, int v, std::uint32_t& y,
+                  std::uint32_t& cu, std::uint32_t& cv) {
+  const std::uint8_t* row = data + l.stride_bytes * v;
+  if constexpr (kFormat == PixelFormat::kYuyv || kFormat == PixelFormat::kUyvy) {
+    const std::uint8_t* q = row + 2 * (u & ~1);
+    if constexpr (kFormat == PixelFormat::kYuyv) {
+      y = q[2 * (u & 1)];
+      cu = q[1];
+      cv = q[3];
+    } else {
+      y = q[1 + 2 * (u & 1)];
+      cu = q[0];
+      cv = q[2];
+    }
+  } else if constexpr (kFormat == PixelFormat::kNv12) {
+    const std::uint8_t* uv = data + l.chroma_offset + l.chroma_stride_bytes * (v >> 1) + (u & ~1);
+    y = row[u];
+    cu = uv[0];
+    cv = uv[1];
+  } else {
+    const std::uint8_t* q = row + 3 * u;
+    y = q[0];
+    cu = q[1];
+    cv = q[2];
+  }
+}
+
+// scanAll with ScanOptions::smooth_px: the mean of 2 s + 1 pixels across the
+// line (clamped to the image), a multiply by 2^16 / n instead of a division.
+template <PixelFormat kFormat>
+void scanAllSmoothed(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t* data,
+                     std::vector<Run>& runs, std::vector<std::uint32_t>& first,
+                     std::vector<std::uint32_t>& count) {
+  const ImageLayout& l = g.layout();
+  const int s = g.smoothPx(), n = 2 * s + 1;
+  const std::uint32_t scale = (65536u + static_cast<std::uint32_t>(n) - 1) / n;
+  auto classOf = [&](const ScanPixel* px, std::uint32_t i, const ScanRay& ray) {
+    std::uint32_t sy = 0, su = 0, sv = 0;
+    for (int t = -s; t <= s; ++t) {
+      const int u = std::clamp(px[i].u + t * ray.across_u, 0, l.width - 1);
+      const int v = std::clamp(px[i].v + t * ray.across_v, 0, l.height - 1);
+      std::uint32_t y, cu, cv;
+      yuvAt<kFormat>(data, l, u, v, y, cu, cv);
+      sy += y;
+      su += cu;
+      sv += cv;
+    }
+    const std::uint32_t half = static_cast<std::uint32_t>(n) / 2;
+    return lut[ColorTable::index(static_cast<std::uint8_t>(((sy + half) * scale) >> 16),
+                                 static_cast<std::uint8_t>(((su + half) * scale) >> 16),
+                                 static_cast<std::uint8_t>(((sv + half) * scale) >> 16))];
+  };
+  encodeAll(g, classOf, runs, first, count);
+}
+
+template <PixelFormat kFormat>
+void scan(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t* data,
+          std::vector<Run>& runs, std::vector<std::uint32_t>& first,
+          std::vector<std::uint32_t>& count, bool prefetch) {
+  if (g.smoothPx() > 0) {
+    scanAllSmoothed<kFormat>(g, lut, data, runs, first, count);
+  } else {
+    scanAll<kFormat>(g, lut, data, runs, first, count, prefetch);
+  }
+}
+
 }  // namespace
+
+std::uint8_t PixelClasses::classOf(int u, int v, int across_u, int across_v) const {
+  if (labels_ != nullptr) return labels_[labels_stride_ * v + u];
+  if (lut_ == nullptr) return 0;
+  const int n = 2 * smooth_px_ + 1;
+  int sy = 0, su = 0, sv = 0;
+  for (int t = -smooth_px_; t <= smooth_px_; ++t) {
+    const Yuv p = pixelAt(image_, std::clamp(u + t * across_u, 0, image_.width - 1),
+                          std::clamp(v + t * across_v, 0, image_.height - 1));
+    sy += p.y;
+    su += p.u;
+    sv += p.v;
+  }
+  const auto mean = [n](int x) { return static_cast<std::uint8_t>((x + n / 2) / n); };
+  return lut_[ColorTable::index(mean(sy), mean(su), mean(sv))];
+}
 
 Status runLengthEncodeLabels(const ScanGeometry& geometry, const std::uint8_t* labels,
                              std::ptrdiff_t labels_stride, ScanRuns& out) {
@@ -535,19 +628,19 @@ Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
   const std::uint8_t* lut = table.data();
   switch (image.format) {
     case PixelFormat::kYuyv:
-      scanAll<PixelFormat::kYuyv>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
+      scan<PixelFormat::kYuyv>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
                                   prefetch);
       break;
     case PixelFormat::kUyvy:
-      scanAll<PixelFormat::kUyvy>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
+      scan<PixelFormat::kUyvy>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
                                   prefetch);
       break;
     case PixelFormat::kNv12:
-      scanAll<PixelFormat::kNv12>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
+      scan<PixelFormat::kNv12>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
                                   prefetch);
       break;
     case PixelFormat::kYuv444:
-      scanAll<PixelFormat::kYuv444>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
+      scan<PixelFormat::kYuv444>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
                                     prefetch);
       break;
   }

@@ -294,5 +294,106 @@ TEST(ScanRuns, LazyClassificationRunLengthEncodesEachRay) {
   EXPECT_FALSE(classifyScanLines(g, t, padded, runs).ok());
 }
 
+// scan.smooth_px: each scan pixel is classified from its mean across the line.
+// A YUV 4:4:4 frame (any format would do) of two bands, Y 40 above row 120 and
+// 200 below it, with sensor noise on every third column: pixels of Y 0 in the
+// bright band (Y 100; the mean with its neighbours is 166). The table says 1
+// for Y >= 144, else 0.
+struct NoisyBands {
+  std::vector<std::uint8_t> frame = std::vector<std::uint8_t>(320 * 240 * 3, 128);
+  ColorTable table{0};
+  NoisyBands() {
+    for (int v = 0; v < 240; ++v) {
+      for (int u = 0; u < 320; ++u) {
+        const bool noise = v >= 120 && u % 3 == 2;
+        frame[(v * 320 + u) * 3] = v < 120 ? 40 : (noise ? 100 : 200);
+      }
+    }
+    for (int yb = 144 >> 4; yb < 16; ++yb) {
+      for (int ub = 0; ub < 64; ++ub) {
+        for (int vb = 0; vb < 64; ++vb) table.setBox(yb, ub, vb, 1);
+      }
+    }
+  }
+  ImageView view() const { return {frame.data(), 320, 240, 960, PixelFormat::kYuv444}; }
+};
+
+ScanGeometry geometry444(const CameraModel& m, int smooth_px) {
+  ScanOptions o;
+  o.smooth_px = smooth_px;
+  ImageLayout l = layoutOf(m);
+  l.format = PixelFormat::kYuv444;
+  l.stride_bytes = 3 * m.width();
+  ScanGeometry g;
+  EXPECT_TRUE(computeScanGeometry(PlacedCamera::create(m, pose(0.25, 30)).value(), o, l,
+                                  BodyMask{}, g)
+                  .ok());
+  return g;
+}
+
+TEST(ScanSmoothing, NoiseAcrossTheLineIsAveragedAwayAndTheBoundaryStays) {
+  const CameraModel m = CameraModel::create(pinhole()).value();
+  const NoisyBands b;
+  const ScanGeometry plain = geometry444(m, 0), smooth = geometry444(m, 1);
+  ScanRuns runs0, runs1;
+  ASSERT_TRUE(classifyScanLines(plain, b.table, b.view(), runs0).ok());
+  ASSERT_TRUE(classifyScanLines(smooth, b.table, b.view(), runs1).ok());
+  const PixelClasses pixels(smooth, b.table, b.view());
+  int noisy_rays = 0, rays = 0;
+  for (std::size_t k = 0; k < plain.rays().size(); ++k) {
+    const int ki = static_cast<int>(k);
+    const ScanRay& r = smooth.rays()[k];
+    if (!r.in_view) continue;
+    ++rays;
+    // A steep line looks left and right.
+    EXPECT_EQ(r.across_u, 1);
+    EXPECT_EQ(r.across_v, 0);
+    noisy_rays += runs0.numRuns(ki) > 2 ? 1 : 0;
+    // Smoothed: the bright band near the robot, then the dark band, and the
+    // boundary at the same pixel as the noise-free image's (row 120).
+    bool crosses = false;
+    for (std::uint32_t i = 0; i < r.num_pixels; ++i) crosses = crosses || smooth.pixels(r)[i].v < 120;
+    ASSERT_EQ(runs1.numRuns(ki), crosses ? 2u : 1u) << "ray " << k;
+    const vsonar::Run& bright = runs1.runs(ki)[0];
+    EXPECT_EQ(bright.class_id, 1);
+    EXPECT_GE(bright.v1, 120);
+    if (crosses) {
+      EXPECT_EQ(runs1.runs(ki)[1].class_id, 0);
+      EXPECT_LT(smooth.pixels(r)[bright.first + bright.count].v, 120);
+    }
+    // Off the line, PixelClasses classifies alike.
+    for (std::uint32_t i = 0; i < r.num_pixels; ++i) {
+      const ScanPixel& p = smooth.pixels(r)[i];
+      EXPECT_EQ(pixels.classOf(p.u, p.v, r.across_u, r.across_v), p.v >= 120 ? 1 : 0);
+    }
+  }
+  EXPECT_GT(rays, 5);
+  EXPECT_GT(noisy_rays, rays / 4) << "the noise must split runs without smoothing";
+  ScanOptions bad;
+  bad.smooth_px = 4;
+  EXPECT_FALSE(bad.validate().ok());
+  bad.smooth_px = -1;
+  EXPECT_FALSE(bad.validate().ok());
+}
+
+TEST(ScanSmoothing, AFlatScanLineLooksAboveAndBelow) {
+  // Rolled 80 degrees, the ground rays' images run nearly along the rows.
+  const CameraModel m = CameraModel::create(pinhole()).value();
+  ScanOptions o;
+  o.smooth_px = 1;
+  const ScanGeometry g = geometryFor(m, pose(0.25, 30, 0, 80), o);
+  int flat = 0;
+  for (const ScanRay& r : g.rays()) {
+    if (!r.in_view || r.num_pixels < 10) continue;
+    const ScanPixel& a = g.pixels(r)[0];
+    const ScanPixel& b = g.pixels(r)[r.num_pixels - 1];
+    const bool steep = std::abs(b.v - a.v) >= std::abs(b.u - a.u);
+    EXPECT_EQ(r.across_u, steep ? 1 : 0);
+    EXPECT_EQ(r.across_v, steep ? 0 : 1);
+    flat += steep ? 0 : 1;
+  }
+  EXPECT_GT(flat, 0);
+}
+
 }  // namespace
 }  // namespace vsonar

@@ -54,7 +54,7 @@ Status VisionPipeline::process(const ImageView& image, const Eigen::Isometry3d& 
     geometry_pose_ = robot_T_camera;
   }
   if (Status s = classifyScanLines(geometry_, table_, image, runs_, true); !s) return s;
-  objects_.identify(geometry_, runs_, out);
+  objects_.identify(geometry_, runs_, out, PixelClasses(geometry_, table_, image));
   return okStatus();
 }
 

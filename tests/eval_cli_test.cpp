@@ -106,6 +106,22 @@ TEST_F(DatasetCli, EvalScoresATableAndDrawsTheWorstScenesFirst) {
   EXPECT_DOUBLE_EQ(e["match_tolerance"].get<double>(), 0.10);  // a number, the default
   EXPECT_GT(e["recall"].get<double>(), 0.0);
   EXPECT_LT(e["range_error_median_px"].get<double>(), 1.0);  // where it is right, it is exact
+  // Every scene lists its errors: as many misses and false reports as it counts.
+  int marked_misses = 0, misses = 0, marked_false = 0, false_rays = 0;
+  for (const json& sc : e["scene_scores"]) {
+    misses += sc["misses"].get<int>();
+    false_rays += sc["false_obstacle_rays"].get<int>();
+    for (const json& m : sc["marks"]) {
+      const std::string what = m["what"];
+      marked_misses += what == "missed";
+      marked_false += what == "false_obstacle" || what == "line_as_obstacle";
+      EXPECT_TRUE(m["range_m"].is_number() || m["range_m"] == "-inf") << m;
+      EXPECT_TRUE(m["angle_rad"].is_number()) << m;
+    }
+  }
+  EXPECT_EQ(marked_misses, misses);
+  EXPECT_EQ(marked_false, false_rays);
+  EXPECT_GT(misses + false_rays, 0);
   // Worst first: the first picture is the worst scene's.
   const std::string worst = e["worst_scenes"][0]["name"];
   EXPECT_TRUE(fs::exists(d / ("eval_overlays/001_" + worst + ".png")));

@@ -105,8 +105,10 @@ struct EvalMark {
   enum class What : std::uint8_t { kMissed, kFalseObstacle, kLineAsObstacle };
   What what = What::kMissed;
   int ray = 0;           // index into the pipeline's rays
+  double angle_rad = 0.0;
   double range_m = 0.0;  // the missed object's, or the false report's range
   std::string label;     // the missed kind, or the reported type
+  bool at_near_edge = false;  // a false report at the near end of the view (-inf)
 };
 
 struct SceneScore {

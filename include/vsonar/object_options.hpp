@@ -30,6 +30,14 @@ struct ObjectRule {
   // image: a surface of height H at range d, seen from a camera at height h,
   // covers at least d·H/(h−H) of ground as if flat; a flat line only its width.
   double min_width_rel = 0.0;
+  // Ground width (m) the set must also cover *across* the ray (0: off): from
+  // the set's middle pixel, the image is walked across the scan line both ways
+  // over pixels of the `ok` classes (gaps of up to 2 other pixels), and the two
+  // ends are placed on the floor. A field line is thin on the ground in some
+  // direction: seen end-on it is long along the ray but only its width across
+  // it. An upright wall is wide across (and its pixels above the horizon, or
+  // reaching the image's side, count as wide). Needs the frame's pixels.
+  double min_across_m = 0.0;
   // The set is flat, not of this type, when more than this share of the pixels
   // right after it (as many as the set has, at least k) is floor: beyond a line
   // lies floor, above a wall stands whatever is behind it (1: off).

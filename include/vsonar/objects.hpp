@@ -76,11 +76,26 @@ class ObjectIdentifier {
   static Result<ObjectIdentifier> create(const ColorOptions& colors, const ObjectOptions& objects);
 
   int numTypes() const { return static_cast<int>(rules_.size()); }
+  // Where rules that walk across the scan lines (ObjectRule::min_across_m) may
+  // start a walk on these runs: the middle pixel of every set they could test,
+  // bridged or not, and how many pixels across the walk may go on either side
+  // (each of those pixels classified with scan.smooth_px around it). For a
+  // simulator that renders only what the pipeline reads.
+  struct WalkStart {
+    int ray = 0;
+    std::uint32_t pixel = 0;
+    int reach_px = 0;
+  };
+  void walkStarts(const ScanGeometry& geometry, const ScanRuns& runs,
+                  std::vector<WalkStart>& out) const;
   const std::string& typeName(int t) const { return names_[static_cast<std::size_t>(t)]; }
 
   // Identifies objects on every ray of `geometry` from its runs into `out`
-  // (sized to the geometry's rays and numTypes()).
-  void identify(const ScanGeometry& geometry, const ScanRuns& runs, VisionFrame& out) const;
+  // (sized to the geometry's rays and numTypes()). `pixels` are the frame's
+  // classes off the scan lines, for ObjectRule::min_across_m (without them
+  // that test is skipped).
+  void identify(const ScanGeometry& geometry, const ScanRuns& runs, VisionFrame& out,
+                const PixelClasses& pixels = PixelClasses{}) const;
 
  private:
   struct Rule {
@@ -89,6 +104,7 @@ class ObjectIdentifier {
     int k = 5;
     double min_width_m = 0.0;
     double min_width_rel = 0.0;
+    double min_across_m = 0.0;
     double max_floor_after = 1.0;
     double min_best_to_floor_after = 0.0;
     int bridge_px = 0;
@@ -110,8 +126,15 @@ class ObjectIdentifier {
   };
   // bridge_px: how far apart the ok runs of `c` may be (the bridging of the
   // rule that formed it).
-  bool passes(const Rule& rule, const ScanGeometry& g, const ScanRay& ray, RayRuns r, Candidate c,
+  // The frame a ray's runs came from: geometry, the pixel classes beside it.
+  struct Frame {
+    const ScanGeometry& g;
+    const PixelClasses& pixels;
+  };
+  bool passes(const Rule& rule, Frame f, const ScanRay& ray, RayRuns r, Candidate c,
               int floor_after, int bridge_px) const;
+  // ObjectRule::min_across_m at pixel i of the ray.
+  static bool wideAcross(const Rule& rule, Frame f, const ScanRay& ray, std::uint32_t i);
 
   std::vector<Rule> rules_;
   std::vector<std::string> names_;

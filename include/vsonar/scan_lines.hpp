@@ -37,6 +37,12 @@ struct ScanOptions {
   // Polygon (pixels, [u, v] vertices) of the robot's own body in the image;
   // scan lines start after it and end where they enter it.
   std::vector<std::array<double, 2>> body_mask;
+  // Noise (issue 13, decision in docs/algorithm.md §4): each scan pixel is
+  // classified from the mean YUV of itself and `smooth_px` neighbours on either
+  // side *across* the scan line (left/right for a steep line, above/below for a
+  // flat one), so a boundary along the line stays where it is. 0 = the paper's
+  // one lookup per pixel; at most 3.
+  int smooth_px = 0;
 
   Status validate() const;
   int numAngles() const;
@@ -80,6 +86,8 @@ struct ScanRay {
   double u_near = 0.0, v_near = 0.0, u_far = 0.0, v_far = 0.0;
   std::uint32_t first_pixel = 0;
   std::uint32_t num_pixels = 0;
+  // One image step across the line (1, 0) or (0, 1): where smoothing looks.
+  std::int8_t across_u = 1, across_v = 0;
 };
 
 // Pixels of the image that belong to the robot's body (from ScanOptions::body_mask).
@@ -119,6 +127,8 @@ class ScanGeometry {
 
   // Number of rays in view.
   int raysInView() const;
+  // ScanOptions::smooth_px of the options it was computed with.
+  int smoothPx() const { return smooth_px_; }
 
  private:
   friend Status computeScanGeometry(const PlacedCamera&, const ScanOptions&, const ImageLayout&,
@@ -130,6 +140,7 @@ class ScanGeometry {
   std::size_t used_ = 0;
   std::vector<double> cos_, sin_;  // per ray, for increment_deg_
   double increment_deg_ = 0.0;
+  int smooth_px_ = 0;
   std::size_t capacity_ = 0;
   ImageLayout layout_;
   PlacedCamera camera_;
@@ -173,12 +184,43 @@ class ScanRuns {
   std::vector<std::uint32_t> count_;
 };
 
-// Classifies the pixels of every scan line (one table lookup each) and
-// run-length encodes them. The image must have the geometry's layout.
+// Classifies the pixels of every scan line (one table lookup each, of the
+// pixel's colour or, with ScanOptions::smooth_px, of its mean across the line)
+// and run-length encodes them. The image must have the geometry's layout.
 // `prefetch` issues software prefetches a few pixels ahead (the addresses are
 // known in advance); false gives the plain loop (bench: pipeline_noprefetch).
 Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
                          const ImageView& image, ScanRuns& out, bool prefetch = true);
+
+// The class of any pixel of a frame, for rules that look beside a scan line
+// (ObjectRule::min_across_m): the colour table's (with the geometry's
+// smoothing across `across_u`, `across_v`), or a segmented image's. Holds
+// pointers only; a default one knows no pixel (classOf returns 0 — tests only).
+class PixelClasses {
+ public:
+  PixelClasses() = default;
+  PixelClasses(const ScanGeometry& geometry, const ColorTable& table, const ImageView& image)
+      : image_(image), lut_(table.data()), smooth_px_(geometry.smoothPx()) {}
+  PixelClasses(const ScanGeometry& geometry, const std::uint8_t* labels,
+               std::ptrdiff_t labels_stride)
+      : labels_(labels), labels_stride_(labels_stride) {
+    image_.width = geometry.layout().width;
+    image_.height = geometry.layout().height;
+  }
+
+  bool known() const { return lut_ != nullptr || labels_ != nullptr; }
+  int width() const { return image_.width; }
+  int height() const { return image_.height; }
+  // (u, v) must lie in the image.
+  std::uint8_t classOf(int u, int v, int across_u, int across_v) const;
+
+ private:
+  ImageView image_;
+  const std::uint8_t* lut_ = nullptr;
+  int smooth_px_ = 0;
+  const std::uint8_t* labels_ = nullptr;
+  std::ptrdiff_t labels_stride_ = 0;
+};
 
 // The same runs from an image that is already segmented (one class id per
 // pixel, row r at labels + r * labels_stride), as when another module does the

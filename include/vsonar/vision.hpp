@@ -34,6 +34,7 @@ class VisionPipeline {
   const CameraModel& camera() const { return *camera_; }
   const ScanOptions& scanOptions() const { return scan_; }
   const ObjectIdentifier& objects() const { return objects_; }
+  const ColorTable& table() const { return table_; }
   const ScanGeometry& geometry() const { return geometry_; }
   const ScanRuns& runs() const { return runs_; }
   const Eigen::Isometry3d& configuredPose() const { return configured_pose_; }

@@ -81,6 +81,7 @@ void fields(V& v, ScanOptions& o) {
   v.field("angle_increment_deg", o.angle_increment_deg);
   v.field("min_range_m", o.min_range_m);
   v.field("max_range_m", o.max_range_m);
+  v.field("smooth_px", o.smooth_px);
   v.field("body_mask", o.body_mask);
 }
 
@@ -110,6 +111,7 @@ void fields(V& v, ObjectRule& o) {
   v.field("k", o.k);
   v.field("min_width_m", o.min_width_m);
   v.field("min_width_rel", o.min_width_rel);
+  v.field("min_across_m", o.min_across_m);
   v.field("max_floor_after", o.max_floor_after);
   v.field("min_best_to_floor_after", o.min_best_to_floor_after);
   v.field("bridge_px", o.bridge_px);

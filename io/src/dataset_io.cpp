@@ -358,7 +358,22 @@ std::string evalJson(const EvalSummary& sum, const std::vector<SceneScore>& scen
     w.push_back(sceneJson(scenes[static_cast<std::size_t>(sum.worst[i])]));
   root["worst_scenes"] = w;
   Json all = Json::array();
-  for (const SceneScore& s : scenes) all.push_back(sceneJson(s));
+  for (const SceneScore& s : scenes) {
+    Json j = sceneJson(s);
+    // Every miss and false report, for finding out why (docs/dataset.md).
+    Json marks = Json::array();
+    for (const EvalMark& m : s.marks) {
+      static const char* const kWhat[] = {"missed", "false_obstacle", "line_as_obstacle"};
+      Json e;
+      e["what"] = kWhat[static_cast<int>(m.what)];
+      e["angle_rad"] = round4(m.angle_rad);
+      e["range_m"] = m.at_near_edge ? Json("-inf") : Json(round4(m.range_m));
+      e["label"] = m.label;
+      marks.push_back(e);
+    }
+    j["marks"] = marks;
+    all.push_back(j);
+  }
   root["scene_scores"] = all;
   return root.dump(2) + "\n";
 }

@@ -355,6 +355,59 @@ bool ClosedLoop::step() {
   return true;
 }
 
+namespace {
+
+// The pixels the pipeline reads at `g`: each scan pixel, its YUYV pair partner
+// and its neighbours across the line (scan.smooth_px).
+void markScanPixels(const ScanGeometry& g, std::vector<std::uint8_t>& needed) {
+  const int w = g.layout().width, h = g.layout().height, s = g.smoothPx();
+  for (const ScanRay& ray : g.rays()) {
+    if (!ray.in_view) continue;
+    for (std::uint32_t i = 0; i < ray.num_pixels; ++i) {
+      const ScanPixel& px = g.pixels(ray)[i];
+      for (int t = -s; t <= s; ++t) {
+        const int u = std::clamp(px.u + t * ray.across_u, 0, w - 1);
+        const int v = std::clamp(px.v + t * ray.across_v, 0, h - 1);
+        const std::size_t row = static_cast<std::size_t>(v) * w;
+        needed[row + u] = 1;
+        needed[row + (u ^ 1)] = 1;
+      }
+    }
+  }
+}
+
+// And what rules that walk across the lines (ObjectRule::min_across_m) read
+// beyond them: as far across as each walk these runs may start can go. Marks in `extra` the pixels not yet in
+// `needed`; returns whether there are any.
+bool markWalks(const ScanGeometry& g, const ObjectIdentifier& objects, const ScanRuns& runs,
+               const std::vector<std::uint8_t>& needed,
+               std::vector<ObjectIdentifier::WalkStart>& starts,
+               std::vector<std::uint8_t>& extra) {
+  const int w = g.layout().width, h = g.layout().height;
+  bool any = false;
+  auto mark = [&](int u, int v) {
+    const std::size_t i = static_cast<std::size_t>(v) * w + u;
+    if (needed[i] || extra[i]) return;
+    extra[i] = 1;
+    any = true;
+  };
+  objects.walkStarts(g, runs, starts);
+  for (const ObjectIdentifier::WalkStart& start : starts) {
+    const ScanRay& ray = g.rays()[static_cast<std::size_t>(start.ray)];
+    const ScanPixel& px = g.pixels(ray)[start.pixel];
+    const int s = start.reach_px + g.smoothPx();
+    for (int t = -s; t <= s; ++t) {
+      const int u = px.u + t * ray.across_u, v = px.v + t * ray.across_v;
+      if (u < 0 || v < 0 || u >= w || v >= h) continue;
+      mark(u, v);
+      mark(u ^ 1, v);
+    }
+  }
+  return any;
+}
+
+}  // namespace
+
 void ClosedLoop::visionStep(double t) {
   const Eigen::Isometry3d robot_T_camera = robotTCamera(t);
   const CameraModel& cam = pipeline().camera();
@@ -383,18 +436,27 @@ void ClosedLoop::visionStep(double t) {
     if (robot_cam && computeScanGeometry(*robot_cam, pipeline().scanOptions(), layout, body_mask_,
                                          scan_geometry_)) {
       needed_.assign(static_cast<std::size_t>(cam.width()) * cam.height(), 0);
-      for (std::size_t k = 0; k < scan_geometry_.numPixels(); ++k) {
-        const ScanPixel& px = scan_geometry_.allPixels()[k];
-        const std::size_t row = static_cast<std::size_t>(px.v) * cam.width();
-        needed_[row + px.u] = 1;
-        needed_[row + (px.u ^ 1u)] = 1;
-      }
+      markScanPixels(scan_geometry_, needed_);
       last_partial_ = true;
     }
   }
   RenderStats stats;
   renderer_.render(world_.scene, *placed, ro, rgb_, nullptr, {}, &lighting_, &stats,
                    last_partial_ ? &needed_ : nullptr);
+  if (last_partial_) {
+    // Walks across the lines start from scan pixels of some classes: those are
+    // known now; render the rows they read too.
+    rgbToYuyv(rgb_, cam.width(), cam.height(), yuyv_);
+    const ImageView view{yuyv_.data(), cam.width(), cam.height(), 2 * cam.width(),
+                         PixelFormat::kYuyv};
+    walk_pixels_.assign(needed_.size(), 0);
+    if (classifyScanLines(scan_geometry_, pipeline().table(), view, scan_runs_, false) &&
+        markWalks(scan_geometry_, pipeline().objects(), scan_runs_, needed_, walk_starts_,
+                  walk_pixels_)) {
+      renderer_.render(world_.scene, *placed, ro, rgb_, nullptr, {}, &lighting_, nullptr,
+                       &walk_pixels_);
+    }
+  }
   last_render_ = ro;
   last_camera_ = *placed;
   camera_.update(stats, 1.0 / options_.vision_hz);

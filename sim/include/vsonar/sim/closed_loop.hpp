@@ -288,6 +288,9 @@ class ClosedLoop {
   BodyMask body_mask_;
   ScanGeometry scan_geometry_;
   std::vector<std::uint8_t> needed_;
+  std::vector<std::uint8_t> walk_pixels_;  // and what walks across the lines read
+  ScanRuns scan_runs_;
+  std::vector<ObjectIdentifier::WalkStart> walk_starts_;
   Eigen::Isometry3d world_T_camera_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d robot_T_camera_ = Eigen::Isometry3d::Identity();
   double last_frame_s_ = 0.0;

@@ -121,6 +121,7 @@ if(VSONAR_BUILD_IO)
     tools/cli_parse.cpp
     tools/command.cpp
     tools/train_main.cpp
+    tools/train_mask_main.cpp
     tools/classify_main.cpp
     tools/dataset_main.cpp
     tools/detect_main.cpp

@@ -10,7 +10,9 @@
 #include "../io/src/test_paths.hpp"
 #include "cli_runner.hpp"
 #include "vsonar/io/file_util.hpp"
+#include "vsonar/io/config_io.hpp"
 #include "vsonar/io/image_io.hpp"
+#include "vsonar/scan_lines.hpp"
 
 namespace vsonar {
 namespace {
@@ -293,6 +295,78 @@ TEST_F(DatasetCli, EvalBadInputIsAClearErrorAndWritesNothing) {
 
 // The README's baseline: config/tables/robocup_hard_176x144.tm is what its commands make
 // (deterministic training; a box or two may differ with the CPU's rounding of pow).
+// vsonar train-mask (issue 13): a dark "leg" painted into the same place of
+// every frame of the hard scenes (each scene a new view: the camera moved) is
+// learned as scan.body_mask; what stands in the scenes is not.
+TEST_F(DatasetCli, TrainMaskLearnsTheBodyThatStaysWhileTheViewMoves) {
+  ScratchDir d;
+  fs::create_directories(d / "frames");
+  // The leg: a quadrilateral from the bottom-left corner (176x144 frames).
+  const std::vector<std::array<double, 2>> leg = {{0, 100}, {30, 92}, {52, 144}, {0, 144}};
+  const BodyMask truth(leg, 176, 144);
+  int frames = 0;
+  for (const std::string folder : {"train", "test"}) {
+    for (const auto& f : fs::directory_iterator(path(folder))) {
+      const std::string name = f.path().filename().string();
+      if (f.path().extension() != ".png" || name.find("_labels") != std::string::npos) continue;
+      io::RgbImage image = io::readRgbImage(f.path().string()).value();
+      for (int v = 0; v < image.height; ++v)
+        for (int u = 0; u < image.width; ++u)
+          if (truth.contains(u, v)) {
+            std::uint8_t* p = &image.rgb[(static_cast<std::size_t>(v) * image.width + u) * 3];
+            p[0] = 40 + (u * 7 + v * 3) % 9;  // a dark, slightly noisy leg
+            p[1] = 38;
+            p[2] = 45;
+          }
+      ASSERT_TRUE(io::writePng(d / ("frames/" + folder + "_" + name), image).ok());
+      ++frames;
+    }
+  }
+  ASSERT_EQ(frames, 11);
+  const std::string args = "train-mask --config " + kConfig + " --set colors.table=" +
+                           path("good.tm") + " --input " + (d / "frames");
+  const CommandRun r = vsonar(d, args + " -o " + (d / "mask.yaml") + " --picture " +
+                                     (d / "mask.png"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("learned from 11 frames"), std::string::npos) << r.out;
+  const Config c = io::loadConfig(d / "mask.yaml", {}).value().config;
+  ASSERT_GE(c.scan.body_mask.size(), 3u);
+  // The learned polygon covers the leg and little else: intersection over union.
+  const BodyMask learned(c.scan.body_mask, 176, 144);
+  int both = 0, either = 0;
+  for (int v = 0; v < 144; ++v)
+    for (int u = 0; u < 176; ++u) {
+      both += truth.contains(u, v) && learned.contains(u, v);
+      either += truth.contains(u, v) || learned.contains(u, v);
+    }
+  ASSERT_GT(either, 0);
+  EXPECT_GT(static_cast<double>(both) / either, 0.85) << both << " of " << either;
+  const io::RgbImage picture = io::readRgbImage(d / "mask.png").value();
+  EXPECT_EQ(picture.width, 3 * 176);  // small frames are drawn 3x
+  // One frame cannot tell the body from the view: a clear error, nothing written.
+  fs::create_directories(d / "one");
+  fs::copy(d / "frames/test_scene_0000.png", d / "one/a.png");
+  const CommandRun bad = vsonar(d, "train-mask --config " + kConfig + " --set colors.table=" +
+                                       path("good.tm") + " --input " + (d / "one") + " -o " +
+                                       (d / "one.yaml"));
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("moving camera"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(d / "one.yaml"));
+  // Frames without a body: nothing on the floor's part of the view stays (the
+  // walls and the room above the horizon never are floor); nothing written.
+  fs::create_directories(d / "plain");
+  for (const auto& f : fs::directory_iterator(path("test")))
+    if (f.path().extension() == ".png" && f.path().string().find("_labels") == std::string::npos)
+      fs::copy(f.path(), d / ("plain/" + f.path().filename().string()));
+  const CommandRun none =
+      vsonar(d, "train-mask --config " + kConfig + " --set colors.table=" + path("good.tm") +
+                    " --input " + (d / "plain") + " -o " + (d / "none.yaml"));
+  EXPECT_EQ(none.code, 1) << none.out;
+  EXPECT_NE(none.err.find("no body in view"), std::string::npos) << none.err;
+  EXPECT_FALSE(fs::exists(d / "none.yaml"));
+  EXPECT_EQ(vsonar(d, args + " -o " + (d / "x.yaml") + " --min-share 1.5").code, 2);
+}
+
 TEST(DatasetCliBaseline, TheShippedTableIsWhatTheCommandsMake) {
   ScratchDir d;
   ASSERT_EQ(vsonar(d, "dataset --scenes 10 --seed 1000 -o " + (d / "train")).code, 0);

@@ -72,6 +72,7 @@ inline void orThrow(const Status& s) {
 
 // Subcommands: each adds itself to the app and runs when chosen.
 void addTrainCommand(CLI::App& app);
+void addTrainMaskCommand(CLI::App& app);
 void addClassifyCommand(CLI::App& app);
 void addDatasetCommand(CLI::App& app);
 void addEvalCommand(CLI::App& app);

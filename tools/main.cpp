@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", VSONAR_VERSION);
   app.require_subcommand(1);
   addTrainCommand(app);
+  addTrainMaskCommand(app);
   addClassifyCommand(app);
   addDetectCommand(app);
   addRunCommand(app);

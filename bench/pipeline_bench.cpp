@@ -99,7 +99,7 @@ void BM_PipelineNoPrefetch(benchmark::State& state, int w, int h, double step) {
     (void)computeScanGeometry(cam, st.c.scan, ImageLayout::of(frame), st.mask, st.geometry,
                               nullptr);
     (void)classifyScanLines(st.geometry, st.table, frame, st.runs, false);
-    st.objects.identify(st.geometry, st.runs, st.out);
+    st.objects.identify(st.geometry, st.runs, st.out, PixelClasses(st.geometry, st.table, frame));
     ++i;
     benchmark::DoNotOptimize(st.out.ray(0));
   }
@@ -117,7 +117,7 @@ void BM_FullClassifyScan(benchmark::State& state, int w, int h, double step) {
     const PlacedCamera cam = PlacedCamera::create(st.model, st.poses[i & 1]).value();
     (void)computeScanGeometry(cam, st.c.scan, ImageLayout::of(frame), st.mask, st.geometry);
     (void)runLengthEncodeLabels(st.geometry, labels.data(), w, st.runs);
-    st.objects.identify(st.geometry, st.runs, st.out);
+    st.objects.identify(st.geometry, st.runs, st.out, PixelClasses(st.geometry, labels.data(), w));
     ++i;
     benchmark::DoNotOptimize(st.out.ray(0));
   }

@@ -48,8 +48,9 @@ scan:
   # 3 m, 70% at 20 m on hard scenes) for ~10 more pixels per scan line.
   max_range_m: 20.0
   # Sensor noise splits runs under k (hard scenes: recall 60% -> 67% with it):
-  # each scan pixel is classified from its mean with its neighbours left and
-  # right (across the scan line), so boundaries along the line stay in place.
+  # each scan pixel is classified from its mean with its neighbours across the
+  # scan line (left and right of a steep line, above and below a flat one), so
+  # boundaries that cross the line stay in place.
   smooth_px: 1
 
 # The paper's object types (section II "Object detection"): the first set of

@@ -45,6 +45,22 @@ Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
   return id;
 }
 
+namespace {
+
+// Where a walk across the line starts on the set of runs a..b: its middle
+// pixel, or, when that lies in a bridged run of another class, the last pixel
+// of the ok run before it (a band across the ray must not close the walk).
+template <class Rule>
+std::uint32_t walkStartPixel(const Rule& rule, const Run* runs, std::uint32_t a, std::uint32_t b) {
+  const std::uint32_t mid = (runs[a].first + runs[b].first + runs[b].count - 1) / 2;
+  std::uint32_t j = a;
+  while (j < b && runs[j].first + runs[j].count <= mid) ++j;
+  if (rule.ok[runs[j].class_id] || j == a) return mid;
+  return runs[j].first - 1;  // runs[j - 1] is ok: bridged runs lie between ok runs
+}
+
+}  // namespace
+
 bool ObjectIdentifier::passes(const Rule& rule, Frame f, const ScanRay& ray, RayRuns r,
                               Candidate c, int floor_after, int bridge_px) const {
   const ScanGeometry& g = f.g;
@@ -81,7 +97,7 @@ bool ObjectIdentifier::passes(const Rule& rule, Frame f, const ScanRay& ray, Ray
     }
   }
   if (rule.min_across_m > 0.0 && f.pixels.known() &&
-      !wideAcross(rule, f, ray, (first + end - 1) / 2)) {
+      !wideAcross(rule, f, ray, walkStartPixel(rule, runs, c.first_run, c.last_run))) {
     return false;
   }
   if (rule.max_floor_after < 1.0) {
@@ -112,15 +128,16 @@ namespace {
 constexpr int kMaxGap = 2;  // other pixels (noise) a walk across steps over
 
 // How many pixels a walk across may take from scan pixel p to cover `metres`
-// of floor at the floor's scale there (the ground step of one pixel across),
-// gaps included; -1 when the step leaves the floor (the horizon): wide.
+// of floor at the floor's scale there (the ground step of one pixel across,
+// with a margin of half), gaps included; -1 when the step leaves the floor (the horizon): wide.
 int reachPx(const PlacedCamera& camera, const ScanRay& ray, const ScanPixel& p, double metres) {
   const std::optional<Eigen::Vector3d> a = camera.pixelToGround(Eigen::Vector2d(p.u, p.v));
   const std::optional<Eigen::Vector3d> b =
       camera.pixelToGround(Eigen::Vector2d(p.u + ray.across_u, p.v + ray.across_v));
   if (!a || !b) return -1;
   const double step = (*b - *a).norm();
-  const double n = step > 0.0 ? std::ceil(metres / step) : 1e9;
+  // 1.5x: the step grows or shrinks along the walk (roll, distortion).
+  const double n = step > 0.0 ? std::ceil(1.5 * metres / step) : 1e9;
   return static_cast<int>(std::min(n, 4096.0)) + kMaxGap;
 }
 
@@ -146,7 +163,7 @@ void ObjectIdentifier::walkStarts(const ScanGeometry& g, const ScanRuns& scan,
       const std::uint32_t n = scan.numRuns(static_cast<int>(k));
       const ScanRay& ray = g.rays()[k];
       auto middle = [&](std::uint32_t a, std::uint32_t b) {
-        const std::uint32_t i = (runs[a].first + runs[b].first + runs[b].count - 1) / 2;
+        const std::uint32_t i = walkStartPixel(rule, runs, a, b);
         out.push_back({static_cast<int>(k), i, reachPx(g.camera(), ray, g.pixels(ray)[i], metres)});
       };
       // The sets identify() forms: maximal across bridged runs, and the

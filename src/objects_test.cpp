@@ -233,6 +233,23 @@ TEST(WallOrStripe, TheWalkAcrossStepsOverNoiseAndCountsTheImageSideAsWide) {
   EXPECT_FALSE(c.detect(kWallType).valid);
 }
 
+TEST(WallOrStripe, AWalkAcrossABridgedSetStartsOnItsOwnClass) {
+  // A wall that bridges noise: a 2-row band of unknown across the ray right at
+  // the set's middle pixel must not close the walk at once.
+  Config c = config();
+  c.objects.types[kWallType].bridge_px = 2;
+  Bands b(5.0, c);
+  b.paint(1.0, 1.5, kWhite).paint(1.5, 1e9, kUnknown);
+  const int v_hi = static_cast<int>(std::floor(b.row(1.0)));
+  const int v_lo = static_cast<int>(std::floor(b.row(1.5))) + 1;
+  const int mid = v_hi - (v_hi - v_lo) / 2;
+  b.paintRow(mid, kUnknown);
+  b.paintRow(mid + 1, kUnknown);
+  const Detection w = b.detect(kWallType);
+  ASSERT_TRUE(w.valid);
+  EXPECT_NEAR(w.range_m, 1.0, kRowTol);
+}
+
 TEST(MinimumSize, AWidthInMetresCountsFarPixelsAndNotNearSpeckle) {
   Config c = config();
   c.objects.types[kObstacleType].k = 2;

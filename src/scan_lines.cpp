@@ -517,39 +517,9 @@ void scanAll(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t*
   encodeAll(g, classOf, runs, first, count);
 }
 
-// The Y, U and V of pixel (u, v), in any of the layouts.
-template <PixelFormat kFormat>
-inline void yuvAt(const std::uint8_t* data, const ImageLayout& l, int u, int v, std::uint32_t& y,
-                  std::uint32_t& cu, std::uint32_t& cv) {
-  const std::uint8_t* row = data + l.stride_bytes * v;
-  if constexpr (kFormat == PixelFormat::kYuyv || kFormat == PixelFormat::kUyvy) {
-    const std::uint8_t* q = row + 2 * (u & ~1);
-    if constexpr (kFormat == PixelFormat::kYuyv) {
-      y = q[2 * (u & 1)];
-      cu = q[1];
-      cv = q[3];
-    } else {
-      y = q[1 + 2 * (u & 1)];
-      cu = q[0];
-      cv = q[2];
-    }
-  } else if constexpr (kFormat == PixelFormat::kNv12) {
-    const std::uint8_t* uv = data + l.chroma_offset + l.chroma_stride_bytes * (v >> 1) + (u & ~1);
-    y = row[u];
-    cu = uv[0];
-    cv = uv[1];
-  } else {
-    const std::uint8_t* q = row + 3 * u;
-    y = q[0];
-    cu = q[1];
-    cv = q[2];
-  }
-}
-
 // scanAll with ScanOptions::smooth_px: the mean of 2 s + 1 pixels across the
 // line (clamped to the image), a multiply by 2^16 / n instead of a division.
-template <PixelFormat kFormat>
-void scanAllSmoothed(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t* data,
+void scanAllSmoothed(const ScanGeometry& g, const std::uint8_t* lut, const ImageView& image,
                      std::vector<Run>& runs, std::vector<std::uint32_t>& first,
                      std::vector<std::uint32_t>& count) {
   const ImageLayout& l = g.layout();
@@ -560,11 +530,10 @@ void scanAllSmoothed(const ScanGeometry& g, const std::uint8_t* lut, const std::
     for (int t = -s; t <= s; ++t) {
       const int u = std::clamp(px[i].u + t * ray.across_u, 0, l.width - 1);
       const int v = std::clamp(px[i].v + t * ray.across_v, 0, l.height - 1);
-      std::uint32_t y, cu, cv;
-      yuvAt<kFormat>(data, l, u, v, y, cu, cv);
-      sy += y;
-      su += cu;
-      sv += cv;
+      const Yuv p = pixelAt(image, u, v);
+      sy += p.y;
+      su += p.u;
+      sv += p.v;
     }
     const std::uint32_t half = static_cast<std::uint32_t>(n) / 2;
     return lut[ColorTable::index(static_cast<std::uint8_t>(((sy + half) * scale) >> 16),
@@ -574,16 +543,6 @@ void scanAllSmoothed(const ScanGeometry& g, const std::uint8_t* lut, const std::
   encodeAll(g, classOf, runs, first, count);
 }
 
-template <PixelFormat kFormat>
-void scan(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t* data,
-          std::vector<Run>& runs, std::vector<std::uint32_t>& first,
-          std::vector<std::uint32_t>& count, bool prefetch) {
-  if (g.smoothPx() > 0) {
-    scanAllSmoothed<kFormat>(g, lut, data, runs, first, count);
-  } else {
-    scanAll<kFormat>(g, lut, data, runs, first, count, prefetch);
-  }
-}
 
 }  // namespace
 
@@ -626,21 +585,25 @@ Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
   }
   out.prepare(geometry);
   const std::uint8_t* lut = table.data();
+  if (geometry.smoothPx() > 0) {
+    scanAllSmoothed(geometry, lut, image, out.runs_, out.first_, out.count_);
+    return okStatus();
+  }
   switch (image.format) {
     case PixelFormat::kYuyv:
-      scan<PixelFormat::kYuyv>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
+      scanAll<PixelFormat::kYuyv>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
                                   prefetch);
       break;
     case PixelFormat::kUyvy:
-      scan<PixelFormat::kUyvy>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
+      scanAll<PixelFormat::kUyvy>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
                                   prefetch);
       break;
     case PixelFormat::kNv12:
-      scan<PixelFormat::kNv12>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
+      scanAll<PixelFormat::kNv12>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
                                   prefetch);
       break;
     case PixelFormat::kYuv444:
-      scan<PixelFormat::kYuv444>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
+      scanAll<PixelFormat::kYuv444>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
                                     prefetch);
       break;
   }

@@ -216,9 +216,10 @@ void runTrainMask(const TrainMaskArgs& args) {
       extra += in && !b;
     }
   const std::string yaml = "# vsonar train-mask: " + std::to_string(counts.frames) +
-                           " frames of " + args.input + "\nscan:\n  body_mask: " +
+                           " frames of " + args.input + "; pixels of " +
+                           std::to_string(counts.width) + "x" + std::to_string(counts.height) +
+                           " frames\nscan:\n  body_mask: " +
                            polygonYaml(polygon) + "\n";
-  orThrow(io::writeFileAtomic(args.output, yaml));
   if (!args.picture.empty()) {
     // The last frame, the mask tinted red and its polygon drawn; small frames 3x.
     io::RgbImage frame = io::toRgb(counts.last);
@@ -243,6 +244,7 @@ void runTrainMask(const TrainMaskArgs& args) {
     picture.rgb.assign(big.data, big.data + big.total() * 3);
     orThrow(io::writePng(args.picture, picture));
   }
+  orThrow(io::writeFileAtomic(args.output, yaml));  // last: no YAML unless all went well
   const double image_px = static_cast<double>(counts.width) * counts.height;
   std::cout << "learned from " << counts.frames << " frames: the body covers "
             << static_cast<int>(100.0 * body_px / image_px + 0.5) << "% of the image; its polygon ("

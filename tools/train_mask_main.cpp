@@ -26,6 +26,7 @@ struct TrainMaskArgs {
   std::string output;
   std::string picture;
   double min_share = 0.95;
+  double max_range_m = 1.0;
   double fps = 0.0;
 };
 
@@ -83,10 +84,11 @@ NonFloorCounts countNonFloor(const TrainMaskArgs& args, const Config& config,
   return c;
 }
 
-// Where the scan lines may look, at the config's camera pose (scaled to the
-// frames' size): the floor up to scan.max_range_m. Above it (walls, the room,
-// the sky) nothing is ever floor, and none of it is the body.
-cv::Mat scannable(const Config& config, int width, int height) {
+// Where a body may be: the floor near the robot (up to max_range_m, and no
+// farther than the scan looks) at the config's camera pose, scaled to the
+// frames' size. Farther off, just below the horizon, the walls of a room are
+// nearly always in view (never floor, never the body); above it nothing is floor.
+cv::Mat scannable(const Config& config, double max_range_m, int width, int height) {
   Config c = config;
   c.camera.camera_info = cameraInfoAtSize(c.camera.camera_info, width, height);
   const CameraModel model = orThrow(CameraModel::create(orThrow(toIntrinsics(c.camera.camera_info))));
@@ -96,7 +98,8 @@ cv::Mat scannable(const Config& config, int width, int height) {
   for (int v = 0; v < height; ++v)
     for (int u = 0; u < width; ++u) {
       const std::optional<Eigen::Vector3d> g = camera.pixelToGround(Eigen::Vector2d(u, v));
-      in.at<std::uint8_t>(v, u) = g && g->head<2>().norm() <= c.scan.max_range_m ? 255 : 0;
+      const double range = g ? g->head<2>().norm() : 1e300;
+      in.at<std::uint8_t>(v, u) = range <= std::min(max_range_m, c.scan.max_range_m) ? 255 : 0;
     }
   return in;
 }
@@ -180,6 +183,8 @@ std::string polygonYaml(const std::vector<std::array<double, 2>>& polygon) {
 void runTrainMask(const TrainMaskArgs& args) {
   if (!(args.min_share > 0.0 && args.min_share <= 1.0))
     throw UsageError("--min-share must lie in (0, 1], got " + std::to_string(args.min_share));
+  if (!(args.max_range_m > 0.0 && args.max_range_m <= 1e3))
+    throw UsageError("--max-range must lie in (0, 1000] m, got " + std::to_string(args.max_range_m));
   const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
   const Config& config = loaded.config;
   if (config.objects.floor_classes.empty())
@@ -197,11 +202,12 @@ void runTrainMask(const TrainMaskArgs& args) {
   }
   std::string note;
   const cv::Mat body =
-      bodyPixels(counts, scannable(config, counts.width, counts.height), args.min_share, note);
+      bodyPixels(counts, scannable(config, args.max_range_m, counts.width, counts.height),
+                 args.min_share, note);
   const int body_px = cv::countNonZero(body);
   if (body_px == 0) {
-    throw RuntimeError("train-mask: no pixel of the floor's view at the image's border is "
-                       "non-floor in " +
+    throw RuntimeError("train-mask: no pixel of the near floor's view (--max-range) at the "
+                       "image's border is non-floor in " +
                        std::to_string(static_cast<int>(args.min_share * 100 + 0.5)) + "% of the " +
                        std::to_string(counts.frames) + " frames: no body in view (nothing written)");
   }
@@ -277,6 +283,10 @@ void addTrainMaskCommand(CLI::App& app) {
   cmd->add_option("--picture", args->picture, "Also draw the mask over the last frame (PNG)");
   cmd->add_option("--min-share", args->min_share,
                   "Share of the frames a body pixel must be non-floor in (0, 1]")
+      ->capture_default_str();
+  cmd->add_option("--max-range", args->max_range_m,
+                  "Only pixels that would see the floor within this many metres (at the config's "
+                  "camera pose) may be the body: the far view holds walls in every frame")
       ->capture_default_str();
   cmd->add_option("--fps", args->fps, "Frame rate of a folder (only for stamps; 0 = 25)");
   cmd->callback([args] { runTrainMask(*args); });

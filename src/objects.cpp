@@ -50,6 +50,23 @@ namespace {
 // Where a walk across the line starts on the set of runs a..b: its middle
 // pixel, or, when that lies in a bridged run of another class, the last pixel
 // of the ok run before it (a band across the ray must not close the walk).
+// The last run of the maximal set of consecutive ok runs that starts at the ok
+// run j, across bridged short runs of other classes (identify() forms these).
+template <class Rule>
+std::uint32_t setEnd(const Rule& rule, const Run* runs, std::uint32_t n, std::uint32_t j) {
+  std::uint32_t last = j;
+  for (;;) {
+    if (last + 1 < n && rule.ok[runs[last + 1].class_id]) {
+      ++last;
+    } else if (rule.bridge_px > 0 && last + 2 < n && runs[last + 1].count <= rule.bridge_px &&
+               rule.ok[runs[last + 2].class_id]) {
+      last += 2;
+    } else {
+      return last;
+    }
+  }
+}
+
 template <class Rule>
 std::uint32_t walkStartPixel(const Rule& rule, const Run* runs, std::uint32_t a, std::uint32_t b) {
   const std::uint32_t mid = (runs[a].first + runs[b].first + runs[b].count - 1) / 2;
@@ -122,14 +139,14 @@ bool ObjectIdentifier::passes(const Rule& rule, Frame f, const ScanRay& ray, Ray
   return true;
 }
 
-
 namespace {
 
 constexpr int kMaxGap = 2;  // other pixels (noise) a walk across steps over
 
 // How many pixels a walk across may take from scan pixel p to cover `metres`
 // of floor at the floor's scale there (the ground step of one pixel across,
-// with a margin of half), gaps included; -1 when the step leaves the floor (the horizon): wide.
+// with a margin of half), gaps included; -1 when the step leaves the floor
+// (the horizon): wide.
 int reachPx(const PlacedCamera& camera, const ScanRay& ray, const ScanPixel& p, double metres) {
   const std::optional<Eigen::Vector3d> a = camera.pixelToGround(Eigen::Vector2d(p.u, p.v));
   const std::optional<Eigen::Vector3d> b =
@@ -164,23 +181,14 @@ void ObjectIdentifier::walkStarts(const ScanGeometry& g, const ScanRuns& scan,
       const ScanRay& ray = g.rays()[k];
       auto middle = [&](std::uint32_t a, std::uint32_t b) {
         const std::uint32_t i = walkStartPixel(rule, runs, a, b);
-        out.push_back({static_cast<int>(k), i, reachPx(g.camera(), ray, g.pixels(ray)[i], metres)});
+        out.push_back(
+            {static_cast<int>(k), i, reachPx(g.camera(), ray, g.pixels(ray)[i], metres)});
       };
       // The sets identify() forms: maximal across bridged runs, and the
       // unbridged pieces within them.
       for (std::uint32_t j = 0; j < n; ++j) {
         if (!rule.ok[runs[j].class_id]) continue;
-        std::uint32_t last = j;
-        for (;;) {
-          if (last + 1 < n && rule.ok[runs[last + 1].class_id]) {
-            ++last;
-          } else if (last + 2 < n && runs[last + 1].count <= rule.bridge_px &&
-                     rule.ok[runs[last + 2].class_id]) {
-            last += 2;
-          } else {
-            break;
-          }
-        }
+        const std::uint32_t last = setEnd(rule, runs, n, j);
         middle(j, last);
         for (std::uint32_t q = j; q <= last; ++q) {
           if (!rule.ok[runs[q].class_id]) continue;
@@ -260,19 +268,7 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
           ++j;
           continue;
         }
-        // The maximal set of consecutive ok runs starting at j, across bridged
-        // short runs of other classes.
-        std::uint32_t last = j;
-        for (;;) {
-          if (last + 1 < n && rule.ok[runs[last + 1].class_id]) {
-            ++last;
-          } else if (rule.bridge_px > 0 && last + 2 < n && runs[last + 1].count <= rule.bridge_px &&
-                     rule.ok[runs[last + 2].class_id]) {
-            last += 2;
-          } else {
-            break;
-          }
-        }
+        const std::uint32_t last = setEnd(rule, runs, n, j);
         // The bridged set first; if it fails, the unbridged sets within it,
         // near to far (bridging must not lose what the paper's sets find).
         const int floor_before = floor_through;

@@ -517,40 +517,26 @@ void scanAll(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t*
   encodeAll(g, classOf, runs, first, count);
 }
 
-// scanAll with ScanOptions::smooth_px: the mean of 2 s + 1 pixels across the
-// line (clamped to the image), a multiply by 2^16 / n instead of a division.
-void scanAllSmoothed(const ScanGeometry& g, const std::uint8_t* lut, const ImageView& image,
-                     std::vector<Run>& runs, std::vector<std::uint32_t>& first,
-                     std::vector<std::uint32_t>& count) {
-  const ImageLayout& l = g.layout();
-  const int s = g.smoothPx(), n = 2 * s + 1;
-  const std::uint32_t scale = (65536u + static_cast<std::uint32_t>(n) - 1) / n;
+// scanAll with ScanOptions::smooth_px: each pixel's class from its mean across
+// the line, as PixelClasses gives it for any pixel.
+void scanAllSmoothed(const ScanGeometry& g, const PixelClasses& pixels, std::vector<Run>& runs,
+                     std::vector<std::uint32_t>& first, std::vector<std::uint32_t>& count) {
   auto classOf = [&](const ScanPixel* px, std::uint32_t i, const ScanRay& ray) {
-    std::uint32_t sy = 0, su = 0, sv = 0;
-    for (int t = -s; t <= s; ++t) {
-      const int u = std::clamp(px[i].u + t * ray.across_u, 0, l.width - 1);
-      const int v = std::clamp(px[i].v + t * ray.across_v, 0, l.height - 1);
-      const Yuv p = pixelAt(image, u, v);
-      sy += p.y;
-      su += p.u;
-      sv += p.v;
-    }
-    const std::uint32_t half = static_cast<std::uint32_t>(n) / 2;
-    return lut[ColorTable::index(static_cast<std::uint8_t>(((sy + half) * scale) >> 16),
-                                 static_cast<std::uint8_t>(((su + half) * scale) >> 16),
-                                 static_cast<std::uint8_t>(((sv + half) * scale) >> 16))];
+    return pixels.classOf(px[i].u, px[i].v, ray.across_u, ray.across_v);
   };
   encodeAll(g, classOf, runs, first, count);
 }
-
 
 }  // namespace
 
 std::uint8_t PixelClasses::classOf(int u, int v, int across_u, int across_v) const {
   if (labels_ != nullptr) return labels_[labels_stride_ * v + u];
   if (lut_ == nullptr) return 0;
-  const int n = 2 * smooth_px_ + 1;
-  int sy = 0, su = 0, sv = 0;
+  // The mean of 2 s + 1 pixels (clamped to the image), rounded: a multiply by
+  // ceil(2^16 / n) instead of a division, exact for sums up to 7 * 255.
+  const std::uint32_t n = 2 * static_cast<std::uint32_t>(smooth_px_) + 1;
+  const std::uint32_t scale = (65536u + n - 1) / n;
+  std::uint32_t sy = 0, su = 0, sv = 0;
   for (int t = -smooth_px_; t <= smooth_px_; ++t) {
     const Yuv p = pixelAt(image_, std::clamp(u + t * across_u, 0, image_.width - 1),
                           std::clamp(v + t * across_v, 0, image_.height - 1));
@@ -558,7 +544,9 @@ std::uint8_t PixelClasses::classOf(int u, int v, int across_u, int across_v) con
     su += p.u;
     sv += p.v;
   }
-  const auto mean = [n](int x) { return static_cast<std::uint8_t>((x + n / 2) / n); };
+  const auto mean = [n, scale](std::uint32_t x) {
+    return static_cast<std::uint8_t>(((x + n / 2) * scale) >> 16);
+  };
   return lut_[ColorTable::index(mean(sy), mean(su), mean(sv))];
 }
 
@@ -586,7 +574,8 @@ Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
   out.prepare(geometry);
   const std::uint8_t* lut = table.data();
   if (geometry.smoothPx() > 0) {
-    scanAllSmoothed(geometry, lut, image, out.runs_, out.first_, out.count_);
+    scanAllSmoothed(geometry, PixelClasses(geometry, table, image), out.runs_, out.first_,
+                    out.count_);
     return okStatus();
   }
   switch (image.format) {

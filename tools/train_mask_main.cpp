@@ -44,8 +44,9 @@ NonFloorCounts countNonFloor(const TrainMaskArgs& args, const Config& config,
   for (const std::string& f : config.objects.floor_classes) floor[classId(config.colors, f)] = true;
   io::FrameSourceOptions options;
   options.fps = args.fps;
-  options.format = parseImageArgs(args.image).format;
-  options.size = parseImageArgs(args.image).size;
+  const ParsedImageArgs image = parseImageArgs(args.image);
+  options.format = image.format;
+  options.size = image.size;
   std::unique_ptr<io::FrameSource> source = orThrow(io::FrameSource::open(args.input, options));
   if (source->live()) throw UsageError("train-mask: --input must be a recorded video or a folder");
   NonFloorCounts c;
@@ -91,7 +92,8 @@ NonFloorCounts countNonFloor(const TrainMaskArgs& args, const Config& config,
 cv::Mat scannable(const Config& config, double max_range_m, int width, int height) {
   Config c = config;
   c.camera.camera_info = cameraInfoAtSize(c.camera.camera_info, width, height);
-  const CameraModel model = orThrow(CameraModel::create(orThrow(toIntrinsics(c.camera.camera_info))));
+  const CameraModel model =
+      orThrow(CameraModel::create(orThrow(toIntrinsics(c.camera.camera_info))));
   const PlacedCamera camera = orThrow(PlacedCamera::create(
       model, orThrow(poseFromXyzRpy(c.camera.pose.xyz, c.camera.pose.rpy))));
   cv::Mat in(height, width, CV_8U);

@@ -377,8 +377,8 @@ void markScanPixels(const ScanGeometry& g, std::vector<std::uint8_t>& needed) {
 }
 
 // And what rules that walk across the lines (ObjectRule::min_across_m) read
-// beyond them: as far across as each walk these runs may start can go. Marks in `extra` the pixels not yet in
-// `needed`; returns whether there are any.
+// beyond them: as far across as each walk these runs may start can go. Marks
+// in `extra` the pixels not yet in `needed`; returns whether there are any.
 bool markWalks(const ScanGeometry& g, const ObjectIdentifier& objects, const ScanRuns& runs,
                const std::vector<std::uint8_t>& needed,
                std::vector<ObjectIdentifier::WalkStart>& starts,

@@ -14,20 +14,35 @@ Status BehaviorOptions::validate() const {
       !std::isfinite(max_avoid_dist_m)) {
     return Error{"behavior: need 0 <= stop_avoid_dist_m < max_avoid_dist_m < inf"};
   }
-  if (!(ahead_sigma_deg > 0.0)) return Error{"behavior.ahead_sigma_deg must be > 0"};
-  if (!(max_speed_mps >= 0.0) || !(backup_speed_mps >= 0.0) || !(max_turn_rad_s >= 0.0)) {
-    return Error{"behavior: speeds must be >= 0"};
+  // Every value finite and within a range a robot can have (docs/config.md):
+  // a speed, size or time out of it is a typo, and would overflow the
+  // footprint's cells and the sweep's steps downstream.
+  auto within = [](double v, double lo, double hi) { return v >= lo && v <= hi; };
+  if (!within(ahead_sigma_deg, 1e-6, 360.0)) {
+    return Error{"behavior.ahead_sigma_deg must lie in (0, 360]"};
   }
-  if (!(body_length_m >= 0.0) || !(body_width_m >= 0.0) || !(body_margin_m >= 0.0) ||
-      !(corridor_stop_m >= 0.0)) {
+  if (!within(max_speed_mps, 0.0, 10.0) || !within(backup_speed_mps, 0.0, 10.0) ||
+      !within(max_turn_rad_s, 0.0, 20.0)) {
+    return Error{"behavior: speeds must lie in [0, 10] m/s and max_turn_rad_s in [0, 20]"};
+  }
+  if (!within(body_length_m, 0.0, 10.0) || !within(body_width_m, 0.0, 10.0) ||
+      !within(body_margin_m, 0.0, 10.0) || !within(corridor_stop_m, 0.0, 10.0)) {
     return Error{
-        "behavior: body_length_m, body_width_m, body_margin_m and corridor_stop_m must be >= 0"};
+        "behavior: body_length_m, body_width_m, body_margin_m and corridor_stop_m must lie in "
+        "[0, 10] m"};
   }
-  if (!(release_above >= commit_below) || !(min_turn_fraction >= 0.0 && min_turn_fraction <= 1.0)) {
-    return Error{"behavior: need commit_below <= release_above and 0 <= min_turn_fraction <= 1"};
+  if (!std::isfinite(commit_below) || !std::isfinite(release_above) ||
+      !std::isfinite(switch_above) || !(release_above >= commit_below) ||
+      !within(min_turn_fraction, 0.0, 1.0)) {
+    return Error{
+        "behavior: need finite commit_below <= release_above and switch_above, and 0 <= "
+        "min_turn_fraction <= 1"};
   }
-  if (!(max_blind_travel_m >= 0.0) || !(stale_stop_s >= 0.0)) {
-    return Error{"behavior: max_blind_travel_m and stale_stop_s must be >= 0"};
+  if (!within(safety_horizon_s, 0.0, 60.0)) {
+    return Error{"behavior.safety_horizon_s must lie in [0, 60] s (0: off)"};
+  }
+  if (!within(max_blind_travel_m, 0.0, 1e3) || !within(stale_stop_s, 0.0, 3600.0)) {
+    return Error{"behavior: max_blind_travel_m must lie in [0, 1000] m and stale_stop_s in [0, 3600] s"};
   }
   return okStatus();
 }

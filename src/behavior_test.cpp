@@ -195,5 +195,30 @@ TEST(Wander, OptionsAreChecked) {
   EXPECT_FALSE(h.validate().ok());
 }
 
+// Issue 15: speeds, sizes and times out of any robot's range (1e308, inf, NaN)
+// are refused at load: they once overflowed the simulator's footprint cells.
+TEST(Wander, OptionsMustBeFiniteAndWithinARobotsRange) {
+  auto bad = [](auto set) {
+    BehaviorOptions o;
+    set(o);
+    return !o.validate().ok();
+  };
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::nan("");
+  EXPECT_TRUE(bad([](BehaviorOptions& o) { o.max_speed_mps = 1e308; }));
+  EXPECT_TRUE(bad([&](BehaviorOptions& o) { o.backup_speed_mps = inf; }));
+  EXPECT_TRUE(bad([](BehaviorOptions& o) { o.max_turn_rad_s = 25; }));
+  EXPECT_TRUE(bad([&](BehaviorOptions& o) { o.body_length_m = inf; }));
+  EXPECT_TRUE(bad([](BehaviorOptions& o) { o.corridor_stop_m = 11; }));
+  EXPECT_TRUE(bad([&](BehaviorOptions& o) { o.safety_horizon_s = nan; }));
+  EXPECT_TRUE(bad([](BehaviorOptions& o) { o.safety_horizon_s = -1; }));
+  EXPECT_TRUE(bad([&](BehaviorOptions& o) { o.switch_above = nan; }));
+  EXPECT_TRUE(bad([&](BehaviorOptions& o) { o.stale_stop_s = inf; }));
+  EXPECT_FALSE(bad([](BehaviorOptions& o) {  // the largest values taken
+    o.max_speed_mps = o.backup_speed_mps = 10;
+    o.body_length_m = o.body_width_m = 10;
+    o.safety_horizon_s = 60;
+  }));
+}
+
 }  // namespace
 }  // namespace vsonar

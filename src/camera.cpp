@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "vsonar/angles.hpp"
+#include "vsonar/image.hpp"
 
 namespace vsonar {
 namespace {
@@ -69,14 +70,30 @@ CameraIntrinsics scaledIntrinsics(const CameraIntrinsics& k, int width, int heig
   return out;
 }
 
+namespace {
+// fx, fy at most this many times the image's longer side (a view of 0.06
+// degrees): every lens fits, and no product of the matrix overflows.
+constexpr double kMaxFocalSides = 1000.0;
+}  // namespace
+
 Result<CameraModel> CameraModel::create(const CameraIntrinsics& k) {
-  if (k.width <= 0 || k.height <= 0) {
-    return Error{"camera: image size " + std::to_string(k.width) + "x" + std::to_string(k.height) +
-                 " is empty"};
+  if (std::string problem = imageSizeProblem(k.width, k.height); !problem.empty()) {
+    return Error{"camera: " + problem};
   }
   if (!(k.fx > 0.0) || !(k.fy > 0.0) || !std::isfinite(k.fx) || !std::isfinite(k.fy) ||
       !std::isfinite(k.cx) || !std::isfinite(k.cy) || !std::isfinite(k.skew)) {
     return Error{"camera: camera_matrix needs finite values and fx, fy > 0"};
+  }
+  // A camera's bounds, wide enough for any lens (a view of 0.001 degrees to a
+  // fisheye's), so that no product of them overflows in the projections.
+  const double side = std::max(k.width, k.height);
+  if (k.fx > kMaxFocalSides * side || k.fy > kMaxFocalSides * side ||
+      std::abs(k.skew) > std::max(k.fx, k.fy) || k.cx < -k.width || k.cx > 2.0 * k.width ||
+      k.cy < -k.height || k.cy > 2.0 * k.height) {
+    return Error{"camera: camera_matrix out of range: need fx, fy <= " +
+                 std::to_string(static_cast<int>(kMaxFocalSides)) +
+                 " x the image's longer side, |skew| <= max(fx, fy) and the principal point "
+                 "within one image size of the image"};
   }
   for (double c : k.coefficients) {
     if (!std::isfinite(c)) return Error{"camera: distortion coefficients must be finite"};

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "vsonar/image.hpp"
+
 #include <cmath>
 
 #include "vsonar/angles.hpp"
@@ -86,6 +88,37 @@ TEST(CameraModel, RejectsBadIntrinsics) {
   k = pinhole();
   k.width = 0;
   EXPECT_FALSE(CameraModel::create(k).ok());
+}
+
+// Issue 15: a camera matrix at absurd values is refused at load (a skew of
+// -1e308 once made the scan read past the image), and so is an image size
+// that would allocate without bound.
+TEST(CameraModel, RejectsAbsurdMatricesAndSizes) {
+  auto error = [](const CameraIntrinsics& k) {
+    const Result<CameraModel> m = CameraModel::create(k);
+    return m.ok() ? std::string() : m.error();
+  };
+  CameraIntrinsics k = pinhole();
+  EXPECT_EQ(error(k), "");
+  k.skew = -1e308;
+  EXPECT_NE(error(k).find("out of range"), std::string::npos) << error(k);
+  k.skew = k.fx;  // the largest skew taken
+  EXPECT_EQ(error(k), "");
+  k = pinhole();
+  k.fx = k.fy = 1001.0 * k.width;
+  EXPECT_NE(error(k).find("out of range"), std::string::npos);
+  k = pinhole();
+  k.cx = 2.5 * k.width;
+  EXPECT_NE(error(k).find("out of range"), std::string::npos);
+  k = pinhole();
+  k.cy = -1.5 * k.height;
+  EXPECT_NE(error(k).find("out of range"), std::string::npos);
+  k = pinholeIntrinsics(kMaxImageSide, 64, 60.0);
+  EXPECT_EQ(error(k), "");
+  k = pinholeIntrinsics(kMaxImageSide + 2, 64, 60.0);
+  EXPECT_NE(error(k).find("over the limit"), std::string::npos) << error(k);
+  k = pinholeIntrinsics(8000, 8000, 60.0);  // each side fits, the pixels do not
+  EXPECT_NE(error(k).find("over the limit"), std::string::npos) << error(k);
 }
 
 // pixel → ray → pixel over a grid covering the whole image, for every model.

@@ -23,7 +23,7 @@ std::uint32_t avoidTypeMask(const Config& config) {
   std::uint32_t mask = 0;
   for (const std::string& name : config.behavior.avoid_types) {
     const int id = objectTypeId(config.objects, name);
-    if (id >= 0) mask |= 1u << id;
+    if (id >= 0 && id < kMaxObjectTypes) mask |= 1u << id;  // validate() keeps them below
   }
   return mask;
 }
@@ -175,6 +175,11 @@ Status validate(const Config& config) {
   if (Status s = checkDefined(colors, "objects.floor_classes", objects.floor_classes); !s) return s;
   if (Status s = checkDefined(colors, "objects.ignore_classes", objects.ignore_classes); !s) {
     return s;
+  }
+  if (objects.types.size() > static_cast<std::size_t>(kMaxObjectTypes)) {
+    return Error{"objects.types: at most " + std::to_string(kMaxObjectTypes) +
+                 " object types (sets of types are 32-bit masks), got " +
+                 std::to_string(objects.types.size())};
   }
   std::set<std::string> types;
   for (std::size_t i = 0; i < objects.types.size(); ++i) {

@@ -70,6 +70,25 @@ TEST(ConfigValidate, RejectsDuplicatesAndBadNumbers) {
   expectError(c, "camera.pose");
 }
 
+// Issue 15: sets of types are 32-bit masks, so 33 types are refused (a shift
+// by 32 once aliased type 32 with type 0), and 32 are fine.
+TEST(ConfigValidate, AtMostThirtyTwoObjectTypes) {
+  Config c = twoClasses();
+  ObjectRule r;
+  r.ok = {"unknown"};
+  r.best = "unknown";
+  for (int i = 0; i < kMaxObjectTypes; ++i) {
+    r.name = "type" + std::to_string(i);
+    c.objects.types.push_back(r);
+  }
+  c.behavior.avoid_types = {"type31"};
+  ASSERT_TRUE(validate(c).ok()) << validate(c).error();
+  EXPECT_EQ(avoidTypeMask(c), 1u << 31);
+  r.name = "type32";
+  c.objects.types.push_back(r);
+  expectError(c, "at most 32 object types");
+}
+
 TEST(ConfigClassIds, UnknownDefaultsToClassZero) {
   Config c = twoClasses();
   EXPECT_EQ(unknownClassId(c.colors), 0);

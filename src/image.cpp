@@ -48,11 +48,20 @@ void rgbToYuv422(const std::uint8_t* rgb, int width, int height, PixelFormat for
   }
 }
 
+std::string imageSizeProblem(std::int64_t width, std::int64_t height) {
+  const std::string size = std::to_string(width) + "x" + std::to_string(height);
+  if (width <= 0 || height <= 0) return "image size " + size + " is empty";
+  if (width > kMaxImageSide || height > kMaxImageSide || width * height > kMaxImagePixels) {
+    return "image size " + size + " is over the limit of " + std::to_string(kMaxImageSide) +
+           " pixels a side and " + std::to_string(kMaxImagePixels) + " pixels";
+  }
+  return "";
+}
+
 Status validate(const ImageView& image) {
   const std::string name = pixelFormatName(image.format);
-  if (image.width <= 0 || image.height <= 0) {
-    return Error{"image size " + std::to_string(image.width) + "x" + std::to_string(image.height) +
-                 " is empty"};
+  if (std::string problem = imageSizeProblem(image.width, image.height); !problem.empty()) {
+    return Error{problem};
   }
   if (image.data == nullptr) return Error{"image has no pixel data"};
   const bool subsampled_x = image.format == PixelFormat::kYuyv ||

@@ -51,8 +51,14 @@ int fillPolygon(LabelImage& labels, const std::vector<Point2>& polygon, std::uin
     std::sort(crossings.begin(), crossings.end());
     for (std::size_t i = 0; i + 1 < crossings.size(); i += 2) {
       // Pixel x is inside when crossings[i] <= x + 0.5 < crossings[i + 1].
-      const int x0 = std::max(0, static_cast<int>(std::ceil(crossings[i] - 0.5)));
-      const int x1 = std::min(labels.width, static_cast<int>(std::ceil(crossings[i + 1] - 0.5)));
+      // Clamped to the row before the cast: a vertex may lie far off the image
+      // (a crossing of such edges may even be NaN: then 0).
+      auto column = [&](double c) {
+        c = std::ceil(c - 0.5);
+        return c > 0.0 ? (c < labels.width ? static_cast<int>(c) : labels.width) : 0;
+      };
+      const int x0 = column(crossings[i]);
+      const int x1 = column(crossings[i + 1]);
       for (int x = x0; x < x1; ++x) {
         labels.ids[static_cast<std::size_t>(y) * labels.width + x] = class_id;
         ++marked;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace vsonar {
 namespace {
 
@@ -35,6 +37,26 @@ TEST(FillPolygon, MarksPixelsWhoseCentresAreInside) {
   std::fill(tri.ids.begin(), tri.ids.end(), kNoLabel);
   const int n = fillPolygon(tri, {{0, 0}, {10, 8}, {0, 8}}, 2);
   EXPECT_NEAR(n, 40, 4);
+}
+
+// Issue 15: vertices far off the image (a --floor-region of +-1e10, a body
+// mask out to 1e300) clip like any other: no crossing is cast to int unclamped.
+TEST(FillPolygon, VerticesFarOffTheImageClipToIt) {
+  LabelImage l;
+  l.width = 10;
+  l.height = 8;
+  for (double far : {1e9, 1e10, 1e300}) {
+    l.ids.assign(80, kNoLabel);
+    EXPECT_EQ(fillPolygon(l, {{-far, -far}, {far, -far}, {far, far}, {-far, far}}, 1), 80) << far;
+    l.ids.assign(80, kNoLabel);
+    // The right half, its left edge at x = 5, its other corners far away.
+    EXPECT_EQ(fillPolygon(l, {{5, -far}, {far, -far}, {far, far}, {5, far}}, 1), 40) << far;
+  }
+  l.ids.assign(80, kNoLabel);
+  const double big = std::numeric_limits<double>::max();  // crossings overflow to inf or NaN
+  const int n = fillPolygon(l, {{-big, 0}, {big, 0}, {big, 8}, {-big, 8}}, 1);
+  EXPECT_GE(n, 0);
+  EXPECT_LE(n, 80);
 }
 
 }  // namespace

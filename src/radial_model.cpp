@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "vsonar/angles.hpp"
+#include "vsonar/object_options.hpp"
 
 namespace vsonar {
 
@@ -263,7 +264,7 @@ void RadialModel::motionUpdateType(int type, const Eigen::Isometry2d& new_T_old,
 
 void RadialModel::nearestRanges(std::uint32_t type_mask, std::vector<double>& out) const {
   out.assign(static_cast<std::size_t>(num_angles_), std::numeric_limits<double>::infinity());
-  for (int i = 0; i < num_types_; ++i) {
+  for (int i = 0; i < std::min(num_types_, kMaxObjectTypes); ++i) {  // the mask's bits
     if (!((type_mask >> i) & 1u)) continue;
     for (int a = 0; a < num_angles_; ++a) {
       const Stored& m = point(a, i);
@@ -280,7 +281,7 @@ void RadialModel::scan(std::uint32_t type_mask, double time_s, std::vector<doubl
     double& r = out[static_cast<std::size_t>(a)];
     if (std::isfinite(r)) continue;
     bool seen_clear = true;
-    for (int i = 0; i < num_types_; ++i) {
+    for (int i = 0; i < std::min(num_types_, kMaxObjectTypes); ++i) {
       if ((type_mask >> i) & 1u) {
         seen_clear = seen_clear && time_s - (epoch_s_ + clearSeen(a, i)) <= options_.too_old_s;
       }

@@ -137,7 +137,8 @@ struct Pt {
 // Appends the pixels of segment a -> b at out[n...]: one pixel per integer step
 // of the major axis (so no pixel twice), the minor axis rounded; a first pixel
 // equal to the last one appended (a polyline joint) is skipped. Both ends lie
-// in the image.
+// in the image; a pixel outside it is skipped all the same (no read may leave
+// the frame, whatever the geometry computed).
 void rasterise(Pt a, Pt b, int width, int height, ScanPixel* out, std::size_t& n, std::size_t cap,
                const ImageLayout& layout, std::size_t ray_start, const std::uint8_t* prefetch) {
   const double du = b.u - a.u, dv = b.v - a.v;
@@ -149,6 +150,7 @@ void rasterise(Pt a, Pt b, int width, int height, ScanPixel* out, std::size_t& n
             m1 = static_cast<int>(std::lround(b_major));
   const int step = m1 >= m0 ? 1 : -1;
   const int minor_max = (u_major ? height : width) - 1;
+  const int major_max = (u_major ? width : height) - 1;
   const int count = std::abs(m1 - m0) + 1;
   if (n + static_cast<std::size_t>(count) > cap) return;  // cannot happen with reserve()
   double minor = a_minor + (m0 - a_major) * slope;
@@ -158,6 +160,7 @@ void rasterise(Pt a, Pt b, int width, int height, ScanPixel* out, std::size_t& n
   const bool pairs = layout.format == PixelFormat::kYuyv || layout.format == PixelFormat::kUyvy;
   int i = 0;
   for (int m = m0; i < count; ++i, m += step, minor += dminor) {
+    if (m < 0 || m > major_max) continue;
     const int q = std::clamp(static_cast<int>(minor + 0.5), 0, minor_max);
     const int u = u_major ? m : q, v = u_major ? q : m;
     if (i == 0 && n > ray_start && out[n - 1].u == u && out[n - 1].v == v) continue;
@@ -195,6 +198,10 @@ bool pinholeInterval(const PinholeSetup& p, double c, double s, double lo, doubl
       return;
     }
     const double root = -alpha / beta;
+    if (!std::isfinite(root)) {  // NaN or overflow (an absurd camera): take it as not visible
+      hi = lo - 1;
+      return;
+    }
     if (beta > 0) {
       lo = std::max(lo, root);
     } else {
@@ -216,6 +223,11 @@ bool pinholeInterval(const PinholeSetup& p, double c, double s, double lo, doubl
 
 bool inImage(const std::optional<Eigen::Vector2d>& p, int width, int height) {
   return p && p->x() >= 0.0 && p->x() <= width - 1 && p->y() >= 0.0 && p->y() <= height - 1;
+}
+
+// Within half a pixel of the image (a projected border point).
+bool nearImage(const std::optional<Eigen::Vector2d>& p, int width, int height) {
+  return p && p->x() >= -0.5 && p->x() <= width - 0.5 && p->y() >= -0.5 && p->y() <= height - 0.5;
 }
 
 // The options are valid and the layout is the camera's image.
@@ -268,9 +280,16 @@ bool tracePinhole(const PlacedCamera& camera, const PinholeSetup& setup, double 
   if (!pinholeInterval(setup, ray.cos, ray.sin, lo, hi, w, h, s0, s1)) return false;
   s_near = s0;
   s_far = s1;
-  const std::optional<Eigen::Vector2d> p0 = camera.pointToPixel(groundAt(ray, s0));
-  const std::optional<Eigen::Vector2d> p1 = camera.pointToPixel(groundAt(ray, s1));
-  if (!p0 || !p1) return false;
+  std::optional<Eigen::Vector2d> p0 = camera.pointToPixel(groundAt(ray, s0));
+  std::optional<Eigen::Vector2d> p1 = camera.pointToPixel(groundAt(ray, s1));
+  // The interval's ends project onto the image's border up to rounding; where
+  // they do not (the closed form and the projection disagree, as they can for
+  // a camera matrix near the limits validate() allows), the ray is not used.
+  if (!nearImage(p0, w, h) || !nearImage(p1, w, h)) return false;
+  for (std::optional<Eigen::Vector2d>* p : {&p0, &p1}) {
+    (*p)->x() = std::clamp((*p)->x(), 0.0, w - 1.0);
+    (*p)->y() = std::clamp((*p)->y(), 0.0, h - 1.0);
+  }
   ray.u_near = p0->x();
   ray.v_near = p0->y();
   ray.u_far = p1->x();

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "vsonar/angles.hpp"
 
@@ -215,6 +216,50 @@ TEST(ScanGeometry, BodyMaskIsNeverScanned) {
   const ScanGeometry free = geometryFor(m, pose(0.25, 45), ScanOptions{});
   EXPECT_LT(g.rays()[0].num_pixels, free.rays()[0].num_pixels);  // straight ahead starts later
   EXPECT_GT(g.rays()[0].near_m, free.rays()[0].near_m);
+}
+
+// Issue 15: whatever camera validate() takes and wherever it is put, every
+// scanned pixel lies in the image (the scan reads the frame at these offsets).
+// Random cameras at the limits: skew up to fx, the principal point up to an
+// image size off, any orientation, 0.1-degree rays. (The out-of-image read
+// the fuzzer found needed a skew of -1e308, which CameraModel now refuses:
+// CameraModel.RejectsAbsurdMatricesAndSizes; this keeps the limits' inside safe.)
+TEST(ScanGeometry, EveryScannedPixelLiesInTheImageForAnyValidCamera) {
+  std::mt19937 rng(15);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  ScanOptions o;
+  o.angle_increment_deg = 0.1;
+  o.max_range_m = 1e6;
+  int in_view = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int w = 2 * (8 + static_cast<int>(unit(rng) * 200)), h = 8 + static_cast<int>(unit(rng) * 200);
+    // Views from 0.06 degrees (fx = 1000 image sides, the limit) to 171.
+    CameraIntrinsics k = pinholeIntrinsics(w, h, 0.06 * std::pow(171.0 / 0.06, unit(rng)));
+    k.skew = (2 * unit(rng) - 1) * std::max(k.fx, k.fy);
+    k.cx = -w + 3.0 * w * unit(rng);
+    k.cy = -h + 3.0 * h * unit(rng);
+    const Result<CameraModel> m = CameraModel::create(k);
+    ASSERT_TRUE(m.ok()) << m.error();
+    const Eigen::Isometry3d p =
+        poseFromXyzRpy({2 * unit(rng) - 1, 2 * unit(rng) - 1, 0.01 + 2 * unit(rng)},
+                       {7.0 * unit(rng), 7.0 * unit(rng), 7.0 * unit(rng)})
+            .value();
+    const PlacedCamera cam = PlacedCamera::create(*m, p).value();
+    ScanGeometry g;
+    const Status s = computeScanGeometry(cam, o, layoutOf(*m), BodyMask{}, g);
+    ASSERT_TRUE(s.ok()) << s.error();
+    for (const ScanRay& ray : g.rays()) {
+      if (!ray.in_view) continue;
+      ++in_view;
+      for (std::uint32_t i = 0; i < ray.num_pixels; ++i) {
+        const ScanPixel& q = g.pixels(ray)[i];
+        ASSERT_LT(q.u, w) << "trial " << trial;
+        ASSERT_LT(q.v, h) << "trial " << trial;
+        ASSERT_LT(q.offset, static_cast<std::uint32_t>(2 * w * h)) << "trial " << trial;
+      }
+    }
+  }
+  EXPECT_GT(in_view, 1000);  // the trials did look at the floor
 }
 
 TEST(ScanGeometry, BadInputIsAnError) {

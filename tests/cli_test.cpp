@@ -526,6 +526,53 @@ TEST(Cli, SimWritesSummaryMetricsAndPictures) {
   EXPECT_FALSE(fs::exists(dir / "bad/summary.json"));
 }
 
+// Issue 15 (../shared/reliability): values that would never end, run blind,
+// overflow or allocate without bound are one-line errors before any output.
+TEST(Cli, HostileValuesAreClearErrorsAndWriteNothing) {
+  ScratchDir dir;
+  const std::string sim = "sim --video 0 -o " + (dir / "s");
+  expectFailure(dir, sim + " --seconds inf", 2, "--seconds must lie in", dir / "s");
+  expectFailure(dir, sim + " --seconds 1e308", 2, "--seconds must lie in", dir / "s");
+  expectFailure(dir, sim + " --head-pan-deg nan", 2, "--head-pan-deg", dir / "s");
+  expectFailure(dir, sim + " --head-period-s -3", 2, "--head-period-s", dir / "s");
+  expectFailure(dir, sim + " --odometry-noise inf", 2, "--odometry-noise", dir / "s");
+  expectFailure(dir, sim + " --obstacles 20000", 2, "--obstacles", dir / "s");
+  expectFailure(dir, sim + " --set behavior.max_speed_mps=1e308", 2, "speeds must lie in",
+                dir / "s");
+  // Worlds: too large a floor, a number out of range, a walk off the floor, a
+  // key that is no name.
+  auto world = [&](const std::string& name, const std::string& text) {
+    EXPECT_TRUE(io::writeFileAtomic(dir / name, text).ok());
+    return sim + " --world " + (dir / name);
+  };
+  expectFailure(dir,
+                world("huge.yaml", "base: none\nfloor_extent: [[-1e6, -1e6], [1e6, -1e6], "
+                                   "[1e6, 1e6], [-1e6, 1e6]]\n"),
+                1, "floor_extent[0]: expected finite numbers within", dir / "s");
+  expectFailure(dir,
+                world("wide.yaml", "base: none\nfloor_extent: [[-150, -1], [150, -1], [150, 1], "
+                                   "[-150, 1]]\n"),
+                1, "floor_extent: the floor must fit in a 200 m square", dir / "s");
+  expectFailure(dir,
+                world("walk.yaml", "base: none\nfloor_extent: [[-5, -5], [5, -5], [5, 5], "
+                                   "[-5, 5]]\nmovers: [{waypoints: [[1, 1], [90, 1]]}]\n"),
+                1, "movers[0]: a waypoint lies outside the floor", dir / "s");
+  expectFailure(dir, world("key.yaml", "{[1, 2]: 3}\n"), 1, "a key must be a name", dir / "s");
+  expectFailure(dir, world("clutter.yaml", "base: paper_arena\nclutter: {obstacles: 2000}\n"), 1,
+                "clutter.obstacles: at most 200", dir / "s");
+  // An absurd camera matrix (it once made the scan read past the image).
+  ASSERT_EQ(vsonar(dir, trainArgs(dir / "field.tm")).code, 0);
+  expectFailure(dir,
+                "detect --config " + kConfig + " --set colors.table=" + (dir / "field.tm") +
+                    " --set 'camera.camera_info.camera_matrix.data=[169.05, -1e308, "
+                    "87.5, 0, 169.05, 71.5, 0, 0, 1]' --image " + kData +
+                    "/field_test.png --json " + (dir / "d.json"),
+                2, "camera_matrix out of range", dir / "d.json");
+  // train writes both outputs or neither.
+  expectFailure(dir, trainArgs(dir / "t.tm") + " --col " + (dir / "no/t.col"), 1,
+                "does not exist", dir / "t.tm");
+}
+
 TEST(Cli, SimWorldFilesAndTheirErrors) {
   ScratchDir dir;
   const std::string worlds = std::string(VSONAR_SOURCE_DIR) + "/config/worlds/";

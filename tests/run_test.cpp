@@ -444,6 +444,36 @@ TEST_F(RunSequence, ACameraThatDisappearsStopsCleanlyKeepingItsLines) {
     EXPECT_GE(lines[i]["t"].get<double>(), lines[i - 1]["t"].get<double>());
 }
 
+// Issue 15: a disk that fills up mid-stream (here a file size limit, which
+// fails write(2) the same way) leaves the file ending with its last whole
+// line, and says so; and the model picture's folder is checked before the
+// stream starts.
+TEST_F(RunSequence, AFullDiskLeavesOnlyWholeLines) {
+  ScratchDir dir;
+  const std::string out = dir / "out.jsonl", err = dir / "err.txt";
+  const std::string cmd = "bash -c \"trap '' XFSZ; ulimit -f 24; exec " + std::string(VSONAR_CLI) +
+                          " " + base() + " --input " + path("frames") + " -o " + out +
+                          " --model-png none\" 2>" + err + " >/dev/null";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1) << slurp(err);
+  EXPECT_NE(slurp(err).find("write failed after"), std::string::npos) << slurp(err);
+  EXPECT_NE(slurp(err).find("ends with the last whole line"), std::string::npos) << slurp(err);
+  const std::string text = slurp(out);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n') << "a partial last line";
+  const std::vector<json> lines = readLines(out);  // every line whole
+  EXPECT_GE(lines.size(), 1u);
+  EXPECT_LT(lines.size(), static_cast<std::size_t>(kFrames));  // the limit did cut the stream
+  expectWellFormed(lines);
+
+  const CommandRun r = vsonar(dir, base() + " --input " + path("frames") + " -o " +
+                                       (dir / "b.jsonl") + " --model-png " + (dir / "no/m.png"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "b.jsonl"));
+}
+
 TEST_F(RunSequence, CtrlCStopsCleanlyKeepingEveryLine) {
   ScratchDir dir;
   FifoCamera camera(dir / "camera", jpegs_, 0, true);

@@ -5,6 +5,7 @@
 //
 // The JSON lines are a stream: each line is written whole and flushed, so a
 // Ctrl-C, a camera that disappears or a crash keeps every line written so far.
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -151,39 +153,64 @@ Recorded readRecorded(const RunArgs& args) {
 // Where model.png goes: --model-png, else beside the output; empty for 'none'.
 std::string modelPngPath(const RunArgs& args) {
   std::string model_png = args.model_png;
-  if (model_png.empty()) model_png = (fs::path(args.output).parent_path() / "model.png").string();
+  if (model_png.empty()) {
+    // Beside a file; a stream (-, a FIFO, /dev/stdout) has no folder: none.
+    std::error_code ec;
+    const fs::file_status st = fs::status(args.output, ec);
+    if (args.output == "-" || fs::is_fifo(st) || fs::is_character_file(st) || fs::is_socket(st))
+      return "";
+    model_png = (fs::path(args.output).parent_path() / "model.png").string();
+  }
   if (model_png == "none") model_png.clear();
   return model_png;
 }
 
-// The JSON lines' file: each line written whole and flushed; closed on the way
-// out if close() was not reached.
+// The JSON lines' file: each line written whole with write(2), no buffer in
+// between; a line that does not fit (a full disk) is cut off again, so the file
+// ends with the last whole line. Closed on the way out if close() was not reached.
 class LineFile {
  public:
-  explicit LineFile(const std::string& path) : path_(path), f_(std::fopen(path.c_str(), "w")) {
-    if (!f_) throw RuntimeError(path_ + ": cannot open for writing");
+  explicit LineFile(const std::string& path)
+      : path_(path),
+        fd_(path == "-" ? ::dup(STDOUT_FILENO)
+                        : ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666)) {
+    if (fd_ < 0) throw RuntimeError(path_ + ": cannot open for writing (" + std::strerror(errno) + ")");
   }
   ~LineFile() {
-    if (f_) std::fclose(f_);
+    if (fd_ >= 0) ::close(fd_);
   }
   LineFile(const LineFile&) = delete;
   LineFile& operator=(const LineFile&) = delete;
 
   // `written`: the lines before this one, for the message.
   void write(const std::string& line, int written) {
-    if (std::fwrite(line.data(), 1, line.size(), f_) != line.size() || std::fflush(f_) != 0) {
-      throw RuntimeError(path_ + ": write failed after " + std::to_string(written) + " lines");
+    std::size_t done = 0;
+    while (done < line.size()) {
+      const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        const std::string why = n < 0 ? std::strerror(errno) : "nothing written";
+        // Back to the last whole line (a pipe or terminal cannot be cut: there
+        // the reader sees the partial line end at the stream's end).
+        if (::ftruncate(fd_, static_cast<off_t>(whole_bytes_)) == 0)
+          ::lseek(fd_, static_cast<off_t>(whole_bytes_), SEEK_SET);
+        throw RuntimeError(path_ + ": write failed after " + std::to_string(written) +
+                           " lines (" + why + "); the file ends with the last whole line");
+      }
+      done += static_cast<std::size_t>(n);
     }
+    whole_bytes_ += line.size();
   }
   void close() {
-    std::FILE* f = f_;
-    f_ = nullptr;
-    if (std::fclose(f) != 0) throw RuntimeError(path_ + ": write failed");
+    const int fd = fd_;
+    fd_ = -1;
+    if (::close(fd) != 0) throw RuntimeError(path_ + ": write failed (" + std::strerror(errno) + ")");
   }
 
  private:
   std::string path_;
-  std::FILE* f_;
+  int fd_;
+  std::size_t whole_bytes_ = 0;  // what the file holds: whole lines
 };
 
 // One frame's warnings: reported, and kept for its JSON line.
@@ -307,6 +334,13 @@ void runRun(const RunArgs& args) {
   std::unique_ptr<io::FrameSource> source =
       orThrow(io::FrameSource::open(args.input, source_options));
   const std::string model_png = modelPngPath(args);
+  if (!model_png.empty()) {
+    const fs::path dir = fs::path(model_png).has_parent_path() ? fs::path(model_png).parent_path()
+                                                               : fs::path(".");
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+      throw RuntimeError(model_png + ": folder " + dir.string() + " does not exist");
+  }
 
   LineFile out(args.output);
   Reporter report(stderrIsTty());
@@ -322,10 +356,12 @@ void runRun(const RunArgs& args) {
                       sonar.hasVision() ? &sonar.vision() : nullptr);
     orThrow(io::writePng(model_png, picture));
   }
-  std::cout << "wrote " << args.output << " (" << end.written << " frames, " << end.with_vision
-            << " with vision, " << report.total() << " warnings)\n";
-  if (!model_png.empty()) std::cout << "wrote " << model_png << "\n";
-  if (end.interrupted) std::cout << "stopped by a signal after " << end.written << " frames\n";
+  // The summary goes beside the lines, not into them when they go to stdout.
+  std::ostream& say = args.output == "-" || args.output == "/dev/stdout" ? std::cerr : std::cout;
+  say << "wrote " << args.output << " (" << end.written << " frames, " << end.with_vision
+      << " with vision, " << report.total() << " warnings)\n";
+  if (!model_png.empty()) say << "wrote " << model_png << "\n";
+  if (end.interrupted) say << "stopped by a signal after " << end.written << " frames\n";
   if (!end.lost.empty()) {
     throw RuntimeError(end.lost + "; the " + std::to_string(end.written) +
                        " frames before are in " + args.output);

@@ -46,10 +46,21 @@ struct SimArgs {
 
 // What CLI11 cannot check of the arguments.
 void checkSimArgs(const SimArgs& args) {
-  if (!(args.seconds > 0)) throw UsageError("--seconds must be > 0");
-  if (args.runs < 1) throw UsageError("--runs must be >= 1");
-  if (args.obstacles < 0) throw UsageError("--obstacles must be >= 0");
-  if (args.moving_robots < 0) throw UsageError("--moving-robots must be >= 0");
+  // A week of simulated time at most: a run's length must end (and fit the
+  // clock's float arithmetic).
+  if (!(args.seconds > 0 && args.seconds <= 604800.0))
+    throw UsageError("--seconds must lie in (0, 604800] (a week)");
+  if (args.runs < 1 || args.runs > 100000) throw UsageError("--runs must be 1..100000");
+  if (args.obstacles < 0 || args.obstacles > 200)
+    throw UsageError("--obstacles must be 0..200 (the arena holds no more)");
+  if (args.moving_robots < 0 || args.moving_robots > 20)
+    throw UsageError("--moving-robots must be 0..20");
+  if (!(std::abs(args.robot.head_pan_amplitude_deg) <= 180.0))
+    throw UsageError("--head-pan-deg must lie in [-180, 180]");
+  if (!(args.robot.head_pan_period_s >= 0.0 && args.robot.head_pan_period_s <= 3600.0))
+    throw UsageError("--head-period-s must lie in [0, 3600] (0: looks straight ahead)");
+  if (!(args.robot.odometry_noise >= 0.0 && args.robot.odometry_noise <= 1.0))
+    throw UsageError("--odometry-noise must lie in [0, 1]");
   if (args.calibration_scenes < 1 || args.calibration_scenes > 1000)
     throw UsageError("--calibration-scenes must be 1..1000");
   if (args.deliver_every < 1) throw UsageError("--deliver-every must be >= 1");
@@ -227,8 +238,10 @@ void runSim(const SimArgs& args) {
   if (config_args.path.empty()) config_args.path = defaultPresetPath();  // the paper's robot
   const io::LoadedConfig loaded = loadConfigOrThrow(config_args);
   const Config& config = loaded.config;
-  createFolder(args.output);
   setup.robot = robotFor(args, config);
+  // A world file is read (and checked) before anything is written.
+  if (!args.world.empty()) (void)orThrow(io::loadWorld(args.world, args.seed, setup.robot));
+  createFolder(args.output);
   const bool tty = stderrIsTty();
   // The colour table: calibrated once, or (--train-on-world) on each run's own world.
   if (!args.train_on_world) setup.calibrated = calibrate(args, config, setup.hard, tty);

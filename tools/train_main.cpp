@@ -327,6 +327,15 @@ void runTrain(const TrainArgs& given) {
 
   const ColorTable table = orThrow(trainColorTable(examples, colors));
 
+  // Both outputs or neither: the .col's folder is checked before the table is written.
+  if (!args.col_output.empty()) {
+    namespace fs = std::filesystem;
+    const fs::path col(args.col_output);
+    std::error_code ec;
+    if (col.has_parent_path() && !fs::is_directory(col.parent_path(), ec))
+      throw RuntimeError(args.col_output + ": folder " + col.parent_path().string() +
+                         " does not exist");
+  }
   io::TmFile file;
   file.table = table;
   orThrow(io::writeTmFile(args.output, file));

@@ -11,12 +11,22 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 
 #include "vsonar/result.hpp"
 
 namespace vsonar {
 
 enum class PixelFormat : std::uint8_t { kYuyv, kUyvy, kNv12, kYuv444 };
+
+// The largest image vsonar takes, from a camera_info, a file's header or a
+// stream's --size: 8192 pixels a side and 2^25 pixels in all (8K UHD fits).
+// Checked before anything is allocated for it (docs/config.md).
+inline constexpr int kMaxImageSide = 8192;
+inline constexpr std::int64_t kMaxImagePixels = std::int64_t{1} << 25;
+
+// "" when width x height is within the limits above, else why not.
+std::string imageSizeProblem(std::int64_t width, std::int64_t height);
 
 const char* pixelFormatName(PixelFormat format);
 

@@ -66,6 +66,10 @@ struct ObjectRule {
   std::array<std::uint8_t, 3> display_rgb{255, 0, 255};
 };
 
+// At most this many object types: sets of types (behavior.avoid_types, the
+// model's queries) are 32-bit masks.
+inline constexpr int kMaxObjectTypes = 32;
+
 struct ObjectOptions {
   // Classes that are free floor. A floor may have several colours.
   std::vector<std::string> floor_classes;

@@ -268,7 +268,10 @@ struct Decoder {
 
   void rejectUnknown() const {
     for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
+      // A key that is not a scalar ({[1, 2]: 3}) is no name at all.
+      if (!kv.first.IsScalar())
+        fail(path.empty() ? "the top level" : path, "a key must be a name, got " + describe(kv.first));
+      const std::string key = kv.first.Scalar();
       if (known.count(key) == 0) {
         std::string hint;
         for (const std::string& k : known) hint += (hint.empty() ? "" : ", ") + k;
@@ -335,6 +338,9 @@ void decodeValue(const YAML::Node& n, const std::string& path, const std::string
 struct Encoder;
 
 YAML::Node encodeValue(double v) {
+  // YAML's words for what is not a number (yaml-cpp reads only these).
+  if (std::isnan(v)) return YAML::Node(".nan");
+  if (std::isinf(v)) return YAML::Node(v > 0 ? ".inf" : "-.inf");
   // Shortest text that reads back to the same double.
   std::ostringstream s;
   s.precision(std::numeric_limits<double>::max_digits10);

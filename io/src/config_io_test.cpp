@@ -59,6 +59,29 @@ TEST(ConfigYaml, PrintedConfigLoadsBackUnchanged) {
   EXPECT_EQ(toYaml(parseConfig("", "").value()), toYaml(Config{}));
 }
 
+// Issue 15: values the loader takes (.inf for "never a jump") print as YAML
+// reads them, so print-config loads back and further --sets still apply.
+TEST(ConfigYaml, InfinitePrintsAsYamlAndLoadsBack) {
+  const Result<Config> c = parseConfig("model: {max_odometry_step_m: .inf, max_gap_m: .inf}\n", "");
+  ASSERT_TRUE(c.ok()) << c.error();
+  const std::string text = toYaml(*c);
+  EXPECT_NE(text.find("max_odometry_step_m: .inf"), std::string::npos) << text;
+  const Result<Config> back = parseConfig(text, "");
+  ASSERT_TRUE(back.ok()) << back.error();
+  EXPECT_TRUE(std::isinf(back->model.max_odometry_step_m));
+  const Result<Config> set = applySet(*c, "scan.max_range_m=5", "/cwd");
+  ASSERT_TRUE(set.ok()) << set.error();
+  EXPECT_TRUE(std::isinf(set->model.max_gap_m));
+  EXPECT_EQ(set->scan.max_range_m, 5.0);
+}
+
+// Issue 15: a key that is not a name is an error with its place, not
+// yaml-cpp's "bad conversion".
+TEST(ConfigYaml, AKeyThatIsNotANameIsAClearError) {
+  expectError(parseConfig("scan: {[1, 2]: 3}\n", ""), "scan: a key must be a name");
+  expectError(parseConfig("{a: 1}: 3\n", ""), "the top level: a key must be a name");
+}
+
 TEST(ConfigYaml, UnknownKeysAreRejectedWithTheirPath) {
   expectError(parseConfig("colors:\n  training:\n    decay_rat: 0.5\n", ""),
               "colors.training.decay_rat: unknown key");

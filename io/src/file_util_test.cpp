@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <filesystem>
+#include <thread>
 
 #include "test_paths.hpp"
 
@@ -33,6 +36,39 @@ TEST(WriteFileAtomic, FailsCleanlyWhenTheFolderIsMissingOrTheTargetIsAFolder) {
   int files = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++files;
   EXPECT_EQ(files, 1) << "a temporary file was left behind";
+}
+
+// Issue 15: a whole-file output through a symlink writes the link's target
+// (the link stays); a FIFO or a device is streamed to, never replaced.
+TEST(WriteFileAtomic, WritesThroughLinksAndStreamsToFifosAndDevices) {
+  namespace fs = std::filesystem;
+  ScratchDir dir;
+  ASSERT_TRUE(writeFileAtomic(dir / "target.json", "old").ok());
+  fs::create_symlink(dir / "target.json", dir / "link.json");
+  ASSERT_TRUE(writeFileAtomic(dir / "link.json", "new").ok());
+  EXPECT_TRUE(fs::is_symlink(dir / "link.json"));
+  EXPECT_EQ(readFileBytes(dir / "target.json").value(), "new");
+  // A dangling link: the target is created.
+  fs::create_symlink(dir / "later.json", dir / "dangling.json");
+  ASSERT_TRUE(writeFileAtomic(dir / "dangling.json", "made").ok());
+  EXPECT_TRUE(fs::is_symlink(dir / "dangling.json"));
+  EXPECT_EQ(readFileBytes(dir / "later.json").value(), "made");
+
+  const std::string fifo = dir / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string got;
+  std::thread reader([&] {
+    const Result<std::string> r = readFileBytes(fifo);
+    got = r.ok() ? *r : "read failed: " + r.error();
+  });
+  const Status s = writeFileAtomic(fifo, std::string(100000, 'f'));
+  reader.join();
+  ASSERT_TRUE(s.ok()) << s.error();
+  EXPECT_EQ(got, std::string(100000, 'f'));
+  EXPECT_TRUE(fs::is_fifo(fifo));
+
+  ASSERT_TRUE(writeFileAtomic("/dev/null", "nothing").ok());
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
 }
 
 TEST(ReadFileBytes, NamesTheFileThatCannotBeRead) {

@@ -41,6 +41,46 @@ Status checkComplete(const std::string& bytes, const std::string& path) {
   return okStatus();
 }
 
+// The size a PNG or JPEG file declares in its header (IHDR; the first start of
+// frame), read before anything is decoded: a small file may declare a huge
+// image. False when the header does not say (left to the decoder).
+bool declaredSize(const std::string& bytes, std::int64_t& width, std::int64_t& height) {
+  auto byte = [&](std::size_t i) { return static_cast<std::uint8_t>(bytes[i]); };
+  auto be = [&](std::size_t i, int n) {
+    std::int64_t v = 0;
+    for (int k = 0; k < n; ++k) v = (v << 8) | byte(i + static_cast<std::size_t>(k));
+    return v;
+  };
+  if (startsWith(bytes, "\x89PNG\r\n\x1a\n", 8)) {
+    if (bytes.size() < 24 || bytes.compare(12, 4, "IHDR") != 0) return false;
+    width = be(16, 4);
+    height = be(20, 4);
+    return true;
+  }
+  if (!startsWith(bytes, "\xff\xd8", 2)) return false;
+  std::size_t i = 2;
+  while (i + 9 < bytes.size()) {
+    if (byte(i) != 0xff) return false;
+    const std::uint8_t marker = byte(i + 1);
+    if (marker == 0xff) {  // fill byte
+      ++i;
+      continue;
+    }
+    // SOF0..SOF15 but DHT (c4), JPG (c8) and DAC (cc): length, precision, height, width.
+    if (marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 && marker != 0xc8 && marker != 0xcc) {
+      height = be(i + 5, 2);
+      width = be(i + 7, 2);
+      return true;
+    }
+    if (marker == 0xd8 || marker == 0x01 || (marker >= 0xd0 && marker <= 0xd7)) {
+      i += 2;  // markers without a length
+      continue;
+    }
+    i += 2 + static_cast<std::size_t>(be(i + 2, 2));
+  }
+  return false;
+}
+
 }  // namespace
 
 Result<ImageFileFormat> parseImageFileFormat(const std::string& name) {
@@ -80,6 +120,12 @@ Result<RgbImage> readRgbImage(const std::string& path) {
   if (!bytes) return Error{bytes.error()};
   if (bytes->empty()) return Error{path + ": file is empty"};
   if (Status s = checkComplete(*bytes, path); !s) return Error{s.error()};
+  std::int64_t width = 0, height = 0;
+  if (declaredSize(*bytes, width, height)) {
+    if (std::string problem = imageSizeProblem(width, height); !problem.empty()) {
+      return Error{path + ": " + problem + " (from the file's header; nothing was decoded)"};
+    }
+  }
   cv::Mat bgr;
   try {
     const cv::Mat buffer(1, static_cast<int>(bytes->size()), CV_8UC1,

@@ -79,6 +79,39 @@ TEST(ImageIo, TruncatedAndUnreadableFilesAreErrors) {
   expectError(readImage(dir / "missing.png", ImageFileFormat::kAuto), "cannot open");
 }
 
+// Issue 15: a small file may declare a huge image; the size in its header is
+// checked against the limit before anything is decoded (a 48 KB PNG once
+// became 3 x 1.2 GB).
+TEST(ImageIo, AHeaderOverTheSizeLimitIsRefusedBeforeDecoding) {
+  ScratchDir dir;
+  auto be32 = [](std::uint32_t v) {
+    return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16),
+                       static_cast<char>(v >> 8), static_cast<char>(v)};
+  };
+  const std::string iend("\0\0\0\0IEND\xae\x42\x60\x82", 12);
+  for (std::uint32_t side : {20000u, 8000u}) {  // a side over the limit; the pixels over it
+    const std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + be32(13) + "IHDR" +
+                            be32(side) + be32(side) + std::string("\x08\x02\0\0\0", 5) +
+                            be32(0) + iend;
+    ASSERT_TRUE(writeFileAtomic(dir / "bomb.png", png).ok());
+    expectError(readImage(dir / "bomb.png", ImageFileFormat::kAuto), "over the limit");
+  }
+  // A JPEG's first start of frame (after an APP0 segment): 20000 x 16.
+  const std::string app0("\xff\xe0\x00\x10JFIF\0\x01\x01\0\0\x01\0\x01\0\0", 18);
+  const std::string sof("\xff\xc0\x00\x11\x08\x00\x10\x4e\x20\x03\x01\x22\x00\x02\x11\x01\x03\x11\x01", 19);
+  ASSERT_TRUE(writeFileAtomic(dir / "bomb.jpg", std::string("\xff\xd8", 2) + app0 + sof +
+                                                    std::string("\xff\xd9", 2))
+                  .ok());
+  expectError(readImage(dir / "bomb.jpg", ImageFileFormat::kAuto), "image size 20000x16");
+  // Images within it still decode (a real JPEG's header is read right).
+  cv::Mat noise(48, 80, CV_8UC3);
+  cv::randu(noise, 0, 255);
+  ASSERT_TRUE(cv::imwrite(dir / "ok.jpg", noise));
+  const Result<YuvImage> ok = readImage(dir / "ok.jpg", ImageFileFormat::kAuto);
+  ASSERT_TRUE(ok.ok()) << ok.error();
+  EXPECT_EQ(ok->width(), 80);
+}
+
 TEST(ImageIo, RawFramesNeedTheirSizeAndExactLength) {
   ScratchDir dir;
   std::string frame(8 * 4 * 2, '\0');

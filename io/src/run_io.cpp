@@ -176,16 +176,39 @@ void drawView(ModelCanvas& m, const VisionFrame& last_frame, double inc) {
   }
 }
 
-// Rings every 0.5 m, labelled every metre, and the axes.
+// The rings' spacing: 0.5 m, or for a far view the least of 1, 2, 5 x 10^n m
+// that draws at most 12 rings (a scan may reach any finite range).
+double ringStep(double radius) {
+  if (radius <= 10.0) return 0.5;
+  const double step = std::pow(10.0, std::floor(std::log10(radius / 12.0)));
+  for (double f : {1.0, 2.0, 5.0}) {
+    if (radius / (f * step) <= 12.0) return f * step;
+  }
+  return 10.0 * step;
+}
+
+// "3 m", "20 km", "1e+06 km".
+void formatMetres(char* out, std::size_t n, double m) {
+  if (m < 1000.0) {
+    std::snprintf(out, n, m == std::round(m) ? "%.0f m" : "%.1f m", m);
+  } else {
+    std::snprintf(out, n, m < 1e9 ? "%.0f km" : "%.0e km", m / 1000.0);
+  }
+}
+
+// Rings every 0.5 m (labelled every metre) or wider apart for a far view
+// (each labelled), and the axes.
 void drawRings(ModelCanvas& m) {
   cv::Mat& canvas = m.canvas;
   const double radius = m.radius;
-  for (double r = 0.5; r <= radius + 1e-9; r += 0.5) {
+  const double step = ringStep(radius);
+  for (int i = 1; i * step <= radius * (1 + 1e-12); ++i) {
+    const double r = i * step;
     cv::circle(canvas, m.ipx(0, 0), static_cast<int>(std::lround(r * m.scale * kSub)), kRing, 1,
                cv::LINE_AA, kShift);
-    if (std::abs(r - std::round(r)) < 1e-9) {
-      char label[16];
-      std::snprintf(label, sizeof label, "%.0f m", r);
+    if (step > 0.5 || i % 2 == 0) {
+      char label[32];
+      formatMetres(label, sizeof label, r);
       const cv::Point2d at = m.px(r * std::cos(-kPi / 4), r * std::sin(-kPi / 4));
       cv::putText(canvas, label, cv::Point(static_cast<int>(at.x) + 3, static_cast<int>(at.y) - 3),
                   cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(150, 150, 150), 1, cv::LINE_AA);
@@ -231,14 +254,16 @@ std::vector<bool> drawPoints(ModelCanvas& m, const RadialModel& model, const Obj
 
 // The legend of the types drawn, and the time in the bottom corner.
 void drawLegendAndCaption(cv::Mat& canvas, const ObjectOptions& objects,
-                          const std::vector<bool>& drawn, double time_s, int size) {
+                          const std::vector<bool>& drawn, double time_s, int size,
+                          double ring_step_m) {
   std::vector<std::pair<std::string, std::array<std::uint8_t, 3>>> legend;
   for (std::size_t t = 0; t < objects.types.size() && t < drawn.size(); ++t) {
     if (drawn[t]) legend.emplace_back(objects.types[t].name, objects.types[t].display_rgb);
   }
   internal::drawLegend(canvas, legend);
-  char caption[64];
-  std::snprintf(caption, sizeof caption, "t = %.2f s   rings 0.5 m", time_s);
+  char step[32], caption[96];
+  formatMetres(step, sizeof step, ring_step_m);
+  std::snprintf(caption, sizeof caption, "t = %.2f s   rings %s", time_s, step);
   internal::drawLabel(canvas, caption, cv::Point(8, size - 10));
 }
 
@@ -253,7 +278,7 @@ RgbImage drawModel(const RadialModel& model, const ObjectOptions& objects, doubl
   drawRings(m);
   drawRobot(m, o.robot_length_m, o.robot_width_m);
   const std::vector<bool> drawn = drawPoints(m, model, objects, time_s, too_old_s, size);
-  drawLegendAndCaption(m.canvas, objects, drawn, time_s, size);
+  drawLegendAndCaption(m.canvas, objects, drawn, time_s, size, ringStep(m.radius));
   return internal::rgbFromBgr(m.canvas);
 }
 

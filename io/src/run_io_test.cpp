@@ -93,5 +93,36 @@ TEST(ModelPicture, PointsWhereTheyAreForwardUp) {
   EXPECT_FALSE(q[0] == 255 && q[1] == 128);
 }
 
+// Rings crossed by the column 5 px right of the robot, below it (the
+// background is dark grey, rings a lighter grey).
+int ringsBelow(const RgbImage& img) {
+  const int u = img.width / 2 + 5;
+  int runs = 0;
+  bool in = false;
+  for (int v = img.height / 2 + 25; v < img.height; ++v) {
+    const std::uint8_t* p = &img.rgb[(static_cast<std::size_t>(v) * img.width + u) * 3];
+    const bool ring = p[0] > 60 && p[0] < 130 && p[0] == p[1] && p[1] == p[2];
+    runs += ring && !in;
+    in = ring;
+  }
+  return runs;
+}
+
+// Issue 15: a scan may reach any finite range; the picture then draws rings
+// further apart (at most 12), instead of one every 0.5 m for ever.
+TEST(ModelPicture, AFarViewDrawsAFewWideRings) {
+  const RadialModel m = modelWithBall();
+  ModelPictureOptions o;
+  o.size_px = 400;
+  o.radius_m = 2.0;
+  EXPECT_EQ(ringsBelow(drawModel(m, twoTypes(), 1.0, 4.0, nullptr, o)), 4);  // 0.5 m apart
+  for (double far : {37.0, 1e6, 1e12, 1e150}) {
+    o.radius_m = far;
+    const int rings = ringsBelow(drawModel(m, twoTypes(), 1.0, 4.0, nullptr, o));
+    EXPECT_GE(rings, 5) << far;
+    EXPECT_LE(rings, 12) << far;
+  }
+}
+
 }  // namespace
 }  // namespace vsonar::io

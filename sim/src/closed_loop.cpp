@@ -257,16 +257,27 @@ ClosedLoop::ClosedLoop(const Config& config, const World& world, const SimOption
     for (int j = 0; j < grid_h_; ++j) {
       for (int i = 0; i < grid_w_; ++i) {
         const Eigen::Vector2d c = lo + Eigen::Vector2d((i + 0.5) * kCell, (j + 0.5) * kCell);
-        bool free = insidePolygon(world_.free_area, c);
-        for (std::size_t k = 0; k < obstacles_.size(); ++k) {
-          if (moving[k]) continue;  // where a mover walks is free floor
-          const Obstacle& o = obstacles_[k];
+        free_cell_[static_cast<std::size_t>(j) * grid_w_ + i] = insidePolygon(world_.free_area, c);
+      }
+    }
+    // Each standing obstacle clears the cells it covers (only those near it:
+    // a large world may hold many).
+    for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+      if (moving[k]) continue;  // where a mover walks is free floor
+      const Obstacle& o = obstacles_[k];
+      const double r = o.shape == Obstacle::Shape::kCircle ? o.radius : o.half.norm();
+      const int i0 = std::max(0, static_cast<int>(std::floor((o.centre.x() - r - lo.x()) / kCell)));
+      const int j0 = std::max(0, static_cast<int>(std::floor((o.centre.y() - r - lo.y()) / kCell)));
+      const int i1 = std::min(grid_w_ - 1, static_cast<int>(std::ceil((o.centre.x() + r - lo.x()) / kCell)));
+      const int j1 = std::min(grid_h_ - 1, static_cast<int>(std::ceil((o.centre.y() + r - lo.y()) / kCell)));
+      for (int j = j0; j <= j1; ++j) {
+        for (int i = i0; i <= i1; ++i) {
+          const Eigen::Vector2d c = lo + Eigen::Vector2d((i + 0.5) * kCell, (j + 0.5) * kCell);
           const double d = o.shape == Obstacle::Shape::kCircle
                                ? (c - o.centre).norm() - o.radius
                                : boxDistance(c, o.centre, o.half, o.yaw);
-          free = free && d > 0.0;
+          if (d <= 0.0) free_cell_[static_cast<std::size_t>(j) * grid_w_ + i] = 0;
         }
-        free_cell_[static_cast<std::size_t>(j) * grid_w_ + i] = free;
       }
     }
   }

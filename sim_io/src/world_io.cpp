@@ -16,6 +16,16 @@
 namespace vsonar::io {
 namespace {
 
+// A world file's limits (docs/worlds.md): every number within +-1e5 (lengths,
+// colours, temperatures alike), every count at most 10,000, the floor within a
+// 200 m square and at most 2,000 solid objects, so that no file makes the
+// simulator's set-up or its coverage grid unbounded.
+constexpr double kMaxWorldNumber = 1e5;
+constexpr int kMaxWorldCount = 10000;
+constexpr double kMaxFloorSpanM = 200.0;
+constexpr std::size_t kMaxSolids = 2000;
+constexpr int kMaxClutter = 200;  // random obstacles in the paper's arena (vsonar sim --obstacles)
+
 using internal::describe;
 using internal::fail;
 using internal::scalarAs;
@@ -50,7 +60,8 @@ class Map {
     const YAML::Node n = take(key);
     if (absent(n)) return fallback;
     const double v = scalarAs<double>(n, child(key), "a number");
-    if (!std::isfinite(v)) fail(child(key), "expected a finite number");
+    if (!(std::abs(v) <= kMaxWorldNumber))
+      fail(child(key), "expected a finite number within +-" + fmt(kMaxWorldNumber));
     return v;
   }
   // A size: > 0 (a shape of size 0 is degenerate).
@@ -63,7 +74,8 @@ class Map {
     const YAML::Node n = take(key);
     if (absent(n)) return fallback;
     const int v = scalarAs<int>(n, child(key), "an integer");
-    if (v < 0) fail(child(key), "must be >= 0");
+    if (v < 0 || v > kMaxWorldCount)
+      fail(child(key), "must lie in 0.." + std::to_string(kMaxWorldCount));
     return v;
   }
   bool flag(const std::string& key, bool fallback) {
@@ -85,7 +97,8 @@ class Map {
     std::vector<double> out;
     for (std::size_t i = 0; i < size; ++i) {
       out.push_back(scalarAs<double>(n[i], child(key) + "[" + std::to_string(i) + "]", "a number"));
-      if (!std::isfinite(out.back())) fail(child(key), "expected finite numbers");
+      if (!(std::abs(out.back()) <= kMaxWorldNumber))
+        fail(child(key), "expected finite numbers within +-" + fmt(kMaxWorldNumber));
     }
     return out;
   }
@@ -110,7 +123,8 @@ class Map {
       if (!n[i].IsSequence() || n[i].size() != 2) fail(p, "expected [x, y], got " + describe(n[i]));
       out.emplace_back(scalarAs<double>(n[i][0], p, "a number"),
                        scalarAs<double>(n[i][1], p, "a number"));
-      if (!out.back().allFinite()) fail(p, "expected finite numbers");
+      if (!(out.back().cwiseAbs().maxCoeff() <= kMaxWorldNumber))
+        fail(p, "expected finite numbers within +-" + fmt(kMaxWorldNumber));
     }
     if (out.size() < min_points)
       fail(child(key), "needs at least " + std::to_string(min_points) + " points, got " +
@@ -119,7 +133,10 @@ class Map {
   }
   void done() const {
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
+      // A key that is not a scalar ({[1, 2]: 3}) is no name at all.
+      if (!kv.first.IsScalar())
+        fail(path_.empty() ? "the top level" : path_, "a key must be a name, got " + describe(kv.first));
+      const std::string key = kv.first.Scalar();
       if (known_.count(key) == 0) {
         std::string hint;
         for (const std::string& k : known_) hint += (hint.empty() ? "" : ", ") + k;
@@ -424,6 +441,8 @@ sim::ArenaOptions readClutter(Map& top, const std::string& base, unsigned seed) 
     if (base != "paper_arena") fail("clutter", "random clutter needs base: paper_arena");
     arena.clutter = true;
     arena.obstacles = c->count("obstacles", sim::ArenaOptions{}.obstacles);
+    if (arena.obstacles > kMaxClutter)
+      fail(c->child("obstacles"), "at most " + std::to_string(kMaxClutter) + " (the arena holds no more)");
     arena.moving_robots = c->count("moving_robots", 0);
     arena.robots_and_ball = c->flag("robots_and_ball", true);
     c->done();
@@ -518,16 +537,31 @@ void checkStartClear(const std::vector<Solid>& all, const Eigen::Isometry2d& sta
   }
 }
 
-// Each mover's footprint, every 5 cm along its closed walk, must touch no solid.
+// Each mover's footprint, every 5 cm along its closed walk, must touch no solid
+// (of those near the leg: the walk may be long, the world full).
 void checkMoverPaths(const std::vector<MoverPath>& mover_paths, const std::vector<Solid>& all) {
+  std::vector<const Solid*> near;
   for (const auto& [path, size, name] : mover_paths) {
     for (std::size_t k = 0; k < path.size(); ++k) {
       const Eigen::Vector2d a = path[k], b = path[(k + 1) % path.size()];
+      const double reach = 0.5 * size.norm() + 0.05;
+      near.clear();
+      for (const Solid& o : all) {
+        const double r = o.shape.shape == sim::Obstacle::Shape::kCircle ? o.shape.radius
+                                                                         : o.shape.half.norm();
+        const Eigen::Vector2d ab = b - a;
+        const double t = ab.squaredNorm() > 0
+                             ? std::clamp((o.shape.centre - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0)
+                             : 0.0;
+        if ((a + t * ab - o.shape.centre).norm() <= r + reach) near.push_back(&o);
+      }
+      if (near.empty()) continue;
       const int steps = std::max(1, static_cast<int>((b - a).norm() / 0.05));
       for (int s = 0; s <= steps; ++s) {
         const sim::Obstacle at = boxFootprint(a + (b - a) * (double(s) / steps), size,
                                               std::atan2((b - a).y(), (b - a).x()));
-        for (const Solid& o : all) {
+        for (const Solid* po : near) {
+          const Solid& o = *po;
           if (sim::separation(at, o.shape) <= 0.0)
             fail(name, "walks through " + o.name + " near (" + Map::fmt(at.centre.x()) + ", " +
                            Map::fmt(at.centre.y()) + ")");
@@ -570,7 +604,28 @@ LoadedWorld build(const YAML::Node& root, unsigned seed, const sim::RobotOptions
     buildOnOwnFloor(file, w);
   }
 
-  // The checks: shapes that overlap, an object on the start, a walk through something.
+  // The limits, then the checks: shapes that overlap, an object on the start, a
+  // walk through something.
+  for (const std::vector<Eigen::Vector2d>* polygon : {&w.scene.floor_extent, &w.free_area}) {
+    if (polygon->empty()) continue;
+    Eigen::Vector2d lo = polygon->front(), hi = polygon->front();
+    for (const Eigen::Vector2d& p : *polygon) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    if ((hi - lo).maxCoeff() > kMaxFloorSpanM)
+      fail(polygon == &w.free_area ? "free_area" : "floor_extent",
+           "the floor must fit in a " + Map::fmt(kMaxFloorSpanM) + " m square");
+  }
+  if (file.solids.size() + base_solids.size() > kMaxSolids)
+    fail("objects", "a world holds at most " + std::to_string(kMaxSolids) + " solid objects, this one " +
+                 std::to_string(file.solids.size() + base_solids.size()));
+  for (const MoverPath& m : file.mover_paths) {
+    for (const Eigen::Vector2d& p : m.waypoints) {
+      if (!w.scene.floor_extent.empty() && !sim::insidePolygon(w.scene.floor_extent, p))
+        fail(m.name, "a waypoint lies outside the floor");
+    }
+  }
   checkOverlaps(file.solids, base_solids);
   std::vector<Solid> all = file.solids;
   all.insert(all.end(), base_solids.begin(), base_solids.end());

@@ -571,6 +571,24 @@ TEST(Cli, HostileValuesAreClearErrorsAndWriteNothing) {
   // train writes both outputs or neither.
   expectFailure(dir, trainArgs(dir / "t.tm") + " --col " + (dir / "no/t.col"), 1,
                 "does not exist", dir / "t.tm");
+  // The smaller findings: clear words and the README's exit codes.
+  expectFailure(dir, "frobnicate", 2, "unknown command 'frobnicate'", dir / "none");
+  expectFailure(dir, "print-config --config " + (dir / "missing.yaml"), 1, "missing.yaml",
+                dir / "none");
+  ASSERT_TRUE(io::writeFileAtomic(dir / "dup.yaml", "scan: {max_range_m: 3, max_range_m: 4}\n").ok());
+  expectFailure(dir, "print-config --config " + (dir / "dup.yaml"), 1,
+                "scan.max_range_m: given twice", dir / "none");
+  expectFailure(dir, "print-config --config " + kConfig + " --set colors.classes.1abc.confidence=0.5",
+                2, "index it with a number", dir / "none");
+  expectFailure(dir, sim + " --set camera.pose.xyz=[0,0,-0.1]", 1, "at or below the floor",
+                dir / "s");
+  const std::string run = "run --config " + kConfig + " --set colors.table=" + (dir / "field.tm") +
+                          " --input " + kData + "/field_test.png -o " + (dir / "r.jsonl");
+  expectFailure(dir, run + " --fps -1", 2, "--fps must lie in", dir / "r.jsonl");
+  expectFailure(dir, run + " --odometry /dev/zero", 1, "/dev/zero:1: line longer than",
+                dir / "r.jsonl");
+  ASSERT_TRUE(io::writeFileAtomic(dir / "p.jsonl", "{\"t\": 1e400}\n").ok());
+  expectFailure(dir, run + " --poses " + (dir / "p.jsonl"), 1, "number overflow", dir / "r.jsonl");
 }
 
 TEST(Cli, SimWorldFilesAndTheirErrors) {

@@ -5,15 +5,26 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "vsonar/image.hpp"
+
 namespace vsonar::tools {
 
 Result<io::ImageSize> parseImageSize(const std::string& text) {
+  const Error bad{"size '" + text + "' is not WIDTHxHEIGHT with positive numbers, e.g. 640x480"};
+  const std::size_t x = text.find_first_of("xX");
+  if (x == std::string::npos) return bad;
+  // Digits only, each at most the image limit (no sscanf overflow).
+  auto side = [&](const std::string& digits, int& out) {
+    if (digits.empty() || digits.size() > 6 ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
+      return false;
+    out = std::stoi(digits);
+    return out > 0;
+  };
   io::ImageSize s;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &s.width, &x, &s.height, &extra) != 3 ||
-      (x != 'x' && x != 'X') || s.width <= 0 || s.height <= 0) {
-    return Error{"size '" + text + "' is not WIDTHxHEIGHT with positive numbers, e.g. 640x480"};
-  }
+  if (!side(text.substr(0, x), s.width) || !side(text.substr(x + 1), s.height)) return bad;
+  if (std::string problem = imageSizeProblem(s.width, s.height); !problem.empty())
+    return Error{"size '" + text + "': " + problem};
   return s;
 }
 

@@ -11,11 +11,17 @@ TEST(CliParse, ImageSizes) {
   EXPECT_EQ(s->width, 640);
   EXPECT_EQ(s->height, 480);
   EXPECT_EQ(parseImageSize("176X144")->width, 176);
-  for (const char* bad : {"640x", "0x480", "640x480x3", "-1x5", "640*480", ""}) {
+  for (const char* bad : {"640x", "0x480", "640x480x3", "-1x5", "640*480", "", " 640x480",
+                          "99999999999x1", "4294967936x480"}) {  // sscanf once overflowed
     const Result<io::ImageSize> r = parseImageSize(bad);
     ASSERT_FALSE(r.ok()) << bad;
     EXPECT_NE(r.error().find("WIDTHxHEIGHT"), std::string::npos) << r.error();
   }
+  // Issue 15: a size over the image limit is refused where it is given.
+  const Result<io::ImageSize> big = parseImageSize("9000x9000");
+  ASSERT_FALSE(big.ok());
+  EXPECT_NE(big.error().find("over the limit"), std::string::npos) << big.error();
+  EXPECT_TRUE(parseImageSize("8192x4096").ok());
 }
 
 TEST(CliParse, PolygonsReadPointsAndRejectBadText) {

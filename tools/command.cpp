@@ -11,8 +11,9 @@
 namespace vsonar::tools {
 
 void addConfigOptions(CLI::App& command, ConfigArgs& args) {
-  command.add_option("--config", args.path, "Robot config YAML (default: built-in defaults)")
-      ->check(CLI::ExistingFile);
+  // No CLI11 file check: a missing or unreadable config is a runtime error
+  // (exit 1, README), named by the loader.
+  command.add_option("--config", args.path, "Robot config YAML (default: built-in defaults)");
   command
       .add_option("--set", args.sets,
                   "Override one config key, VALUE in YAML syntax (repeatable), e.g. "
@@ -57,6 +58,13 @@ ParsedImageArgs parseImageArgs(const ImageArgs& args) {
 io::YuvImage readImageOrThrow(const std::string& path, const ImageArgs& args) {
   const ParsedImageArgs parsed = parseImageArgs(args);
   return orThrow(io::readImage(path, parsed.format, parsed.size));
+}
+
+void checkCameraAboveFloor(const Config& config) {
+  const double z = config.camera.pose.xyz[2];
+  if (!(z > 0.0))
+    throw RuntimeError("camera.pose.xyz: the camera is at height " + std::to_string(z) +
+                       " m, at or below the floor: it sees none of it");
 }
 
 ColorTable loadTableOrThrow(const Config& config) {

@@ -53,6 +53,11 @@ io::YuvImage readImageOrThrow(const std::string& path, const ImageArgs& args);
 // The table named by colors.table, checked against the classes, or throws.
 ColorTable loadTableOrThrow(const Config& config);
 
+// For commands that render the camera's view (sim, dataset): a camera at or
+// below the floor sees none of it, which is said plainly (not "training has no
+// example pixels" after the fact).
+void checkCameraAboveFloor(const Config& config);
+
 // True when stderr is a terminal (progress is shown only then).
 bool stderrIsTty();
 

@@ -35,6 +35,7 @@ void runDataset(const DatasetArgs& args) {
   ConfigArgs config_args = args.config;
   if (config_args.path.empty()) config_args.path = defaultPresetPath();
   Config config = loadConfigOrThrow(config_args).config;
+  checkCameraAboveFloor(config);
   if (!args.size.empty()) {
     const Result<io::ImageSize> size = parseImageSize(args.size);
     if (!size) throw UsageError("--size: " + size.error());

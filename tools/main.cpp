@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version: to stdout
     std::string what = e.what();
     for (char& c : what) c = c == '\n' ? ' ' : c;
+    // "A subcommand is required" also when the word given is none: name it.
+    if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-')
+      what = std::string("unknown command '") + argv[1] + "'";
     std::string help = "vsonar --help";
     for (const CLI::App* sub : app.get_subcommands())
       help = "vsonar " + sub->get_name() + " --help";

@@ -238,6 +238,7 @@ void runSim(const SimArgs& args) {
   if (config_args.path.empty()) config_args.path = defaultPresetPath();  // the paper's robot
   const io::LoadedConfig loaded = loadConfigOrThrow(config_args);
   const Config& config = loaded.config;
+  checkCameraAboveFloor(config);
   setup.robot = robotFor(args, config);
   // A world file is read (and checked) before anything is written.
   if (!args.world.empty()) (void)orThrow(io::loadWorld(args.world, args.seed, setup.robot));
@@ -251,7 +252,7 @@ void runSim(const SimArgs& args) {
   orThrow(io::writeFileAtomic(args.output + "/summary.json", io::summaryJson(all)));
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  std::printf("simulated %.0f s in %.1f s (%.0fx real time); wrote %s/summary.json\n",
+  std::printf("simulated %.0f s in %.1f s (%.2gx real time); wrote %s/summary.json\n",
               args.seconds * args.runs, wall, args.seconds * args.runs / wall, args.output.c_str());
   const std::string first =
       args.runs == 1 ? args.output : args.output + "/run_" + std::to_string(args.seed);

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -272,6 +273,11 @@ struct Decoder {
       if (!kv.first.IsScalar())
         fail(path.empty() ? "the top level" : path, "a key must be a name, got " + describe(kv.first));
       const std::string key = kv.first.Scalar();
+      // yaml-cpp keeps both of a key given twice and reads the first: a mistake.
+      if (std::count_if(node.begin(), node.end(), [&](const auto& o) {
+            return o.first.IsScalar() && o.first.Scalar() == key;
+          }) > 1)
+        fail(child(key), "given twice");
       if (known.count(key) == 0) {
         std::string hint;
         for (const std::string& k : known) hint += (hint.empty() ? "" : ", ") + k;
@@ -470,6 +476,8 @@ Result<Config> applySet(const Config& config, const std::string& assignment,
     if (cur.IsSequence()) {
       std::size_t idx = 0;
       try {
+        if (parts[i].find_first_not_of("0123456789") != std::string::npos)
+          throw std::invalid_argument(parts[i]);  // "1abc" is no index
         idx = std::stoul(parts[i]);
       } catch (const std::exception&) {
         return Error{"--set " + key + ": " + walked + " is a sequence; index it with a number"};

@@ -40,6 +40,23 @@ bool parseNumber(const std::string& field, double& out) {
   return end == f.c_str() + f.size();
 }
 
+// Reads one line of at most kMaxLineBytes (a hostile file may be one endless
+// line: /dev/zero). False at the end of the input; `too_long` when cut.
+constexpr std::size_t kMaxLineBytes = 1 << 16;
+bool boundedLine(std::istream& in, std::string& line, bool& too_long) {
+  line.clear();
+  too_long = false;
+  for (int c; (c = in.get()) != std::char_traits<char>::eof();) {
+    if (c == '\n') return true;
+    if (line.size() == kMaxLineBytes) {
+      too_long = true;
+      return true;
+    }
+    line.push_back(static_cast<char>(c));
+  }
+  return !line.empty();
+}
+
 }  // namespace
 
 Result<std::vector<OdometrySample>> readOdometryCsv(const std::string& path) {
@@ -49,8 +66,11 @@ Result<std::vector<OdometrySample>> readOdometryCsv(const std::string& path) {
   std::string line;
   int number = 0;
   bool first_content = true;
-  while (std::getline(in, line)) {
+  for (bool too_long = false; boundedLine(in, line, too_long);) {
     ++number;
+    if (too_long)
+      return Error{path + ":" + std::to_string(number) + ": line longer than " +
+                   std::to_string(kMaxLineBytes) + " bytes"};
     const std::string l = trim(line);
     if (l.empty() || l[0] == '#') continue;
     std::vector<std::string> fields;
@@ -82,12 +102,22 @@ Result<std::vector<PoseSample>> readPosesJsonl(const std::string& path) {
   std::vector<PoseSample> out;
   std::string line;
   int number = 0;
-  while (std::getline(in, line)) {
+  for (bool too_long = false; boundedLine(in, line, too_long);) {
     ++number;
-    if (trim(line).empty()) continue;
     const std::string where = path + ":" + std::to_string(number) + ": ";
-    nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) return Error{where + "not a JSON object"};
+    if (too_long) return Error{where + "line longer than " + std::to_string(kMaxLineBytes) + " bytes"};
+    if (trim(line).empty()) continue;
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::exception& e) {
+      // nlohmann's text after its "[json.exception.…] " tag says what is wrong.
+      const std::string what = e.what();
+      const std::size_t tag = what.find("] ");
+      return Error{where + "not a JSON object (" +
+                   (tag == std::string::npos ? what : what.substr(tag + 2)) + ")"};
+    }
+    if (!j.is_object()) return Error{where + "not a JSON object"};
     auto num = [](const nlohmann::json& v, double& d) {
       if (v.is_null()) {
         d = kNan;

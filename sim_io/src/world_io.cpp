@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <set>
@@ -137,6 +138,11 @@ class Map {
       if (!kv.first.IsScalar())
         fail(path_.empty() ? "the top level" : path_, "a key must be a name, got " + describe(kv.first));
       const std::string key = kv.first.Scalar();
+      // yaml-cpp keeps both of a key given twice and reads the first: a mistake.
+      if (std::count_if(node_.begin(), node_.end(), [&](const auto& o) {
+            return o.first.IsScalar() && o.first.Scalar() == key;
+          }) > 1)
+        fail(child(key), "given twice");
       if (known_.count(key) == 0) {
         std::string hint;
         for (const std::string& k : known_) hint += (hint.empty() ? "" : ", ") + k;

@@ -13,6 +13,7 @@ option(VSONAR_WERROR "Treat the important warnings as errors" ON)
 # catkin (ros/) would otherwise define it ON for the whole build.
 option(BUILD_SHARED_LIBS "Build shared libraries" OFF)
 option(VSONAR_BUILD_ROS "Build the ROS 1 package ros/vsonar_ros when ROS is found" ON)
+option(VSONAR_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; make fuzz)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -224,6 +225,10 @@ if(VSONAR_BUILD_TESTS)
 endif()
 
 # --- benchmarks --------------------------------------------------------------
+if(VSONAR_BUILD_FUZZ AND VSONAR_BUILD_IO)
+  include(fuzz/CMakeLists.txt)
+endif()
+
 if(VSONAR_BUILD_BENCH AND VSONAR_BUILD_IO)
   find_package(benchmark REQUIRED)
   add_executable(vsonar_bench bench/bench_main.cpp bench/bench_frames.cpp

@@ -6,7 +6,12 @@
 #   make build     build into build/ (the command lands at build/bin/vsonar)
 #   make install   install library, headers, CMake package and command (PREFIX=/usr/local)
 #   make bench     run the benchmarks, write build/bench/results.json, print the table
-#   make asan      the suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/)
+#   make asan      the suite under AddressSanitizer + UndefinedBehaviorSanitizer, float-to-int
+#                  overflow included (build-asan/)
+#   make soak      20,000 frames through vsonar run and 300 s of sim with walkers, under ASan;
+#                  wall time and memory (bench/soak.sh)
+#   make fuzz      the libFuzzer targets of fuzz/ (clang, build-fuzz/), FUZZ_SECONDS (60) each;
+#                  fails on any finding (fuzz/README.md)
 #   make deps      only install the Debian packages
 
 SHELL := /bin/bash
@@ -25,11 +30,12 @@ ROS_PACKAGES := ros-base-dev libimage-transport-dev libtf2-ros-dev libtf2-eigen-
 # Every Debian package the build, tests and benchmarks need.
 APT_PACKAGES := build-essential cmake pkg-config python3 \
   libeigen3-dev libopencv-dev libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev \
-  nlohmann-json3-dev libboost-dev \
+  nlohmann-json3-dev libboost-dev clang libclang-rt-14-dev \
   $(ROS_PACKAGES)
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build test demo install bench asan format clean
+.PHONY: all deps build test demo install bench asan fuzz soak format clean
+FUZZ_SECONDS ?= 60
 
 all: build
 
@@ -80,14 +86,27 @@ bench: build
 
 asan: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVSONAR_BUILD_BENCH=OFF -DVSONAR_BUILD_ROS=OFF \
-	  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
-	  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
+	  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=undefined,float-cast-overflow -fno-omit-frame-pointer" \
+	  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined,float-cast-overflow"
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS)
+
+fuzz: deps
+	cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DVSONAR_BUILD_TESTS=OFF -DVSONAR_BUILD_BENCH=OFF -DVSONAR_BUILD_ROS=OFF -DVSONAR_BUILD_FUZZ=ON \
+	  -DVSONAR_WERROR=OFF \
+	  -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer -gline-tables-only" \
+	  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
+	cmake --build build-fuzz -j $(JOBS) --target fuzzers
+	FUZZ_SECONDS=$(FUZZ_SECONDS) fuzz/run.sh build-fuzz
+
+soak: build
+	@[ -x build-asan/bin/vsonar ] || $(MAKE) asan
+	bench/soak.sh
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf build build-asan build-consumer out
+	rm -rf build build-asan build-fuzz build-consumer out

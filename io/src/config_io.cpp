@@ -23,6 +23,7 @@ namespace fs = std::filesystem;
 using ConfigError = internal::YamlError;
 using internal::describe;
 using internal::fail;
+using internal::checkKeys;
 using internal::scalarAs;
 
 // A string field that holds a file path, resolved against the file's folder.
@@ -267,24 +268,7 @@ struct Decoder {
     }
   }
 
-  void rejectUnknown() const {
-    for (const auto& kv : node) {
-      // A key that is not a scalar ({[1, 2]: 3}) is no name at all.
-      if (!kv.first.IsScalar())
-        fail(path.empty() ? "the top level" : path, "a key must be a name, got " + describe(kv.first));
-      const std::string key = kv.first.Scalar();
-      // yaml-cpp keeps both of a key given twice and reads the first: a mistake.
-      if (std::count_if(node.begin(), node.end(), [&](const auto& o) {
-            return o.first.IsScalar() && o.first.Scalar() == key;
-          }) > 1)
-        fail(child(key), "given twice");
-      if (known.count(key) == 0) {
-        std::string hint;
-        for (const std::string& k : known) hint += (hint.empty() ? "" : ", ") + k;
-        fail(child(key), "unknown key (known here: " + hint + ")");
-      }
-    }
-  }
+  void rejectUnknown() const { checkKeys(node, path, known); }
 };
 
 template <class T>

@@ -29,6 +29,7 @@ constexpr int kMaxClutter = 200;  // random obstacles in the paper's arena (vson
 
 using internal::describe;
 using internal::fail;
+using internal::checkKeys;
 using internal::scalarAs;
 using internal::YamlError;
 
@@ -132,24 +133,8 @@ class Map {
                            std::to_string(out.size()));
     return out;
   }
-  void done() const {
-    for (const auto& kv : node_) {
-      // A key that is not a scalar ({[1, 2]: 3}) is no name at all.
-      if (!kv.first.IsScalar())
-        fail(path_.empty() ? "the top level" : path_, "a key must be a name, got " + describe(kv.first));
-      const std::string key = kv.first.Scalar();
-      // yaml-cpp keeps both of a key given twice and reads the first: a mistake.
-      if (std::count_if(node_.begin(), node_.end(), [&](const auto& o) {
-            return o.first.IsScalar() && o.first.Scalar() == key;
-          }) > 1)
-        fail(child(key), "given twice");
-      if (known_.count(key) == 0) {
-        std::string hint;
-        for (const std::string& k : known_) hint += (hint.empty() ? "" : ", ") + k;
-        fail(child(key), "unknown key (known here: " + hint + ")");
-      }
-    }
-  }
+  void done() const { checkKeys(node_, path_, known_); }
+
   static std::string fmt(double v) {
     std::ostringstream s;
     s << v;

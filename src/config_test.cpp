@@ -68,6 +68,9 @@ TEST(ConfigValidate, RejectsDuplicatesAndBadNumbers) {
   c = twoClasses();
   c.camera.pose.rpy[1] = std::nan("");
   expectError(c, "camera.pose");
+  c = twoClasses();
+  c.scan.max_range_m = 1e5;  // issue 15: 10 km at most (1e308 once drew rings for ever)
+  expectError(c, "max_range_m <= 10000");
 }
 
 // Issue 15: sets of types are 32-bit masks, so 33 types are refused (a shift

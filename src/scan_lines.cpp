@@ -20,8 +20,10 @@ Status ScanOptions::validate() const {
     return Error{"scan.angle_increment_deg must divide 360 into at most 3600 rays, got " +
                  std::to_string(angle_increment_deg)};
   }
-  if (!(min_range_m >= 0.0) || !(max_range_m > min_range_m) || !std::isfinite(max_range_m)) {
-    return Error{"scan: need 0 <= min_range_m < max_range_m < inf, got " +
+  // 10 km at most: beyond, no camera resolves the floor, and products of the
+  // range overflow (the model picture's rings, the ground points).
+  if (!(min_range_m >= 0.0) || !(max_range_m > min_range_m) || !(max_range_m <= 1e4)) {
+    return Error{"scan: need 0 <= min_range_m < max_range_m <= 10000 m, got " +
                  std::to_string(min_range_m) + " and " + std::to_string(max_range_m)};
   }
   if (!(smooth_px >= 0 && smooth_px <= 3)) {

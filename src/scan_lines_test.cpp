@@ -229,7 +229,7 @@ TEST(ScanGeometry, EveryScannedPixelLiesInTheImageForAnyValidCamera) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   ScanOptions o;
   o.angle_increment_deg = 0.1;
-  o.max_range_m = 1e6;
+  o.max_range_m = 1e4;
   int in_view = 0;
   for (int trial = 0; trial < 400; ++trial) {
     const int w = 2 * (8 + static_cast<int>(unit(rng) * 200)), h = 8 + static_cast<int>(unit(rng) * 200);

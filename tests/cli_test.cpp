@@ -559,7 +559,7 @@ TEST(Cli, HostileValuesAreClearErrorsAndWriteNothing) {
                 1, "movers[0]: a waypoint lies outside the floor", dir / "s");
   expectFailure(dir, world("key.yaml", "{[1, 2]: 3}\n"), 1, "a key must be a name", dir / "s");
   expectFailure(dir, world("clutter.yaml", "base: paper_arena\nclutter: {obstacles: 2000}\n"), 1,
-                "clutter.obstacles: at most 200", dir / "s");
+                "clutter.obstacles: at most 40", dir / "s");
   // An absurd camera matrix (it once made the scan read past the image).
   ASSERT_EQ(vsonar(dir, trainArgs(dir / "field.tm")).code, 0);
   expectFailure(dir,
@@ -568,6 +568,13 @@ TEST(Cli, HostileValuesAreClearErrorsAndWriteNothing) {
                     "87.5, 0, 169.05, 71.5, 0, 0, 1]' --image " + kData +
                     "/field_test.png --json " + (dir / "d.json"),
                 2, "camera_matrix out of range", dir / "d.json");
+  // --json - streams the JSON alone to stdout; the summary goes to stderr.
+  const CommandRun streamed =
+      vsonar(dir, "detect --config " + kConfig + " --set colors.table=" + (dir / "field.tm") +
+                      " --image " + kData + "/field_test.png --json - --overlay " + (dir / "o.png"));
+  EXPECT_EQ(streamed.code, 0) << streamed.err;
+  EXPECT_FALSE(nlohmann::json::parse(streamed.out)["rays"].empty()) << streamed.out;
+  EXPECT_NE(streamed.err.find("wrote -"), std::string::npos) << streamed.err;
   // train writes both outputs or neither.
   expectFailure(dir, trainArgs(dir / "t.tm") + " --col " + (dir / "no/t.col"), 1,
                 "does not exist", dir / "t.tm");

@@ -25,16 +25,17 @@ void runClassify(const ClassifyArgs& args) {
 
   std::vector<long long> counts(colors.classes.size(), 0);
   for (std::uint8_t id : labels) ++counts[id];
-  std::cout << "wrote " << args.output << " (" << image.width() << "x" << image.height() << ":";
+  std::ostream& say = summaryStream({args.output});
+  say << "wrote " << args.output << " (" << image.width() << "x" << image.height() << ":";
   for (std::size_t c = 0; c < counts.size(); ++c) {
     if (counts[c] > 0) {
-      std::cout << " " << colors.classes[c].name << " "
+      say << " " << colors.classes[c].name << " "
                 << (100 * counts[c] + static_cast<long long>(labels.size()) / 2) /
                        static_cast<long long>(labels.size())
                 << "%";
     }
   }
-  std::cout << ")\n";
+  say << ")\n";
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "command.hpp"
 
+#include <iostream>
+
 #include "cli_parse.hpp"
 
 #include <filesystem>
@@ -58,6 +60,12 @@ ParsedImageArgs parseImageArgs(const ImageArgs& args) {
 io::YuvImage readImageOrThrow(const std::string& path, const ImageArgs& args) {
   const ParsedImageArgs parsed = parseImageArgs(args);
   return orThrow(io::readImage(path, parsed.format, parsed.size));
+}
+
+std::ostream& summaryStream(std::initializer_list<std::string> outputs) {
+  for (const std::string& o : outputs)
+    if (o == "-" || o == "/dev/stdout" || o == "/proc/self/fd/1") return std::cerr;
+  return std::cout;
 }
 
 void checkCameraAboveFloor(const Config& config) {

@@ -4,7 +4,9 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <initializer_list>
 #include <optional>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -57,6 +59,11 @@ ColorTable loadTableOrThrow(const Config& config);
 // below the floor sees none of it, which is said plainly (not "training has no
 // example pixels" after the fact).
 void checkCameraAboveFloor(const Config& config);
+
+// Where a command's summary lines ("wrote ...") go: stdout, or stderr when one
+// of its outputs is standard output itself ("-", /dev/stdout), so as not to
+// mix them into the output.
+std::ostream& summaryStream(std::initializer_list<std::string> outputs);
 
 // True when stderr is a terminal (progress is shown only then).
 bool stderrIsTty();

@@ -46,9 +46,10 @@ void runDetect(const DetectArgs& args) {
     in_view += frame.ray(k).in_view;
     for (int t = 0; t < frame.numTypes(); ++t) found += frame.at(k, t).valid;
   }
-  std::cout << args.input << ": " << in_view << " rays in view, " << found << " detections\n";
-  if (!args.json.empty()) std::cout << "wrote " << args.json << "\n";
-  if (!args.overlay.empty()) std::cout << "wrote " << args.overlay << "\n";
+  std::ostream& say = summaryStream({args.json, args.overlay});
+  say << args.input << ": " << in_view << " rays in view, " << found << " detections\n";
+  if (!args.json.empty()) say << "wrote " << args.json << "\n";
+  if (!args.overlay.empty()) say << "wrote " << args.overlay << "\n";
 }
 
 }  // namespace

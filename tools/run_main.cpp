@@ -192,7 +192,9 @@ class LineFile {
         const std::string why = n < 0 ? std::strerror(errno) : "nothing written";
         // Back to the last whole line (a pipe or terminal cannot be cut: there
         // the reader sees the partial line end at the stream's end).
-        if (::ftruncate(fd_, static_cast<off_t>(whole_bytes_)) == 0)
+        // Only a file this opened (and emptied) is cut: stdout may be a file
+        // that held other lines before.
+        if (path_ != "-" && ::ftruncate(fd_, static_cast<off_t>(whole_bytes_)) == 0)
           ::lseek(fd_, static_cast<off_t>(whole_bytes_), SEEK_SET);
         throw RuntimeError(path_ + ": write failed after " + std::to_string(written) +
                            " lines (" + why + "); the file ends with the last whole line");
@@ -359,7 +361,7 @@ void runRun(const RunArgs& args) {
     orThrow(io::writePng(model_png, picture));
   }
   // The summary goes beside the lines, not into them when they go to stdout.
-  std::ostream& say = args.output == "-" || args.output == "/dev/stdout" ? std::cerr : std::cout;
+  std::ostream& say = summaryStream({args.output});
   say << "wrote " << args.output << " (" << end.written << " frames, " << end.with_vision
       << " with vision, " << report.total() << " warnings)\n";
   if (!model_png.empty()) say << "wrote " << model_png << "\n";

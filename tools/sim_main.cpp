@@ -51,8 +51,8 @@ void checkSimArgs(const SimArgs& args) {
   if (!(args.seconds > 0 && args.seconds <= 604800.0))
     throw UsageError("--seconds must lie in (0, 604800] (a week)");
   if (args.runs < 1 || args.runs > 100000) throw UsageError("--runs must be 1..100000");
-  if (args.obstacles < 0 || args.obstacles > 200)
-    throw UsageError("--obstacles must be 0..200 (the arena holds no more)");
+  if (args.obstacles < 0 || args.obstacles > 40)
+    throw UsageError("--obstacles must be 0..40 (the arena holds no more clear of each other)");
   if (args.moving_robots < 0 || args.moving_robots > 20)
     throw UsageError("--moving-robots must be 0..20");
   if (!(std::abs(args.robot.head_pan_amplitude_deg) <= 180.0))
@@ -252,8 +252,9 @@ void runSim(const SimArgs& args) {
   orThrow(io::writeFileAtomic(args.output + "/summary.json", io::summaryJson(all)));
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  std::printf("simulated %.0f s in %.1f s (%.2gx real time); wrote %s/summary.json\n",
-              args.seconds * args.runs, wall, args.seconds * args.runs / wall, args.output.c_str());
+  const double factor = args.seconds * args.runs / wall;
+  std::printf("simulated %.0f s in %.1f s (%.*fx real time); wrote %s/summary.json\n",
+              args.seconds * args.runs, wall, factor < 10 ? 1 : 0, factor, args.output.c_str());
   const std::string first =
       args.runs == 1 ? args.output : args.output + "/run_" + std::to_string(args.seed);
   std::printf(

@@ -120,12 +120,16 @@ Result<RgbImage> readRgbImage(const std::string& path) {
   if (!bytes) return Error{bytes.error()};
   if (bytes->empty()) return Error{path + ": file is empty"};
   if (Status s = checkComplete(*bytes, path); !s) return Error{s.error()};
+  // PNG and JPEG only (what vsonar documents), and only with a header that
+  // says the size: other formats OpenCV could decode (PPM, BMP, TIFF) declare
+  // sizes this does not read, and would be decoded unchecked.
+  const bool png = startsWith(*bytes, "\x89PNG\r\n\x1a\n", 8), jpeg = startsWith(*bytes, "\xff\xd8", 2);
+  if (!png && !jpeg) return Error{path + ": not an image file (PNG or JPEG)"};
   std::int64_t width = 0, height = 0;
-  if (declaredSize(*bytes, width, height)) {
-    if (std::string problem = imageSizeProblem(width, height); !problem.empty()) {
-      return Error{path + ": " + problem + " (from the file's header; nothing was decoded)"};
-    }
-  }
+  if (!declaredSize(*bytes, width, height))
+    return Error{path + ": " + (png ? "PNG" : "JPEG") + " header without the image's size"};
+  if (std::string problem = imageSizeProblem(width, height); !problem.empty())
+    return Error{path + ": " + problem + " (from the file's header; nothing was decoded)"};
   cv::Mat bgr;
   try {
     const cv::Mat buffer(1, static_cast<int>(bytes->size()), CV_8UC1,
@@ -135,6 +139,8 @@ Result<RgbImage> readRgbImage(const std::string& path) {
     return Error{path + ": cannot decode image (" + e.msg + ")"};
   }
   if (bgr.empty()) return Error{path + ": not an image file OpenCV can decode"};
+  if (std::string problem = imageSizeProblem(bgr.cols, bgr.rows); !problem.empty())
+    return Error{path + ": " + problem};
   return internal::rgbFromBgr(bgr);
 }
 

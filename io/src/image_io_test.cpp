@@ -103,6 +103,14 @@ TEST(ImageIo, AHeaderOverTheSizeLimitIsRefusedBeforeDecoding) {
                                                     std::string("\xff\xd9", 2))
                   .ok());
   expectError(readImage(dir / "bomb.jpg", ImageFileFormat::kAuto), "image size 20000x16");
+  // A stray byte before the frame header (libjpeg would skip it and decode
+  // unchecked), and formats whose header is not read (PPM): refused.
+  ASSERT_TRUE(writeFileAtomic(dir / "stray.jpg", std::string("\xff\xd8", 2) + app0 + std::string(1, '\0') +
+                                                     sof + std::string("\xff\xd9", 2))
+                  .ok());
+  expectError(readImage(dir / "stray.jpg", ImageFileFormat::kAuto), "header without the image's size");
+  ASSERT_TRUE(writeFileAtomic(dir / "bomb.ppm", "P6 20000 20000 255\n").ok());
+  expectError(readImage(dir / "bomb.ppm", ImageFileFormat::kAuto), "not an image file (PNG or JPEG)");
   // Images within it still decode (a real JPEG's header is read right).
   cv::Mat noise(48, 80, CV_8UC3);
   cv::randu(noise, 0, 255);

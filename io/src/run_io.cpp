@@ -179,7 +179,7 @@ void drawView(ModelCanvas& m, const VisionFrame& last_frame, double inc) {
 // The rings' spacing: 0.5 m, or for a far view the least of 1, 2, 5 x 10^n m
 // that draws at most 12 rings (a scan may reach any finite range).
 double ringStep(double radius) {
-  if (radius <= 10.0) return 0.5;
+  if (!std::isfinite(radius) || radius <= 10.0) return 0.5;
   const double step = std::pow(10.0, std::floor(std::log10(radius / 12.0)));
   for (double f : {1.0, 2.0, 5.0}) {
     if (radius / (f * step) <= 12.0) return f * step;
@@ -190,9 +190,9 @@ double ringStep(double radius) {
 // "3 m", "20 km", "1e+06 km".
 void formatMetres(char* out, std::size_t n, double m) {
   if (m < 1000.0) {
-    std::snprintf(out, n, m == std::round(m) ? "%.0f m" : "%.1f m", m);
+    std::snprintf(out, n, "%g m", m);
   } else {
-    std::snprintf(out, n, m < 1e9 ? "%.0f km" : "%.0e km", m / 1000.0);
+    std::snprintf(out, n, "%g km", m / 1000.0);
   }
 }
 
@@ -202,7 +202,7 @@ void drawRings(ModelCanvas& m) {
   cv::Mat& canvas = m.canvas;
   const double radius = m.radius;
   const double step = ringStep(radius);
-  for (int i = 1; i * step <= radius * (1 + 1e-12); ++i) {
+  for (int i = 1; i <= 24 && i * step <= radius * (1 + 1e-12); ++i) {  // 20 at 0.5 m, 12 wider
     const double r = i * step;
     cv::circle(canvas, m.ipx(0, 0), static_cast<int>(std::lround(r * m.scale * kSub)), kRing, 1,
                cv::LINE_AA, kShift);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -116,12 +118,14 @@ TEST(ModelPicture, AFarViewDrawsAFewWideRings) {
   o.size_px = 400;
   o.radius_m = 2.0;
   EXPECT_EQ(ringsBelow(drawModel(m, twoTypes(), 1.0, 4.0, nullptr, o)), 4);  // 0.5 m apart
-  for (double far : {37.0, 1e6, 1e12, 1e150}) {
+  for (double far : {37.0, 1e6, 1e12, 1e150, 1e308}) {
     o.radius_m = far;
     const int rings = ringsBelow(drawModel(m, twoTypes(), 1.0, 4.0, nullptr, o));
     EXPECT_GE(rings, 5) << far;
     EXPECT_LE(rings, 12) << far;
   }
+  o.radius_m = std::numeric_limits<double>::infinity();  // ends (no ring can be drawn)
+  EXPECT_EQ(drawModel(m, twoTypes(), 1.0, 4.0, nullptr, o).width, 400);
 }
 
 }  // namespace

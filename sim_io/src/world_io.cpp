@@ -25,7 +25,7 @@ constexpr double kMaxWorldNumber = 1e5;
 constexpr int kMaxWorldCount = 10000;
 constexpr double kMaxFloorSpanM = 200.0;
 constexpr std::size_t kMaxSolids = 2000;
-constexpr int kMaxClutter = 200;  // random obstacles in the paper's arena (vsonar sim --obstacles)
+constexpr int kMaxClutter = 40;  // random obstacles in the paper's arena (vsonar sim --obstacles)
 
 using internal::describe;
 using internal::fail;
@@ -216,7 +216,12 @@ void readFloorTexture(Map& top, sim::Scene& scene) {
   f.fine_cell_m = t.positive("fine_cell_m", f.fine_cell_m);
   f.patches = t.number("patches", f.patches);
   f.patch_cell_m = t.positive("patch_cell_m", f.patch_cell_m);
-  f.seed = static_cast<unsigned>(t.count("seed", static_cast<int>(f.seed)));
+  const double seed = t.number("seed", f.seed);
+  if (!(seed >= 0 && seed <= 4294967295.0 && seed == std::floor(seed)))
+    fail(t.child("seed"), "must be a whole number in 0..4294967295");
+  f.seed = static_cast<unsigned>(seed);
+  if (f.fine_cell_m < 1e-3 || f.patch_cell_m < 1e-3)
+    fail(t.path(), "fine_cell_m and patch_cell_m must be >= 0.001 m");
   if (f.fine < 0 || f.fine > 1 || f.patches < 0 || f.patches > 1)
     fail(t.path(), "fine and patches are amplitudes in [0, 1]");
   t.done();

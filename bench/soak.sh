@@ -14,11 +14,15 @@ frames=${SOAK_FRAMES:-20000}
 seconds=${SOAK_SECONDS:-300}
 [ -x "$vsonar" ] || { echo "soak.sh: build the ASan binary first (make asan): $vsonar" >&2; exit 2; }
 rm -rf "$out" && mkdir -p "$out"
-export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
+# A small quarantine (ASan keeps freed memory for a while, 256 MB by default):
+# otherwise its filling up reads as growth.
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:quarantine_size_mb=16
+export UBSAN_OPTIONS=print_stacktrace=1
 
-# Runs "$@" in the background; RSS (MB) 3 s in and at its end; wall seconds.
+# Runs "$@" in the background; RSS (MB) WARM seconds in (after set-up) and at
+# its end; wall seconds.
 measure() {
-  local log=$1; shift
+  local log=$1 warm=$2; shift 2
   local t0=$SECONDS start=0 last=0 rss
   "$@" > "$log" 2>&1 &
   local pid=$!
@@ -26,7 +30,7 @@ measure() {
     rss=$(awk '/VmRSS/ {print int($2 / 1024)}' "/proc/$pid/status" 2>/dev/null || true)
     if [ -n "$rss" ]; then
       last=$rss
-      [ "$start" = 0 ] && [ $((SECONDS - t0)) -ge 3 ] && start=$rss
+      [ "$start" = 0 ] && [ $((SECONDS - t0)) -ge "$warm" ] && start=$rss
     fi
     sleep 0.5
   done
@@ -44,13 +48,13 @@ for ((i = 0; i < frames; i++)); do
   ln -s "${src[i % ${#src[@]}]}" "$(printf '%s/frames/%06d.yuyv' "$out" "$i")"
 done
 
-read -r wall1 a1 b1 < <(measure "$out/run.log" "$vsonar" run --config "$out/rec/record/config.yaml" \
+read -r wall1 a1 b1 < <(measure "$out/run.log" 3 "$vsonar" run --config "$out/rec/record/config.yaml" \
   --input "$out/frames" --size 176x144 --fps 25 -o "$out/run.jsonl" --model-png none)
 lines=$(wc -l < "$out/run.jsonl")
-read -r wall2 a2 b2 < <(measure "$out/sim.log" "$vsonar" sim --seconds "$seconds" \
+read -r wall2 a2 b2 < <(measure "$out/sim.log" 30 "$vsonar" sim --seconds "$seconds" \
   --moving-robots 2 --video 0 --seed 7 -o "$out/sim")
 
-echo "| soak (ASan + UBSan) | length | wall | RSS 3 s in | RSS at the end |"
+echo "| soak (ASan + UBSan) | length | wall | RSS after set-up (3 s / 30 s in) | RSS at the end |"
 echo "|---|---:|---:|---:|---:|"
 echo "| vsonar run | $lines frames | $wall1 s | $a1 MB | $b1 MB |"
 echo "| vsonar sim, 2 walkers | $seconds s | $wall2 s | $a2 MB | $b2 MB |"

@@ -240,9 +240,8 @@ void runSim(const SimArgs& args) {
   const Config& config = loaded.config;
   checkCameraAboveFloor(config);
   setup.robot = robotFor(args, config);
-  // A world file is read (and checked) before anything is written.
-  if (!args.world.empty()) (void)orThrow(io::loadWorld(args.world, args.seed, setup.robot));
-  createFolder(args.output);
+  // No folder yet: the first run creates it (with its own) once its world is
+  // read and checked, so a bad world writes nothing.
   const bool tty = stderrIsTty();
   // The colour table: calibrated once, or (--train-on-world) on each run's own world.
   if (!args.train_on_world) setup.calibrated = calibrate(args, config, setup.hard, tty);

@@ -22,17 +22,18 @@ std::string lowerExtension(const std::string& path) {
 bool startsWith(const std::string& bytes, const char* magic, std::size_t n) {
   return bytes.size() >= n && bytes.compare(0, n, magic, n) == 0;
 }
+bool isPng(const std::string& bytes) { return startsWith(bytes, "\x89PNG\r\n\x1a\n", 8); }
+bool isJpeg(const std::string& bytes) { return startsWith(bytes, "\xff\xd8", 2); }
 
 // Decoders of PNG and JPEG hand back partial images for truncated files (with a
 // warning on stderr at best); a file that is cut short must be an error instead.
 Status checkComplete(const std::string& bytes, const std::string& path) {
-  static const char kPng[] = "\x89PNG\r\n\x1a\n";
   static const char kIend[] = "IEND\xae\x42\x60\x82";
-  if (startsWith(bytes, kPng, 8)) {
+  if (isPng(bytes)) {
     if (bytes.size() < 8 + 12 || bytes.compare(bytes.size() - 8, 8, kIend, 8) != 0) {
       return Error{path + ": PNG is truncated (no IEND chunk at the end)"};
     }
-  } else if (startsWith(bytes, "\xff\xd8", 2)) {
+  } else if (isJpeg(bytes)) {
     const std::size_t tail = bytes.size() > 64 ? bytes.size() - 64 : 0;
     if (bytes.find("\xff\xd9", tail) == std::string::npos) {
       return Error{path + ": JPEG is truncated (no end-of-image marker)"};
@@ -51,13 +52,13 @@ bool declaredSize(const std::string& bytes, std::int64_t& width, std::int64_t& h
     for (int k = 0; k < n; ++k) v = (v << 8) | byte(i + static_cast<std::size_t>(k));
     return v;
   };
-  if (startsWith(bytes, "\x89PNG\r\n\x1a\n", 8)) {
+  if (isPng(bytes)) {
     if (bytes.size() < 24 || bytes.compare(12, 4, "IHDR") != 0) return false;
     width = be(16, 4);
     height = be(20, 4);
     return true;
   }
-  if (!startsWith(bytes, "\xff\xd8", 2)) return false;
+  if (!isJpeg(bytes)) return false;
   std::size_t i = 2;
   while (i + 9 < bytes.size()) {
     if (byte(i) != 0xff) return false;
@@ -123,8 +124,8 @@ Result<RgbImage> readRgbImage(const std::string& path) {
   // PNG and JPEG only (what vsonar documents), and only with a header that
   // says the size: other formats OpenCV could decode (PPM, BMP, TIFF) declare
   // sizes this does not read, and would be decoded unchecked.
-  const bool png = startsWith(*bytes, "\x89PNG\r\n\x1a\n", 8), jpeg = startsWith(*bytes, "\xff\xd8", 2);
-  if (!png && !jpeg) return Error{path + ": not an image file (PNG or JPEG)"};
+  const bool png = isPng(*bytes);
+  if (!png && !isJpeg(*bytes)) return Error{path + ": not an image file (PNG or JPEG)"};
   std::int64_t width = 0, height = 0;
   if (!declaredSize(*bytes, width, height))
     return Error{path + ": " + (png ? "PNG" : "JPEG") + " header without the image's size"};

@@ -81,11 +81,14 @@ if(VSONAR_BUILD_IO)
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
   find_package(CLI11 REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
+  find_package(PNG REQUIRED)
+  find_package(JPEG REQUIRED)
 
   add_library(vsonar_io
     io/src/config_io.cpp
     io/src/dataset_io.cpp
     io/src/file_util.cpp
+    io/src/image_decode.cpp
     io/src/image_io.cpp
     io/src/run_io.cpp
     io/src/stream_io.cpp
@@ -98,7 +101,7 @@ if(VSONAR_BUILD_IO)
   # yaml-cpp and OpenCV stay out of the public headers.
   target_link_libraries(vsonar_io PUBLIC vsonar
     PRIVATE yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
-    nlohmann_json::nlohmann_json
+    nlohmann_json::nlohmann_json PNG::PNG JPEG::JPEG
     $<BUILD_INTERFACE:vsonar_warnings>)
   set_target_properties(vsonar_io PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME io)
   list(APPEND vsonar_install_targets vsonar_io)

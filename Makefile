@@ -30,7 +30,7 @@ ROS_PACKAGES := ros-base-dev libimage-transport-dev libtf2-ros-dev libtf2-eigen-
 # Every Debian package the build, tests and benchmarks need.
 APT_PACKAGES := build-essential cmake pkg-config python3 \
   libeigen3-dev libopencv-dev libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev \
-  nlohmann-json3-dev libboost-dev clang libclang-rt-14-dev \
+  nlohmann-json3-dev libpng-dev libjpeg-dev libboost-dev clang libclang-rt-14-dev \
   $(ROS_PACKAGES)
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

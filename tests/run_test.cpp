@@ -474,12 +474,10 @@ TEST_F(RunSequence, AFullDiskLeavesOnlyWholeLines) {
   EXPECT_FALSE(fs::exists(dir / "b.jsonl"));
 }
 
-TEST_F(RunSequence, CtrlCStopsCleanlyKeepingEveryLine) {
-  ScratchDir dir;
-  FifoCamera camera(dir / "camera", jpegs_, 0, true);
-  const std::string out = dir / "out.jsonl", so = dir / "so.txt", se = dir / "se.txt";
-  const std::string cmd =
-      std::string(VSONAR_CLI) + " " + base() + " --input " + (dir / "camera") + " -o " + out;
+// Starts `vsonar ARGS` (words split at spaces) in the background, stdout and
+// stderr to files; -1 when it could not.
+pid_t spawnVsonar(const std::string& args, const std::string& so, const std::string& se) {
+  const std::string cmd = std::string(VSONAR_CLI) + " " + args;
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, so.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -491,8 +489,43 @@ TEST_F(RunSequence, CtrlCStopsCleanlyKeepingEveryLine) {
   for (std::string& w : words) argv.push_back(w.data());
   argv.push_back(nullptr);
   pid_t pid = -1;
-  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
+  const int r = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  return r == 0 ? pid : -1;
+}
+
+// Issue 15: a FIFO nobody writes to yet does not block run in open(2) for
+// ever: it says it waits, and Ctrl-C stops it, with no output made.
+TEST_F(RunSequence, AFifoWithNoWriterSaysItWaitsAndStopsOnCtrlC) {
+  ScratchDir dir;
+  ASSERT_EQ(::mkfifo((dir / "camera").c_str(), 0600), 0);
+  const std::string out = dir / "out.jsonl", so = dir / "so.txt", se = dir / "se.txt";
+  const pid_t pid = spawnVsonar(base() + " --input " + (dir / "camera") + " -o " + out, so, se);
+  ASSERT_GT(pid, 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (slurp(se).find("waiting for one") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_NE(slurp(se).find("a FIFO with no writer yet; waiting for one (Ctrl-C stops)"),
+            std::string::npos)
+      << slurp(se);
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping";
+  EXPECT_EQ(WEXITSTATUS(status), 1) << slurp(se);
+  EXPECT_NE(slurp(se).find("stopped while waiting for a writer on the FIFO"), std::string::npos)
+      << slurp(se);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(dir / "model.png"));
+}
+
+TEST_F(RunSequence, CtrlCStopsCleanlyKeepingEveryLine) {
+  ScratchDir dir;
+  FifoCamera camera(dir / "camera", jpegs_, 0, true);
+  const std::string out = dir / "out.jsonl", so = dir / "so.txt", se = dir / "se.txt";
+  const pid_t pid = spawnVsonar(base() + " --input " + (dir / "camera") + " -o " + out, so, se);
+  ASSERT_GT(pid, 0);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (countLines(out) < 10 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));

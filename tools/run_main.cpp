@@ -335,6 +335,10 @@ void runRun(const RunArgs& args) {
   source_options.fps = args.fps;
   source_options.format = image_args.format;
   source_options.size = image_args.size;
+  // From here SIGINT/SIGTERM stop: the wait for a FIFO's writer, then the stream.
+  StopOnSignal stop_on_signal;
+  source_options.waiting = [](const std::string& m) { std::cerr << "vsonar: " << m << "\n"; };
+  source_options.stop = [] { return g_stop.load(); };
   std::unique_ptr<io::FrameSource> source =
       orThrow(io::FrameSource::open(args.input, source_options));
   const std::string model_png = modelPngPath(args);
@@ -348,7 +352,6 @@ void runRun(const RunArgs& args) {
 
   LineFile out(args.output);
   Reporter report(stderrIsTty());
-  StopOnSignal stop_on_signal;
   for (const std::string& m : recorded.skipped_poses) report.warn("pose file", m);
   const StreamEnd end = streamFrames(args, config, recorded, sonar, *source, out, report);
   report.clearProgress();

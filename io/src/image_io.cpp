@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cv_image.hpp"
+#include "image_decode.hpp"
 #include "vsonar/io/file_util.hpp"
 
 namespace vsonar::io {
@@ -131,18 +132,7 @@ Result<RgbImage> readRgbImage(const std::string& path) {
     return Error{path + ": " + (png ? "PNG" : "JPEG") + " header without the image's size"};
   if (std::string problem = imageSizeProblem(width, height); !problem.empty())
     return Error{path + ": " + problem + " (from the file's header; nothing was decoded)"};
-  cv::Mat bgr;
-  try {
-    const cv::Mat buffer(1, static_cast<int>(bytes->size()), CV_8UC1,
-                         const_cast<char*>(bytes->data()));
-    bgr = cv::imdecode(buffer, cv::IMREAD_COLOR);
-  } catch (const cv::Exception& e) {
-    return Error{path + ": cannot decode image (" + e.msg + ")"};
-  }
-  if (bgr.empty()) return Error{path + ": not an image file OpenCV can decode"};
-  if (std::string problem = imageSizeProblem(bgr.cols, bgr.rows); !problem.empty())
-    return Error{path + ": " + problem};
-  return internal::rgbFromBgr(bgr);
+  return png ? internal::decodePng(*bytes, path) : internal::decodeJpeg(*bytes, path);
 }
 
 YuvImage rgbToYuvImage(const RgbImage& image) {

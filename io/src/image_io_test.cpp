@@ -120,6 +120,75 @@ TEST(ImageIo, AHeaderOverTheSizeLimitIsRefusedBeforeDecoding) {
   EXPECT_EQ(ok->width(), 80);
 }
 
+// The decoders (libpng, libjpeg directly) give OpenCV's IMREAD_COLOR pixels
+// for every kind of PNG OpenCV writes (8 and 16 bits, grey, alpha) and for
+// colour and grey JPEGs.
+TEST(ImageIo, DecodesTheSamePixelsAsOpenCv) {
+  ScratchDir dir;
+  cv::setRNGSeed(7);
+  struct Case {
+    const char* name;
+    int type;
+  };
+  for (const Case c : {Case{"rgb8.png", CV_8UC3}, Case{"grey8.png", CV_8UC1},
+                       Case{"rgba8.png", CV_8UC4}, Case{"rgb16.png", CV_16UC3},
+                       Case{"grey16.png", CV_16UC1}, Case{"rgb.jpg", CV_8UC3},
+                       Case{"grey.jpg", CV_8UC1}}) {
+    cv::Mat m(23, 37, c.type);
+    cv::randu(m, 0, CV_MAT_DEPTH(c.type) == CV_16U ? 65535 : 255);
+    ASSERT_TRUE(cv::imwrite(dir / c.name, m)) << c.name;
+    const cv::Mat want = cv::imread(dir / c.name, cv::IMREAD_COLOR);
+    const Result<RgbImage> got = readRgbImage(dir / c.name);
+    ASSERT_TRUE(got.ok()) << c.name << ": " << got.error();
+    ASSERT_EQ(got->width, want.cols) << c.name;
+    ASSERT_EQ(got->height, want.rows) << c.name;
+    int differ = 0;
+    for (int y = 0; y < want.rows; ++y) {
+      for (int x = 0; x < want.cols; ++x) {
+        const cv::Vec3b b = want.at<cv::Vec3b>(y, x);
+        const std::size_t i = (static_cast<std::size_t>(y) * want.cols + x) * 3;
+        differ += got->rgb[i] != b[2] || got->rgb[i + 1] != b[1] || got->rgb[i + 2] != b[0];
+      }
+    }
+    EXPECT_EQ(differ, 0) << c.name << ": pixels unlike OpenCV's";
+  }
+}
+
+// Issue 15: a JPEG cut short with an end-of-image marker appended (so the file
+// looks complete) used to decode with its lower part grey; and the libraries'
+// own warning lines came out on stderr besides vsonar's error.
+TEST(ImageIo, DamagedImagesAreOneErrorAndNothingOnStderr) {
+  ScratchDir dir;
+  cv::Mat noise(64, 64, CV_8UC3);
+  cv::randu(noise, 0, 255);
+  ASSERT_TRUE(cv::imwrite(dir / "a.jpg", noise));
+  const std::string jpg = readFileBytes(dir / "a.jpg").value();
+  const std::string cut = jpg.substr(0, jpg.size() / 2) + std::string("\xff\xd9", 2);
+  ASSERT_TRUE(writeFileAtomic(dir / "cut.jpg", cut).ok());
+  ASSERT_TRUE(writePng(dir / "a.png", randomRgb(16, 16, 3)).ok());
+  std::string png = readFileBytes(dir / "a.png").value();
+  std::string zero_width = png;
+  zero_width.replace(16, 4, std::string(4, '\0'));  // IHDR width 0 (its CRC now wrong too)
+  ASSERT_TRUE(writeFileAtomic(dir / "zero.png", zero_width).ok());
+  // The IDAT chunk's data cut short, its length and the IEND kept.
+  const std::size_t idat = png.find("IDAT");
+  ASSERT_NE(idat, std::string::npos);
+  std::string short_data = png.substr(0, idat + 4 + 10) + png.substr(png.size() - 12);
+  ASSERT_TRUE(writeFileAtomic(dir / "short.png", short_data).ok());
+
+  ::testing::internal::CaptureStderr();
+  const Result<YuvImage> j = readImage(dir / "cut.jpg", ImageFileFormat::kAuto);
+  const Result<YuvImage> z = readImage(dir / "zero.png", ImageFileFormat::kAuto);
+  const Result<YuvImage> d = readImage(dir / "short.png", ImageFileFormat::kAuto);
+  const std::string printed = ::testing::internal::GetCapturedStderr();
+  expectError(j, "cut.jpg: the JPEG's image data is cut short or corrupt");
+  ASSERT_FALSE(z.ok());
+  EXPECT_NE(z.error().find("zero.png: "), std::string::npos) << z.error();
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(d.error().find("short.png: cannot decode the PNG"), std::string::npos) << d.error();
+  EXPECT_EQ(printed, "") << "the decoders printed lines of their own";
+}
+
 TEST(ImageIo, RawFramesNeedTheirSizeAndExactLength) {
   ScratchDir dir;
   std::string frame(8 * 4 * 2, '\0');

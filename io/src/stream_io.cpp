@@ -1,13 +1,18 @@
 #include "vsonar/io/stream_io.hpp"
 
+#include <fcntl.h>
+#include <poll.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -232,12 +237,57 @@ class FolderSource : public FrameSource {
   std::size_t next_ = 0;
 };
 
+// A FIFO's open(2) blocks until a writer comes, and FFmpeg's with it, where no
+// signal can stop it. Open it without blocking here and wait for the writer's
+// first bytes with poll(2), which a stop request can end; FFmpeg then reads
+// this descriptor ("pipe:N"), made blocking.
+class FifoReader {
+ public:
+  ~FifoReader() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Status open(const std::string& path, const FrameSourceOptions& options) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd_ < 0) return Error{path + ": cannot open the FIFO (" + std::strerror(errno) + ")"};
+    bool told = false;
+    for (;;) {
+      pollfd p{fd_, POLLIN, 0};
+      const int r = ::poll(&p, 1, 100);
+      if (r > 0 && (p.revents & POLLIN) != 0) break;
+      if (r > 0) return Error{path + ": the writer closed the FIFO before sending anything"};
+      if (r < 0 && errno != EINTR) {
+        return Error{path + ": cannot wait on the FIFO (" + std::strerror(errno) + ")"};
+      }
+      if (options.stop && options.stop()) {
+        return Error{path + ": stopped while waiting for a writer on the FIFO"};
+      }
+      if (!told && options.waiting) {
+        options.waiting(path + ": a FIFO with no writer yet; waiting for one (Ctrl-C stops)");
+        told = true;
+      }
+    }
+    const int flags = ::fcntl(fd_, F_GETFL);
+    if (flags < 0 || ::fcntl(fd_, F_SETFL, flags & ~O_NONBLOCK) != 0) {
+      return Error{path + ": cannot read the FIFO (" + std::strerror(errno) + ")"};
+    }
+    return okStatus();
+  }
+  std::string url() const { return "pipe:" + std::to_string(fd_); }
+
+ private:
+  int fd_ = -1;
+};
+
 // ---- a video file, a V4L2 camera or a FIFO, through OpenCV ---------------------
 class CaptureSource : public FrameSource {
  public:
   CaptureSource(std::string input, bool live, FrameSourceOptions options,
-                std::unique_ptr<cv::VideoCapture> capture)
-      : input_(std::move(input)), live_(live), options_(options), capture_(std::move(capture)) {
+                std::unique_ptr<cv::VideoCapture> capture, std::unique_ptr<FifoReader> fifo)
+      : input_(std::move(input)),
+        live_(live),
+        options_(std::move(options)),
+        fifo_(std::move(fifo)),
+        capture_(std::move(capture)) {
     const double fps = capture_->get(cv::CAP_PROP_FPS);
     if (options_.fps <= 0.0) options_.fps = fps > 0.0 && fps < 1000.0 ? fps : 25.0;
     const double count = capture_->get(cv::CAP_PROP_FRAME_COUNT);
@@ -293,6 +343,7 @@ class CaptureSource : public FrameSource {
   std::string input_;
   bool live_;
   FrameSourceOptions options_;
+  std::unique_ptr<FifoReader> fifo_;  // the FIFO's descriptor, closed after the capture
   std::unique_ptr<cv::VideoCapture> capture_;
   int count_ = -1;
   int index_ = 0;
@@ -321,17 +372,22 @@ Result<std::unique_ptr<FrameSource>> FrameSource::open(const std::string& input,
     return std::unique_ptr<FrameSource>(new FolderSource(input, std::move(files), options));
   }
   const bool device = S_ISCHR(st.st_mode), fifo = S_ISFIFO(st.st_mode);
+  std::unique_ptr<FifoReader> fifo_reader;
+  if (fifo) {
+    fifo_reader = std::make_unique<FifoReader>();
+    if (Status s = fifo_reader->open(input, options); !s) return Error{s.error()};
+  }
   auto capture = std::make_unique<cv::VideoCapture>();
   try {
-    capture->open(input, device ? cv::CAP_V4L2 : cv::CAP_FFMPEG);
+    capture->open(fifo ? fifo_reader->url() : input, device ? cv::CAP_V4L2 : cv::CAP_FFMPEG);
   } catch (const cv::Exception&) {
   }
   if (!capture->isOpened()) {
     if (device) return Error{input + ": cannot open the camera (V4L2)"};
     return Error{input + ": cannot read it as a video (not a format FFmpeg decodes?)"};
   }
-  return std::unique_ptr<FrameSource>(
-      new CaptureSource(input, device || fifo, options, std::move(capture)));
+  return std::unique_ptr<FrameSource>(new CaptureSource(input, device || fifo, options,
+                                                        std::move(capture), std::move(fifo_reader)));
 }
 
 }  // namespace vsonar::io

@@ -59,7 +59,8 @@ if(TARGET vsonar_warnings)
 endif()
 
 add_executable(vsonar_node src/sonar_node_main.cpp)
-target_link_libraries(vsonar_node PRIVATE vsonar_ros)
+find_package(console_bridge REQUIRED)  # tf2's messages, throttled (sonar_node_main.cpp)
+target_link_libraries(vsonar_node PRIVATE vsonar_ros console_bridge::console_bridge)
 add_executable(sim_node src/sim_node_main.cpp)
 target_link_libraries(sim_node PRIVATE vsonar_ros)
 
@@ -115,7 +116,7 @@ if(CATKIN_ENABLE_TESTING OR NOT DEFINED CATKIN_ENABLE_TESTING)
     target_link_libraries(vsonar_ros_conversions_test PRIVATE vsonar_ros GTest::gtest_main)
     include(GoogleTest)
     gtest_discover_tests(vsonar_ros_conversions_test DISCOVERY_TIMEOUT 60)
-    foreach(t scan_truth turned_away bad_input whole_loop replay)
+    foreach(t scan_truth turned_away bad_input hostile whole_loop replay)
       add_test(NAME rostest_${t}
         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/run_rostest ${CATKIN_DEVEL_PREFIX}
                 ${CMAKE_CURRENT_SOURCE_DIR}/test/${t}.test)

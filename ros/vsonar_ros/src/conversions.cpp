@@ -38,8 +38,16 @@ vsonar::Result<vsonar::ImageView> imageView(const sensor_msgs::Image& image,
     return vsonar::Error{"unsupported encoding '" + image.encoding +
                          "' (vsonar reads yuv422, yuv422_yuy2, rgb8 and bgr8)"};
   }
+  if (image.width == 0 || image.height == 0) {
+    return vsonar::Error{"empty image (" + std::to_string(image.width) + "x" +
+                         std::to_string(image.height) + ")"};
+  }
+  // Before any buffer is sized by it: one huge image must not leave the node
+  // holding its converted copy for ever.
+  if (const std::string p = vsonar::imageSizeProblem(image.width, image.height); !p.empty()) {
+    return vsonar::Error{p};
+  }
   const int w = static_cast<int>(image.width), h = static_cast<int>(image.height);
-  if (w <= 0 || h <= 0) return vsonar::Error{"empty image (" + sizeText(w, h) + ")"};
   const bool yuv = image.encoding == kUyvy || image.encoding == kYuyv;
   const std::size_t min_step = static_cast<std::size_t>(w) * (yuv ? 2 : 3);
   if (image.step < min_step) {

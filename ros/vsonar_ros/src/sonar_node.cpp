@@ -21,12 +21,15 @@ vsonar::Result<SonarNodeOptions> readSonarOptions(const ros::NodeHandle& pnh) {
   pnh.param("publish_cmd_vel", o.publish_cmd_vel, o.publish_cmd_vel);
   pnh.param("cmd_vel_timeout_s", o.cmd_vel_timeout_s, o.cmd_vel_timeout_s);
   pnh.param("max_frame_gap_s", o.max_frame_gap_s, o.max_frame_gap_s);
+  pnh.param("max_time_jump_s", o.max_time_jump_s, o.max_time_jump_s);
   pnh.param("warn_period_s", o.warn_period_s, o.warn_period_s);
   pnh.param("type_scans", o.type_scans, o.type_scans);
   if (o.base_frame.empty()) return vsonar::Error{"~base_frame must not be empty"};
   if (!(o.tf_timeout_s >= 0.0)) return vsonar::Error{"~tf_timeout_s must be >= 0"};
   if (!(o.cmd_vel_timeout_s > 0.0)) return vsonar::Error{"~cmd_vel_timeout_s must be > 0"};
   if (!(o.max_frame_gap_s > 0.0)) return vsonar::Error{"~max_frame_gap_s must be > 0"};
+  if (!(o.max_time_jump_s > 0.0)) return vsonar::Error{"~max_time_jump_s must be > 0"};
+  if (!(o.warn_period_s >= 0.0)) return vsonar::Error{"~warn_period_s must be >= 0"};
   if (vsonar::Status s = readConfigParams(pnh, o.config_path, o.config_sets); !s) {
     return vsonar::Error{s.error()};
   }
@@ -163,15 +166,20 @@ bool SonarNode::ensureSonar(const sensor_msgs::CameraInfo& info, std::string& er
     }
     sonar_.emplace(std::move(created).value());
   }
+  // Said when the camera changes, not when the loop starts afresh (a time jump).
+  if (info.width != sonar_info_.width || info.height != sonar_info_.height ||
+      info.K != sonar_info_.K || info.D != sonar_info_.D) {
+    ROS_INFO_STREAM("vsonar: camera " << info.width << "x" << info.height << ", "
+                                      << camera.distortion_model);
+  }
   sonar_info_ = info;
-  ROS_INFO_STREAM("vsonar: camera " << info.width << "x" << info.height << ", "
-                                    << camera.distortion_model);
   return true;
 }
 
 std::optional<Eigen::Isometry3d> SonarNode::lookup(const std::string& target,
                                                    const std::string& source,
-                                                   const ros::Time& stamp, std::string& error) {
+                                                   const ros::Time& stamp, std::string& error,
+                                                   bool& tf_cleared) {
   // The wait is on the wall clock: it is for the transforms' messages to
   // arrive, and tf2's own timeout sleeps in ROS time, which under /use_sim_time
   // with a simulator in lockstep stands still until this image is scanned.
@@ -185,8 +193,22 @@ std::optional<Eigen::Isometry3d> SonarNode::lookup(const std::string& target,
     return tf2::transformToEigen(t);
   } catch (const tf2::TransformException& e) {
     error = e.what();
-    return std::nullopt;
   }
+  // tf newer than this image by more than the buffer keeps (a transform from
+  // the future, a clock that jumped back): tf2 now drops every older transform
+  // that comes (TF_OLD_DATA) and would for as long as the jump. Start afresh,
+  // as tf2_ros does when ROS time jumps back (static transforms stay).
+  try {
+    const ros::Time latest = tf_buffer_.lookupTransform(target, source, ros::Time(0)).header.stamp;
+    if (latest - stamp > tf_buffer_.getCacheLength()) {
+      error = "the newest transform is " + std::to_string((latest - stamp).toSec()) +
+              " s after the image (a time jump?): the tf buffer cleared";
+      tf_buffer_.clear();
+      tf_cleared = true;
+    }
+  } catch (const tf2::TransformException&) {
+  }
+  return std::nullopt;
 }
 
 void SonarNode::onImage(const sensor_msgs::ImageConstPtr& image,
@@ -195,12 +217,30 @@ void SonarNode::onImage(const sensor_msgs::ImageConstPtr& image,
   const ros::Time stamp = image->header.stamp;
   const double t = stamp.toSec();
   std::string error;
+  // Time went back (a bag looped, a simulator restarted, a stamp from the
+  // future before this one): what the model holds belongs to another time.
+  if (sonar_ && sonar_->hasFrame() && t < sonar_->time() - options_.max_time_jump_s) {
+    warn("time jump", "image at " + std::to_string(t) + " s is " +
+                          std::to_string(sonar_->time() - t) +
+                          " s before the previous one (time jumped back): the model and the tf "
+                          "buffer cleared");
+    sonar_.reset();  // a new loop from this image's camera_info (ensureSonar)
+    tf_buffer_.clear();
+  }
   if (!ensureTable(error)) {
     warn("table", error + ": image skipped");
     return;
   }
   if (vsonar::Status s = checkCameraInfo(*info, *image); !s) {
     warn("camera_info size", s.error() + ": image skipped");
+    return;
+  }
+  // The image before the camera_info: a broken image must not remake the pipeline.
+  vsonar::Result<vsonar::ImageView> view = imageView(*image, scratch_);
+  if (!view) {
+    // An encoding vsonar does not read, or one whose size, step and data disagree.
+    warn(isSupportedEncoding(image->encoding) ? "image layout" : "encoding",
+         "image: " + view.error() + ": skipped");
     return;
   }
   if (!ensureSonar(*info, error)) {
@@ -212,26 +252,22 @@ void SonarNode::onImage(const sensor_msgs::ImageConstPtr& image,
     reportWarnings();
     return;
   }
-  vsonar::Result<vsonar::ImageView> view = imageView(*image, scratch_);
-  if (!view) {
-    warn("encoding", "image: " + view.error() + ": skipped");
-    return;
-  }
   const std::string& camera_frame =
       image->header.frame_id.empty() ? info->header.frame_id : image->header.frame_id;
+  bool tf_cleared = false;
   const std::optional<Eigen::Isometry3d> robot_T_optical =
-      lookup(options_.base_frame, camera_frame, stamp, error);
+      lookup(options_.base_frame, camera_frame, stamp, error, tf_cleared);
   if (!robot_T_optical) {
-    warn("tf " + camera_frame, "no camera pose (" + options_.base_frame + " <- " + camera_frame +
+    warn(tf_cleared ? "tf jump" : "tf " + camera_frame, "no camera pose (" + options_.base_frame + " <- " + camera_frame +
                                    ") at " + std::to_string(t) + " s: " + error +
                                    ": image skipped");
     return;
   }
   if (!options_.odom_frame.empty()) {
     const std::optional<Eigen::Isometry3d> odom_T_robot =
-        lookup(options_.odom_frame, options_.base_frame, stamp, error);
+        lookup(options_.odom_frame, options_.base_frame, stamp, error, tf_cleared);
     if (!odom_T_robot) {
-      warn("odometry tf", "no odometry (" + options_.odom_frame + " <- " + options_.base_frame +
+      warn(tf_cleared ? "tf jump" : "odometry tf", "no odometry (" + options_.odom_frame + " <- " + options_.base_frame +
                               ") at " + std::to_string(t) + " s: " + error + ": image skipped");
       return;
     }

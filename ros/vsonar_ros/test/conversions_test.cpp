@@ -130,6 +130,22 @@ TEST(Conversions, BadImagesAreRefusedWithWhatIsWrong) {
   EXPECT_NE(imageView(m, scratch).error().find("empty image"), std::string::npos);
 }
 
+TEST(Conversions, AnImageBeyondTheSizeLimitIsRefusedBeforeItsCopyIsMade) {
+  std::vector<std::uint8_t> scratch;
+  sensor_msgs::Image m;
+  m.encoding = "rgb8";  // the encoding that is converted into the scratch buffer
+  m.width = vsonar::kMaxImageSide + 2;
+  m.height = 1;
+  m.step = m.width * 3;
+  m.data.assign(m.step, 7);  // the data is all there: only the size is too much
+  const std::string e = imageView(m, scratch).error();
+  EXPECT_NE(e.find("8192"), std::string::npos) << e;
+  EXPECT_EQ(scratch.capacity(), 0u) << "the copy was made before the size was checked";
+  m.width = 0xffffffffu;  // no int wrap-around into a small or negative width
+  EXPECT_NE(imageView(m, scratch).error().find("8192"), std::string::npos);
+  EXPECT_EQ(scratch.capacity(), 0u);
+}
+
 TEST(Conversions, LaserScanCarriesRep117ValuesOnTheModelsGrid) {
   const double inf = std::numeric_limits<double>::infinity();
   const std::vector<double> ranges{1.5, inf, -inf, std::nan(""), 0.25};

@@ -20,9 +20,13 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <dirent.h>
+
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <string>
@@ -292,17 +296,25 @@ class Feeder {
     bool uncalibrated = false;  // K all zero, as an uncalibrated driver sends
     bool with_tf = true;
     double odom_x = 0.0;
+    double camera_x = 0.0;    // of base_footprint <- camera_link (NaN: a broken tf)
+    double tf_ahead_s = 0.0;  // tf stamped this much after the image (a time jump)
+    // Last word on the messages: a lying step, size, encoding or K.
+    std::function<void(sensor_msgs::Image&, sensor_msgs::CameraInfo&)> lie;
   };
 
   void publish(const ros::Time& stamp, const Frame& f) {
     if (f.with_tf) {
+      const ros::Time tf_stamp = stamp + ros::Duration(f.tf_ahead_s);
       const Eigen::Isometry3d odom_T_base(Eigen::Translation3d(f.odom_x, 0, 0));
-      tf_.sendTransform(vsonar_ros::toTransformMsg(odom_T_base, "odom", "base_footprint", stamp));
       tf_.sendTransform(
-          vsonar_ros::toTransformMsg(robot_T_camera_, "base_footprint", "camera_link", stamp));
+          vsonar_ros::toTransformMsg(odom_T_base, "odom", "base_footprint", tf_stamp));
+      Eigen::Isometry3d robot_T_camera = robot_T_camera_;
+      robot_T_camera.translation().x() += f.camera_x;
+      tf_.sendTransform(
+          vsonar_ros::toTransformMsg(robot_T_camera, "base_footprint", "camera_link", tf_stamp));
       tf_.sendTransform(
           vsonar_ros::toTransformMsg(vsonar::robotTOptical(Eigen::Isometry3d::Identity()),
-                                     "camera_link", "camera_optical_frame", stamp));
+                                     "camera_link", "camera_optical_frame", tf_stamp));
     }
     sensor_msgs::Image image;
     if (f.encoding == "mono8") {
@@ -320,6 +332,7 @@ class Feeder {
     info.header = image.header;
     if (f.info_width > 0) info.width = static_cast<std::uint32_t>(f.info_width);
     if (f.uncalibrated) info.K.fill(0.0);
+    if (f.lie) f.lie(image, info);
     info_pub_.publish(info);
     image_pub_.publish(image);
   }
@@ -343,6 +356,9 @@ class Feeder {
     for (const std::string& w : warnings_) n += w.find(text) != std::string::npos;
     return n;
   }
+  int scanCount() const { return static_cast<int>(scans_.size()); }
+  int width() const { return width_; }
+  int height() const { return height_; }
   void waitForSubscribers() {
     spinUntil(
         [&] { return image_pub_.getNumSubscribers() > 0 && info_pub_.getNumSubscribers() > 0; },
@@ -488,6 +504,172 @@ TEST(BadInput, EachKindSkipsTheMessageWithAThrottledWarning) {
   // The scan after all of it is still right.
   const sensor_msgs::LaserScan& scan = feeder.scanAt(ok.back());
   EXPECT_NEAR(scan.ranges[4], feeder.truth(4), 0.05);
+}
+
+// --- hostile.test --------------------------------------------------------------
+
+// The resident memory (kB) of the process whose command line holds `name`
+// (rostest runs the node under test on this machine); -1 when none does.
+long residentKb(const std::string& name) {
+  DIR* proc = opendir("/proc");
+  if (proc == nullptr) return -1;
+  long kb = -1;
+  while (dirent* e = readdir(proc)) {
+    if (e->d_name[0] < '0' || e->d_name[0] > '9') continue;
+    const std::string dir = std::string("/proc/") + e->d_name;
+    std::ifstream cmdline(dir + "/cmdline");
+    std::string args((std::istreambuf_iterator<char>(cmdline)), std::istreambuf_iterator<char>());
+    std::replace(args.begin(), args.end(), '\0', ' ');
+    if (args.find(name) == std::string::npos) continue;
+    std::ifstream status(dir + "/status");
+    for (std::string line; std::getline(status, line);) {
+      if (line.rfind("VmRSS:", 0) == 0) kb = std::stol(line.substr(6));
+    }
+    break;
+  }
+  closedir(proc);
+  return kb;
+}
+
+// Ten times the camera's rate of messages for ~flood_s (60 s), nine bad ones
+// in ten: one kind of bad after another, each for an equal share of the time,
+// with a good image every tenth message. The node warns of each kind at most
+// once per ~warn_period_s, its memory stays flat, and once the flood is over
+// its scans are right.
+TEST(Hostile, AFloodOfBadMessagesLeavesTheNodeScanningRightWithFlatMemory) {
+  ros::NodeHandle pnh("~");
+  const double flood_s = pnh.param("flood_s", 60.0);
+  const double warn_period_s = pnh.param("warn_period_s", 10.0);
+  const double rate_hz = 250.0;  // 10x the 25 Hz camera
+  Feeder feeder;
+  feeder.waitForSubscribers();
+  ros::Time t = ros::Time::now();
+  Feeder::Frame good;
+  std::vector<ros::Time> ok = feeder.feed(t, 5, good);
+  ASSERT_TRUE(spinUntil([&] { return feeder.scanned(ok.back()); }, 5.0)) << "no scan";
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+
+  struct Kind {
+    const char* name;
+    Feeder::Frame frame;
+    std::vector<const char*> warnings;  // one of these (the kind's throttle is shared)
+    double stamp_ahead_s = 0.0;         // the image (and its tf) from the future
+  };
+  std::vector<Kind> kinds;
+  auto lie = [&](const char* name, std::vector<const char*> warnings,
+                 std::function<void(sensor_msgs::Image&, sensor_msgs::CameraInfo&)> f) {
+    Kind k{name, good, std::move(warnings)};
+    k.frame.lie = std::move(f);
+    kinds.push_back(k);
+  };
+  lie("unsupported encoding", {"unsupported encoding '16UC1'"},
+      [](sensor_msgs::Image& i, sensor_msgs::CameraInfo&) { i.encoding = "16UC1"; });
+  lie("an encoding that lies (YUYV bytes called rgb8)", {"is less than a", "data holds"},
+      [](sensor_msgs::Image& i, sensor_msgs::CameraInfo&) { i.encoding = "rgb8"; });
+  lie("a step shorter than a row", {"is less than a", "data holds"},
+      [](sensor_msgs::Image& i, sensor_msgs::CameraInfo&) { i.step -= 2; });
+  lie("a height the data does not hold (camera_info agrees)", {"is less than a", "data holds"},
+      [](sensor_msgs::Image& i, sensor_msgs::CameraInfo& c) { c.height = i.height += 8; });
+  lie("an absurd width (camera_info agrees)", {"over the limit", "is less than a", "data holds"},
+      [](sensor_msgs::Image& i, sensor_msgs::CameraInfo& c) { c.width = i.width = 0x7fffffffu; });
+  lie("camera_info of another size", {"camera_info is"},
+      [](sensor_msgs::Image&, sensor_msgs::CameraInfo& c) { c.width += 2; });
+  lie("NaN in K", {"camera_info: "},
+      [nan](sensor_msgs::Image&, sensor_msgs::CameraInfo& c) { c.K[0] = nan; });
+  lie("K all zero", {"camera_info: "},
+      [](sensor_msgs::Image&, sensor_msgs::CameraInfo& c) { c.K.fill(0.0); });
+  {
+    // tf2 drops a NaN transform itself (TF_NAN_INPUT, its own error line); the
+    // stamp is then served by interpolation between its good neighbours, or
+    // skipped with "no camera pose" / "no odometry": no warning is required.
+    Kind k{"NaN odometry and camera tf", good, {}};
+    k.frame.odom_x = nan;
+    k.frame.camera_x = nan;
+    kinds.push_back(k);
+  }
+  {
+    Kind k{"an unknown camera frame", good, {"no camera pose (base_footprint <- nowhere)"}};
+    k.frame.frame_id = "nowhere";
+    kinds.push_back(k);
+  }
+  {
+    Kind k{"tf from the future", good, {"the tf buffer cleared"}};
+    k.frame.tf_ahead_s = 1000.0;
+    kinds.push_back(k);
+  }
+  {
+    Kind k{"an image from the future", good, {"time jumped back"}};
+    k.stamp_ahead_s = 1000.0;
+    kinds.push_back(k);
+  }
+  std::vector<int> warned_before;
+  for (const Kind& k : kinds) {
+    int n = 0;
+    for (const char* w : k.warnings) n += feeder.warningsWith(w);
+    warned_before.push_back(n);
+  }
+
+  const long rss_start_kb = residentKb("__name:=vsonar");
+  ASSERT_GT(rss_start_kb, 0) << "vsonar_node's process not found";
+  long rss_warm_kb = -1;
+  const int scans_before = feeder.scanCount();
+  const ros::WallTime start = ros::WallTime::now();
+  ros::WallRate rate(rate_hz);
+  long sent = 0;
+  const double phase_s = flood_s / static_cast<double>(kinds.size());
+  for (;; ++sent) {
+    const double elapsed = (ros::WallTime::now() - start).toSec();
+    if (elapsed >= flood_s || !ros::ok()) break;
+    // After the first quarter every kind's memory (the pipelines of both
+    // camera sizes, tf's buffer) has been in use: from then on nothing may grow.
+    if (rss_warm_kb < 0 && elapsed >= flood_s / 4) rss_warm_kb = residentKb("__name:=vsonar");
+    t += ros::Duration(1.0 / rate_hz);
+    const Kind& k = kinds[std::min(kinds.size() - 1, static_cast<std::size_t>(elapsed / phase_s))];
+    if (sent % 10 == 9) {
+      feeder.publish(t, good);
+    } else {
+      feeder.publish(t + ros::Duration(k.stamp_ahead_s), k.frame);
+    }
+    ros::spinOnce();
+    rate.sleep();
+  }
+  const long rss_end_kb = residentKb("__name:=vsonar");
+  const int scans_during = feeder.scanCount() - scans_before;
+  const double sent_hz = sent / flood_s;
+
+  // Good images again: the node scans them, and right.
+  ok = feeder.feed(t, 75, good);
+  ASSERT_TRUE(spinUntil([&] { return feeder.scanned(ok.back()); }, 10.0))
+      << "no scan after the flood (the node died or stopped?)";
+  const sensor_msgs::LaserScan& scan = feeder.scanAt(ok.back());
+  expectScanLayout(scan, 2.5f);
+  EXPECT_NEAR(scan.ranges[4], feeder.truth(4), 0.05) << "the box";
+  EXPECT_EQ(scan.ranges[0], std::numeric_limits<float>::infinity()) << "free floor ahead";
+  EXPECT_TRUE(std::isnan(scan.ranges[36])) << "behind, unseen";
+  spinFor(1.0);  // the last warnings through /rosout
+
+  std::printf(
+      "flood: %ld messages in %.0f s (%.0f Hz), %d scans meanwhile; vsonar_node RSS %ld kB at "
+      "the start, %ld kB after %.0f s, %ld kB at the end\n",
+      sent, flood_s, sent_hz, scans_during, rss_start_kb, rss_warm_kb, flood_s / 4, rss_end_kb);
+  RecordProperty("rss_warm_kb", static_cast<int>(rss_warm_kb));
+  RecordProperty("rss_end_kb", static_cast<int>(rss_end_kb));
+  EXPECT_GT(sent_hz, 0.8 * rate_hz) << "the flood was slower than it should be";
+  EXPECT_LE(rss_end_kb - rss_warm_kb, 4096) << "vsonar_node's memory grew under the flood";
+  // At most one line a period per throttle: a kind's texts (with those of the
+  // kinds that share its throttle) over the whole flood. Unthrottled, each
+  // kind would give hundreds.
+  const int most = static_cast<int>(std::ceil(flood_s / warn_period_s)) + 1;
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    if (kinds[i].warnings.empty()) continue;
+    int n = -warned_before[i];
+    for (const char* w : kinds[i].warnings) n += feeder.warningsWith(w);
+    std::printf("  %-52s %d warnings\n", kinds[i].name, n);
+    EXPECT_GE(n, 1) << kinds[i].name << ": never warned of";
+    // A kind's texts all come from one throttle (kinds that share one count
+    // each other's lines too, which the bound still holds).
+    EXPECT_LE(n, most) << kinds[i].name << ": not throttled";
+  }
 }
 
 // --- whole_loop.test -----------------------------------------------------------

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -54,6 +55,11 @@ struct FrameSourceOptions {
   double fps = 0.0;  // stamps of folders (and videos without them): index / fps; 0 = 25
   ImageFileFormat format = ImageFileFormat::kAuto;  // images in a folder
   std::optional<ImageSize> size;                    // raw images in a folder
+  // A FIFO with no writer yet: open() waits for one (and for its first bytes),
+  // calling `waiting` once with a line for people and giving up when `stop`
+  // returns true (a SIGINT, say). Either may be empty.
+  std::function<void(const std::string&)> waiting;
+  std::function<bool()> stop;
 };
 
 struct Frame {

@@ -16,7 +16,9 @@
 // Lazy: the image is subscribed only while something subscribes to an output
 // (always with ~publish_cmd_vel). Bad input (an unsupported encoding, a
 // camera_info of another size, a missing or late tf, stamps out of order, a
-// jump of the odometry) skips the message with a throttled warning.
+// jump of the odometry) skips the message with a throttled warning. Time that
+// jumps back (images or tf far before what came last) starts the model and the
+// tf buffer afresh, so one message from the future cannot blind the node.
 #pragma once
 
 #include <image_transport/image_transport.h>
@@ -48,6 +50,7 @@ struct SonarNodeOptions {
   bool publish_cmd_vel = false;
   double cmd_vel_timeout_s = 0.5;  // no frame for this long: a zero cmd_vel, once
   double max_frame_gap_s = 0.5;    // a longer gap between images warns of dropped frames
+  double max_time_jump_s = 5.0;    // an image this much before the previous: time restarted
   std::vector<std::string> type_scans;
   double warn_period_s = 5.0;  // throttling of each kind of warning
 };
@@ -70,8 +73,12 @@ class SonarNode {
   bool wanted() const;
   bool ensureSonar(const sensor_msgs::CameraInfo& info, std::string& error);
   bool ensureTable(std::string& error);
+  // The transform at `stamp`, waiting up to ~tf_timeout_s; on failure `error`
+  // says why, and `tf_cleared` is set when tf was so far ahead of the stamp
+  // that the buffer had to be cleared.
   std::optional<Eigen::Isometry3d> lookup(const std::string& target, const std::string& source,
-                                          const ros::Time& stamp, std::string& error);
+                                          const ros::Time& stamp, std::string& error,
+                                          bool& tf_cleared);
   void warn(const std::string& kind, const std::string& text);
   void reportWarnings();  // the sonar's, throttled per kind
   void publish(const std_msgs::Header& header, const vsonar::ImageView& view,

@@ -27,9 +27,12 @@ seed() {
     odometry) cp "$root"/fuzz/corpus/odometry/* "$dir"/ ;;
     poses) cp "$root"/fuzz/corpus/poses/* "$dir"/ ;;
     image)
-      for f in "$root"/examples/data/*.png; do
+      for f in "$root"/examples/data/*.png "$root"/fuzz/corpus/image/*.png; do
         { printf '\000'; cat "$f"; } > "$dir/$(basename "$f").in"
         { printf '\002'; cat "$f"; } > "$dir/$(basename "$f").yuvpng.in"
+      done
+      for f in "$root"/fuzz/corpus/image/*.jpg; do  # colour, grey, progressive
+        { printf '\001'; cat "$f"; } > "$dir/$(basename "$f").in"
       done ;;
     *) printf '\000' > "$dir/empty" ;;
   esac

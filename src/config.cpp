@@ -176,6 +176,29 @@ Status validate(const Config& config) {
   if (Status s = checkDefined(colors, "objects.ignore_classes", objects.ignore_classes); !s) {
     return s;
   }
+  if (Status s = checkDefined(colors, "objects.near_ground_classes", objects.near_ground_classes);
+      !s) {
+    return s;
+  }
+  for (const std::string& c : objects.near_ground_classes) {
+    for (const std::string& f : objects.floor_classes) {
+      if (c == f) {
+        return Error{"objects.near_ground_classes: '" + c + "' is a floor class already"};
+      }
+    }
+  }
+  if (!(objects.near_ground_m >= 0.0 && objects.near_ground_m <= 100.0)) {
+    return Error{"objects.near_ground_m: must lie in [0, 100] m, got " +
+                 std::to_string(objects.near_ground_m)};
+  }
+  if (!(objects.near_ground_share >= 0.0 && objects.near_ground_share <= 1.0)) {
+    return Error{"objects.near_ground_share: must lie in [0, 1], got " +
+                 std::to_string(objects.near_ground_share)};
+  }
+  if (objects.near_ground_floor_px < 1 || objects.near_ground_floor_px > 10000) {
+    return Error{"objects.near_ground_floor_px: must lie in [1, 10000], got " +
+                 std::to_string(objects.near_ground_floor_px)};
+  }
   if (objects.types.size() > static_cast<std::size_t>(kMaxObjectTypes)) {
     return Error{"objects.types: at most " + std::to_string(kMaxObjectTypes) +
                  " object types (sets of types are 32-bit masks), got " +

@@ -21,6 +21,10 @@ Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
   if (Status s = validate(probe); !s) return Error{s.error()};
   ObjectIdentifier id;
   for (const std::string& f : objects.floor_classes) id.floor_[classId(colors, f)] = true;
+  for (const std::string& c : objects.near_ground_classes) id.ground_[classId(colors, c)] = true;
+  id.near_ground_m_ = objects.near_ground_m;
+  id.near_ground_share_ = objects.near_ground_share;
+  id.near_ground_floor_px_ = objects.near_ground_floor_px;
   for (const ObjectRule& r : objects.types) {
     Rule rule;
     for (const std::string& c : r.ok) rule.ok[classId(colors, c)] = true;
@@ -237,11 +241,43 @@ bool ObjectIdentifier::wideAcross(const Rule& rule, Frame f, const ScanRay& ray,
   return (ends[1] - ends[0]).norm() >= rule.min_across_m;
 }
 
+std::uint32_t ObjectIdentifier::nearGroundEnd(const ScanGeometry& g, const ScanRay& ray,
+                                              const Run* runs, std::uint32_t n) const {
+  if (n == 0 || !ground_[runs[0].class_id]) return 0;
+  // Ground classes, with noise: runs of other classes of at most this many
+  // pixels. Anything else before the floor (an object on or at the mat) ends
+  // the test: the ray is left as it is.
+  constexpr int kNoisePx = 2;
+  for (std::uint32_t j = 1; j < n; ++j) {
+    const Run& r = runs[j];
+    if (floor_[r.class_id]) {
+      if (r.count < near_ground_floor_px_) continue;  // floor speckle on the stretch
+      return g.rangeBefore(ray, r.first) - ray.near_m >= near_ground_m_ ? j : 0;
+    }
+    if (!ground_[r.class_id] && r.count > kNoisePx) return 0;
+  }
+  return 0;  // no floor after it: whatever it is, it is not ground under the robot
+}
+
 void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, VisionFrame& out,
                                 const PixelClasses& pixels) const {
   const Frame frame{g, pixels};
   const int num_types = numTypes();
   out.reset(static_cast<int>(g.rays().size()), num_types);
+  // Ground the robot stands on must show on enough of the rays in view: an
+  // object near the robot, narrower than the view, leaves the other rays alone.
+  ground_end_.resize(g.rays().size());  // allocates when the geometry changes only
+  int in_view = 0, on_ground = 0;
+  for (std::size_t k = 0; k < g.rays().size(); ++k) {
+    const ScanRay& ray = g.rays()[k];
+    ground_end_[k] = 0;
+    if (!ray.in_view) continue;
+    ++in_view;
+    ground_end_[k] = nearGroundEnd(g, ray, scan.runs(static_cast<int>(k)),
+                                   scan.numRuns(static_cast<int>(k)));
+    on_ground += ground_end_[k] > 0;
+  }
+  const bool standing_on_ground = on_ground > 0 && on_ground >= near_ground_share_ * in_view;
   for (std::size_t k = 0; k < g.rays().size(); ++k) {
     const ScanRay& ray = g.rays()[k];
     RayResult& result = out.ray(static_cast<int>(k));
@@ -253,7 +289,13 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
     result.visible_start_m = ray.near_m;
 
     const Run* runs = scan.runs(static_cast<int>(k));
-    const std::uint32_t n = scan.numRuns(static_cast<int>(k));
+    std::uint32_t n = scan.numRuns(static_cast<int>(k));
+    // Ground the robot stands on: identification starts where the floor does.
+    if (const std::uint32_t j0 = ground_end_[k]; standing_on_ground && j0 > 0) {
+      result.visible_start_m = g.rangeBefore(ray, runs[j0].first);
+      runs += j0;
+      n -= j0;
+    }
     int floor_total = 0;
     for (std::uint32_t j = 0; j < n; ++j)
       floor_total += floor_[runs[j].class_id] ? runs[j].count : 0;

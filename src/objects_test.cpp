@@ -111,13 +111,25 @@ class Bands {
   // What the identifier reports straight ahead for `type`; `beside`: with the
   // frame's pixels off the scan line (ObjectRule::min_across_m).
   Detection detect(int type, bool beside = true) {
+    return frame(beside).at(0, type);  // ray 0: straight ahead
+  }
+  VisionFrame frame(bool beside = true) {
     ScanRuns runs;
     EXPECT_TRUE(runLengthEncodeLabels(geometry_, labels_.data(), 320, runs).ok());
     const ObjectIdentifier id = ObjectIdentifier::create(config_.colors, config_.objects).value();
     VisionFrame out;
     id.identify(geometry_, runs, out,
                 beside ? PixelClasses(geometry_, labels_.data(), 320) : PixelClasses{});
-    return out.at(0, type);  // ray 0: straight ahead
+    return out;
+  }
+  // Paints the columns u0..u1 (inclusive) of the rows between the two ranges.
+  Bands& paintColumns(double near_m, double far_m, int u0, int u1, std::uint8_t cls) {
+    const double v_near = row(near_m), v_far = far_m > 1e3 ? -1.0 : row(far_m);
+    for (int v = 0; v < 240; ++v) {
+      if (v > v_far && v <= v_near) std::fill(labels_.begin() + v * 320 + u0,
+                                              labels_.begin() + v * 320 + u1 + 1, cls);
+    }
+    return *this;
   }
 
  private:
@@ -349,7 +361,108 @@ TEST(Bridging, ABridgedSetThatFailsStillFindsThePieceThatPasses) {
   EXPECT_NEAR(r.range_m, start, kRowTol);
 }
 
+// --- ground the robot stands on (objects.near_ground_classes) -----------------
+
+Config groundConfig() {
+  Config c = config();
+  c.objects.near_ground_classes = {"unknown", "white"};
+  return c;
+}
+
+TEST(NearGround, AMatUnderTheRobotEndedByFloorIsGroundAndWhatLiesBeyondIsFound) {
+  // A grey mat from under the robot to 0.6 m, floor, then an obstacle at 1.2 m.
+  for (bool rule : {false, true}) {
+    Bands b(5.0, rule ? groundConfig() : config());
+    b.paint(0.0, 0.6, kUnknown).paint(1.2, 1e9, kUnknown);
+    const VisionFrame f = b.frame();
+    const Detection o = f.at(0, kObstacleType);
+    ASSERT_TRUE(o.valid) << rule;
+    if (!rule) {  // the paper's reading: an obstacle at the near edge, the box behind hidden
+      EXPECT_TRUE(o.at_near_edge);
+      continue;
+    }
+    EXPECT_FALSE(o.at_near_edge);
+    EXPECT_NEAR(o.range_m, 1.2, kRowTol);
+    // The view starts where the floor does: the model keeps what it knew nearer.
+    EXPECT_NEAR(f.ray(0).visible_start_m, 0.6, kRowTol);
+  }
+}
+
+TEST(NearGround, WithoutFloorAfterItOrTooShortItIsStillAnObstacle) {
+  Bands near;
+  const double near_m = near.frame().ray(0).visible_start_m;  // the view's near edge
+  ASSERT_GT(near_m, 0.2);
+  {
+    Bands b(5.0, groundConfig());  // a wall-high box right in front: no floor above it
+    b.paint(0.0, 1e9, kUnknown);
+    EXPECT_TRUE(b.detect(kObstacleType).at_near_edge);
+  }
+  {
+    Bands b(5.0, groundConfig());  // 10 cm of it on the ground: tape or a low thing
+    b.paint(0.0, near_m + 0.1, kUnknown);
+    EXPECT_TRUE(b.detect(kObstacleType).at_near_edge);
+  }
+  {
+    Bands b(5.0, groundConfig());  // 25 cm: ground
+    b.paint(0.0, near_m + 0.25, kUnknown);
+    EXPECT_FALSE(b.detect(kObstacleType).valid);
+  }
+}
+
+TEST(NearGround, AnotherClassOnTheStretchLeavesTheRayAsItWas) {
+  // A robot's uniform (red) on the mat: not ground, whatever the mat is.
+  Bands b(5.0, groundConfig());
+  b.paint(0.0, 0.5, kUnknown).paint(0.5, 0.6, kRed);
+  const Detection r = b.detect(kRobotType);  // the dark body under a uniform: peek-ahead
+  ASSERT_TRUE(r.valid);
+  EXPECT_TRUE(r.at_near_edge);
+  // Noise on it (a red row, 2 pixels of floor) does not end the stretch.
+  Bands n(5.0, groundConfig());
+  n.paint(0.0, 0.7, kUnknown);
+  const int v = static_cast<int>(n.row(0.45));
+  n.paintRow(v, kRed);
+  n.paintRow(v - 3, kFloor);
+  n.paintRow(v - 4, kFloor);
+  EXPECT_FALSE(n.detect(kObstacleType).valid);
+  EXPECT_NEAR(n.frame().ray(0).visible_start_m, 0.7, kRowTol);
+}
+
+TEST(NearGround, OnlyWhenHalfTheRaysInViewShowIt) {
+  // A low box in front of the robot, narrower than the view (the centre fifth
+  // of the image): the rays beside it start on floor, so it stays an obstacle.
+  Bands b(5.0, groundConfig());
+  b.paintColumns(0.0, 0.6, 128, 191, kUnknown);
+  EXPECT_TRUE(b.detect(kObstacleType).at_near_edge);
+  // The same across the whole view: ground.
+  Bands w(5.0, groundConfig());
+  w.paintColumns(0.0, 0.6, 0, 319, kUnknown);
+  EXPECT_FALSE(w.detect(kObstacleType).valid);
+  // With a share of 0 one ray is enough.
+  Config any = groundConfig();
+  any.objects.near_ground_share = 0.0;
+  Bands a(5.0, any);
+  a.paintColumns(0.0, 0.6, 128, 191, kUnknown);
+  EXPECT_FALSE(a.detect(kObstacleType).valid);
+}
+
 TEST(ObjectRules, NewKeysAreValidated) {
+  {
+    Config c = groundConfig();
+    EXPECT_TRUE(validate(c).ok());
+    c.objects.near_ground_classes = {"floor"};
+    EXPECT_NE(validate(c).error().find("a floor class already"), std::string::npos);
+    c.objects.near_ground_classes = {"purple"};
+    EXPECT_NE(validate(c).error().find("near_ground_classes"), std::string::npos);
+    c = groundConfig();
+    c.objects.near_ground_m = std::nan("");
+    EXPECT_NE(validate(c).error().find("near_ground_m"), std::string::npos);
+    c = groundConfig();
+    c.objects.near_ground_share = 1.5;
+    EXPECT_NE(validate(c).error().find("near_ground_share"), std::string::npos);
+    c = groundConfig();
+    c.objects.near_ground_floor_px = 0;
+    EXPECT_NE(validate(c).error().find("near_ground_floor_px"), std::string::npos);
+  }
   Config c = config();
   c.objects.types[kWallType].max_floor_after = 1.5;
   EXPECT_FALSE(validate(c).ok());

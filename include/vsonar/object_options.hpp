@@ -76,6 +76,22 @@ struct ObjectOptions {
   // Classes that neither block nor are floor (tape, field lines, ...).
   std::vector<std::string> ignore_classes;
   std::vector<ObjectRule> types;
+  // What the robot stands on ([]: off). A stretch of these classes (and runs
+  // of others of at most 2 pixels: noise) at the near edge of the view, at
+  // least `near_ground_m` long on the ground and ended by a run of at least
+  // `near_ground_floor_px` floor pixels, is ground of a colour the table does
+  // not call floor (a mat, a rug the robot is on or at): not an obstacle, and
+  // the ray's view starts where the floor does, so the model keeps what it
+  // remembers of that stretch. Only classes a mat can read as (not a ball's
+  // or a robot's). One frame cannot tell such ground from an object of these
+  // classes wider than the view right in front of the robot and low enough to
+  // show floor beyond it; the model's memory of that object, seen while the
+  // robot came closer, is what stays (algorithm.md §5).
+  std::vector<std::string> near_ground_classes;
+  double near_ground_m = 0.15;
+  int near_ground_floor_px = 3;
+  // ... and only when at least this share of the rays in view shows it.
+  double near_ground_share = 0.5;
 };
 
 // Index of an object type by name, or -1.

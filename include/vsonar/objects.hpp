@@ -135,10 +135,19 @@ class ObjectIdentifier {
               int floor_after, int bridge_px) const;
   // ObjectRule::min_across_m at pixel i of the ray.
   static bool wideAcross(const Rule& rule, Frame f, const ScanRay& ray, std::uint32_t i);
+  // ObjectOptions::near_ground_m: the index of the floor run that ends ground
+  // the robot stands on at the near edge of the ray, or 0 when there is none.
+  std::uint32_t nearGroundEnd(const ScanGeometry& g, const ScanRay& ray, const Run* runs,
+                              std::uint32_t n) const;
 
   std::vector<Rule> rules_;
   std::vector<std::string> names_;
   std::array<bool, 256> floor_{};
+  std::array<bool, 256> ground_{};  // ObjectOptions::near_ground_classes
+  double near_ground_m_ = 0.15;
+  double near_ground_share_ = 0.5;
+  mutable std::vector<std::uint32_t> ground_end_;  // per ray: nearGroundEnd (0: none)
+  int near_ground_floor_px_ = 3;
 };
 
 }  // namespace vsonar

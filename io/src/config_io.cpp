@@ -132,6 +132,10 @@ void fields(V& v, ObjectOptions& o) {
   v.field("floor_classes", o.floor_classes);
   v.field("ignore_classes", o.ignore_classes);
   v.field("types", o.types);
+  v.field("near_ground_classes", o.near_ground_classes);
+  v.field("near_ground_m", o.near_ground_m);
+  v.field("near_ground_floor_px", o.near_ground_floor_px);
+  v.field("near_ground_share", o.near_ground_share);
 }
 
 template <class V>

@@ -1,7 +1,8 @@
 # vsonar: the two commands of the README, and the rest.
 #
-#   make demo      install what is missing, build Release, run the main job (vision on an
-#                  example image, then a 50 s closed-loop simulation with its pictures)
+#   make demo      install only what the command needs, build only the command (build-demo/),
+#                  run the main job (vision on an example image, then a 50 s closed-loop
+#                  simulation with its pictures)
 #   make test      install what is missing, build, run the whole suite
 #   make build     build into build/ (the command lands at build/bin/vsonar)
 #   make install   install library, headers, CMake package and command (PREFIX=/usr/local)
@@ -27,24 +28,31 @@ ROS_PACKAGES := ros-base-dev libimage-transport-dev libtf2-ros-dev libtf2-eigen-
   python3-roslaunch python3-rostopic python3-rosnode python3-rospy python3-sensor-msgs \
   python3-geometry-msgs
 
+# What the library and the vsonar command need (make demo installs only these).
+DEMO_PACKAGES := build-essential cmake pkg-config \
+  libeigen3-dev libopencv-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpng-dev libjpeg-dev \
+  libboost-dev
+
 # Every Debian package the build, tests and benchmarks need.
-APT_PACKAGES := build-essential cmake pkg-config python3 \
-  libeigen3-dev libopencv-dev libyaml-cpp-dev libcli11-dev libgtest-dev libbenchmark-dev \
-  nlohmann-json3-dev libpng-dev libjpeg-dev libboost-dev clang libclang-rt-14-dev \
+APT_PACKAGES := $(DEMO_PACKAGES) python3 libgtest-dev libbenchmark-dev clang libclang-rt-14-dev \
   $(ROS_PACKAGES)
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build test demo install bench asan fuzz soak format clean
+.PHONY: all deps install-packages build test demo install bench asan fuzz soak format clean
 FUZZ_SECONDS ?= 60
 
 all: build
 
 deps:
-	@missing=""; for p in $(APT_PACKAGES); do \
+	@$(MAKE) --no-print-directory install-packages PACKAGES="$(APT_PACKAGES)"
+
+# The PACKAGES not installed yet, with apt-get (make deps, make demo).
+install-packages:
+	@missing=""; for p in $(PACKAGES); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
 	done; \
 	if [ -n "$$missing" ]; then \
-	  echo "make deps: installing$$missing"; \
+	  echo "make: installing (apt-get)$$missing"; \
 	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
 	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
@@ -59,20 +67,30 @@ test: build
 	cd build && ctest --output-on-failure -j $(JOBS)
 
 DEMO_OUT := out/demo
-demo: build
+DEMO_BIN := build-demo/bin/vsonar
+# Only the command (library, I/O, simulator, CLI): no tests, benchmarks, ROS node or fuzzers,
+# in its own folder so that make test's build/ keeps every part.
+demo:
+	@echo "== make demo: the Debian packages the command needs (if any is missing)"
+	@$(MAKE) --no-print-directory install-packages PACKAGES="$(DEMO_PACKAGES)"
+	@echo "== building the vsonar command only (build-demo/; make test builds everything in build/)"
+	@[ -f build-demo/CMakeCache.txt ] || cmake -S . -B build-demo -DCMAKE_BUILD_TYPE=Release \
+	  -DVSONAR_BUILD_TESTS=OFF -DVSONAR_BUILD_BENCH=OFF -DVSONAR_BUILD_ROS=OFF >/dev/null
+	cmake --build build-demo -j $(JOBS) --target vsonar_cli
 	@mkdir -p $(DEMO_OUT)
 	@echo "== vsonar demo: train a colour table on a labelled example, segment and scan another image"
-	build/bin/vsonar train --config config/robocup_aibo.yaml \
+	$(DEMO_BIN) train --config config/robocup_aibo.yaml \
 	  --image examples/data/field_train.png --labels examples/data/field_train_labels.png \
 	  -o $(DEMO_OUT)/field.tm --col $(DEMO_OUT)/field.col
-	build/bin/vsonar classify --config config/robocup_aibo.yaml --set colors.table=$(CURDIR)/$(DEMO_OUT)/field.tm \
+	$(DEMO_BIN) classify --config config/robocup_aibo.yaml --set colors.table=$(CURDIR)/$(DEMO_OUT)/field.tm \
 	  --image examples/data/field_test.png -o $(DEMO_OUT)/field_test_segmented.png
-	build/bin/vsonar detect --config config/robocup_aibo.yaml --set colors.table=$(CURDIR)/$(DEMO_OUT)/field.tm \
+	$(DEMO_BIN) detect --config config/robocup_aibo.yaml --set colors.table=$(CURDIR)/$(DEMO_OUT)/field.tm \
 	  --image examples/data/field_test.png --json $(DEMO_OUT)/detect.json --overlay $(DEMO_OUT)/detect.png
 	@echo "== look at $(DEMO_OUT)/field_test_segmented.png and $(DEMO_OUT)/detect.png (scan lines and"
 	@echo "   detections, like the paper's Figure 1); ranges per ray are in $(DEMO_OUT)/detect.json"
 	@echo "== the closed loop: 50 s in the paper's arena with 8 random obstacles, on vision alone"
-	build/bin/vsonar sim --seconds 50 --seed 1 --headless -o $(DEMO_OUT)/sim
+	$(DEMO_BIN) sim --seconds 50 --seed 1 --video 0 -o $(DEMO_OUT)/sim
+	@echo "== with the video (camera | world | model, 5x real time): $(DEMO_BIN) sim --seconds 50 -o $(DEMO_OUT)/sim"
 
 install: build
 	cmake --install build --prefix $(PREFIX)
@@ -109,4 +127,4 @@ format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf build build-asan build-fuzz build-consumer out
+	rm -rf build build-asan build-fuzz build-consumer build-demo out

@@ -322,6 +322,27 @@ TEST_F(RunSequence, PosesWithMismatchedStampsSkipVisionWithAWarning) {
   }
 }
 
+// Issue 16: frames vision can use none of (here another camera's size) make
+// a failed run, saying why, with every line kept.
+TEST_F(RunSequence, AStreamVisionCanUseNoneOfFailsSayingWhy) {
+  ScratchDir dir;
+  fs::create_directories(dir / "frames");
+  io::RgbImage small;
+  small.width = 64;
+  small.height = 48;
+  small.rgb.assign(64 * 48 * 3, 90);
+  for (int i = 0; i < 5; ++i) {
+    ASSERT_TRUE(io::writePng(dir / ("frames/000" + std::to_string(i) + ".png"), small).ok());
+  }
+  const CommandRun r =
+      vsonar(dir, base() + " --input " + (dir / "frames") + " -o " + (dir / "out.jsonl"));
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("vision could use none of the 5 frames of"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(the first: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("64x48"), std::string::npos) << r.err;  // the reason names the size
+  EXPECT_EQ(readLines(dir / "out.jsonl").size(), 5u);           // nothing lost
+}
+
 TEST_F(RunSequence, AnUnreadableFrameIsSkippedAndTheRestRuns) {
   ScratchDir dir;
   fs::create_directories(dir / "frames");

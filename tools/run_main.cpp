@@ -272,6 +272,7 @@ struct StreamEnd {
   double last_t = 0.0;  // the last frame's stamp
   std::string lost;     // why a live camera was lost, if it was
   bool interrupted = false;
+  std::string first_refusal;  // the first warning of a frame vision could not use
 };
 
 // The frames through the sonar loop, one JSON line each, until the stream
@@ -303,7 +304,11 @@ StreamEnd streamFrames(const RunArgs& args, const Config& config, const Recorded
     if (read == io::FrameRead::kBadFrame) warn("frame", frame.name + ": " + message);
     feedFrame(sonar, frame, read, recorded, next_odometry, args, warn);
     reportSonarWarnings(sonar, frame, args, warn);
-    if (sonar.lastFrameHadVision()) ++end.with_vision;
+    if (sonar.lastFrameHadVision()) {
+      ++end.with_vision;
+    } else if (end.first_refusal.empty() && !warn.texts.empty()) {
+      end.first_refusal = warn.texts.front();
+    }
     io::RunRecord record = io::frameRecord(sonar, frame.index, frame.t, frame.name, scan);
     record.warnings = std::move(warn.texts);
     out.write(io::runJsonLine(record, config.objects) + "\n", end.written);
@@ -372,6 +377,17 @@ void runRun(const RunArgs& args) {
   if (!end.lost.empty()) {
     throw RuntimeError(end.lost + "; the " + std::to_string(end.written) +
                        " frames before are in " + args.output);
+  }
+  // A stream of which vision could use nothing is a failure, not a run: the
+  // wrong camera size, poses that match no frame (issue 16).
+  if (end.with_vision == 0 && !end.interrupted) {
+    throw RuntimeError(
+        end.written == 0
+            ? args.input + ": no frame in the stream"
+            : "vision could use none of the " + std::to_string(end.written) + " frames of " +
+                  args.input + (end.first_refusal.empty() ? "" : " (the first: " +
+                                                                    end.first_refusal + ")") +
+                  "; their lines are in " + args.output);
   }
 }
 

@@ -290,10 +290,35 @@ TEST(Cli, UsageErrorsExitWithTwo) {
   expectFailure(dir, trainArgs(out) + " --image " + kData + "/field_test.png", 2,
                 "one --labels mask per --image", out);
   expectFailure(dir, trainArgs(out) + " --floor-region 1,2,3", 2, "--floor-region", out);
+  // Issue 16: a region outside the image is named as such, not "no --floor-region given".
+  expectFailure(dir,
+                "train --config " + kConfig + " --image " + kData +
+                    "/field_train.png --floor-region 500,500,600,500,600,600 -o " + out,
+                2,
+                "--floor-region 500,500,600,500,600,600: covers no pixel of " + kData +
+                    "/field_train.png (176x144",
+                out);
   expectFailure(dir,
                 "classify --config " + kConfig + " --image " + kData + "/field_test.png -o " +
                     (dir / "s.png"),
                 2, "no colour table", dir / "s.png");
+}
+
+// Issue 16: a world whose object types the config does not define ran with
+// nothing to avoid (0 collisions through every box); now it is an error that
+// names both sides, and no output folder is left behind.
+TEST(Cli, SimRefusesAWorldMadeForAnotherConfig) {
+  ScratchDir dir;
+  const CommandRun r = vsonar(dir, "sim --config " + sourceDir() +
+                                       "/config/generic_indoor.yaml --seconds 1 --video 0 -o " +
+                                       (dir / "sim"));
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("the default arena (made for config/robocup_aibo.yaml) has objects of "
+                       "types the config does not define (ball, "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("its types: obstacle"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "sim"));
 }
 
 TEST(Cli, RuntimeErrorsExitWithOneAndWriteNothing) {

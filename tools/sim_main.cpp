@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <set>
+#include <string>
 
 #include "command.hpp"
 #include "vsonar/io/file_util.hpp"
@@ -121,15 +123,44 @@ ColorTable calibrate(const SimArgs& args, const Config& config, const sim::HardS
   return table;
 }
 
+// A world whose objects are of types the config does not define would run
+// with nothing to avoid and nothing to score (0 collisions through every
+// box): an error that names both sides (issue 16).
+void checkWorldTypes(const sim::World& world, const Config& config, const SimArgs& args) {
+  std::set<std::string> missing;
+  auto check = [&](const sim::Surface& s) {
+    if (!s.object_type.empty() && objectTypeId(config.objects, s.object_type) < 0)
+      missing.insert(s.object_type);
+  };
+  for (const sim::Box& b : world.scene.boxes) check(b.surface);
+  for (const sim::Cylinder& c : world.scene.cylinders) check(c.surface);
+  for (const sim::Sphere& p : world.scene.spheres) check(p.surface);
+  if (missing.empty()) return;
+  std::string names, types;
+  for (const std::string& m : missing) names += (names.empty() ? "" : ", ") + m;
+  for (const ObjectRule& t : config.objects.types) types += (types.empty() ? "" : ", ") + t.name;
+  const std::string world_name =
+      args.world.empty() ? "the default arena (made for config/robocup_aibo.yaml)" : args.world;
+  throw RuntimeError(world_name + " has objects of types the config does not define (" + names +
+                     "; its types: " + types + "): give a world made for this config (--world)");
+}
+
 // Run r's world: the default arena from its seed, or the world file (its
-// warnings said once, on the first run).
-sim::World worldFor(const SimArgs& args, unsigned seed, int r, const sim::RobotOptions& robot) {
-  if (args.world.empty()) return sim::defaultWorld(seed, args.obstacles, args.moving_robots);
-  io::LoadedWorld loaded_world = orThrow(io::loadWorld(args.world, seed, robot));
-  if (r == 0)
-    for (const std::string& w : loaded_world.warnings)
-      std::fprintf(stderr, "vsonar: warning: %s: %s\n", args.world.c_str(), w.c_str());
-  return std::move(loaded_world.world);
+// warnings said once, on the first run, and its object types checked).
+sim::World worldFor(const SimArgs& args, const Config& config, unsigned seed, int r,
+                    const sim::RobotOptions& robot) {
+  sim::World world;
+  if (args.world.empty()) {
+    world = sim::defaultWorld(seed, args.obstacles, args.moving_robots);
+  } else {
+    io::LoadedWorld loaded_world = orThrow(io::loadWorld(args.world, seed, robot));
+    if (r == 0)
+      for (const std::string& w : loaded_world.warnings)
+        std::fprintf(stderr, "vsonar: warning: %s: %s\n", args.world.c_str(), w.c_str());
+    world = std::move(loaded_world.world);
+  }
+  if (r == 0) checkWorldTypes(world, config, args);
+  return world;
 }
 
 // Steps the loop to its end: every 5th camera frame into the video (if any),
@@ -192,7 +223,7 @@ void writeRunFiles(const std::string& dir, const sim::ClosedLoop& loop, const si
 sim::RunMetrics simulateRun(const SimArgs& args, const Config& config, const SimSetup& setup, int r,
                             bool tty) {
   const unsigned seed = args.seed + static_cast<unsigned>(r);
-  sim::World world = worldFor(args, seed, r, setup.robot);
+  sim::World world = worldFor(args, config, seed, r, setup.robot);
   // The room's lights (and a floor texture), unless the world has its own.
   sim::addRandomLighting(world.scene, seed * 31u + 7u, setup.hard);
   sim::SimOptions options = setup.base;
@@ -222,11 +253,22 @@ sim::RunMetrics simulateRun(const SimArgs& args, const Config& config, const Sim
   if (with_video) orThrow(video.close());
   writeRunFiles(dir, *loop, m, config);
   if (tty) std::fprintf(stderr, "\r\033[K");
+  // Clearance: how near the body came to an obstacle without touching it (a
+  // touch is a collision); under a centimetre in mm, so that a near miss does
+  // not read "0.000 m" beside "0 collisions".
+  char clearance[64];
+  if (m.min_clearance_m >= 1e8) {
+    std::snprintf(clearance, sizeof clearance, "no obstacle in the world");
+  } else if (m.min_clearance_m < 0.01) {
+    std::snprintf(clearance, sizeof clearance, "min clearance %.1f mm", 1000 * m.min_clearance_m);
+  } else {
+    std::snprintf(clearance, sizeof clearance, "min clearance %.3f m", m.min_clearance_m);
+  }
   std::printf(
       "run %d (seed %u): %.0f s, %d collisions, coverage %.0f%%, %.1f m at %.2f m/s, "
-      "min clearance %.3f m, range error median %.3f m / p95 %.3f m\n",
+      "%s, range error median %.3f m / p95 %.3f m\n",
       r + 1, seed, m.seconds, m.collisions, 100 * m.coverage, m.distance_m, m.mean_speed_mps,
-      m.min_clearance_m, m.range_error_median_m, m.range_error_p95_m);
+      clearance, m.range_error_median_m, m.range_error_p95_m);
   return m;
 }
 

@@ -34,7 +34,8 @@ struct TrainArgs {
 struct ClassRegion {
   std::uint8_t class_id;
   std::vector<Point2> polygon;
-  int image;  // index into the images, -1: every image
+  int image;          // index into the images, -1: every image
+  std::string given;  // the option as given, for errors
 };
 
 std::string percent(double part, double whole) {
@@ -85,7 +86,12 @@ LabelImage labelsFor(const TrainArgs& args, std::size_t i, const io::YuvImage& i
     labels.ids.assign(static_cast<std::size_t>(labels.width) * labels.height, kNoLabel);
   }
   for (const ClassRegion& r : regions) {
-    if (r.image < 0 || r.image == static_cast<int>(i)) fillPolygon(labels, r.polygon, r.class_id);
+    if (r.image >= 0 && r.image != static_cast<int>(i)) continue;
+    if (fillPolygon(labels, r.polygon, r.class_id) == 0) {
+      throw UsageError(r.given + ": covers no pixel of " + args.images[i] + " (" +
+                       std::to_string(image.width()) + "x" + std::to_string(image.height()) +
+                       "; points are pixels x,y from the top left)");
+    }
   }
   return labels;
 }
@@ -204,7 +210,8 @@ std::vector<ClassRegion> parseRegions(const TrainArgs& args, const Config& confi
     Result<std::vector<Point2>> parsed = parsePolygon(args.floor_regions[i]);
     if (!parsed) throw UsageError("--floor-region: " + parsed.error());
     regions.push_back({static_cast<std::uint8_t>(id), *parsed,
-                       i < args.floor_region_image.size() ? args.floor_region_image[i] : -1});
+                       i < args.floor_region_image.size() ? args.floor_region_image[i] : -1,
+                       "--floor-region " + args.floor_regions[i]});
   }
   for (std::size_t i = 0; i < args.regions.size(); ++i) {
     const std::string& r = args.regions[i];
@@ -216,7 +223,8 @@ std::vector<ClassRegion> parseRegions(const TrainArgs& args, const Config& confi
     Result<std::vector<Point2>> parsed = parsePolygon(r.substr(eq + 1));
     if (!parsed) throw UsageError("--region: " + parsed.error());
     regions.push_back({static_cast<std::uint8_t>(id), *parsed,
-                       i < args.region_image.size() ? args.region_image[i] : -1});
+                       i < args.region_image.size() ? args.region_image[i] : -1,
+                       "--region " + r});
   }
   return regions;
 }

@@ -307,6 +307,22 @@ TEST(Cli, UsageErrorsExitWithTwo) {
 // Issue 16: a world whose object types the config does not define ran with
 // nothing to avoid (0 collisions through every box); now it is an error that
 // names both sides, and no output folder is left behind.
+// Issue 16: one default config for every command, the RoboCup preset (train,
+// detect and eval had the built-in defaults, with no colour classes).
+TEST(Cli, EveryCommandDefaultsToTheRoboCupPreset) {
+  ScratchDir dir;
+  const CommandRun t = vsonar(dir, "train --image " + kData + "/field_train.png --labels " + kData +
+                                       "/field_train_labels.png -o " + (dir / "t.tm"));
+  ASSERT_EQ(t.code, 0) << t.err;
+  const CommandRun d = vsonar(dir, "detect --set colors.table=" + (dir / "t.tm") + " --image " +
+                                       kData + "/field_test.png --json " + (dir / "d.json"));
+  EXPECT_EQ(d.code, 0) << d.err;
+  const CommandRun p = vsonar(dir, "print-config");
+  const CommandRun q = vsonar(dir, "print-config --config " + kConfig);
+  EXPECT_EQ(p.code, 0) << p.err;
+  EXPECT_EQ(p.out, q.out) << "print-config without --config is not the preset";
+}
+
 TEST(Cli, SimRefusesAWorldMadeForAnotherConfig) {
   ScratchDir dir;
   const CommandRun r = vsonar(dir, "sim --config " + sourceDir() +

@@ -15,7 +15,9 @@ namespace vsonar::tools {
 void addConfigOptions(CLI::App& command, ConfigArgs& args) {
   // No CLI11 file check: a missing or unreadable config is a runtime error
   // (exit 1, README), named by the loader.
-  command.add_option("--config", args.path, "Robot config YAML (default: built-in defaults)");
+  command.add_option("--config", args.path,
+                     "Robot config YAML (default: config/robocup_aibo.yaml, the paper's AIBO on "
+                     "the RoboCup field, as for every command)");
   command
       .add_option("--set", args.sets,
                   "Override one config key, VALUE in YAML syntax (repeatable), e.g. "
@@ -36,7 +38,10 @@ void addImageOptions(CLI::App& command, ImageArgs& args) {
 
 io::LoadedConfig loadConfigOrThrow(const ConfigArgs& args) {
   io::ConfigErrorKind kind = io::ConfigErrorKind::kNone;
-  Result<io::LoadedConfig> loaded = io::loadConfig(args.path, args.sets, &kind);
+  // One default for every command: the RoboCup preset (issue 16; the built-in
+  // defaults have no colour classes, so train, detect and eval had nothing).
+  const std::string path = args.path.empty() ? defaultPresetPath() : args.path;
+  Result<io::LoadedConfig> loaded = io::loadConfig(path, args.sets, &kind);
   if (!loaded) {
     if (kind == io::ConfigErrorKind::kUsage) throw UsageError(loaded.error());
     throw RuntimeError(loaded.error());

@@ -32,9 +32,7 @@ void runDataset(const DatasetArgs& args) {
   if (args.scenes < 1 || args.scenes > 100000) throw UsageError("--scenes must be 1..100000");
   const Result<sim::Effects> effects = sim::Effects::without(args.without);
   if (!effects) throw UsageError("--without: " + effects.error());
-  ConfigArgs config_args = args.config;
-  if (config_args.path.empty()) config_args.path = defaultPresetPath();
-  Config config = loadConfigOrThrow(config_args).config;
+  Config config = loadConfigOrThrow(args.config).config;
   checkCameraAboveFloor(config);
   if (!args.size.empty()) {
     const Result<io::ImageSize> size = parseImageSize(args.size);

@@ -276,9 +276,7 @@ void runSim(const SimArgs& args) {
   checkSimArgs(args);
   SimSetup setup;
   setEffects(args, setup);
-  ConfigArgs config_args = args.config;
-  if (config_args.path.empty()) config_args.path = defaultPresetPath();  // the paper's robot
-  const io::LoadedConfig loaded = loadConfigOrThrow(config_args);
+  const io::LoadedConfig loaded = loadConfigOrThrow(args.config);  // default: the paper's robot
   const Config& config = loaded.config;
   checkCameraAboveFloor(config);
   setup.robot = robotFor(args, config);

@@ -237,7 +237,8 @@ TEST(Cli, PrintConfigLoadsBackUnchanged) {
   const CommandRun a =
       vsonar(dir, "print-config --config " + kConfig + " --set camera.pose.rpy=[0,0.3,0]");
   ASSERT_EQ(a.code, 0) << a.err;
-  EXPECT_NE(a.out.find("rpy: [0, 0.3, 0]"), std::string::npos) << a.out;
+  EXPECT_NE(a.out.find("rpy: [0, 0.3, 0]  # rpy_deg: [0, 17.1887, 0]"), std::string::npos)
+      << a.out;  // radians as stored, degrees as configs give them (issue 16)
   ASSERT_TRUE(io::writeFileAtomic(dir / "printed.yaml", a.out).ok());
   const CommandRun b = vsonar(dir, "print-config --config " + (dir / "printed.yaml"));
   ASSERT_EQ(b.code, 0) << b.err;

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -521,7 +523,26 @@ std::string toYaml(const Config& config) {
   Config copy = config;
   YAML::Emitter out;
   out << encodeValue(copy);
-  return std::string(out.c_str()) + "\n";
+  // Angles are stored in radians (`rpy`); a config usually gives them in
+  // degrees (`rpy_deg`), so each rpy line also says them in degrees, as a
+  // comment that the loader skips (issue 16).
+  std::istringstream lines(std::string(out.c_str()) + "\n");
+  std::string text;
+  for (std::string line; std::getline(lines, line);) {
+    const std::size_t key = line.find("rpy: [");
+    if (key != std::string::npos && line.find_first_not_of(' ') == key && line.back() == ']') {
+      std::istringstream values(line.substr(key + 6, line.size() - key - 7));
+      std::string degrees;
+      for (std::string v; std::getline(values, v, ',');) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.6g", std::strtod(v.c_str(), nullptr) / kDeg);
+        degrees += (degrees.empty() ? "" : ", ") + std::string(buf);
+      }
+      line += "  # rpy_deg: [" + degrees + "]";
+    }
+    text += line + "\n";
+  }
+  return text;
 }
 
 Result<LoadedConfig> loadConfig(const std::string& path, const std::vector<std::string>& sets,

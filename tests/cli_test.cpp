@@ -324,6 +324,24 @@ TEST(Cli, EveryCommandDefaultsToTheRoboCupPreset) {
   EXPECT_EQ(p.out, q.out) << "print-config without --config is not the preset";
 }
 
+// Issue 16: a pose that sees no floor is said, not left to an empty result.
+TEST(Cli, DetectWarnsWhenThePoseSeesNoFloor) {
+  ScratchDir dir;
+  ASSERT_EQ(vsonar(dir, trainArgs(dir / "t.tm")).code, 0);
+  const std::string detect = "detect --config " + kConfig + " --set colors.table=" +
+                             (dir / "t.tm") + " --image " + kData + "/field_test.png --json " +
+                             (dir / "d.json");
+  const CommandRun up = vsonar(dir, detect + " --set camera.pose.rpy_deg=[0,-40,0]");
+  EXPECT_EQ(up.code, 0) << up.err;
+  EXPECT_NE(up.err.find("warning: no scan line meets the floor in view: the camera at height "
+                        "0.2 m with pitch -40 degrees"),
+            std::string::npos)
+      << up.err;
+  const CommandRun down = vsonar(dir, detect);
+  EXPECT_EQ(down.code, 0) << down.err;
+  EXPECT_EQ(down.err.find("warning"), std::string::npos) << down.err;
+}
+
 TEST(Cli, SimRefusesAWorldMadeForAnotherConfig) {
   ScratchDir dir;
   const CommandRun r = vsonar(dir, "sim --config " + sourceDir() +

@@ -1,5 +1,6 @@
 #include "command.hpp"
 
+#include <cstdio>
 #include <iostream>
 
 #include "cli_parse.hpp"
@@ -8,6 +9,7 @@
 
 #include <unistd.h>
 
+#include "vsonar/angles.hpp"
 #include "vsonar/io/tm_file.hpp"
 
 namespace vsonar::tools {
@@ -78,6 +80,20 @@ void checkCameraAboveFloor(const Config& config) {
   if (!(z > 0.0))
     throw RuntimeError("camera.pose.xyz: the camera is at height " + std::to_string(z) +
                        " m, at or below the floor: it sees none of it");
+}
+
+bool warnIfNoFloorInView(const VisionFrame& frame, const Config& config) {
+  for (int k = 0; k < frame.numRays(); ++k)
+    if (frame.ray(k).in_view) return false;
+  const auto& p = config.camera.pose;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "vsonar: warning: no scan line meets the floor in view: the camera at height "
+                "%.3g m with pitch %.3g degrees (camera.pose; positive looks down) sees no floor "
+                "within scan.max_range_m %.3g m; every ray says nothing was seen\n",
+                p.xyz[2], p.rpy[1] / kDeg, config.scan.max_range_m);
+  std::fputs(text, stderr);
+  return true;
 }
 
 ColorTable loadTableOrThrow(const Config& config) {

@@ -14,6 +14,7 @@
 #include "vsonar/color_table.hpp"
 #include "vsonar/io/config_io.hpp"
 #include "vsonar/io/image_io.hpp"
+#include "vsonar/objects.hpp"
 
 namespace vsonar::tools {
 
@@ -59,6 +60,11 @@ ColorTable loadTableOrThrow(const Config& config);
 // below the floor sees none of it, which is said plainly (not "training has no
 // example pixels" after the fact).
 void checkCameraAboveFloor(const Config& config);
+
+// A warning on stderr when no scan line of a frame met the floor in view (the
+// camera looks above the horizon, or the scan's range ends before the view
+// starts): every ray says "nothing seen". Returns whether it warned.
+bool warnIfNoFloorInView(const VisionFrame& frame, const Config& config);
 
 // Where a command's summary lines ("wrote ...") go: stdout, or stderr when one
 // of its outputs is standard output itself ("-", /dev/stdout), so as not to

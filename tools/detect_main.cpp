@@ -29,6 +29,7 @@ void runDetect(const DetectArgs& args) {
   if (Status s = pipeline->process(image.view(), frame); !s) {
     throw RuntimeError(args.input + ": " + s.error());
   }
+  warnIfNoFloorInView(frame, config);
   const std::string json =
       io::visionJson(pipeline->geometry(), frame, config.objects, config.scan.angleIncrementRad());
   if (!args.overlay.empty()) {

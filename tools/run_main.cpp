@@ -305,6 +305,9 @@ StreamEnd streamFrames(const RunArgs& args, const Config& config, const Recorded
     feedFrame(sonar, frame, read, recorded, next_odometry, args, warn);
     reportSonarWarnings(sonar, frame, args, warn);
     if (sonar.lastFrameHadVision()) {
+      // Once: a camera that sees no floor makes every line "nothing seen".
+      // (The first frame: no progress line to clear yet.)
+      if (end.with_vision == 0) warnIfNoFloorInView(sonar.vision(), config);
       ++end.with_vision;
     } else if (end.first_refusal.empty() && !warn.texts.empty()) {
       end.first_refusal = warn.texts.front();

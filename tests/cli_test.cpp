@@ -342,6 +342,43 @@ TEST(Cli, DetectWarnsWhenThePoseSeesNoFloor) {
   EXPECT_EQ(down.err.find("warning"), std::string::npos) << down.err;
 }
 
+// Issue 16: several images in one process: a folder or --image repeated gives
+// one JSON line per image, each naming it, the same rays as one at a time, and
+// a folder of overlays; a bad image among them writes no JSON.
+TEST(Cli, DetectTakesSeveralImagesAsJsonLines) {
+  ScratchDir dir;
+  ASSERT_EQ(vsonar(dir, trainArgs(dir / "t.tm")).code, 0);
+  fs::create_directories(dir / "frames");
+  fs::copy_file(kData + "/field_test.png", dir / "frames/a.png");
+  fs::copy_file(kData + "/field_train.png", dir / "frames/b.png");
+  const std::string detect = "detect --config " + kConfig + " --set colors.table=" + (dir / "t.tm");
+  const CommandRun r = vsonar(dir, detect + " --image " + (dir / "frames") + " --json " +
+                                       (dir / "d.jsonl") + " --overlay " + (dir / "overlays"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("2 images: "), std::string::npos) << r.out;
+  std::ifstream in(dir / "d.jsonl");
+  std::vector<nlohmann::json> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(nlohmann::json::parse(l));
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0]["image"], dir / "frames/a.png");
+  EXPECT_EQ(lines[1]["image"], dir / "frames/b.png");
+  EXPECT_TRUE(fs::exists(dir / "overlays/a.png"));
+  EXPECT_TRUE(fs::exists(dir / "overlays/b.png"));
+  // The same rays as the image alone.
+  ASSERT_EQ(vsonar(dir, detect + " --image " + (dir / "frames/b.png") + " --json " +
+                            (dir / "b.json"))
+                .code,
+            0);
+  const nlohmann::json alone = nlohmann::json::parse(io::readFileBytes(dir / "b.json").value());
+  EXPECT_EQ(lines[1]["rays"], alone["rays"]);
+  // --image repeated, one of them not an image: exit 1 naming it, no JSON.
+  std::ofstream(dir / "frames/c.png") << "not a png";
+  expectFailure(dir,
+                detect + " --image " + (dir / "frames/a.png") + " --image " +
+                    (dir / "frames/c.png") + " --json " + (dir / "e.jsonl"),
+                1, "c.png", dir / "e.jsonl");
+}
+
 TEST(Cli, SimRefusesAWorldMadeForAnotherConfig) {
   ScratchDir dir;
   const CommandRun r = vsonar(dir, "sim --config " + sourceDir() +

@@ -1,5 +1,10 @@
-// vsonar detect: one frame through the vision pipeline (SPEC §4): the JSON of
-// the rays in view and their objects, and the Figure-1 overlay.
+// vsonar detect: frames through the vision pipeline (SPEC §4): the JSON of the
+// rays in view and their objects, and the Figure-1 overlay. One image as
+// before; several (--image repeated, or a folder) in one process, as JSON
+// lines and a folder of overlays.
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
 #include <iostream>
 
 #include "command.hpp"
@@ -10,47 +15,125 @@
 namespace vsonar::tools {
 namespace {
 
+namespace fs = std::filesystem;
+
 struct DetectArgs {
   ConfigArgs config;
   ImageArgs image;
-  std::string input;
+  std::vector<std::string> inputs;
   std::string json;
   std::string overlay;
 };
+
+bool isImageFile(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  for (const char* e : {".png", ".jpg", ".jpeg", ".yuyv", ".yuv422", ".uyvy", ".nv12"})
+    if (ext == e) return true;
+  return false;
+}
+
+// The images: each --image, a folder standing for its image files by name.
+std::vector<std::string> expandInputs(const std::vector<std::string>& inputs, bool& several) {
+  std::vector<std::string> out;
+  several = inputs.size() > 1;
+  for (const std::string& in : inputs) {
+    std::error_code ec;
+    if (!fs::is_directory(in, ec)) {
+      out.push_back(in);
+      continue;
+    }
+    several = true;
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(in, ec)) {
+      if (e.is_regular_file() && isImageFile(e.path())) files.push_back(e.path().string());
+    }
+    if (ec) throw RuntimeError(in + ": cannot list the folder: " + ec.message());
+    if (files.empty()) throw RuntimeError(in + ": no image files in the folder");
+    std::sort(files.begin(), files.end());
+    out.insert(out.end(), files.begin(), files.end());
+  }
+  return out;
+}
+
+struct Counts {
+  int in_view = 0, found = 0;
+};
+
+Counts count(const VisionFrame& frame) {
+  Counts c;
+  for (int k = 0; k < frame.numRays(); ++k) {
+    c.in_view += frame.ray(k).in_view;
+    for (int t = 0; t < frame.numTypes(); ++t) c.found += frame.at(k, t).valid;
+  }
+  return c;
+}
 
 void runDetect(const DetectArgs& args) {
   const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
   const Config& config = loaded.config;
   const ColorTable table = loadTableOrThrow(config);
-  const io::YuvImage image = readImageOrThrow(args.input, args.image);
+  bool several = false;
+  const std::vector<std::string> inputs = expandInputs(args.inputs, several);
+  // Several images: --overlay is a folder (made if missing, its parent must exist).
+  if (several && !args.overlay.empty()) {
+    const fs::path dir(args.overlay);
+    std::error_code ec;
+    const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+    if (!fs::is_directory(dir, ec) && !fs::is_directory(parent, ec))
+      throw RuntimeError(args.overlay + ": its folder " + parent.string() + " does not exist");
+  }
   Result<VisionPipeline> pipeline = VisionPipeline::create(config, table);
   if (!pipeline) throw RuntimeError(pipeline.error());
   VisionFrame frame;
-  if (Status s = pipeline->process(image.view(), frame); !s) {
-    throw RuntimeError(args.input + ": " + s.error());
+  std::string lines;
+  Counts total;
+  bool warned = false;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const std::string& input = inputs[i];
+    if (several && stderrIsTty())
+      std::cerr << "\rdetect: image " << (i + 1) << "/" << inputs.size() << std::flush;
+    const io::YuvImage image = readImageOrThrow(input, args.image);
+    if (Status s = pipeline->process(image.view(), frame); !s) {
+      throw RuntimeError(input + ": " + s.error());
+    }
+    if (!warned) warned = warnIfNoFloorInView(frame, config);  // once
+    const Counts c = count(frame);
+    total.in_view += c.in_view;
+    total.found += c.found;
+    lines += io::visionJson(pipeline->geometry(), frame, config.objects,
+                            config.scan.angleIncrementRad(), several, several ? input : "");
+    if (!args.overlay.empty()) {
+      const io::RgbImage overlay = io::drawOverlay(io::toRgb(image), pipeline->geometry(), frame,
+                                                   config.objects, io::overlayScale(image.width()));
+      if (several) fs::create_directories(args.overlay);
+      const std::string path =
+          several ? (fs::path(args.overlay) / (fs::path(input).stem().string() + ".png")).string()
+                  : args.overlay;
+      orThrow(io::writePng(path, overlay));
+    }
   }
-  warnIfNoFloorInView(frame, config);
-  const std::string json =
-      io::visionJson(pipeline->geometry(), frame, config.objects, config.scan.angleIncrementRad());
-  if (!args.overlay.empty()) {
-    const io::RgbImage overlay = io::drawOverlay(io::toRgb(image), pipeline->geometry(), frame,
-                                                 config.objects, io::overlayScale(image.width()));
-    orThrow(io::writePng(args.overlay, overlay));
-  }
-  if (!args.json.empty()) orThrow(io::writeFileAtomic(args.json, json));
+  if (several && stderrIsTty()) std::cerr << "\r\033[K" << std::flush;
+  // The JSON (lines) whole, once every image went through.
+  if (!args.json.empty()) orThrow(io::writeFileAtomic(args.json, lines));
   if (args.json.empty() && args.overlay.empty()) {
-    std::cout << json;
+    std::cout << lines;
     return;
   }
-  int in_view = 0, found = 0;
-  for (int k = 0; k < frame.numRays(); ++k) {
-    in_view += frame.ray(k).in_view;
-    for (int t = 0; t < frame.numTypes(); ++t) found += frame.at(k, t).valid;
-  }
   std::ostream& say = summaryStream({args.json, args.overlay});
-  say << args.input << ": " << in_view << " rays in view, " << found << " detections\n";
-  if (!args.json.empty()) say << "wrote " << args.json << "\n";
-  if (!args.overlay.empty()) say << "wrote " << args.overlay << "\n";
+  if (several) {
+    say << inputs.size() << " images: " << total.in_view << " rays in view, " << total.found
+        << " detections\n";
+    if (!args.json.empty()) say << "wrote " << args.json << " (one JSON line per image)\n";
+    if (!args.overlay.empty())
+      say << "wrote " << inputs.size() << " overlays to " << args.overlay << "\n";
+  } else {
+    say << inputs.front() << ": " << total.in_view << " rays in view, " << total.found
+        << " detections\n";
+    if (!args.json.empty()) say << "wrote " << args.json << "\n";
+    if (!args.overlay.empty()) say << "wrote " << args.overlay << "\n";
+  }
 }
 
 }  // namespace
@@ -59,14 +142,19 @@ void addDetectCommand(CLI::App& app) {
   auto args = std::make_shared<DetectArgs>();
   CLI::App* cmd = app.add_subcommand(
       "detect",
-      "Run the vision pipeline on one image: ranges of the objects on every scan line in view "
-      "(JSON, to stdout unless --json/--overlay) and the scan lines drawn on the image");
+      "Run the vision pipeline on images: ranges of the objects on every scan line in view "
+      "(JSON, to stdout unless --json/--overlay) and the scan lines drawn on the image. Several "
+      "images (--image repeated, or a folder) go through one pipeline: one JSON line per image, "
+      "each with its \"image\", and --overlay a folder of DIR/NAME.png");
   addConfigOptions(*cmd, args->config);
   addImageOptions(*cmd, args->image);
-  cmd->add_option("--image", args->input, "Input image")->required();
-  cmd->add_option("--json", args->json, "Write the detections as JSON");
+  cmd->add_option("--image", args->inputs, "Input image, or a folder of them (repeatable)")
+      ->required();
+  cmd->add_option("--json", args->json,
+                  "Write the detections as JSON (one JSON line per image for several)");
   cmd->add_option("--overlay", args->overlay,
-                  "Write a PNG of the image with scan lines and detections (the paper's Figure 1)");
+                  "Write a PNG of the image with scan lines and detections (the paper's Figure "
+                  "1); for several images, a folder of them (made if missing)");
   cmd->callback([args] { runDetect(*args); });
 }
 

@@ -20,8 +20,10 @@ using internal::round6;
 }  // namespace
 
 std::string visionJson(const ScanGeometry& geometry, const VisionFrame& frame,
-                       const ObjectOptions& objects, double angle_increment_rad) {
+                       const ObjectOptions& objects, double angle_increment_rad, bool one_line,
+                       const std::string& image) {
   Json root;
+  if (!image.empty()) root["image"] = image;
   root["width"] = geometry.layout().width;
   root["height"] = geometry.layout().height;
   root["angle_increment_rad"] = round6(angle_increment_rad);
@@ -53,7 +55,7 @@ std::string visionJson(const ScanGeometry& geometry, const VisionFrame& frame,
     rays.push_back(ray);
   }
   root["rays"] = rays;
-  return root.dump(2) + "\n";
+  return (one_line ? root.dump() : root.dump(2)) + "\n";
 }
 
 RgbImage toRgb(const YuvImage& image) {

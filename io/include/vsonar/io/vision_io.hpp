@@ -15,9 +15,11 @@ namespace vsonar::io {
 // One entry per ray in view, by increasing angle (right to left). Non-finite
 // numbers follow REP 117 as strings: "inf", "-inf"; NaN as null. An object that
 // reaches the near edge of the view has range_m "-inf" (x_m, y_m, u, v: its near
-// edge). Two-space indented, one ray per block.
+// edge). Two-space indented, one ray per block; or, with `one_line`, a single
+// line (JSON lines, one image each); `image`, when given, is its "image" field.
 std::string visionJson(const ScanGeometry& geometry, const VisionFrame& frame,
-                       const ObjectOptions& objects, double angle_increment_rad);
+                       const ObjectOptions& objects, double angle_increment_rad,
+                       bool one_line = false, const std::string& image = "");
 
 // Every pixel of a frame as RGB (BT.601 full range), for pictures.
 RgbImage toRgb(const YuvImage& image);

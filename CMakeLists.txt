@@ -181,7 +181,7 @@ if(VSONAR_BUILD_TESTS)
     target_compile_definitions(vsonar_io_tests PRIVATE
       VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VSONAR_DATA_DIR="${VSONAR_DATA_DIR}")
     target_link_libraries(vsonar_io_tests PRIVATE vsonar_io GTest::gtest_main
-                          opencv_core opencv_imgcodecs vsonar_warnings)
+                          opencv_core opencv_imgcodecs ZLIB::ZLIB vsonar_warnings)
     gtest_discover_tests(vsonar_io_tests DISCOVERY_TIMEOUT 60)
 
     add_executable(vsonar_vision_tests tests/vision_test.cpp tests/sonar_test.cpp)

@@ -74,7 +74,7 @@ demo:
 	@echo "== make demo: the Debian packages the command needs (if any is missing)"
 	@$(MAKE) --no-print-directory install-packages PACKAGES="$(DEMO_PACKAGES)"
 	@echo "== building the vsonar command only (build-demo/; make test builds everything in build/)"
-	@[ -f build-demo/CMakeCache.txt ] || cmake -S . -B build-demo -DCMAKE_BUILD_TYPE=Release \
+	@[ -f build-demo/Makefile ] || cmake -S . -B build-demo -DCMAKE_BUILD_TYPE=Release \
 	  -DVSONAR_BUILD_TESTS=OFF -DVSONAR_BUILD_BENCH=OFF -DVSONAR_BUILD_ROS=OFF >/dev/null
 	cmake --build build-demo -j $(JOBS) --target vsonar_cli
 	@mkdir -p $(DEMO_OUT)

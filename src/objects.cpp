@@ -266,16 +266,17 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
   out.reset(static_cast<int>(g.rays().size()), num_types);
   // Ground the robot stands on must show on enough of the rays in view: an
   // object near the robot, narrower than the view, leaves the other rays alone.
-  ground_end_.resize(g.rays().size());  // allocates when the geometry changes only
+  std::vector<std::uint32_t>& ground_end = out.identifyScratch();  // per ray; 0: none
+  ground_end.resize(g.rays().size());  // allocates when the geometry changes only
   int in_view = 0, on_ground = 0;
   for (std::size_t k = 0; k < g.rays().size(); ++k) {
     const ScanRay& ray = g.rays()[k];
-    ground_end_[k] = 0;
+    ground_end[k] = 0;
     if (!ray.in_view) continue;
     ++in_view;
-    ground_end_[k] = nearGroundEnd(g, ray, scan.runs(static_cast<int>(k)),
-                                   scan.numRuns(static_cast<int>(k)));
-    on_ground += ground_end_[k] > 0;
+    ground_end[k] = nearGroundEnd(g, ray, scan.runs(static_cast<int>(k)),
+                                  scan.numRuns(static_cast<int>(k)));
+    on_ground += ground_end[k] > 0;
   }
   const bool standing_on_ground = on_ground > 0 && on_ground >= near_ground_share_ * in_view;
   for (std::size_t k = 0; k < g.rays().size(); ++k) {
@@ -291,7 +292,7 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
     const Run* runs = scan.runs(static_cast<int>(k));
     std::uint32_t n = scan.numRuns(static_cast<int>(k));
     // Ground the robot stands on: identification starts where the floor does.
-    if (const std::uint32_t j0 = ground_end_[k]; standing_on_ground && j0 > 0) {
+    if (const std::uint32_t j0 = ground_end[k]; standing_on_ground && j0 > 0) {
       result.visible_start_m = g.rangeBefore(ray, runs[j0].first);
       runs += j0;
       n -= j0;

@@ -371,6 +371,20 @@ TEST(Cli, DetectTakesSeveralImagesAsJsonLines) {
             0);
   const nlohmann::json alone = nlohmann::json::parse(io::readFileBytes(dir / "b.json").value());
   EXPECT_EQ(lines[1]["rays"], alone["rays"]);
+  // An overlay folder given with a trailing slash, not there yet: made.
+  ASSERT_EQ(vsonar(dir, detect + " --image " + (dir / "frames") + " --overlay " +
+                            (dir / "new") + "/")
+                .code,
+            0);
+  EXPECT_TRUE(fs::exists(dir / "new/b.png"));
+  // Overlays that would replace an input, or each other: refused before anything.
+  expectFailure(dir, detect + " --image " + (dir / "frames") + " --overlay " + (dir / "frames"),
+                2, "would replace the input image", dir / "frames/zz.png");
+  fs::copy_file(kData + "/field_test.png", dir / "b.png");
+  expectFailure(dir,
+                detect + " --image " + (dir / "frames/b.png") + " --image " + (dir / "b.png") +
+                    " --overlay " + (dir / "o2"),
+                2, "two images would both become", dir / "o2");
   // --image repeated, one of them not an image: exit 1 naming it, no JSON.
   std::ofstream(dir / "frames/c.png") << "not a png";
   expectFailure(dir,

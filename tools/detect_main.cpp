@@ -6,6 +6,7 @@
 #include <cctype>
 #include <filesystem>
 #include <iostream>
+#include <set>
 
 #include "command.hpp"
 #include "vsonar/io/file_util.hpp"
@@ -76,13 +77,30 @@ void runDetect(const DetectArgs& args) {
   const ColorTable table = loadTableOrThrow(config);
   bool several = false;
   const std::vector<std::string> inputs = expandInputs(args.inputs, several);
-  // Several images: --overlay is a folder (made if missing, its parent must exist).
+  // Several images: --overlay is a folder (made if missing, its parent must
+  // exist) of NAME.png, one per image; no two the same, none an input.
+  std::vector<std::string> overlays;
   if (several && !args.overlay.empty()) {
-    const fs::path dir(args.overlay);
+    fs::path dir = fs::path(args.overlay).lexically_normal();
+    if (!dir.has_filename()) dir = dir.parent_path();  // "overlays/"
     std::error_code ec;
     const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
     if (!fs::is_directory(dir, ec) && !fs::is_directory(parent, ec))
       throw RuntimeError(args.overlay + ": its folder " + parent.string() + " does not exist");
+    std::set<std::string> inputs_seen, outputs_seen;
+    for (const std::string& in : inputs)
+      inputs_seen.insert(fs::weakly_canonical(in, ec).string());
+    for (const std::string& in : inputs) {
+      const fs::path out = dir / (fs::path(in).stem().string() + ".png");
+      const std::string key = fs::weakly_canonical(out, ec).string();
+      if (inputs_seen.count(key) > 0)
+        throw UsageError("--overlay " + args.overlay + ": " + out.string() +
+                         " would replace the input image " + in);
+      if (!outputs_seen.insert(key).second)
+        throw UsageError("--overlay " + args.overlay + ": two images would both become " +
+                         out.string() + " (the same name)");
+      overlays.push_back(out.string());
+    }
   }
   Result<VisionPipeline> pipeline = VisionPipeline::create(config, table);
   if (!pipeline) throw RuntimeError(pipeline.error());
@@ -107,11 +125,8 @@ void runDetect(const DetectArgs& args) {
     if (!args.overlay.empty()) {
       const io::RgbImage overlay = io::drawOverlay(io::toRgb(image), pipeline->geometry(), frame,
                                                    config.objects, io::overlayScale(image.width()));
-      if (several) fs::create_directories(args.overlay);
-      const std::string path =
-          several ? (fs::path(args.overlay) / (fs::path(input).stem().string() + ".png")).string()
-                  : args.overlay;
-      orThrow(io::writePng(path, overlay));
+      if (several) fs::create_directories(fs::path(overlays[i]).parent_path());
+      orThrow(io::writePng(several ? overlays[i] : args.overlay, overlay));
     }
   }
   if (several && stderrIsTty()) std::cerr << "\r\033[K" << std::flush;

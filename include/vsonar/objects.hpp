@@ -69,6 +69,14 @@ class VisionFrame {
   std::vector<RayResult> rays_;
   std::vector<Detection> detections_;
   int num_types_ = 0;
+
+ public:
+  // Per-ray scratch of ObjectIdentifier::identify (kept here so that identify
+  // stays const and thread-safe; sized once with the frame).
+  std::vector<std::uint32_t>& identifyScratch() { return scratch_; }
+
+ private:
+  std::vector<std::uint32_t> scratch_;
 };
 
 class ObjectIdentifier {
@@ -146,7 +154,6 @@ class ObjectIdentifier {
   std::array<bool, 256> ground_{};  // ObjectOptions::near_ground_classes
   double near_ground_m_ = 0.15;
   double near_ground_share_ = 0.5;
-  mutable std::vector<std::uint32_t> ground_end_;  // per ray: nearGroundEnd (0: none)
   int near_ground_floor_px_ = 3;
 };
 

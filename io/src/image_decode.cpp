@@ -68,7 +68,9 @@ bool decodePngInto(PngState& s, RgbImage& out, std::vector<png_bytep>& rows) {
   if (type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(s.png);
   if (type == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(s.png);
   if (type == PNG_COLOR_TYPE_GRAY || type == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_gray_to_rgb(s.png);
-  if ((type & PNG_COLOR_MASK_ALPHA) != 0) png_set_strip_alpha(s.png);
+  // Alpha dropped, also the one a palette's or grey's transparency (tRNS) becomes.
+  if ((type & PNG_COLOR_MASK_ALPHA) != 0 || png_get_valid(s.png, s.info, PNG_INFO_tRNS) != 0)
+    png_set_strip_alpha(s.png);
   png_set_interlace_handling(s.png);
   png_read_update_info(s.png, s.info);
   if (!imageSizeProblem(width, height).empty() ||

@@ -4,6 +4,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <random>
+#include <zlib.h>
 
 #include "test_paths.hpp"
 #include "vsonar/io/file_util.hpp"
@@ -151,6 +152,49 @@ TEST(ImageIo, DecodesTheSamePixelsAsOpenCv) {
       }
     }
     EXPECT_EQ(differ, 0) << c.name << ": pixels unlike OpenCV's";
+  }
+}
+
+// A palette PNG with transparency (tRNS), the usual form of a label mask from
+// an image editor: its palette's colours, the transparency dropped (as
+// OpenCV's IMREAD_COLOR did), not "unexpected row layout".
+TEST(ImageIo, APalettePngWithTransparencyGivesItsColours) {
+  ScratchDir dir;
+  auto be32 = [](std::uint32_t v) {
+    return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16),
+                       static_cast<char>(v >> 8), static_cast<char>(v)};
+  };
+  auto chunk = [&](const std::string& type, const std::string& data) {
+    const std::string body = type + data;
+    const uLong crc = crc32(0, reinterpret_cast<const Bytef*>(body.data()),
+                            static_cast<uInt>(body.size()));
+    return be32(static_cast<std::uint32_t>(data.size())) + body +
+           be32(static_cast<std::uint32_t>(crc));
+  };
+  // 4x2, 8-bit indices: row 0 = 0 1 0 1, row 1 = 1 1 0 0 (each row after its filter byte 0).
+  const std::string raw("\0\0\1\0\1\0\1\1\0\0", 10);
+  std::vector<Bytef> packed(compressBound(raw.size()));
+  uLongf packed_size = packed.size();
+  ASSERT_EQ(compress(packed.data(), &packed_size, reinterpret_cast<const Bytef*>(raw.data()),
+                     raw.size()),
+            Z_OK);
+  const std::string png =
+      std::string("\x89PNG\r\n\x1a\n", 8) +
+      chunk("IHDR", be32(4) + be32(2) + std::string("\x08\x03\0\0\0", 5)) +
+      chunk("PLTE", std::string("\x00\xa0\x00\xff\xff\xff", 6)) +  // floor green, white
+      chunk("tRNS", std::string("\x00", 1)) +                            // index 0 transparent
+      chunk("IDAT", std::string(reinterpret_cast<const char*>(packed.data()), packed_size)) +
+      chunk("IEND", "");
+  ASSERT_TRUE(writeFileAtomic(dir / "mask.png", png).ok());
+  const Result<RgbImage> got = readRgbImage(dir / "mask.png");
+  ASSERT_TRUE(got.ok()) << got.error();
+  ASSERT_EQ(got->width, 4);
+  ASSERT_EQ(got->height, 2);
+  const std::vector<std::uint8_t> green{0, 160, 0}, white{255, 255, 255};
+  const int index[8] = {0, 1, 0, 1, 1, 1, 0, 0};
+  for (int i = 0; i < 8; ++i) {
+    const std::vector<std::uint8_t> px(got->rgb.begin() + 3 * i, got->rgb.begin() + 3 * i + 3);
+    EXPECT_EQ(px, index[i] == 0 ? green : white) << "pixel " << i;
   }
 }
 

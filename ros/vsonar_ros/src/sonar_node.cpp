@@ -217,15 +217,9 @@ void SonarNode::onImage(const sensor_msgs::ImageConstPtr& image,
   const ros::Time stamp = image->header.stamp;
   const double t = stamp.toSec();
   std::string error;
-  // Time went back (a bag looped, a simulator restarted, a stamp from the
-  // future before this one): what the model holds belongs to another time.
-  if (sonar_ && sonar_->hasFrame() && t < sonar_->time() - options_.max_time_jump_s) {
-    warn("time jump", "image at " + std::to_string(t) + " s is " +
-                          std::to_string(sonar_->time() - t) +
-                          " s before the previous one (time jumped back): the model and the tf "
-                          "buffer cleared");
-    sonar_.reset();  // a new loop from this image's camera_info (ensureSonar)
-    tf_buffer_.clear();
+  if (stamp.isZero()) {  // tf would read time 0 as "the latest": no pose of its own
+    warn("no stamp", "image without a stamp (0): skipped");
+    return;
   }
   if (!ensureTable(error)) {
     warn("table", error + ": image skipped");
@@ -247,6 +241,32 @@ void SonarNode::onImage(const sensor_msgs::ImageConstPtr& image,
     warn("camera_info", error + ": image skipped");
     return;
   }
+  // Time went back (a bag looped, a simulator restarted, the previous image
+  // stamped in the future): what the model holds belongs to another time. Two
+  // images in a row that agree on it (the second after the first) start the
+  // loop afresh; one stray old stamp is only out of order.
+  if (sonar_->hasFrame() && t < sonar_->time() - options_.max_time_jump_s) {
+    if (!(jump_candidate_s_ < t)) {
+      jump_candidate_s_ = t;
+      warn("time jump?", "image at " + std::to_string(t) + " s is " +
+                             std::to_string(sonar_->time() - t) +
+                             " s before the previous one (time jumped back?): skipped; if the "
+                             "next image is as far back, the model starts afresh");
+      return;
+    }
+    warn("time jump", "image at " + std::to_string(t) + " s is " +
+                          std::to_string(sonar_->time() - t) +
+                          " s before the previous one, as the one before it (time jumped back): "
+                          "the model and the tf buffer cleared");
+    sonar_.reset();
+    tf_buffer_.clear();
+    last_frame_time_ = ros::Time::now();  // the watchdog counts from here
+    if (!ensureSonar(*info, error)) {  // a new loop, the same camera
+      warn("camera_info", error + ": image skipped");
+      return;
+    }
+  }
+  jump_candidate_s_ = std::numeric_limits<double>::quiet_NaN();
   if (sonar_->hasFrame() && !(t > sonar_->time())) {  // before its tf: the sonar says why
     sonar_->addFrameWithoutVision(t);
     reportWarnings();

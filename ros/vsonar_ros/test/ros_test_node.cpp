@@ -501,6 +501,20 @@ TEST(BadInput, EachKindSkipsTheMessageWithAThrottledWarning) {
     EXPECT_TRUE(feeder.scanned(ok.front()));
     EXPECT_GE(feeder.warningsWith("since the previous image (frames dropped?)"), 1);
   }
+  // One stray image 100 s old among good ones: skipped, the model kept; an
+  // image without a stamp: skipped (tf would take 0 for "the latest").
+  {
+    feeder.publish(ok.back() - ros::Duration(100.0), good);
+    spinFor(0.3);  // one at a time through the camera's stamp synchroniser
+    feeder.publish(ros::Time(0), good);
+    spinFor(0.3);
+    ok = feeder.feed(t, 3, good);
+    ASSERT_TRUE(spinUntil([&] { return feeder.scanned(ok.back()); }, 5.0));
+    spinFor(0.5);
+    EXPECT_GE(feeder.warningsWith("before the previous one (time jumped back?): skipped"), 1);
+    EXPECT_EQ(feeder.warningsWith("the model and the tf buffer cleared"), 0);
+    EXPECT_GE(feeder.warningsWith("image without a stamp (0): skipped"), 1);
+  }
   // The scan after all of it is still right.
   const sensor_msgs::LaserScan& scan = feeder.scanAt(ok.back());
   EXPECT_NEAR(scan.ranges[4], feeder.truth(4), 0.05);
@@ -598,7 +612,7 @@ TEST(Hostile, AFloodOfBadMessagesLeavesTheNodeScanningRightWithFlatMemory) {
     kinds.push_back(k);
   }
   {
-    Kind k{"an image from the future", good, {"time jumped back"}};
+    Kind k{"an image from the future", good, {"the model and the tf buffer cleared"}};
     k.stamp_ahead_s = 1000.0;
     kinds.push_back(k);
   }

@@ -28,6 +28,7 @@
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -115,6 +116,9 @@ class SonarNode {
   std::map<std::string, Throttle> throttles_;  // per kind of warning
 
   bool resubscribed_ = false;
+  // The stamp of an image that jumped back in time, waiting for a second one
+  // after it to confirm the jump (NaN: none).
+  double jump_candidate_s_ = std::numeric_limits<double>::quiet_NaN();
   ros::Time last_frame_time_;  // ROS time of the last usable image (the watchdog)
   bool moving_ = false;        // the last cmd_vel was not zero
   std::vector<std::uint8_t> scratch_;

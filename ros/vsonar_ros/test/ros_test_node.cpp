@@ -349,6 +349,14 @@ class Feeder {
     return stamps;
   }
 
+  // Waits for vsonar_node, feeds it 5 good frames from now (`t` the last
+  // stamp) and waits for their scan; false when none came.
+  bool startScanning(ros::Time& t) {
+    waitForSubscribers();
+    t = ros::Time::now();
+    const std::vector<ros::Time> ok = feed(t, 5, Frame{});
+    return spinUntil([&] { return scanned(ok.back()); }, 5.0);
+  }
   bool scanned(const ros::Time& t) const { return scans_.count(key(t)) > 0; }
   const sensor_msgs::LaserScan& scanAt(const ros::Time& t) const { return scans_.at(key(t)); }
   int warningsWith(const std::string& text) const {
@@ -414,11 +422,10 @@ TEST(BadInput, Rep117ValuesInEveryEncodingAgainstAnAnalyticScene) {
 
 TEST(BadInput, EachKindSkipsTheMessageWithAThrottledWarning) {
   Feeder feeder;
-  feeder.waitForSubscribers();
-  ros::Time t = ros::Time::now();
+  ros::Time t;
+  ASSERT_TRUE(feeder.startScanning(t)) << "no scan";
   Feeder::Frame good;
-  std::vector<ros::Time> ok = feeder.feed(t, 5, good);
-  ASSERT_TRUE(spinUntil([&] { return feeder.scanned(ok.back()); }, 5.0)) << "no scan";
+  std::vector<ros::Time> ok;
 
   struct Case {
     const char* name;
@@ -556,11 +563,10 @@ TEST(Hostile, AFloodOfBadMessagesLeavesTheNodeScanningRightWithFlatMemory) {
   const double warn_period_s = pnh.param("warn_period_s", 10.0);
   const double rate_hz = 250.0;  // 10x the 25 Hz camera
   Feeder feeder;
-  feeder.waitForSubscribers();
-  ros::Time t = ros::Time::now();
+  ros::Time t;
+  ASSERT_TRUE(feeder.startScanning(t)) << "no scan";
   Feeder::Frame good;
-  std::vector<ros::Time> ok = feeder.feed(t, 5, good);
-  ASSERT_TRUE(spinUntil([&] { return feeder.scanned(ok.back()); }, 5.0)) << "no scan";
+  std::vector<ros::Time> ok;
   const double nan = std::numeric_limits<double>::quiet_NaN();
 
   struct Kind {

@@ -26,7 +26,8 @@ void expectError(const Config& c, const std::string& part) {
 
 TEST(ConfigValidate, AcceptsAConsistentConfig) {
   EXPECT_TRUE(validate(twoClasses()).ok());
-  EXPECT_TRUE(validate(Config{}).ok());  // defaults alone are consistent
+  const Config defaults;  // (a named one: GCC 12 warns of a temporary's vector)
+  EXPECT_TRUE(validate(defaults).ok());  // defaults alone are consistent
 }
 
 TEST(ConfigValidate, NamesTheKeyOfAnUndefinedClass) {

@@ -9,6 +9,13 @@
 namespace vsonar {
 namespace {
 
+// A class's training with its confidence alone (no shades).
+ClassTraining conf(double confidence) {
+  ClassTraining t;
+  t.confidence = confidence;
+  return t;
+}
+
 struct Box {
   int y, u, v;
 };
@@ -104,14 +111,14 @@ TEST(DistanceToExamples, EqualsTheBruteForceManhattanDistance) {
 TEST(TrainColorTable, MaxDistanceKeepsALoneClassNearItsExamples) {
   ColorExamples ex(2);
   for (int i = 0; i < 200000; ++i) ex.add(1, {100, 110, 120});
-  const ColorTable t = trainColorTable(ex, {{0.5}, {0.5}}, 0, {}).value();
+  const ColorTable t = trainColorTable(ex, {conf(0.5), conf(0.5)}, 0, {}).value();
   EXPECT_EQ(t.classify(100, 110, 120), 1);
   EXPECT_EQ(t.classify(100, 110 + 4 * 4, 120), 1);  // 4 bins away
   EXPECT_EQ(t.classify(100, 110 + 4 * 5, 120), 0);  // 5 bins: unknown
   EXPECT_EQ(t.classify(230, 128, 128), 0);          // white is not floor
   TrainingOptions unlimited;
   unlimited.max_distance_bins = 0;
-  const ColorTable u = trainColorTable(ex, {{0.5}, {0.5}}, 0, unlimited).value();
+  const ColorTable u = trainColorTable(ex, {conf(0.5), conf(0.5)}, 0, unlimited).value();
   EXPECT_EQ(u.classify(230, 128, 128), 1);  // what the limit prevents: 200000 * 0.5^14 > 1
 }
 
@@ -129,7 +136,7 @@ TEST(SpreadEvidence, OneExampleDecaysGeometricallyWithManhattanDistance) {
 TEST(TrainColorTable, EqualsTheTableOfTheBruteForceWeights) {
   const int n = 3;
   const ColorExamples ex = randomExamples(n, 99, 30);
-  const std::vector<ClassTraining> params{{0.5}, {0.6}, {0.4}};
+  const std::vector<ClassTraining> params{conf(0.5), conf(0.6), conf(0.4)};
   TrainingOptions options;
   options.min_evidence = 0.01;
   options.max_distance_bins = 0;  // the definition alone
@@ -165,7 +172,7 @@ TEST(TrainColorTable, EqualsTheTableOfTheBruteForceWeights) {
 
 TEST(TrainColorTable, IsDeterministic) {
   const ColorExamples ex = randomExamples(5, 7, 500);
-  const std::vector<ClassTraining> params(5, ClassTraining{0.5});
+  const std::vector<ClassTraining> params(5, conf(0.5));
   const Result<ColorTable> a = trainColorTable(ex, params, 0, {});
   const Result<ColorTable> b = trainColorTable(ex, params, 0, {});
   ASSERT_TRUE(a.ok() && b.ok());
@@ -177,7 +184,7 @@ TEST(TrainColorTable, ExamplesWinTheirOwnBoxesAndFarColoursStayUnknown) {
   ColorExamples ex(3);  // 0 = unknown, 1 = green, 2 = orange
   for (int i = 0; i < 200; ++i) ex.add(1, {100, 90, 80});
   for (int i = 0; i < 50; ++i) ex.add(2, {150, 60, 200});
-  const std::vector<ClassTraining> params(3, ClassTraining{0.5});
+  const std::vector<ClassTraining> params(3, conf(0.5));
   TrainingOptions options;  // min_evidence 1
   const ColorTable t = trainColorTable(ex, params, 0, options).value();
   EXPECT_EQ(t.classify(100, 90, 80), 1);
@@ -197,17 +204,17 @@ TEST(TrainColorTable, ConfidenceThresholdDecidesMixedBoxes) {
   ColorExamples ex(3);
   for (int i = 0; i < 60; ++i) ex.add(1, {100, 100, 100});
   for (int i = 0; i < 40; ++i) ex.add(2, {100, 100, 100});
-  const ColorTable half = trainColorTable(ex, {{0.5}, {0.5}, {0.5}}, 0, {}).value();
+  const ColorTable half = trainColorTable(ex, {conf(0.5), conf(0.5), conf(0.5)}, 0, {}).value();
   EXPECT_EQ(half.classify(100, 100, 100), 1);  // 60 % > 50 %
-  const ColorTable strict = trainColorTable(ex, {{0.5}, {0.7}, {0.5}}, 0, {}).value();
+  const ColorTable strict = trainColorTable(ex, {conf(0.5), conf(0.7), conf(0.5)}, 0, {}).value();
   EXPECT_EQ(strict.classify(100, 100, 100), 0);  // 60 % < 70 %: unknown
-  const ColorTable loose = trainColorTable(ex, {{0.5}, {0.3}, {0.3}}, 0, {}).value();
+  const ColorTable loose = trainColorTable(ex, {conf(0.5), conf(0.3), conf(0.3)}, 0, {}).value();
   EXPECT_EQ(loose.classify(100, 100, 100), 1);  // both pass, the larger share wins
 }
 
 TEST(TrainColorTable, RejectsNoExamplesAndBadOptions) {
   const ColorExamples empty(2);
-  const Result<ColorTable> none = trainColorTable(empty, {{0.5}, {0.5}}, 0, {});
+  const Result<ColorTable> none = trainColorTable(empty, {conf(0.5), conf(0.5)}, 0, {});
   ASSERT_FALSE(none.ok());
   EXPECT_NE(none.error().find("no example pixels"), std::string::npos);
 
@@ -215,10 +222,10 @@ TEST(TrainColorTable, RejectsNoExamplesAndBadOptions) {
   ex.add(1, {1, 2, 3});
   TrainingOptions bad;
   bad.decay_rate = 1.0;
-  EXPECT_FALSE(trainColorTable(ex, {{0.5}, {0.5}}, 0, bad).ok());
-  EXPECT_FALSE(trainColorTable(ex, {{0.5}}, 0, {}).ok());         // class count
-  EXPECT_FALSE(trainColorTable(ex, {{0.5}, {1.5}}, 0, {}).ok());  // confidence
-  EXPECT_FALSE(trainColorTable(ex, {{0.5}, {0.5}}, 2, {}).ok());  // unknown id
+  EXPECT_FALSE(trainColorTable(ex, {conf(0.5), conf(0.5)}, 0, bad).ok());
+  EXPECT_FALSE(trainColorTable(ex, {conf(0.5)}, 0, {}).ok());         // class count
+  EXPECT_FALSE(trainColorTable(ex, {conf(0.5), conf(1.5)}, 0, {}).ok());  // confidence
+  EXPECT_FALSE(trainColorTable(ex, {conf(0.5), conf(0.5)}, 2, {}).ok());  // unknown id
 }
 
 // Turf: Y 104, U 108, V 100 (chroma offsets -20, -28); the same surface lit
@@ -232,7 +239,7 @@ TEST(TrainColorTable, ShadesMakeTheFloorHoldInShadowAndBrighterLight) {
   ColorExamples ex(3);  // 0 = unknown, 1 = turf, 2 = white
   for (int i = 0; i < 500; ++i) ex.add(1, turfLit(1.0));
   for (int i = 0; i < 100; ++i) ex.add(2, {230, 128, 128});
-  std::vector<ClassTraining> params(3, ClassTraining{0.5});
+  std::vector<ClassTraining> params(3, conf(0.5));
   const ColorTable plain = trainColorTable(ex, params, 0, {}).value();
   params[1].shades = {0.4, 1.6};
   const ColorTable shaded = trainColorTable(ex, params, 0, {}).value();
@@ -252,7 +259,7 @@ TEST(TrainColorTable, ShadesStopShortOfGreyAndLoseToRealExamples) {
   ColorExamples ex(3);  // 0 = unknown, 1 = turf, 2 = dark (a robot's body)
   for (int i = 0; i < 500; ++i) ex.add(1, turfLit(1.0));
   for (int i = 0; i < 40; ++i) ex.add(2, turfLit(0.6));  // examples where turf's shade falls
-  std::vector<ClassTraining> params(3, ClassTraining{0.5});
+  std::vector<ClassTraining> params(3, conf(0.5));
   params[1].shades = {0.1, 1.0};
   const ColorTable t = trainColorTable(ex, params, 0, {}).value();
   EXPECT_EQ(t.classify(turfLit(0.6)), 2);  // real examples win their boxes
@@ -266,7 +273,7 @@ TEST(TrainColorTable, ShadesStopWhereAChannelWouldClip) {
   // U - 128 = -58: beyond 2.2x brighter U would clip at 0, another chromaticity.
   ColorExamples ex(2);
   for (int i = 0; i < 100; ++i) ex.add(1, {56, 70, 128});
-  std::vector<ClassTraining> params(2, ClassTraining{0.5});
+  std::vector<ClassTraining> params(2, conf(0.5));
   params[1].shades = {1.0, 4.0};
   const ColorTable t = trainColorTable(ex, params, 0, {}).value();
   EXPECT_EQ(t.classify(112, 12, 128), 1);  // 2x: still the surface
@@ -278,7 +285,7 @@ TEST(TrainColorTable, RejectsBadShades) {
   ex.add(1, {100, 100, 100});
   for (const ShadeRange bad :
        {ShadeRange{1.2, 1.5}, ShadeRange{0.0, 1.0}, ShadeRange{0.5, 0.9}, ShadeRange{0.5, 20.0}}) {
-    const Result<ColorTable> r = trainColorTable(ex, {{0.5}, {0.5, bad}}, 0, {});
+    const Result<ColorTable> r = trainColorTable(ex, {conf(0.5), {0.5, bad}}, 0, {});
     ASSERT_FALSE(r.ok());
     EXPECT_NE(r.error().find("shade"), std::string::npos) << r.error();
   }

@@ -56,7 +56,8 @@ TEST(ConfigYaml, PrintedConfigLoadsBackUnchanged) {
     EXPECT_EQ(toYaml(*back), text);
     EXPECT_EQ(back->camera.pose.rpy, c.camera.pose.rpy);  // doubles survive exactly
   }
-  EXPECT_EQ(toYaml(parseConfig("", "").value()), toYaml(Config{}));
+  const Config defaults;  // (a named one: GCC 12 warns of a temporary's vector)
+  EXPECT_EQ(toYaml(parseConfig("", "").value()), toYaml(defaults));
 }
 
 // Issue 15: values the loader takes (.inf for "never a jump") print as YAML

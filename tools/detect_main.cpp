@@ -2,14 +2,13 @@
 // rays in view and their objects, and the Figure-1 overlay. One image as
 // before; several (--image repeated, or a folder) in one process, as JSON
 // lines and a folder of overlays.
-#include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <iostream>
 #include <set>
 
 #include "command.hpp"
 #include "vsonar/io/file_util.hpp"
+#include "vsonar/io/stream_io.hpp"
 #include "vsonar/io/vision_io.hpp"
 #include "vsonar/vision.hpp"
 
@@ -26,15 +25,6 @@ struct DetectArgs {
   std::string overlay;
 };
 
-bool isImageFile(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  for (const char* e : {".png", ".jpg", ".jpeg", ".yuyv", ".yuv422", ".uyvy", ".nv12"})
-    if (ext == e) return true;
-  return false;
-}
-
 // The images: each --image, a folder standing for its image files by name.
 std::vector<std::string> expandInputs(const std::vector<std::string>& inputs, bool& several) {
   std::vector<std::string> out;
@@ -46,13 +36,7 @@ std::vector<std::string> expandInputs(const std::vector<std::string>& inputs, bo
       continue;
     }
     several = true;
-    std::vector<std::string> files;
-    for (const auto& e : fs::directory_iterator(in, ec)) {
-      if (e.is_regular_file() && isImageFile(e.path())) files.push_back(e.path().string());
-    }
-    if (ec) throw RuntimeError(in + ": cannot list the folder: " + ec.message());
-    if (files.empty()) throw RuntimeError(in + ": no image files in the folder");
-    std::sort(files.begin(), files.end());
+    const std::vector<std::string> files = orThrow(io::listImageFiles(in));
     out.insert(out.end(), files.begin(), files.end());
   }
   return out;

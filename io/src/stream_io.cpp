@@ -353,6 +353,18 @@ class CaptureSource : public FrameSource {
 
 }  // namespace
 
+Result<std::vector<std::string>> listImageFiles(const std::string& folder) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    if (e.is_regular_file() && isImageFile(e.path())) files.push_back(e.path().string());
+  }
+  if (ec) return Error{folder + ": cannot list the folder: " + ec.message()};
+  if (files.empty()) return Error{folder + ": no image files in the folder"};
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 Result<std::unique_ptr<FrameSource>> FrameSource::open(const std::string& input,
                                                        const FrameSourceOptions& given) {
   FrameSourceOptions options = given;
@@ -361,15 +373,10 @@ Result<std::unique_ptr<FrameSource>> FrameSource::open(const std::string& input,
   if (::stat(input.c_str(), &st) != 0) return Error{input + ": no such file, folder or camera"};
   if (S_ISDIR(st.st_mode)) {
     if (options.fps <= 0.0) options.fps = 25.0;
-    std::vector<std::string> files;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(input, ec)) {
-      if (e.is_regular_file() && isImageFile(e.path())) files.push_back(e.path().string());
-    }
-    if (ec) return Error{input + ": cannot list the folder: " + ec.message()};
-    if (files.empty()) return Error{input + ": no image files in the folder"};
-    std::sort(files.begin(), files.end());
-    return std::unique_ptr<FrameSource>(new FolderSource(input, std::move(files), options));
+    Result<std::vector<std::string>> files = listImageFiles(input);
+    if (!files) return Error{files.error()};
+    return std::unique_ptr<FrameSource>(
+        new FolderSource(input, std::move(files).value(), options));
   }
   const bool device = S_ISCHR(st.st_mode), fifo = S_ISFIFO(st.st_mode);
   std::unique_ptr<FifoReader> fifo_reader;

@@ -51,6 +51,10 @@ std::optional<Eigen::Isometry3d> poseAt(const std::vector<PoseSample>& usable, d
                                         double tolerance_s);
 
 // ---- frames -------------------------------------------------------------------------
+// The image files of a folder (by extension), sorted by name: a folder given as
+// `run --input` or `detect --image`. An error when it cannot be listed or holds none.
+Result<std::vector<std::string>> listImageFiles(const std::string& folder);
+
 struct FrameSourceOptions {
   double fps = 0.0;  // stamps of folders (and videos without them): index / fps; 0 = 25
   ImageFileFormat format = ImageFileFormat::kAuto;  // images in a folder

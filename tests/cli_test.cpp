@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "../io/src/test_paths.hpp"
 #include "cli_runner.hpp"
@@ -56,6 +57,59 @@ int distinctColours(const io::RgbImage& image) {
   for (std::size_t i = 0; i + 2 < image.rgb.size(); i += 3)
     colours.insert(image.rgb[i] << 16 | image.rgb[i + 1] << 8 | image.rgb[i + 2]);
   return static_cast<int>(colours.size());
+}
+
+// Issue 16: one output policy for every command (README, "Commands"). A file
+// in a missing folder is an error that names the file and the folder, made no
+// folder and wrote nothing; a folder a command writes into is made with its
+// parents; a command that fails leaves no empty folder behind.
+TEST(Cli, OutputsFollowOnePolicy) {
+  ScratchDir dir;
+  const CommandRun t = vsonar(dir, trainArgs(dir / "field.tm"));
+  ASSERT_EQ(t.code, 0) << t.err;
+  const std::string table = "--set colors.table=" + (dir / "field.tm");
+  const std::string image = kData + "/field_test.png";
+  const std::string missing = dir / "no/such";
+  for (const auto& [what, command, file] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"train -o", trainArgs(missing + "/t.tm"), missing + "/t.tm"},
+           {"train --col", trainArgs(dir / "t.tm") + " --col " + missing + "/t.col", missing + "/t.col"},
+           {"classify -o", "classify " + table + " --image " + image + " -o " + missing + "/s.png",
+            missing + "/s.png"},
+           {"detect --json", "detect " + table + " --image " + image + " --json " + missing + "/d.json",
+            missing + "/d.json"},
+           {"detect --overlay", "detect " + table + " --image " + image + " --overlay " + missing +
+                                    "/d.png", missing + "/d.png"},
+           {"run -o", "run " + table + " --input " + kData + " -o " + missing + "/r.jsonl",
+            missing + "/r.jsonl"},
+           {"run --model-png", "run " + table + " --input " + kData + " -o " + (dir / "r.jsonl") +
+                                   " --model-png " + missing + "/m.png", missing + "/m.png"},
+           {"eval -o", "eval " + table + " " + kData + " -o " + missing + "/e.json", missing + "/e.json"},
+       }) {
+    SCOPED_TRACE(what);
+    const CommandRun r = vsonar(dir, command);
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_NE(r.err.find(file + ": folder " + missing + " does not exist"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "no"));
+    EXPECT_FALSE(fs::exists(dir / "t.tm")) << "one output of two written";
+    EXPECT_FALSE(fs::exists(dir / "r.jsonl")) << "one output of two written";
+  }
+  // Folders are made with their parents: dataset -o, detect's overlays of several images.
+  const CommandRun d = vsonar(dir, "dataset --scenes 1 -o " + (dir / "a/b/scenes"));
+  ASSERT_EQ(d.code, 0) << d.err;
+  EXPECT_TRUE(fs::exists(dir / "a/b/scenes/scene_0000.png"));
+  const CommandRun o = vsonar(dir, "detect " + table + " --image " + image + " --image " + kData +
+                                       "/field_train.png --overlay " + (dir / "c/d/overlays/"));
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_TRUE(fs::exists(dir / "c/d/overlays/field_test.png"));
+  EXPECT_TRUE(fs::exists(dir / "c/d/overlays/field_train.png"));
+  // A command that fails after making its folder removes the empty folders it made
+  // (and no folder that was there before): a bad image among several, first.
+  std::ofstream(dir / "bad.png") << "not a png";
+  const CommandRun bad = vsonar(dir, "detect " + table + " --image " + (dir / "bad.png") +
+                                         " --image " + image + " --overlay " + (dir / "e/f/overlays"));
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_FALSE(fs::exists(dir / "e")) << bad.err;
+  EXPECT_TRUE(fs::exists(dir / "c/d/overlays"));
 }
 
 TEST(Cli, TrainsOnTheShippedExampleAndSegmentsAnotherImage) {

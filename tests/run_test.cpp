@@ -29,6 +29,7 @@
 #include "vsonar/angles.hpp"
 #include "vsonar/io/image_io.hpp"
 #include "vsonar/io/tm_file.hpp"
+#include "vsonar/io/vision_io.hpp"
 #include "vsonar/sim/closed_loop.hpp"
 #include "vsonar/sim_io/outputs.hpp"
 #include "vsonar/sonar.hpp"
@@ -674,6 +675,106 @@ TEST(OneLoop, WarningsReplayAsTheLoopSaidThem) {
       << want[7];
   EXPECT_NE(want[12].find("odometry.csv:14: t = 0.480000: the robot jumped"), std::string::npos)
       << want[12];
+}
+
+// A scan ray of two vsonar run lines agrees: both the same kind of "no
+// reading" (inf / NaN / -inf, written as strings or null), or ranges within 10 %.
+bool raysAgree(const json& a, const json& b) {
+  if (!a.is_number() || !b.is_number()) return a == b;
+  return std::abs(a.get<double>() - b.get<double>()) <= 0.1 * std::max(b.get<double>(), 0.01);
+}
+
+// Issue 16: --record also writes a plain camera stream, camera.avi, that any
+// player opens and vsonar run takes as it is (no --size, no --fps): whole
+// frames (not only the pixels vision reads), the recorded ones up to JPEG's
+// loss, and a replay close to the loop's own answers.
+TEST(OneLoop, TheRecordingsVideoIsAPlainStreamRunTakesAsItIs) {
+  ScratchDir dir;
+  const CommandRun sim = vsonar(dir, "sim --seconds 4 --seed 3 --video 0 --record -o " + (dir / "sim"));
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  const std::string rec = dir / "sim/record";
+  cv::VideoCapture video(rec + "/camera.avi");
+  ASSERT_TRUE(video.isOpened());
+  EXPECT_NEAR(video.get(cv::CAP_PROP_FPS), 25.0, 1e-6);
+  cv::Mat bgr;
+  int frames = 0;
+  double worst_mean_error = 0.0, darkest_top = 1e9;
+  while (video.read(bgr)) {
+    ASSERT_EQ(bgr.cols, 176);
+    ASSERT_EQ(bgr.rows, 144);
+    char name[32];
+    std::snprintf(name, sizeof name, "/frames/%06d.yuyv", frames);
+    const io::YuvImage raw =
+        io::readImage(rec + name, io::ImageFileFormat::kYuyv, io::ImageSize{176, 144}).value();
+    const io::RgbImage rgb = io::toRgb(raw);
+    double error = 0.0;
+    for (int v = 0; v < 144; ++v)
+      for (int u = 0; u < 176; ++u)
+        for (int c = 0; c < 3; ++c)
+          error += std::abs(int(bgr.at<cv::Vec3b>(v, u)[2 - c]) -
+                            int(rgb.rgb[(static_cast<std::size_t>(v) * 176 + u) * 3 + c]));
+    worst_mean_error = std::max(worst_mean_error, error / (144.0 * 176 * 3));
+    // Whole frames: the top rows (no scan line reaches them) are drawn too.
+    const cv::Scalar top = cv::mean(bgr.rowRange(0, 8));
+    darkest_top = std::min(darkest_top, top[0] + top[1] + top[2]);
+    ++frames;
+  }
+  EXPECT_EQ(frames, 101);  // 0 .. 4 s at 25 Hz
+  EXPECT_LT(worst_mean_error, 6.0) << "levels of 255, per channel";
+  EXPECT_GT(darkest_top, 30.0) << "the top of a frame is black: not rendered";
+
+  const CommandRun run = vsonar(dir, "run --config " + rec + "/config.yaml --input " + rec +
+                                         "/camera.avi --poses " + rec + "/poses.jsonl --odometry " +
+                                         rec + "/odometry.csv --model-png none -o " +
+                                         (dir / "run.jsonl"));
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(run.out.find("(101 frames, 101 with vision, 0 warnings)"), std::string::npos) << run.out;
+  const std::vector<std::string> want = textLines(rec + "/sonar.jsonl");
+  const std::vector<std::string> got = textLines(dir / "run.jsonl");
+  ASSERT_EQ(got.size(), want.size());
+  int rays = 0, agree = 0;
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    const json a = json::parse(got[i]), b = json::parse(want[i]);
+    EXPECT_DOUBLE_EQ(a["t"].get<double>(), b["t"].get<double>()) << "frame " << i;
+    EXPECT_EQ(a["odometry"], b["odometry"]) << "frame " << i;
+    for (std::size_t k = 0; k < b["scan"]["ranges"].size(); ++k, ++rays)
+      agree += raysAgree(a["scan"]["ranges"][k], b["scan"]["ranges"][k]);
+  }
+  EXPECT_GT(agree, 0.8 * rays) << agree << " of " << rays << " scan rays";
+}
+
+// The README's `vsonar run` example, as written there, on the recording
+// shipped in examples/recording (made by its make_recording.sh).
+TEST(OneLoop, TheShippedRecordingRunsAsTheReadmeSaysIt) {
+  ScratchDir dir;
+  const std::string readme = slurp(testing::sourceDir() + "/README.md");
+  const std::string example =
+      "build/bin/vsonar run --set colors.table=$R/table.tm --input $R/camera.avi \\\n"
+      "    --poses $R/poses.jsonl --odometry $R/odometry.csv -o out/run.jsonl";
+  ASSERT_NE(readme.find("R=examples/recording\n" + example), std::string::npos)
+      << "the README's run example changed: change this test with it";
+  const std::string r = testing::sourceDir() + "/examples/recording";
+  const CommandRun run = vsonar(dir, "run --set colors.table=" + r + "/table.tm --input " + r +
+                                         "/camera.avi --poses " + r + "/poses.jsonl --odometry " +
+                                         r + "/odometry.csv -o " + (dir / "run.jsonl"));
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(run.out.find("(251 frames, 251 with vision, 0 warnings)"), std::string::npos) << run.out;
+  EXPECT_TRUE(fs::exists(dir / "model.png"));
+  const std::vector<std::string> lines = textLines(dir / "run.jsonl");
+  ASSERT_EQ(lines.size(), 251u);
+  // A sequence worth showing: the robot walked, saw things near and far, turned.
+  const json last = json::parse(lines.back());
+  EXPECT_GT(last["odometry"]["x_m"].get<double>(), 1.0);
+  int near = 0, turning = 0;
+  for (const std::string& l : lines) {
+    const json j = json::parse(l);
+    bool seen_near = false;
+    for (const json& x : j["scan"]["ranges"]) seen_near |= x.is_number() && x.get<double>() < 0.5;
+    near += seen_near;
+    turning += std::abs(j["command"]["turn_rad_s"].get<double>()) > 0.1;
+  }
+  EXPECT_GT(near, 50);
+  EXPECT_GT(turning, 20);
 }
 
 TEST(OneLoop, ARecordingNeedsEveryFrame) {

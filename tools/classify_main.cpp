@@ -15,6 +15,7 @@ struct ClassifyArgs {
 
 void runClassify(const ClassifyArgs& args) {
   const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
+  requireFolderOf(args.output);
   const ColorOptions& colors = loaded.config.colors;
   const ColorTable table = loadTableOrThrow(loaded.config);
   const io::YuvImage image = readImageOrThrow(args.input, args.image);

@@ -131,4 +131,41 @@ CameraInfo cameraInfoAtSize(const CameraInfo& info, int width, int height) {
 
 bool stderrIsTty() { return ::isatty(STDERR_FILENO) == 1; }
 
+OutputFolder::OutputFolder(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p = fs::path(dir).lexically_normal();
+  if (!p.has_filename()) p = p.parent_path();  // "out/"
+  if (fs::is_directory(p, ec)) return;
+  if (fs::exists(p, ec)) throw RuntimeError(dir + ": exists and is not a folder");
+  // The missing folders, deepest first, to remove again on failure.
+  for (fs::path q = p; !q.empty() && !fs::exists(q, ec); q = q.parent_path()) {
+    made_.push_back(q.string());
+    if (!q.has_parent_path()) break;
+  }
+  fs::create_directories(p, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    for (const std::string& m : made_) fs::remove(m, ec);  // only the empty ones go
+    made_.clear();
+    throw RuntimeError(dir + ": cannot create the folder: " + why);
+  }
+}
+
+OutputFolder::~OutputFolder() {
+  std::error_code ec;
+  for (const std::string& m : made_)
+    if (std::filesystem::is_empty(m, ec)) std::filesystem::remove(m, ec);
+}
+
+void requireFolderOf(const std::string& file) {
+  namespace fs = std::filesystem;
+  if (file == "-") return;
+  std::error_code ec;
+  const fs::path p(file);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir, ec))
+    throw RuntimeError(file + ": folder " + dir.string() + " does not exist");
+}
+
 }  // namespace vsonar::tools

@@ -71,6 +71,31 @@ bool warnIfNoFloorInView(const VisionFrame& frame, const Config& config);
 // mix them into the output.
 std::ostream& summaryStream(std::initializer_list<std::string> outputs);
 
+// The output policy of every command (README, "Commands"): a folder a
+// command writes into (sim -o, dataset -o, eval's overlays, detect's overlays
+// of several images) is made, with its parents, when missing; a file it writes
+// (run -o, detect --json, train -o, ...) goes into a folder that exists, and
+// naming a missing one is an error that writes nothing.
+//
+// OutputFolder makes DIR; unless keep() is called, the destructor removes again
+// the folders it made that are still empty (a command that fails leaves no
+// empty folder behind; the files it wrote stay).
+class OutputFolder {
+ public:
+  explicit OutputFolder(const std::string& dir);  // throws RuntimeError
+  ~OutputFolder();
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+  void keep() { made_.clear(); }
+
+ private:
+  std::vector<std::string> made_;  // deepest first
+};
+
+// Throws RuntimeError "FILE: folder DIR does not exist" unless the folder FILE
+// goes into exists ("-", standard output, has none).
+void requireFolderOf(const std::string& file);
+
 // True when stderr is a terminal (progress is shown only then).
 bool stderrIsTty();
 

@@ -58,8 +58,7 @@ void runDataset(const DatasetArgs& args) {
       throw RuntimeError(args.output +
                          ": exists and is not empty (use --force to write the scenes into it)");
   }
-  fs::create_directories(args.output, ec);
-  if (ec) throw RuntimeError(args.output + ": cannot create the folder: " + ec.message());
+  OutputFolder folder(args.output);  // removed again if nothing gets into it
   // --force: an earlier dataset's scenes go, so that the folder holds these only.
   static const std::regex scene_file(R"(^scene_\d{4,}(_labels)?\.(png|json)$)");
   for (const fs::directory_entry& d : fs::directory_iterator(args.output, ec))
@@ -136,6 +135,7 @@ void runDataset(const DatasetArgs& args) {
       std::printf(" %s %d", truthKindName(static_cast<TruthKind>(k)),
                   kinds[static_cast<std::size_t>(k)]);
   std::printf("\n");
+  folder.keep();
 }
 
 }  // namespace

@@ -57,20 +57,21 @@ Counts count(const VisionFrame& frame) {
 
 void runDetect(const DetectArgs& args) {
   const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
+  if (!args.json.empty()) requireFolderOf(args.json);
   const Config& config = loaded.config;
   const ColorTable table = loadTableOrThrow(config);
   bool several = false;
   const std::vector<std::string> inputs = expandInputs(args.inputs, several);
-  // Several images: --overlay is a folder (made if missing, its parent must
-  // exist) of NAME.png, one per image; no two the same, none an input.
+  // Several images: --overlay is a folder (made with its parents if missing,
+  // as every command's output folders) of NAME.png, one per image; no two the
+  // same, none an input.
+  if (!several && !args.overlay.empty()) requireFolderOf(args.overlay);
   std::vector<std::string> overlays;
+  std::optional<OutputFolder> overlay_folder;
   if (several && !args.overlay.empty()) {
     fs::path dir = fs::path(args.overlay).lexically_normal();
     if (!dir.has_filename()) dir = dir.parent_path();  // "overlays/"
     std::error_code ec;
-    const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
-    if (!fs::is_directory(dir, ec) && !fs::is_directory(parent, ec))
-      throw RuntimeError(args.overlay + ": its folder " + parent.string() + " does not exist");
     std::set<std::string> inputs_seen, outputs_seen;
     for (const std::string& in : inputs)
       inputs_seen.insert(fs::weakly_canonical(in, ec).string());
@@ -85,6 +86,7 @@ void runDetect(const DetectArgs& args) {
                          out.string() + " (the same name)");
       overlays.push_back(out.string());
     }
+    overlay_folder.emplace(dir.string());  // removed again if no overlay gets into it
   }
   Result<VisionPipeline> pipeline = VisionPipeline::create(config, table);
   if (!pipeline) throw RuntimeError(pipeline.error());
@@ -109,13 +111,13 @@ void runDetect(const DetectArgs& args) {
     if (!args.overlay.empty()) {
       const io::RgbImage overlay = io::drawOverlay(io::toRgb(image), pipeline->geometry(), frame,
                                                    config.objects, io::overlayScale(image.width()));
-      if (several) fs::create_directories(fs::path(overlays[i]).parent_path());
       orThrow(io::writePng(several ? overlays[i] : args.overlay, overlay));
     }
   }
   if (several && stderrIsTty()) std::cerr << "\r\033[K" << std::flush;
   // The JSON (lines) whole, once every image went through.
   if (!args.json.empty()) orThrow(io::writeFileAtomic(args.json, lines));
+  if (overlay_folder) overlay_folder->keep();
   if (args.json.empty() && args.overlay.empty()) {
     std::cout << lines;
     return;

@@ -251,6 +251,7 @@ void runEval(const EvalArgs& args) {
   if (!(args.tolerance > 0 && args.tolerance < 1))
     throw UsageError("--tolerance must be in (0, 1)");
   const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
+  if (!args.output.empty()) requireFolderOf(args.output);
   const Config& config = loaded.config;
   const ColorTable table = loadTableOrThrow(config);
   const auto colours = labelColours(args, config.colors);
@@ -302,13 +303,13 @@ void runEval(const EvalArgs& args) {
       {"table", config.colors.table}};
   // Pictures first (they may fail on a full disk); eval.json last, whole.
   std::string overlay_dir;
+  std::optional<OutputFolder> overlays;
   if (args.overlay || !args.overlay_dir.empty()) {
     overlay_dir = args.overlay_dir.empty() ? fs::path(out).parent_path().string() + "/eval_overlays"
                                            : args.overlay_dir;
     if (fs::path(out).parent_path().empty() && args.overlay_dir.empty())
       overlay_dir = "eval_overlays";
-    fs::create_directories(overlay_dir, ec);
-    if (ec) throw RuntimeError(overlay_dir + ": cannot create the folder: " + ec.message());
+    overlays.emplace(overlay_dir);  // removed again if eval fails before a picture
     // A previous eval's pictures go (the folder it marked as its own), no one else's.
     const std::string mark = overlay_dir + "/.vsonar-eval-overlays";
     if (fs::exists(mark)) {

@@ -349,14 +349,10 @@ void runRun(const RunArgs& args) {
   source_options.stop = [] { return g_stop.load(); };
   std::unique_ptr<io::FrameSource> source =
       orThrow(io::FrameSource::open(args.input, source_options));
+  // Both outputs' folders before the first frame (README, "Commands").
+  requireFolderOf(args.output);
   const std::string model_png = modelPngPath(args);
-  if (!model_png.empty()) {
-    const fs::path dir = fs::path(model_png).has_parent_path() ? fs::path(model_png).parent_path()
-                                                               : fs::path(".");
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec))
-      throw RuntimeError(model_png + ": folder " + dir.string() + " does not exist");
-  }
+  if (!model_png.empty()) requireFolderOf(model_png);
 
   LineFile out(args.output);
   Reporter report(stderrIsTty());

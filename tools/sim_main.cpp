@@ -91,15 +91,12 @@ void setEffects(const SimArgs& args, SimSetup& setup) {
   sim::SimOptions& base = setup.base;
   base.deliver_every_n_frames = args.deliver_every;
   base.deliver_latency_s = args.frame_latency_s;
+  // A recording holds whole frames (a video to look at), not only the pixels
+  // vision reads: the same loop, ~5x the rendering.
+  if (args.record) base.render_what_vision_reads = false;
   effects->apply(base.render);
   if (!effects->auto_camera) base.camera.auto_exposure = base.camera.auto_white_balance = false;
   if (!effects->light_changes) base.light_changes.enabled = false;
-}
-
-void createFolder(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw RuntimeError(dir + ": cannot create the folder: " + ec.message());
 }
 
 // The body the config's behaviour plans with is the body that collides.
@@ -236,7 +233,7 @@ sim::RunMetrics simulateRun(const SimArgs& args, const Config& config, const Sim
       orThrow(sim::ClosedLoop::create(config, table, world, options));
   const std::string dir =
       args.runs == 1 ? args.output : args.output + "/run_" + std::to_string(seed);
-  createFolder(dir);
+  OutputFolder folder(dir);  // removed again if this run fails before writing into it
   // The video: every 5th camera frame, played at 25 fps (5x real time).
   io::SimVideo video;
   const bool with_video = r < args.videos;
@@ -269,6 +266,7 @@ sim::RunMetrics simulateRun(const SimArgs& args, const Config& config, const Sim
       "%s, range error median %.3f m / p95 %.3f m\n",
       r + 1, seed, m.seconds, m.collisions, 100 * m.coverage, m.distance_m, m.mean_speed_mps,
       clearance, m.range_error_median_m, m.range_error_p95_m);
+  folder.keep();
   return m;
 }
 
@@ -376,8 +374,10 @@ void addSimCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--record", args->record,
                 "Also write what the sonar loop got and answered to DIR/record (per run): "
-                "frames/*.yuyv, poses.jsonl, odometry.csv and sonar.jsonl, for vsonar run to "
-                "replay (README: Replay a simulated run)");
+                "whole camera frames as raw YUYV (frames/*.yuyv, replayed exactly) and as a plain "
+                "video (camera.avi, MJPEG: any player, vsonar run --input as it is), poses.jsonl, "
+                "odometry.csv, config.yaml, table.tm and sonar.jsonl, for vsonar run to replay "
+                "(README: Replay a simulated run)");
   cmd->add_flag("--headless", args->headless, "No window (accepted for SPEC; there is none)");
   cmd->add_option("-o,--output", args->output, "Output folder")->required();
   cmd->callback([args] { runSim(*args); });

@@ -318,6 +318,9 @@ void runTrain(const TrainArgs& given) {
   TrainArgs args = given;
   for (const std::string& d : given.datasets) addDatasetPairs(d, args.images, args.labels);
   const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
+  // Both outputs or neither: their folders are checked before any work.
+  requireFolderOf(args.output);
+  if (!args.col_output.empty()) requireFolderOf(args.col_output);
   const Config& config = loaded.config;
   const ColorOptions& colors = config.colors;
   if (colors.classes.empty()) {
@@ -335,15 +338,6 @@ void runTrain(const TrainArgs& given) {
 
   const ColorTable table = orThrow(trainColorTable(examples, colors));
 
-  // Both outputs or neither: the .col's folder is checked before the table is written.
-  if (!args.col_output.empty()) {
-    namespace fs = std::filesystem;
-    const fs::path col(args.col_output);
-    std::error_code ec;
-    if (col.has_parent_path() && !fs::is_directory(col.parent_path(), ec))
-      throw RuntimeError(args.col_output + ": folder " + col.parent_path().string() +
-                         " does not exist");
-  }
   io::TmFile file;
   file.table = table;
   orThrow(io::writeTmFile(args.output, file));

@@ -188,6 +188,8 @@ void runTrainMask(const TrainMaskArgs& args) {
   if (!(args.max_range_m > 0.0 && args.max_range_m <= 1e3))
     throw UsageError("--max-range must lie in (0, 1000] m, got " + std::to_string(args.max_range_m));
   const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
+  requireFolderOf(args.output);
+  if (!args.picture.empty()) requireFolderOf(args.picture);
   const Config& config = loaded.config;
   if (config.objects.floor_classes.empty())
     throw UsageError("train-mask: the config names no objects.floor_classes");

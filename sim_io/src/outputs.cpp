@@ -164,63 +164,82 @@ RgbImage drawVideoFrame(const sim::ClosedLoop& loop, int height) {
   return internal::rgbFromBgr(out);
 }
 
+// An MJPEG AVI written to PATH.part.avi and renamed by close(): a run that
+// fails leaves no half-written video. FFmpeg's MJPEG where OpenCV has it (half
+// the size of OpenCV's own encoder, measured), else OpenCV's own.
+class MjpegFile {
+ public:
+  MjpegFile() = default;
+  MjpegFile(const MjpegFile&) = delete;
+  MjpegFile& operator=(const MjpegFile&) = delete;
+  ~MjpegFile() {
+    if (writer_.isOpened()) {
+      writer_.release();
+      std::error_code ec;
+      std::filesystem::remove(temp_, ec);  // never closed: not a whole video
+    }
+  }
+  void open(const std::string& path, double fps) {
+    path_ = path;
+    temp_ = path + ".part.avi";  // keep the extension: OpenCV picks the container by it
+    fps_ = fps;
+  }
+  // The first frame fixes the size; later ones of another size are scaled to it.
+  Status add(const cv::Mat& bgr) {
+    if (!writer_.isOpened()) {
+      size_ = bgr.size();
+      const int fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+      if (!writer_.open(temp_, cv::CAP_FFMPEG, fourcc, fps_, size_) &&
+          !writer_.open(temp_, cv::CAP_OPENCV_MJPEG, fourcc, fps_, size_)) {
+        return Error{path_ + ": cannot write the video"};
+      }
+    }
+    if (bgr.size() != size_) {
+      cv::Mat resized;
+      cv::resize(bgr, resized, size_);
+      writer_.write(resized);
+    } else {
+      writer_.write(bgr);
+    }
+    return okStatus();
+  }
+  Status close() {
+    if (!writer_.isOpened()) return Error{path_ + ": no video frames were written"};
+    writer_.release();
+    std::error_code ec;
+    std::filesystem::rename(temp_, path_, ec);
+    if (ec) return Error{path_ + ": cannot write the video: " + ec.message()};
+    return okStatus();
+  }
+
+ private:
+  cv::VideoWriter writer_;
+  std::string path_, temp_;
+  double fps_ = 25;
+  cv::Size size_;
+};
+
 struct SimVideo::Impl {
-  cv::VideoWriter writer;
-  std::string path, temp;
-  double fps = 25;
-  cv::Size size;
+  MjpegFile file;
 };
 
 SimVideo::SimVideo() : impl_(std::make_unique<Impl>()) {}
 
-SimVideo::~SimVideo() {
-  if (impl_->writer.isOpened()) {
-    impl_->writer.release();
-    std::error_code ec;
-    std::filesystem::remove(impl_->temp, ec);  // never closed: not a whole video
-  }
-}
+SimVideo::~SimVideo() = default;
 
 Status SimVideo::open(const std::string& path, double fps) {
-  impl_->path = path;
-  // Keep the extension: OpenCV picks the container by it.
-  impl_->temp = path + ".part.avi";
-  impl_->fps = fps;
+  impl_->file.open(path, fps);
   frames_ = 0;
   return okStatus();
 }
 
 Status SimVideo::add(const sim::ClosedLoop& loop) {
-  const cv::Mat frame = internal::bgrFromRgb(drawVideoFrame(loop));
-  if (!impl_->writer.isOpened()) {
-    impl_->size = frame.size();
-    // FFmpeg's MJPEG where OpenCV has it (half the size of OpenCV's own
-    // encoder, measured), else OpenCV's own.
-    const int fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-    if (!impl_->writer.open(impl_->temp, cv::CAP_FFMPEG, fourcc, impl_->fps, impl_->size) &&
-        !impl_->writer.open(impl_->temp, cv::CAP_OPENCV_MJPEG, fourcc, impl_->fps, impl_->size)) {
-      return Error{impl_->path + ": cannot write the video"};
-    }
-  }
-  if (frame.size() != impl_->size) {
-    cv::Mat resized;
-    cv::resize(frame, resized, impl_->size);
-    impl_->writer.write(resized);
-  } else {
-    impl_->writer.write(frame);
-  }
+  if (Status s = impl_->file.add(internal::bgrFromRgb(drawVideoFrame(loop))); !s) return s;
   ++frames_;
   return okStatus();
 }
 
-Status SimVideo::close() {
-  if (!impl_->writer.isOpened()) return Error{impl_->path + ": no video frames were written"};
-  impl_->writer.release();
-  std::error_code ec;
-  std::filesystem::rename(impl_->temp, impl_->path, ec);
-  if (ec) return Error{impl_->path + ": cannot write the video: " + ec.message()};
-  return okStatus();
-}
+Status SimVideo::close() { return impl_->file.close(); }
 
 namespace {
 
@@ -295,6 +314,7 @@ Result<std::unique_ptr<SonarRecorder>> SonarRecorder::open(const std::string& di
   std::error_code ec;
   std::filesystem::create_directories(dir + "/frames", ec);
   if (ec) return Error{dir + "/frames: cannot create the folder: " + ec.message()};
+  std::filesystem::remove(dir + "/camera.avi", ec);  // written whole by close()
   TmFile tm;
   tm.table = table;
   if (Status s = writeTmFile(dir + "/table.tm", tm); !s) return Error{s.error()};
@@ -304,6 +324,8 @@ Result<std::unique_ptr<SonarRecorder>> SonarRecorder::open(const std::string& di
   if (Status s = writeFileAtomic(dir + "/config.yaml", toYaml(replay)); !s) return Error{s.error()};
   std::unique_ptr<SonarRecorder> r(new SonarRecorder());
   r->dir_ = dir;
+  r->camera_ = std::make_unique<MjpegFile>();
+  r->camera_->open(dir + "/camera.avi", fps);
   r->objects_ = config.objects;
   r->fps_ = fps;
   r->width_ = config.camera.camera_info.image_width;
@@ -365,6 +387,18 @@ void SonarRecorder::onFrame(double t, const ImageView& image,
     fail(path + ": write failed");
     return;
   }
+  // The plain video: each pixel back to RGB by vsonar's own full-range inverse
+  // (OpenCV's YUYV conversion is the limited-range one), which vsonar run's
+  // reading of the video undoes.
+  cv::Mat bgr(image.height, image.width, CV_8UC3);
+  for (int v = 0; v < image.height; ++v) {
+    std::uint8_t* out = bgr.ptr<std::uint8_t>(v);
+    for (int u = 0; u < image.width; ++u, out += 3) yuvToRgb(pixelAt(image, u, v), out[2], out[1], out[0]);
+  }
+  if (Status s = camera_->add(bgr); !s) {
+    fail(s.error());
+    return;
+  }
   std::array<double, 3> xyz{}, rpy{};
   xyzRpyOfPose(robot_T_camera, xyz, rpy);
   if (std::fprintf(poses_,
@@ -400,6 +434,8 @@ Status SonarRecorder::close() {
     *file = nullptr;
   }
   if (!error_.empty()) return Error{error_};
+  if (frames_ > 0)
+    if (Status s = camera_->close(); !s) return s;
   // Last: the command that replays it, the mark of a whole recording.
   char command[512];
   std::snprintf(command, sizeof command,

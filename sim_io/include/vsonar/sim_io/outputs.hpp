@@ -46,6 +46,9 @@ RgbImage drawVideoFrame(const sim::ClosedLoop& loop, int height = 320);
 // vsonar sim --record DIR: what the sonar loop received, in the files vsonar
 // run reads, and what it answered, as vsonar run writes it:
 //   DIR/frames/000000.yuyv ...  every frame the sonar got (raw YUYV; --size WxH)
+//   DIR/camera.avi              the same frames as a plain video (MJPEG, the camera's
+//                               rate): what any player opens and vsonar run takes as
+//                               it is; lossy, so its replay is close, not the same
 //   DIR/poses.jsonl             the camera on the robot at each frame (--poses)
 //   DIR/odometry.csv            every odometry sample, in the order given (--odometry)
 //   DIR/sonar.jsonl             the loop's answer per frame (vsonar run's JSON lines)
@@ -55,6 +58,8 @@ RgbImage drawVideoFrame(const sim::ClosedLoop& loop, int height = 320);
 // command is in DIR/replay.sh) replays the run and must
 // write the same lines: the test that the front ends share one loop. Frames are
 // stamped index / F, so a recording needs every frame (no --deliver-every).
+class MjpegFile;
+
 class SonarRecorder : public sim::LoopObserver {
  public:
   // Creates DIR (and DIR/frames); fails if they cannot be made.
@@ -84,6 +89,7 @@ class SonarRecorder : public sim::LoopObserver {
   std::FILE* poses_ = nullptr;
   std::FILE* odometry_ = nullptr;
   std::FILE* sonar_ = nullptr;
+  std::unique_ptr<MjpegFile> camera_;
   int frames_ = 0;
   std::vector<double> scan_;
   std::string error_;

@@ -14,6 +14,7 @@ option(VSONAR_WERROR "Treat the important warnings as errors" ON)
 option(BUILD_SHARED_LIBS "Build shared libraries" OFF)
 option(VSONAR_BUILD_ROS "Build the ROS 1 package ros/vsonar_ros when ROS is found" ON)
 option(VSONAR_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; make fuzz)" OFF)
+option(VSONAR_BUILD_PYTHON "Build the Python module (pybind11) when pybind11 and Python are found" ON)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -239,6 +240,11 @@ if(VSONAR_BUILD_BENCH AND VSONAR_BUILD_IO)
   target_compile_definitions(vsonar_bench PRIVATE VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(vsonar_bench PRIVATE vsonar_sim_io benchmark::benchmark opencv_core
                         opencv_imgproc vsonar_warnings)
+endif()
+
+# --- Python module: `import vsonar` (python/), built when pybind11 is found ---
+if(VSONAR_BUILD_PYTHON AND VSONAR_BUILD_IO)
+  include(python/CMakeLists.txt)
 endif()
 
 # --- ROS 1 package: built when ROS is found, skipped with a note when not ---

@@ -5,7 +5,8 @@
 #                  simulation with its pictures)
 #   make test      install what is missing, build, run the whole suite
 #   make build     build into build/ (the command lands at build/bin/vsonar)
-#   make install   install library, headers, CMake package and command (PREFIX=/usr/local)
+#   make install   install library, headers, CMake package, command and Python module
+#                  (PREFIX=/usr/local)
 #   make bench     run the benchmarks, write build/bench/results.json, print the table
 #   make asan      the suite under AddressSanitizer + UndefinedBehaviorSanitizer, float-to-int
 #                  overflow included (build-asan/)
@@ -21,21 +22,25 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 BUILD_TYPE ?= Release
 CMAKE_FLAGS ?=
 
-# ROS 1 as Debian packages it (ros/vsonar_ros, its rostests, roscore, rostopic).
+# ROS 1 as Debian packages it (ros/vsonar_ros, its rostests, roscore, rostopic; python3-nose
+# only so that catkin does not say at configure time that nosetests is missing).
 ROS_PACKAGES := ros-base-dev libimage-transport-dev libtf2-ros-dev libtf2-eigen-dev \
   libtf2-geometry-msgs-dev libsensor-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev \
   libnav-msgs-dev libnodeletlib-dev libnodeletlib-tools python3-rostest librostest-dev \
   python3-roslaunch python3-rostopic python3-rosnode python3-rospy python3-sensor-msgs \
-  python3-geometry-msgs
+  python3-geometry-msgs python3-nose
 
 # What the library and the vsonar command need (make demo installs only these).
 DEMO_PACKAGES := build-essential cmake pkg-config \
   libeigen3-dev libopencv-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libpng-dev libjpeg-dev \
   libboost-dev
 
+# The Python module (python/): pybind11, Debian's Python with numpy, pytest for its suite.
+PYTHON_PACKAGES := python3-dev pybind11-dev python3-numpy python3-pytest
+
 # Every Debian package the build, tests and benchmarks need.
 APT_PACKAGES := $(DEMO_PACKAGES) python3 libgtest-dev libbenchmark-dev clang libclang-rt-14-dev \
-  $(ROS_PACKAGES)
+  $(PYTHON_PACKAGES) $(ROS_PACKAGES)
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps install-packages build test demo install bench asan fuzz soak format clean
@@ -75,7 +80,8 @@ demo:
 	@$(MAKE) --no-print-directory install-packages PACKAGES="$(DEMO_PACKAGES)"
 	@echo "== building the vsonar command only (build-demo/; make test builds everything in build/)"
 	@[ -f build-demo/Makefile ] || cmake -S . -B build-demo -DCMAKE_BUILD_TYPE=Release \
-	  -DVSONAR_BUILD_TESTS=OFF -DVSONAR_BUILD_BENCH=OFF -DVSONAR_BUILD_ROS=OFF >/dev/null
+	  -DVSONAR_BUILD_TESTS=OFF -DVSONAR_BUILD_BENCH=OFF -DVSONAR_BUILD_ROS=OFF \
+	  -DVSONAR_BUILD_PYTHON=OFF >/dev/null
 	cmake --build build-demo -j $(JOBS) --target vsonar_cli
 	@mkdir -p $(DEMO_OUT)
 	@echo "== vsonar demo: train a colour table on a labelled example, segment and scan another image"
@@ -92,8 +98,24 @@ demo:
 	$(DEMO_BIN) sim --seconds 50 --seed 1 --video 0 -o $(DEMO_OUT)/sim
 	@echo "== with the video (camera | world | model, 5x real time): $(DEMO_BIN) sim --seconds 50 -o $(DEMO_OUT)/sim"
 
+# The module goes where the Python it was built for (Debian's) looks under PREFIX; when the
+# python3 on PATH is another interpreter of the same ABI (pyenv, a venv), into its site too,
+# so that `python3 -c "import vsonar"` works as the README says.
 install: build
 	cmake --install build --prefix $(PREFIX)
+	@built=$$(cat build/python/python_executable.txt 2>/dev/null); \
+	module=$$(ls build/python/vsonar*.so 2>/dev/null | head -1); \
+	on_path=$$(command -v python3 || true); \
+	case "$(PREFIX)" in /usr|/usr/local) ;; *) on_path="";; esac; \
+	if [ -n "$$built" ] && [ -n "$$module" ] && [ -n "$$on_path" ]; then \
+	  info='import sys, sysconfig; print(sys.executable, sysconfig.get_config_var("EXT_SUFFIX"), sysconfig.get_paths()["purelib"])'; \
+	  read -r b_exe b_ext b_site <<< "$$($$built -c "$$info")"; \
+	  read -r p_exe p_ext p_site <<< "$$($$on_path -c "$$info")"; \
+	  if [ "$$b_exe" != "$$p_exe" ] && [ "$$b_ext" = "$$p_ext" ]; then \
+	    install -m 644 "$$module" "$$p_site/" && \
+	    echo "make install: the module also for $$p_exe ($$p_site; numpy comes from that Python)"; \
+	  fi; \
+	fi
 
 bench: build
 	@mkdir -p build/bench
@@ -104,6 +126,7 @@ bench: build
 
 asan: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVSONAR_BUILD_BENCH=OFF -DVSONAR_BUILD_ROS=OFF \
+	  -DVSONAR_BUILD_PYTHON=OFF \
 	  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=undefined,float-cast-overflow -fno-omit-frame-pointer" \
 	  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined,float-cast-overflow"
 	cmake --build build-asan -j $(JOBS)
@@ -112,7 +135,8 @@ asan: deps
 
 fuzz: deps
 	cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  -DVSONAR_BUILD_TESTS=OFF -DVSONAR_BUILD_BENCH=OFF -DVSONAR_BUILD_ROS=OFF -DVSONAR_BUILD_FUZZ=ON \
+	  -DVSONAR_BUILD_TESTS=OFF -DVSONAR_BUILD_BENCH=OFF -DVSONAR_BUILD_ROS=OFF -DVSONAR_BUILD_PYTHON=OFF \
+	  -DVSONAR_BUILD_FUZZ=ON \
 	  -DVSONAR_WERROR=OFF \
 	  -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer -gline-tables-only" \
 	  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"

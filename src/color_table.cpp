@@ -82,6 +82,12 @@ Status classifyImage(const ColorTable& table, const ImageView& image, std::uint8
           out[x] = lut[ColorTable::index(row[0], row[1], row[2])];
         }
         break;
+      case PixelFormat::kRgb:
+        for (int x = 0; x < image.width; ++x, row += 3) {
+          const Yuv p = rgbToYuv(row[0], row[1], row[2]);
+          out[x] = lut[ColorTable::index(p.y, p.u, p.v)];
+        }
+        break;
     }
   }
   return okStatus();

@@ -43,7 +43,8 @@ TEST(ClassifyImage, EqualsPerPixelLookupForEveryFormat) {
   std::mt19937 rng(11);
   const int w = 38, h = 12;
   for (PixelFormat f :
-       {PixelFormat::kYuyv, PixelFormat::kUyvy, PixelFormat::kNv12, PixelFormat::kYuv444}) {
+       {PixelFormat::kYuyv, PixelFormat::kUyvy, PixelFormat::kNv12, PixelFormat::kYuv444,
+        PixelFormat::kRgb}) {
     const std::ptrdiff_t stride = minStrideBytes(f, w) + 5;
     std::vector<std::uint8_t> bytes(static_cast<std::size_t>(stride) * h * 2);
     for (auto& b : bytes) b = static_cast<std::uint8_t>(rng());

@@ -14,6 +14,8 @@ const char* pixelFormatName(PixelFormat format) {
       return "nv12";
     case PixelFormat::kYuv444:
       return "yuv444";
+    case PixelFormat::kRgb:
+      return "rgb";
   }
   return "unknown";
 }
@@ -26,6 +28,7 @@ std::ptrdiff_t minStrideBytes(PixelFormat format, int width) {
     case PixelFormat::kNv12:
       return width;
     case PixelFormat::kYuv444:
+    case PixelFormat::kRgb:
       return std::ptrdiff_t{3} * width;
   }
   return 0;

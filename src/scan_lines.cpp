@@ -158,7 +158,8 @@ void rasterise(Pt a, Pt b, int width, int height, ScanPixel* out, std::size_t& n
   double minor = a_minor + (m0 - a_major) * slope;
   const double dminor = slope * step;
   const std::ptrdiff_t stride = layout.stride_bytes;
-  const int bytes_per_u = layout.format == PixelFormat::kYuv444 ? 3 : 1;
+  const int bytes_per_u =
+      layout.format == PixelFormat::kYuv444 || layout.format == PixelFormat::kRgb ? 3 : 1;
   const bool pairs = layout.format == PixelFormat::kYuyv || layout.format == PixelFormat::kUyvy;
   int i = 0;
   for (int m = m0; i < count; ++i, m += step, minor += dminor) {
@@ -479,6 +480,10 @@ inline std::uint8_t classifyAt(const std::uint8_t* lut, const std::uint8_t* data
     const std::uint8_t* uv =
         data + l.chroma_offset + l.chroma_stride_bytes * (p.v >> 1) + (p.u & ~1);
     return lut[ColorTable::index(data[p.offset], uv[0], uv[1])];
+  } else if constexpr (kFormat == PixelFormat::kRgb) {
+    const std::uint8_t* q = data + p.offset;
+    const Yuv c = rgbToYuv(q[0], q[1], q[2]);
+    return lut[ColorTable::index(c.y, c.u, c.v)];
   } else {
     const std::uint8_t* q = data + p.offset;
     return lut[ColorTable::index(q[0], q[1], q[2])];
@@ -615,6 +620,10 @@ Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
     case PixelFormat::kYuv444:
       scanAll<PixelFormat::kYuv444>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
                                     prefetch);
+      break;
+    case PixelFormat::kRgb:
+      scanAll<PixelFormat::kRgb>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
+                                 prefetch);
       break;
   }
   return okStatus();

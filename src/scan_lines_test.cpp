@@ -363,17 +363,52 @@ struct NoisyBands {
   ImageView view() const { return {frame.data(), 320, 240, 960, PixelFormat::kYuv444}; }
 };
 
-ScanGeometry geometry444(const CameraModel& m, int smooth_px) {
+ScanGeometry geometry444(const CameraModel& m, int smooth_px,
+                         PixelFormat format = PixelFormat::kYuv444) {
   ScanOptions o;
   o.smooth_px = smooth_px;
   ImageLayout l = layoutOf(m);
-  l.format = PixelFormat::kYuv444;
+  l.format = format;
   l.stride_bytes = 3 * m.width();
   ScanGeometry g;
   EXPECT_TRUE(computeScanGeometry(PlacedCamera::create(m, pose(0.25, 30)).value(), o, l,
                                   BodyMask{}, g)
                   .ok());
   return g;
+}
+
+// kRgb (numpy's and PIL's frames, read in place) scans as its kYuv444
+// conversion does, pixel by pixel through rgbToYuv: the same runs, with and
+// without smoothing (which averages the converted neighbours).
+TEST(ScanLines, RgbFramesScanAsTheirYuvConversion) {
+  const CameraModel m = CameraModel::create(pinhole()).value();
+  std::mt19937 rng(5);
+  ColorTable table;
+  for (int i = 0; i < ColorTable::kSize; ++i) table.data()[i] = static_cast<std::uint8_t>(rng() % 5);
+  std::vector<std::uint8_t> rgb(320 * 240 * 3), yuv(rgb.size());
+  for (std::size_t i = 0; i < rgb.size(); i += 3) {
+    for (int c = 0; c < 3; ++c) rgb[i + c] = static_cast<std::uint8_t>(rng());
+    const Yuv p = rgbToYuv(rgb[i], rgb[i + 1], rgb[i + 2]);
+    yuv[i] = p.y, yuv[i + 1] = p.u, yuv[i + 2] = p.v;
+  }
+  const ImageView rgb_view{rgb.data(), 320, 240, 960, PixelFormat::kRgb};
+  const ImageView yuv_view{yuv.data(), 320, 240, 960, PixelFormat::kYuv444};
+  for (int smooth : {0, 1}) {
+    const ScanGeometry g_rgb = geometry444(m, smooth, PixelFormat::kRgb);
+    const ScanGeometry g_yuv = geometry444(m, smooth);
+    ScanRuns a, b;
+    ASSERT_TRUE(classifyScanLines(g_rgb, table, rgb_view, a).ok());
+    ASSERT_TRUE(classifyScanLines(g_yuv, table, yuv_view, b).ok());
+    int runs = 0;
+    for (int k = 0; k < static_cast<int>(g_rgb.rays().size()); ++k) {
+      ASSERT_EQ(a.numRuns(k), b.numRuns(k)) << "smooth " << smooth << ", ray " << k;
+      for (std::uint32_t i = 0; i < a.numRuns(k); ++i, ++runs) {
+        EXPECT_EQ(a.runs(k)[i].class_id, b.runs(k)[i].class_id);
+        EXPECT_EQ(a.runs(k)[i].count, b.runs(k)[i].count);
+      }
+    }
+    EXPECT_GT(runs, 100) << "random pixels of 5 classes: many runs";
+  }
 }
 
 TEST(ScanSmoothing, NoiseAcrossTheLineIsAveragedAwayAndTheBoundaryStays) {

@@ -7,6 +7,9 @@
 //   kUyvy    packed 4:2:2, bytes U Y0 V Y1 per pixel pair (ROS yuv422, AIBO camera)
 //   kNv12    planar 4:2:0, a Y plane then an interleaved U V plane at half resolution
 //   kYuv444  packed 4:4:4, bytes Y U V per pixel (what vsonar makes of PNG/JPEG input)
+//   kRgb     packed RGB, bytes R G B per pixel (numpy / PIL order), each pixel read
+//            turned into YUV by rgbToYuv: the same classes as its kYuv444 conversion,
+//            without converting the pixels vision does not read
 #pragma once
 
 #include <cstddef>
@@ -17,7 +20,7 @@
 
 namespace vsonar {
 
-enum class PixelFormat : std::uint8_t { kYuyv, kUyvy, kNv12, kYuv444 };
+enum class PixelFormat : std::uint8_t { kYuyv, kUyvy, kNv12, kYuv444, kRgb };
 
 // The largest image vsonar takes, from a camera_info, a file's header or a
 // stream's --size: 8192 pixels a side and 2^25 pixels in all (8K UHD fits).
@@ -55,6 +58,18 @@ std::ptrdiff_t minStrideBytes(PixelFormat format, int width);
 // 4:2:2 formats, even width and height for NV12, stride not below the minimum.
 Status validate(const ImageView& image);
 
+// RGB to Y'CbCr with the BT.601 coefficients at full range (the JFIF / JPEG
+// convention: Y, U, V all span 0..255), rounded to nearest. This is how PNG and
+// JPEG input is turned into YUV; see docs/algorithm.md for why full range.
+inline Yuv rgbToYuv(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+  // Fixed point with 16 fractional bits; constants are round(c * 65536).
+  const int y = (19595 * r + 38470 * g + 7471 * b + 32768) >> 16;
+  const int u = ((-11058 * r - 21710 * g + 32768 * b + 32768) >> 16) + 128;
+  const int v = ((32768 * r - 27439 * g - 5329 * b + 32768) >> 16) + 128;
+  auto clamp = [](int c) { return static_cast<std::uint8_t>(c < 0 ? 0 : (c > 255 ? 255 : c)); };
+  return {clamp(y), clamp(u), clamp(v)};
+}
+
 // The YUV value at pixel (x, y). No bounds checks: the caller keeps x, y inside
 // a validated view. Chroma of subsampled formats is shared by the pixel pair
 // (and 2x2 block for NV12), as the sensor produced it.
@@ -81,21 +96,14 @@ inline Yuv pixelAt(const ImageView& image, int x, int y) {
       const std::uint8_t* p = row + 3 * x;
       return {p[0], p[1], p[2]};
     }
+    case PixelFormat::kRgb: {
+      const std::uint8_t* p = row + 3 * x;
+      return rgbToYuv(p[0], p[1], p[2]);
+    }
   }
   return {};
 }
 
-// RGB to Y'CbCr with the BT.601 coefficients at full range (the JFIF / JPEG
-// convention: Y, U, V all span 0..255), rounded to nearest. This is how PNG and
-// JPEG input is turned into YUV; see docs/algorithm.md for why full range.
-inline Yuv rgbToYuv(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
-  // Fixed point with 16 fractional bits; constants are round(c * 65536).
-  const int y = (19595 * r + 38470 * g + 7471 * b + 32768) >> 16;
-  const int u = ((-11058 * r - 21710 * g + 32768 * b + 32768) >> 16) + 128;
-  const int v = ((32768 * r - 27439 * g - 5329 * b + 32768) >> 16) + 128;
-  auto clamp = [](int c) { return static_cast<std::uint8_t>(c < 0 ? 0 : (c > 255 ? 255 : c)); };
-  return {clamp(y), clamp(u), clamp(v)};
-}
 
 // Packed 4:2:2 (kYuyv: Y0 U Y1 V; kUyvy: U Y0 V Y1) from tightly packed RGB
 // rows, with rgbToYuv; each pixel pair shares the mean of its chroma, rounded.

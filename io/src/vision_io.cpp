@@ -22,10 +22,17 @@ using internal::round6;
 std::string visionJson(const ScanGeometry& geometry, const VisionFrame& frame,
                        const ObjectOptions& objects, double angle_increment_rad, bool one_line,
                        const std::string& image) {
+  return visionJson(geometry.layout().width, geometry.layout().height, frame, objects,
+                    angle_increment_rad, one_line, image);
+}
+
+std::string visionJson(int width, int height, const VisionFrame& frame,
+                       const ObjectOptions& objects, double angle_increment_rad, bool one_line,
+                       const std::string& image) {
   Json root;
   if (!image.empty()) root["image"] = image;
-  root["width"] = geometry.layout().width;
-  root["height"] = geometry.layout().height;
+  root["width"] = width;
+  root["height"] = height;
   root["angle_increment_rad"] = round6(angle_increment_rad);
   std::vector<int> order(static_cast<std::size_t>(frame.numRays()));
   std::iota(order.begin(), order.end(), 0);

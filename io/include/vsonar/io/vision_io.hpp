@@ -20,6 +20,10 @@ namespace vsonar::io {
 std::string visionJson(const ScanGeometry& geometry, const VisionFrame& frame,
                        const ObjectOptions& objects, double angle_increment_rad,
                        bool one_line = false, const std::string& image = "");
+// The same for an image of width x height (what the geometry gives above).
+std::string visionJson(int width, int height, const VisionFrame& frame,
+                       const ObjectOptions& objects, double angle_increment_rad,
+                       bool one_line = false, const std::string& image = "");
 
 // Every pixel of a frame as RGB (BT.601 full range), for pictures.
 RgbImage toRgb(const YuvImage& image);

@@ -121,6 +121,8 @@ if(VSONAR_BUILD_IO)
   set_target_properties(vsonar_sim_io PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME sim_io)
   list(APPEND vsonar_install_targets vsonar_sim_io)
 
+  include(web/CMakeLists.txt)
+
   add_executable(vsonar_cli
     tools/main.cpp
     tools/cli_parse.cpp
@@ -133,11 +135,16 @@ if(VSONAR_BUILD_IO)
     tools/eval_main.cpp
     tools/print_config_main.cpp
     tools/run_main.cpp
+    tools/serve.cpp
     tools/sim_main.cpp)
   set_target_properties(vsonar_cli PROPERTIES OUTPUT_NAME vsonar)
   target_compile_definitions(vsonar_cli PRIVATE VSONAR_VERSION="${PROJECT_VERSION}"
     VSONAR_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   target_link_libraries(vsonar_cli PRIVATE vsonar_sim_io CLI11::CLI11 opencv_core vsonar_warnings)
+  if(VSONAR_HAVE_WEB)
+    target_link_libraries(vsonar_cli PRIVATE vsonar_web)
+    target_compile_definitions(vsonar_cli PRIVATE VSONAR_WITH_WEB=1)
+  endif()
   list(APPEND vsonar_install_targets vsonar_cli)
 
   # Makes the example scene of examples/data (kept in git; rerun to regenerate).

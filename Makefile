@@ -38,9 +38,14 @@ DEMO_PACKAGES := build-essential cmake pkg-config \
 # The Python module (python/): pybind11, Debian's Python with numpy, pytest for its suite.
 PYTHON_PACKAGES := python3-dev pybind11-dev python3-numpy python3-pytest
 
+# The live web view (--serve) and its test in a real browser (Chromium driven by
+# playwright-core from npm, tests/browser; Debian's nodejs and npm unless node and npm are
+# there already, from elsewhere).
+WEB_PACKAGES := libcpp-httplib-dev chromium $(shell command -v npm >/dev/null 2>&1 || echo nodejs npm)
+
 # Every Debian package the build, tests and benchmarks need.
 APT_PACKAGES := $(DEMO_PACKAGES) python3 libgtest-dev libbenchmark-dev clang libclang-rt-14-dev \
-  $(PYTHON_PACKAGES) $(ROS_PACKAGES)
+  $(PYTHON_PACKAGES) $(WEB_PACKAGES) $(ROS_PACKAGES)
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps install-packages build test demo install bench asan fuzz soak format clean
@@ -104,16 +109,15 @@ demo:
 install: build
 	cmake --install build --prefix $(PREFIX)
 	@built=$$(cat build/python/python_executable.txt 2>/dev/null); \
-	module=$$(ls build/python/vsonar*.so 2>/dev/null | head -1); \
 	on_path=$$(command -v python3 || true); \
 	case "$(PREFIX)" in /usr|/usr/local) ;; *) on_path="";; esac; \
-	if [ -n "$$built" ] && [ -n "$$module" ] && [ -n "$$on_path" ]; then \
-	  info='import sys, sysconfig; print(sys.executable, sysconfig.get_config_var("EXT_SUFFIX"), sysconfig.get_paths()["purelib"])'; \
-	  read -r b_exe b_ext b_site <<< "$$($$built -c "$$info")"; \
-	  read -r p_exe p_ext p_site <<< "$$($$on_path -c "$$info")"; \
-	  if [ "$$b_exe" != "$$p_exe" ] && [ "$$b_ext" = "$$p_ext" ]; then \
-	    install -m 644 "$$module" "$$p_site/" && \
-	    echo "make install: the module also for $$p_exe ($$p_site; numpy comes from that Python)"; \
+	if [ -n "$$built" ] && [ -n "$$on_path" ]; then \
+	  info='import sys, sysconfig; print(sys.executable); print(sysconfig.get_config_var("EXT_SUFFIX")); print(sysconfig.get_paths()["purelib"])'; \
+	  mapfile -t b < <("$$built" -c "$$info"); mapfile -t p < <("$$on_path" -c "$$info"); \
+	  module="build/python/vsonar$${b[1]}"; \
+	  if [ -f "$$module" ] && [ "$${b[0]}" != "$${p[0]}" ] && [ "$${b[1]}" = "$${p[1]}" ]; then \
+	    install -m 644 "$$module" "$${p[2]}/" && \
+	    echo "make install: the module also for $${p[0]} ($${p[2]}; numpy comes from that Python)"; \
 	  fi; \
 	fi
 

@@ -7,7 +7,8 @@ Each round times Pipeline.process from Python on N frames and the same frame
 through the C++ pipeline N times in the same process (no Python between), side
 by side; the table gives the medians over the rounds and their difference,
 the binding's cost: argument checks, the view on the array, the detections
-copied out. With an RGB frame the binding also converts it to YUV.
+copied out. Both frames are read in place (an RGB one is turned into YUV pixel
+by pixel by the core as the pipeline reads it, PixelFormat::kRgb).
 """
 import argparse
 import os

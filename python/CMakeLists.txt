@@ -12,6 +12,7 @@ if(Python_FOUND)
 endif()
 if(NOT Python_FOUND OR NOT pybind11_FOUND)
   message(STATUS "vsonar: the Python module is skipped (needs pybind11-dev and python3-dev: make deps)")
+  file(REMOVE ${PROJECT_BINARY_DIR}/python/python_executable.txt)  # make install: nothing to copy
   return()
 endif()
 
@@ -24,14 +25,15 @@ target_compile_definitions(vsonar_python PRIVATE VSONAR_VERSION="${PROJECT_VERSI
   VSONAR_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_FULL_DATADIR}/vsonar/config")
 target_link_libraries(vsonar_python PRIVATE vsonar_io vsonar_warnings)
 
-# Where Debian's Python looks for modules under the prefix (/usr/local:
-# /usr/local/lib/python3.X/dist-packages); other Pythons say site-packages.
+# Where Debian's Python looks for modules under the prefix: /usr/local/lib/python3.X/dist-packages,
+# /usr/lib/python3/dist-packages for /usr; other Pythons say site-packages.
 if(NOT VSONAR_PYTHON_INSTALL_DIR)
-  set(VSONAR_PYTHON_INSTALL_DIR
-    "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages")
   if(NOT Python_EXECUTABLE MATCHES "^/usr/bin/")
-    set(VSONAR_PYTHON_INSTALL_DIR
-      "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages")
+    set(VSONAR_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages")
+  elseif(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+    set(VSONAR_PYTHON_INSTALL_DIR "lib/python3/dist-packages")
+  else()
+    set(VSONAR_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages")
   endif()
 endif()
 install(TARGETS vsonar_python LIBRARY DESTINATION ${VSONAR_PYTHON_INSTALL_DIR})

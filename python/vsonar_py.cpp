@@ -13,6 +13,8 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -97,6 +99,7 @@ std::vector<std::string> typeNames(const Config& c) {
 // (H, 2W) uint8 is YUYV (or UYVY with format="uyvy"); (H, W, 3) uint8 is RGB,
 // each pixel read turned into YUV as PNG and JPEG files are (PixelFormat::kRgb).
 // Rows may be padded (a stride larger than the row), pixels must be packed.
+// Checked as the pipeline checks a view (validate: even widths for 4:2:2, ...).
 ImageView viewOf(const py::array& frame, const std::string& format) {
   if (frame.dtype().kind() != 'u' || frame.itemsize() != 1)
     raise("frame: an array of uint8 is needed, not " + std::string(py::str(frame.dtype())));
@@ -123,12 +126,29 @@ ImageView viewOf(const py::array& frame, const std::string& format) {
     view = ImageView{data, static_cast<int>(w), static_cast<int>(h),
                      static_cast<std::ptrdiff_t>(stride(0)),
                      format == "uyvy" ? PixelFormat::kUyvy : PixelFormat::kYuyv};
-    return view;
+  } else {
+    if (format != "rgb" && format != "auto")
+      raise("frame: format '" + format + "' for a 3-channel frame: rgb");
+    view = ImageView{data, static_cast<int>(w), static_cast<int>(h),
+                     static_cast<std::ptrdiff_t>(stride(0)), PixelFormat::kRgb};
   }
-  if (format != "rgb" && format != "auto")
-    raise("frame: format '" + format + "' for a 3-channel frame: rgb");
-  return ImageView{data, static_cast<int>(w), static_cast<int>(h),
-                   static_cast<std::ptrdiff_t>(stride(0)), PixelFormat::kRgb};
+  if (Status s = validate(view); !s) raise("frame: " + s.error());
+  return view;
+}
+
+// A frame given as any array-like (an ndarray is used as it is, anything else
+// converted once): the array it views stays alive with it.
+struct Frame {
+  py::array array;
+  ImageView view;
+};
+
+Frame frameOf(const py::object& frame, const std::string& format) {
+  Frame f;
+  f.array = py::array::ensure(frame);
+  if (!f.array) raise("frame: an array is needed (numpy.ndarray of uint8)");
+  f.view = viewOf(f.array, format);
+  return f;
 }
 
 // robot_T_camera from None (the configured pose), a 4x4 matrix, or a dict /
@@ -156,6 +176,11 @@ std::optional<Eigen::Isometry3d> poseOf(const py::object& pose) {
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) t(r, c) = m.at(r, c);
   if (!t.allFinite()) raise("pose: a value is not finite");
+  const Eigen::Matrix3d r = t.topLeftCorner<3, 3>();
+  if (!(r.transpose() * r).isApprox(Eigen::Matrix3d::Identity(), 1e-6) ||
+      std::abs(r.determinant() - 1.0) > 1e-6 ||
+      !t.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1), 1e-12))
+    raise("pose: a 4x4 matrix must be rigid (a rotation, a translation, bottom row 0 0 0 1)");
   Eigen::Isometry3d out;
   out.matrix() = t;
   return out;
@@ -211,19 +236,23 @@ struct Detections {
 struct Pipeline {
   std::shared_ptr<const Config> config;
   std::unique_ptr<VisionPipeline> pipeline;
+  std::mutex mutex;  // process() runs without the GIL
 
   Pipeline(const RobotConfig& c, const ColorTable& table)
       : config(std::make_shared<const Config>(c.config)),
         pipeline(std::make_unique<VisionPipeline>(
             orRaise(VisionPipeline::create(c.config, table)))) {}
 
-  Detections process(const py::array& image, const py::object& pose, const std::string& format) {
-    const ImageView view = viewOf(image, format);
+  Detections process(const py::object& image, const py::object& pose, const std::string& format) {
+    const Frame frame = frameOf(image, format);
+    const ImageView& view = frame.view;
     const std::optional<Eigen::Isometry3d> p = poseOf(pose);
     Detections d;
     Status s = okStatus();
     {
+      // Without the GIL (other threads run on), one frame at a time.
       py::gil_scoped_release release;
+      std::lock_guard<std::mutex> lock(mutex);
       s = p ? pipeline->process(view, *p, d.frame) : pipeline->process(view, d.frame);
     }
     orRaise(s);
@@ -236,8 +265,10 @@ struct Pipeline {
 
   // The same frame through process() `n` times in C++ (no Python between): the
   // cost the binding adds is process()'s time from Python less this one's.
-  double nativeSecondsPerFrame(const py::array& image, int n) {
-    const ImageView view = viewOf(image, "auto");
+  double nativeSecondsPerFrame(const py::object& image, int n) {
+    const Frame f = frameOf(image, "auto");
+    const ImageView& view = f.view;
+    std::lock_guard<std::mutex> lock(mutex);
     VisionFrame frame;
     orRaise(pipeline->process(view, frame));
     const auto t0 = std::chrono::steady_clock::now();
@@ -250,28 +281,50 @@ struct Sonar {
   std::shared_ptr<const Config> config;
   std::unique_ptr<VisualSonar> sonar;
   std::vector<double> scan;
+  std::mutex mutex;          // add_frame runs without the GIL: one call at a time
+  bool frame_done = false;   // the next input starts a new frame's warnings
+  double frame_t = 0.0;      // the last frame's stamp
 
   Sonar(const RobotConfig& c, const ColorTable& table)
       : config(std::make_shared<const Config>(c.config)),
         sonar(std::make_unique<VisualSonar>(orRaise(VisualSonar::create(c.config, table)))) {}
 
+  // The warnings are those of one frame: the odometry before it and the frame.
+  void newInput() {
+    if (frame_done) sonar->clearWarnings();
+    frame_done = false;
+  }
+
+  void addOdometry(double t, double x, double y, double theta, long id) {
+    std::lock_guard<std::mutex> lock(mutex);
+    newInput();
+    sonar->addOdometry(t, x, y, theta, id);
+  }
+
   bool addFrame(double t, const py::object& image, const py::object& pose,
                 const std::string& format) {
-    if (image.is_none()) return sonar->addFrameWithoutVision(t);
-    const ImageView view = viewOf(image.cast<py::array>(), format);
-    const Eigen::Isometry3d p = poseOf(pose).value_or(sonar->pipeline().configuredPose());
+    std::optional<Frame> frame;
+    if (!image.is_none()) frame = frameOf(image, format);
+    const std::optional<Eigen::Isometry3d> p = poseOf(pose);
     py::gil_scoped_release release;
-    return sonar->addFrame(t, view, p);
+    std::lock_guard<std::mutex> lock(mutex);
+    newInput();
+    frame_done = true;
+    frame_t = t;
+    if (!frame) return sonar->addFrameWithoutVision(t);
+    return sonar->addFrame(t, frame->view, p.value_or(sonar->pipeline().configuredPose()));
   }
 
   py::array_t<double> scanArray() {
+    std::lock_guard<std::mutex> lock(mutex);
     sonar->scan(sonar->avoidMask(), scan);
     py::array_t<double> out(static_cast<py::ssize_t>(scan.size()));
     std::copy(scan.begin(), scan.end(), out.mutable_data());
     return out;
   }
 
-  py::dict command(std::optional<double> now) const {
+  py::dict command(std::optional<double> now) {
+    std::lock_guard<std::mutex> lock(mutex);
     const WanderCommand c = sonar->command(now ? *now : sonar->time());
     py::dict d;
     d["forward_mps"] = c.forward_mps;
@@ -283,7 +336,8 @@ struct Sonar {
 
   // The model's points: one row (slice angle, type, x, y, last seen) per
   // (slice, type) that holds one.
-  py::dict modelPoints() const {
+  py::dict modelPoints() {
+    std::lock_guard<std::mutex> lock(mutex);
     const RadialModel& m = sonar->model();
     std::vector<double> rows;
     for (int k = 0; k < m.numAngles(); ++k)
@@ -312,19 +366,34 @@ struct Sonar {
     return d;
   }
 
-  // vsonar run's JSON line of the last frame, as a dict.
-  py::dict record(int frame, const std::string& name) {
-    io::RunRecord r = io::frameRecord(*sonar, frame, sonar->time(), name, scan);
-    for (const SonarWarning& w : sonar->warnings()) r.warnings.push_back(w.text);
+  // vsonar run's JSON line of the last frame, as a dict: its warnings as run
+  // says them (a frame's by `name`, an odometry sample's by `odometry` and the
+  // id given to add_odometry, run's line in the CSV).
+  py::dict record(int frame, const std::string& name, const std::string& odometry) {
+    std::lock_guard<std::mutex> lock(mutex);
+    io::RunRecord r = io::frameRecord(*sonar, frame, frame_t, name, scan);
+    for (const SonarWarning& w : sonar->warnings())
+      r.warnings.push_back(io::sonarWarningText(w, name, odometry));
     const std::string line = io::runJsonLine(r, config->objects);
     return py::module_::import("json").attr("loads")(line).cast<py::dict>();
   }
 
-  std::vector<std::string> takeWarnings() {
+  std::vector<std::string> warnings() {
+    std::lock_guard<std::mutex> lock(mutex);
     std::vector<std::string> out;
     for (const SonarWarning& w : sonar->warnings()) out.push_back(w.text);
-    sonar->clearWarnings();
     return out;
+  }
+
+  Detections detections() {
+    std::lock_guard<std::mutex> lock(mutex);
+    Detections d;
+    d.frame = sonar->vision();
+    d.width = config->camera.camera_info.image_width;
+    d.height = config->camera.camera_info.image_height;
+    d.increment = config->scan.angleIncrementRad();
+    d.config = config;
+    return d;
   }
 };
 
@@ -340,8 +409,12 @@ LabelImage labelsOf(const py::object& labels, int width, int height, const Confi
     out.ids.assign(static_cast<std::size_t>(width) * height, kNoLabel);
     return out;
   }
-  const auto a = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(labels);
-  if (!a) raise("labels: a uint8 array is needed");
+  const py::array given = py::array::ensure(labels);
+  if (!given || given.dtype().kind() != 'u' || given.itemsize() != 1)
+    raise("labels: an array of uint8 is needed (class ids, or RGB painted in display_rgb)");
+  // Contiguous (a copy only when the mask is a strided view).
+  const auto a = py::array_t<std::uint8_t, py::array::c_style>::ensure(given);
+  if (!a) raise("labels: an array of uint8 is needed");
   if (a.shape(0) != height || a.shape(1) != width)
     raise("labels: " + std::to_string(a.shape(1)) + "x" + std::to_string(a.shape(0)) +
           " but the image is " + std::to_string(width) + "x" + std::to_string(height));
@@ -358,32 +431,42 @@ LabelImage labelsOf(const py::object& labels, int width, int height, const Confi
   raise("labels: shape (H, W) of class ids or (H, W, 3) painted in display_rgb");
 }
 
-ColorTable train(const RobotConfig& c, const py::list& images, const py::object& labels,
+ColorTable train(const RobotConfig& c, const py::sequence& images, const py::object& labels,
                  const py::object& regions) {
   const Config& config = c.config;
   if (config.colors.classes.empty()) raise("no colour classes: define colors.classes in the config");
   const std::size_t n = py::len(images);
   if (n == 0) raise("train: no images");
-  const py::list label_list = labels.is_none() ? py::list() : labels.cast<py::list>();
+  const py::sequence label_list =
+      labels.is_none() ? py::sequence(py::list()) : labels.cast<py::sequence>();
   if (!labels.is_none() && py::len(label_list) != n)
     raise("train: " + std::to_string(py::len(label_list)) + " label masks for " +
           std::to_string(n) + " images");
+  const py::sequence region_list =
+      regions.is_none() ? py::sequence(py::list()) : regions.cast<py::sequence>();
+  for (const py::handle r : region_list) {
+    const py::tuple t = r.cast<py::tuple>();
+    if (t.size() != 3) raise("regions: (image index or None, class, [(x, y), ...]) each");
+    if (!t[0].is_none() && t[0].cast<std::size_t>() >= n)
+      raise("regions: image " + std::to_string(t[0].cast<std::size_t>()) + " of " +
+            std::to_string(n) + " images (indices from 0)");
+  }
   ColorExamples examples(static_cast<int>(config.colors.classes.size()));
   for (std::size_t i = 0; i < n; ++i) {
-    const ImageView view = viewOf(images[i].cast<py::array>(), "auto");
+    const Frame frame = frameOf(images[i], "auto");  // alive while its view is read
+    const ImageView& view = frame.view;
     LabelImage l = labelsOf(labels.is_none() ? py::none() : py::object(label_list[i]), view.width,
                             view.height, config);
     // Regions: (image index or None for every image, class name, [(x, y), ...]).
-    if (!regions.is_none()) {
-      for (const py::handle r : regions.cast<py::list>()) {
+    {
+      for (const py::handle r : region_list) {
         const py::tuple t = r.cast<py::tuple>();
-        if (t.size() != 3) raise("regions: (image index or None, class, [(x, y), ...]) each");
         if (!t[0].is_none() && t[0].cast<std::size_t>() != i) continue;
         const std::string name = t[1].cast<std::string>();
         const int id = classId(config.colors, name);
         if (id < 0) raise("regions: class '" + name + "' is not defined");
         std::vector<Point2> polygon;
-        for (const py::handle p : t[2].cast<py::list>()) {
+        for (const py::handle p : t[2].cast<py::sequence>()) {
           const auto xy = p.cast<std::array<double, 2>>();
           polygon.push_back({xy[0], xy[1]});
         }
@@ -447,12 +530,10 @@ PYBIND11_MODULE(vsonar, m) {
              f.table = t;
              orRaise(io::writeTmFile(path, f));
            }, py::arg("path"), "Write a .tm (whole or not at all)")
-      .def("classify", [](const ColorTable& t, const py::array& image, const std::string& format) {
-             const ImageView v = viewOf(image, format);
-             py::array_t<std::uint8_t> out({v.height, v.width});
-             std::uint8_t* p = out.mutable_data();
-             for (int y = 0; y < v.height; ++y)
-               for (int x = 0; x < v.width; ++x) *p++ = t.classify(pixelAt(v, x, y));
+      .def("classify", [](const ColorTable& t, const py::object& image, const std::string& format) {
+             const Frame f = frameOf(image, format);
+             py::array_t<std::uint8_t> out({f.view.height, f.view.width});
+             orRaise(classifyImage(t, f.view, out.mutable_data(), f.view.width));
              return out;
            }, py::arg("image"), py::arg("format") = "auto",
            "Class id of every pixel, (H, W) uint8");
@@ -505,10 +586,10 @@ PYBIND11_MODULE(vsonar, m) {
                     "The one sonar loop of vsonar run, the ROS node and the simulator: frames "
                     "and odometry in, the radial model, the REP-117 scan and the command out")
       .def(py::init<const RobotConfig&, const ColorTable&>(), py::arg("config"), py::arg("table"))
-      .def("add_odometry", [](Sonar& s, double t, double x, double y, double theta) {
-             s.sonar->addOdometry(t, x, y, theta); },
-           py::arg("t"), py::arg("x"), py::arg("y"), py::arg("theta"),
-           "The robot's pose in the odometry frame at t (s, m, m, rad)")
+      .def("add_odometry", &Sonar::addOdometry, py::arg("t"), py::arg("x"), py::arg("y"),
+           py::arg("theta"), py::arg("id") = -1,
+           "The robot's pose in the odometry frame at t (s, m, m, rad); id comes back in the "
+           "warnings about it (vsonar run: the sample's line in odometry.csv)")
       .def("add_frame", &Sonar::addFrame, py::arg("t"), py::arg("frame"),
            py::arg("pose") = py::none(), py::arg("format") = "auto",
            "A frame taken at t (None: a frame without a usable image); False when skipped")
@@ -519,16 +600,17 @@ PYBIND11_MODULE(vsonar, m) {
       .def("model_points", &Sonar::modelPoints,
            "The radial model (Figure 6): arrays angle_rad, type, x_m, y_m, last_seen_s")
       .def("record", &Sonar::record, py::arg("frame") = 0, py::arg("name") = "",
-           "vsonar run's JSON line of the last frame, as a dict")
-      .def("warnings", &Sonar::takeWarnings, "The loop's warnings since the last call")
-      .def_property_readonly("time", [](const Sonar& s) { return s.sonar->time(); })
-      .def_property_readonly("last_frame_had_vision", [](const Sonar& s) { return s.sonar->lastFrameHadVision(); })
-      .def_property_readonly("detections", [](const Sonar& s) {
-        Detections d;
-        d.frame = s.sonar->vision();
-        d.width = s.config->camera.camera_info.image_width;
-        d.height = s.config->camera.camera_info.image_height;
-        d.increment = s.config->scan.angleIncrementRad();
-        d.config = s.config;
-        return d; }, "The detections of the last frame with vision");
+           py::arg("odometry") = "odometry.csv",
+           "vsonar run's JSON line of the last frame, as a dict (frame: its index, name: its "
+           "name in the warnings, odometry: the odometry's name in them)")
+      .def("warnings", &Sonar::warnings,
+           "The loop's warnings about the last frame and the odometry given before it")
+      .def_property_readonly("time", [](Sonar& s) {
+        std::lock_guard<std::mutex> lock(s.mutex);
+        return s.sonar->time(); })
+      .def_property_readonly("last_frame_had_vision", [](Sonar& s) {
+        std::lock_guard<std::mutex> lock(s.mutex);
+        return s.sonar->lastFrameHadVision(); })
+      .def_property_readonly("detections", &Sonar::detections,
+                             "The detections of the last frame with vision");
 }

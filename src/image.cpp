@@ -82,6 +82,13 @@ Status validate(const ImageView& image) {
                  std::to_string(min_stride) + " that a " + std::to_string(image.width) + "-pixel " +
                  name + " row needs"};
   }
+  // Scan pixels are addressed by 32-bit byte offsets.
+  if (static_cast<std::uint64_t>(image.stride_bytes) * static_cast<std::uint64_t>(image.height) >
+      std::uint64_t{0xFFFFFFFF}) {
+    return Error{"the image's rows span more than 4 GiB (stride " +
+                 std::to_string(image.stride_bytes) + " bytes x " + std::to_string(image.height) +
+                 " rows)"};
+  }
   if (image.format == PixelFormat::kNv12 && image.chroma_stride_bytes != 0 &&
       image.chroma_stride_bytes < image.width) {
     return Error{"nv12 chroma stride of " + std::to_string(image.chroma_stride_bytes) +

@@ -110,6 +110,17 @@ TEST(Cli, OutputsFollowOnePolicy) {
   EXPECT_EQ(bad.code, 1);
   EXPECT_FALSE(fs::exists(dir / "e")) << bad.err;
   EXPECT_TRUE(fs::exists(dir / "c/d/overlays"));
+  // A file may go into the folder the same command makes (review finding).
+  const CommandRun j = vsonar(dir, "detect " + table + " --image " + image + " --image " + kData +
+                                       "/field_train.png --overlay " + (dir / "g") + " --json " +
+                                       (dir / "g/d.jsonl"));
+  ASSERT_EQ(j.code, 0) << j.err;
+  EXPECT_TRUE(fs::exists(dir / "g/d.jsonl"));
+  // A link that was there before the command stays, dangling or not (review finding).
+  fs::create_symlink(dir / "nowhere", dir / "link");
+  const CommandRun l = vsonar(dir, "dataset --scenes 1 -o " + (dir / "link/sub"));
+  EXPECT_EQ(l.code, 1);
+  EXPECT_TRUE(fs::is_symlink(dir / "link")) << l.err;
 }
 
 TEST(Cli, TrainsOnTheShippedExampleAndSegmentsAnotherImage) {

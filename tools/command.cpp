@@ -134,14 +134,18 @@ bool stderrIsTty() { return ::isatty(STDERR_FILENO) == 1; }
 OutputFolder::OutputFolder(const std::string& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  fs::path p = fs::path(dir).lexically_normal();
-  if (!p.has_filename()) p = p.parent_path();  // "out/"
+  fs::path p(dir);
+  while (p.has_parent_path() && !p.has_filename()) p = p.parent_path();  // "out/"
   if (fs::is_directory(p, ec)) return;
-  if (fs::exists(p, ec)) throw RuntimeError(dir + ": exists and is not a folder");
-  // The missing folders, deepest first, to remove again on failure.
-  for (fs::path q = p; !q.empty() && !fs::exists(q, ec); q = q.parent_path()) {
+  if (fs::exists(fs::symlink_status(p, ec)))
+    throw RuntimeError(dir + ": exists and is not a folder");
+  // The folders that are not there at all (not even as a link), deepest first:
+  // the only ones removed again on failure.
+  for (fs::path q = p; !q.empty(); q = q.parent_path()) {
+    const fs::file_status st = fs::symlink_status(q, ec);
+    if (st.type() != fs::file_type::not_found) break;
     made_.push_back(q.string());
-    if (!q.has_parent_path()) break;
+    if (!q.has_parent_path() || q.parent_path() == q) break;
   }
   fs::create_directories(p, ec);
   if (ec) {

@@ -57,7 +57,6 @@ Counts count(const VisionFrame& frame) {
 
 void runDetect(const DetectArgs& args) {
   const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
-  if (!args.json.empty()) requireFolderOf(args.json);
   const Config& config = loaded.config;
   const ColorTable table = loadTableOrThrow(config);
   bool several = false;
@@ -88,6 +87,8 @@ void runDetect(const DetectArgs& args) {
     }
     overlay_folder.emplace(dir.string());  // removed again if no overlay gets into it
   }
+  // After the overlays' folder: the JSON may go into it.
+  if (!args.json.empty()) requireFolderOf(args.json);
   Result<VisionPipeline> pipeline = VisionPipeline::create(config, table);
   if (!pipeline) throw RuntimeError(pipeline.error());
   VisionFrame frame;

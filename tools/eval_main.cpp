@@ -251,7 +251,9 @@ void runEval(const EvalArgs& args) {
   if (!(args.tolerance > 0 && args.tolerance < 1))
     throw UsageError("--tolerance must be in (0, 1)");
   const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
-  if (!args.output.empty()) requireFolderOf(args.output);
+  // -o's folder before any work, unless --overlay makes it (its eval_overlays/).
+  if (!args.output.empty() && !(args.overlay && args.overlay_dir.empty()))
+    requireFolderOf(args.output);
   const Config& config = loaded.config;
   const ColorTable table = loadTableOrThrow(config);
   const auto colours = labelColours(args, config.colors);
@@ -309,7 +311,7 @@ void runEval(const EvalArgs& args) {
                                            : args.overlay_dir;
     if (fs::path(out).parent_path().empty() && args.overlay_dir.empty())
       overlay_dir = "eval_overlays";
-    overlays.emplace(overlay_dir);  // removed again if eval fails before a picture
+    overlays.emplace(overlay_dir);  // made with its parents, as every command's folders
     // A previous eval's pictures go (the folder it marked as its own), no one else's.
     const std::string mark = overlay_dir + "/.vsonar-eval-overlays";
     if (fs::exists(mark)) {

@@ -21,8 +21,10 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include "command.hpp"
+#include "serve.hpp"
 #include "vsonar/io/run_io.hpp"
 #include "vsonar/io/stream_io.hpp"
+#include "vsonar/io/vision_io.hpp"
 #include "vsonar/sonar.hpp"
 
 namespace vsonar::tools {
@@ -41,6 +43,7 @@ struct RunArgs {
   double fps = 0.0;
   double pose_tolerance_s = 0.02;
   int max_frames = 0;
+  ServeArgs serve;
 };
 
 std::atomic<bool> g_stop{false};
@@ -157,7 +160,10 @@ std::string modelPngPath(const RunArgs& args) {
     // Beside a file; a stream (-, a FIFO, /dev/stdout) has no folder: none.
     std::error_code ec;
     const fs::file_status st = fs::status(args.output, ec);
-    if (args.output == "-" || fs::is_fifo(st) || fs::is_character_file(st) || fs::is_socket(st))
+    // /dev/stdout redirected to a file is a file to stat(2), but no folder of the user's.
+    const std::string out = args.output;
+    const bool device = out.rfind("/dev/", 0) == 0 || out.rfind("/proc/", 0) == 0;
+    if (out == "-" || device || fs::is_fifo(st) || fs::is_character_file(st) || fs::is_socket(st))
       return "";
     model_png = (fs::path(args.output).parent_path() / "model.png").string();
   }
@@ -279,7 +285,7 @@ struct StreamEnd {
 // ends, a camera is lost, a signal or --max-frames stops it.
 StreamEnd streamFrames(const RunArgs& args, const Config& config, const Recorded& recorded,
                        VisualSonar& sonar, io::FrameSource& source, LineFile& out,
-                       Reporter& report) {
+                       Reporter& report, LiveServer* view) {
   StreamEnd end;
   std::vector<double> scan;
   io::Frame frame;
@@ -302,7 +308,10 @@ StreamEnd streamFrames(const RunArgs& args, const Config& config, const Recorded
     }
     FrameWarnings warn{report, {}};
     if (read == io::FrameRead::kBadFrame) warn("frame", frame.name + ": " + message);
+    const auto t0 = std::chrono::steady_clock::now();
     feedFrame(sonar, frame, read, recorded, next_odometry, args, warn);
+    const double loop_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     reportSonarWarnings(sonar, frame, args, warn);
     if (sonar.lastFrameHadVision()) {
       // Once: a camera that sees no floor makes every line "nothing seen".
@@ -313,11 +322,24 @@ StreamEnd streamFrames(const RunArgs& args, const Config& config, const Recorded
       end.first_refusal = warn.texts.front();
     }
     io::RunRecord record = io::frameRecord(sonar, frame.index, frame.t, frame.name, scan);
-    record.warnings = std::move(warn.texts);
+    record.warnings = warn.texts;
     out.write(io::runJsonLine(record, config.objects) + "\n", end.written);
     ++end.written;
     end.last_t = frame.t;
     report.progress(end.written, source.frameCount(), frame.t);
+    if (view != nullptr) {
+      LiveServer::Frame f;
+      f.index = frame.index;
+      f.t = frame.t;
+      f.name = frame.name;
+      const io::RgbImage camera =
+          read == io::FrameRead::kFrame ? io::toRgb(frame.image) : io::RgbImage{};
+      f.camera = camera.rgb.empty() ? nullptr : &camera;
+      f.loop_us = loop_us;
+      f.warnings = std::move(warn.texts);
+      f.figures = {{"frames_with_vision", end.with_vision}};
+      view->frame(sonar, f, [] { return g_stop.load(); });
+    }
   }
   return end;
 }
@@ -339,6 +361,7 @@ void runRun(const RunArgs& args) {
   if (args.fps > 0) sonar_options.max_frame_gap_s = std::max(0.5, 2.5 / args.fps);
   VisualSonar sonar = orThrow(VisualSonar::create(config, table, sonar_options));
   const Recorded recorded = readRecorded(args);
+  const std::unique_ptr<LiveServer> view = LiveServer::start(args.serve, config, "vsonar run");
   io::FrameSourceOptions source_options;
   source_options.fps = args.fps;
   source_options.format = image_args.format;
@@ -357,7 +380,8 @@ void runRun(const RunArgs& args) {
   LineFile out(args.output);
   Reporter report(stderrIsTty());
   for (const std::string& m : recorded.skipped_poses) report.warn("pose file", m);
-  const StreamEnd end = streamFrames(args, config, recorded, sonar, *source, out, report);
+  const StreamEnd end =
+      streamFrames(args, config, recorded, sonar, *source, out, report, view.get());
   report.clearProgress();
   out.close();
 
@@ -422,6 +446,7 @@ void addRunCommand(CLI::App& app) {
                   "A frame uses the pose with the nearest stamp within this many seconds")
       ->capture_default_str();
   cmd->add_option("--max-frames", args->max_frames, "Stop after this many frames (0: all)");
+  addServeOptions(*cmd, args->serve);
   cmd->callback([args] { runRun(*args); });
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "serve.hpp"
 #include "vsonar/io/file_util.hpp"
 #include "vsonar/io/run_io.hpp"
 #include "vsonar/io/vision_io.hpp"
@@ -43,6 +44,7 @@ struct SimArgs {
   int deliver_every = 1;
   double frame_latency_s = 0.0;
   bool record = false;
+  ServeArgs serve;
   std::string output;
 };
 
@@ -91,9 +93,9 @@ void setEffects(const SimArgs& args, SimSetup& setup) {
   sim::SimOptions& base = setup.base;
   base.deliver_every_n_frames = args.deliver_every;
   base.deliver_latency_s = args.frame_latency_s;
-  // A recording holds whole frames (a video to look at), not only the pixels
+  // A recording and the live view show whole frames, not only the pixels
   // vision reads: the same loop, ~5x the rendering.
-  if (args.record) base.render_what_vision_reads = false;
+  if (args.record || !args.serve.address.empty()) base.render_what_vision_reads = false;
   effects->apply(base.render);
   if (!effects->auto_camera) base.camera.auto_exposure = base.camera.auto_white_balance = false;
   if (!effects->light_changes) base.light_changes.enabled = false;
@@ -163,10 +165,28 @@ sim::World worldFor(const SimArgs& args, const Config& config, unsigned seed, in
 // Steps the loop to its end: every 5th camera frame into the video (if any),
 // the progress on a terminal once per simulated second.
 void stepToEnd(sim::ClosedLoop& loop, io::SimVideo* video, const SimArgs& args, int r,
-               unsigned seed, bool tty) {
+               unsigned seed, bool tty, LiveServer* view) {
   int frames_seen = 0;
   double shown = -1.0;
+  double served = -1.0;  // the stamp of the last frame given to the view
+  int served_frames = 0;
   while (loop.step()) {
+    if (view != nullptr && loop.sonar().hasFrame() && loop.sonar().time() != served) {
+      served = loop.sonar().time();
+      const CameraModel& cam = loop.pipeline().camera();
+      const io::RgbImage camera{cam.width(), cam.height(), loop.lastRgb()};
+      LiveServer::Frame f;
+      f.index = served_frames++;
+      f.t = served;
+      f.name = "run " + std::to_string(r + 1) + " (seed " + std::to_string(seed) + ")";
+      f.camera = &camera;
+      f.figures = {{"sim_time_s", loop.time()},
+                   {"collisions", loop.collisions()},
+                   {"distance_m", loop.distance()},
+                   {"coverage", loop.coverage()}};
+      for (const std::string& w : loop.warningTexts()) f.warnings.push_back(w);
+      view->frame(loop.sonar(), f, [] { return false; });
+    }
     if (video != nullptr && loop.frames() != frames_seen) {
       frames_seen = loop.frames();
       if (frames_seen % 5 == 1) {
@@ -218,7 +238,7 @@ void writeRunFiles(const std::string& dir, const sim::ClosedLoop& loop, const si
 // Run r: its world and light, its table (once calibrated, or trained on the
 // world), the loop to its end with the video and recording, then its files.
 sim::RunMetrics simulateRun(const SimArgs& args, const Config& config, const SimSetup& setup, int r,
-                            bool tty) {
+                            bool tty, LiveServer* view) {
   const unsigned seed = args.seed + static_cast<unsigned>(r);
   sim::World world = worldFor(args, config, seed, r, setup.robot);
   // The room's lights (and a floor texture), unless the world has its own.
@@ -243,7 +263,7 @@ sim::RunMetrics simulateRun(const SimArgs& args, const Config& config, const Sim
     recorder = orThrow(io::SonarRecorder::open(dir + "/record", config, table, options.vision_hz));
     loop->setObserver(recorder.get());
   }
-  stepToEnd(*loop, with_video ? &video : nullptr, args, r, seed, tty);
+  stepToEnd(*loop, with_video ? &video : nullptr, args, r, seed, tty, view);
   const sim::RunMetrics m = loop->metrics();
   if (recorder) orThrow(recorder->close());
   loop->renderFullFrame();  // for the pictures of the last frame
@@ -285,7 +305,10 @@ void runSim(const SimArgs& args) {
   if (!args.train_on_world) setup.calibrated = calibrate(args, config, setup.hard, tty);
   std::vector<sim::RunMetrics> all;
   const auto wall0 = std::chrono::steady_clock::now();
-  for (int r = 0; r < args.runs; ++r) all.push_back(simulateRun(args, config, setup, r, tty));
+  // The live view: every run in turn, at the pace of simulated time.
+  const std::unique_ptr<LiveServer> view = LiveServer::start(args.serve, config, "vsonar sim");
+  for (int r = 0; r < args.runs; ++r)
+    all.push_back(simulateRun(args, config, setup, r, tty, view.get()));
   orThrow(io::writeFileAtomic(args.output + "/summary.json", io::summaryJson(all)));
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -378,6 +401,7 @@ void addSimCommand(CLI::App& app) {
                 "video (camera.avi, MJPEG: any player, vsonar run --input as it is), poses.jsonl, "
                 "odometry.csv, config.yaml, table.tm and sonar.jsonl, for vsonar run to replay "
                 "(README: Replay a simulated run)");
+  addServeOptions(*cmd, args->serve);
   cmd->add_flag("--headless", args->headless, "No window (accepted for SPEC; there is none)");
   cmd->add_option("-o,--output", args->output, "Output folder")->required();
   cmd->callback([args] { runSim(*args); });

@@ -170,6 +170,7 @@ class ScanRuns {
   void reserve(const ScanGeometry& geometry);
   const Run* runs(int ray) const { return runs_.data() + first_[ray]; }
   std::uint32_t numRuns(int ray) const { return count_[ray]; }
+  int numRays() const { return static_cast<int>(count_.size()); }
 
  private:
   friend Status classifyScanLines(const ScanGeometry&, const ColorTable&, const ImageView&,

@@ -188,6 +188,87 @@ def test_bad_frames_and_poses_raise(trained):
     np.testing.assert_array_equal(a, c)
 
 
+def test_array_likes_are_kept_alive_and_checked(trained):
+    """Review finding: a frame that is not an ndarray is converted once and kept
+    alive while the pipeline reads it (a list, a tuple of images); odd-width
+    4:2:2 and non-rigid poses are refused; regions for images not given too."""
+    _, config = trained
+    table = vsonar.ColorTable.of_config(config)
+    rgb = vsonar.read_image(f"{DATA}/field_test.png")
+    want = vsonar.Pipeline(config, table).process(rgb).ranges
+    sonar = vsonar.Sonar(config, table)
+    as_list = np.asarray(rgb).tolist()  # plain Python ints: converted to int64, refused
+    with pytest.raises(vsonar.Error, match="uint8"):
+        sonar.add_frame(0.0, as_list)
+
+    class ArrayLike:  # what PIL images and h5py datasets look like to numpy
+        def __array__(self, dtype=None):
+            return rgb.copy()
+    assert sonar.add_frame(0.04, ArrayLike())
+    np.testing.assert_array_equal(sonar.detections.ranges, want)
+    ids = table.classify(ArrayLike())
+    assert ids.shape == (144, 176)
+    image = vsonar.read_image(f"{DATA}/field_train.png")
+    labels = vsonar.read_image(f"{DATA}/field_train_labels.png")
+    t1 = vsonar.train(config, (ArrayLike(),), (labels,))  # tuples, array-likes
+    assert t1.classify(rgb).shape == (144, 176)
+    with pytest.raises(vsonar.Error, match="even width"):
+        table.classify(np.zeros((64, 63, 2), np.uint8))
+    with pytest.raises(vsonar.Error, match="rigid"):
+        vsonar.Pipeline(config, table).process(rgb, pose=np.diag([2.0, 2.0, 2.0, 1.0]))
+    with pytest.raises(vsonar.Error, match="image 3 of 1 images"):
+        vsonar.train(config, [image], regions=[(3, "floor_green", [(0, 0), (9, 0), (9, 9)])])
+    with pytest.raises(vsonar.Error, match="uint8"):
+        vsonar.train(config, [image], [labels.astype(np.float32)])
+
+
+def test_record_words_warnings_as_vsonar_run(trained):
+    """The warnings of a frame (the odometry before it, the frame) in run's words,
+    and only that frame's."""
+    _, config = trained
+    sonar = vsonar.Sonar(config, vsonar.ColorTable.of_config(config))
+    rgb = vsonar.read_image(f"{DATA}/field_test.png")
+    sonar.add_odometry(0.0, 0.0, 0.0, 0.0, id=2)
+    sonar.add_frame(0.0, rgb)
+    assert sonar.record(0, "f0")["frame"] == 0 and "warnings" not in sonar.record(0, "f0")
+    sonar.add_odometry(0.04, 5.0, 0.0, 0.0, id=3)  # a jump: the model is cleared
+    sonar.add_frame(0.04, rgb)
+    r = sonar.record(1, "f1")
+    assert r["t"] == 0.04
+    assert len(r["warnings"]) == 1 and r["warnings"][0].startswith("odometry.csv:3: t = 0.040000: ")
+    assert len(sonar.warnings()) == 1
+    sonar.add_frame(0.08, rgb)
+    assert sonar.warnings() == [] and "warnings" not in sonar.record(2, "f2")
+
+
+def test_threads_share_a_sonar(trained):
+    """Odometry from one thread, frames from another: they take turns, and the
+    loop ends where a single thread's would."""
+    import threading
+    _, config = trained
+    table = vsonar.ColorTable.of_config(config)
+    rgb = vsonar.read_image(f"{DATA}/field_test.png")
+    frames = [(k / 25.0) for k in range(40)]
+    one = vsonar.Sonar(config, table)
+    for t in frames:
+        one.add_odometry(t, 0.01 * t, 0.0, 0.0)
+        one.add_frame(t, rgb)
+    two = vsonar.Sonar(config, table)
+    done = threading.Event()
+
+    def reader_loop():
+        while not done.is_set():
+            two.scan(), two.command(), two.model_points()
+    reader = threading.Thread(target=reader_loop)
+    reader.start()
+    for t in frames:
+        two.add_odometry(t, 0.01 * t, 0.0, 0.0)
+        two.add_frame(t, rgb)
+    done.set()
+    reader.join()
+    np.testing.assert_array_equal(one.scan(), two.scan())
+
+
 def test_sonar_replays_the_simulators_loop(tmp_path):
     """The one sonar loop: a recording of the simulator fed to vsonar.Sonar as
     vsonar run feeds it gives the loop's own answers, line for line."""

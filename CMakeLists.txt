@@ -249,6 +249,11 @@ if(VSONAR_BUILD_BENCH AND VSONAR_BUILD_IO)
                         opencv_imgproc vsonar_warnings)
 endif()
 
+# --- the live view in a real browser (tests/browser) --------------------------
+if(VSONAR_HAVE_WEB)
+  include(tests/browser/CMakeLists.txt)
+endif()
+
 # --- Python module: `import vsonar` (python/), built when pybind11 is found ---
 if(VSONAR_BUILD_PYTHON AND VSONAR_BUILD_IO)
   include(python/CMakeLists.txt)

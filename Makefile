@@ -4,6 +4,7 @@
 #                  run the main job (vision on an example image, then a 50 s closed-loop
 #                  simulation with its pictures)
 #   make test      install what is missing, build, run the whole suite
+#   make test-browser  only the live view's test in Chromium (tests/browser)
 #   make build     build into build/ (the command lands at build/bin/vsonar)
 #   make install   install library, headers, CMake package, command and Python module
 #                  (PREFIX=/usr/local)
@@ -48,7 +49,7 @@ APT_PACKAGES := $(DEMO_PACKAGES) python3 libgtest-dev libbenchmark-dev clang lib
   $(PYTHON_PACKAGES) $(WEB_PACKAGES) $(ROS_PACKAGES)
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps install-packages build test demo install bench asan fuzz soak format clean
+.PHONY: all deps install-packages build test test-browser demo install bench asan fuzz soak format clean
 FUZZ_SECONDS ?= 60
 
 all: build
@@ -75,6 +76,10 @@ build: deps build/CMakeCache.txt
 
 test: build
 	cd build && ctest --output-on-failure -j $(JOBS)
+
+# Only the live view in a real browser (part of make test too).
+test-browser: build
+	cd build && ctest --output-on-failure -R '^browser_view$$'
 
 DEMO_OUT := out/demo
 DEMO_BIN := build-demo/bin/vsonar

@@ -123,6 +123,31 @@ TEST(Cli, OutputsFollowOnePolicy) {
   EXPECT_TRUE(fs::is_symlink(dir / "link")) << l.err;
 }
 
+// --serve: loopback unless --serve-remote, a clear word for a bad address
+// (the view itself is tested in a browser: tests/browser, ctest browser_view).
+TEST(Cli, ServeRefusesBadAndRemoteAddressesBeforeAnyWork) {
+  ScratchDir dir;
+  const std::string R = sourceDir() + "/examples/recording";
+  const std::string run = "run --set colors.table=" + R + "/table.tm --input " + R +
+                          "/camera.avi -o " + (dir / "r.jsonl") + " --serve ";
+  for (const auto& [address, message] : std::vector<std::pair<std::string, std::string>>{
+           {"0.0.0.0:8080", "0.0.0.0 is not loopback; the view has no authentication, so serving "
+                            "it to other machines needs --serve-remote"},
+           {"127.0.0.1:http", "the port must be a number in 0..65535"},
+           {"127.0.0.1:70000", "the port must be a number in 0..65535"},
+           {":8080", "no host before the ':'"}}) {
+    SCOPED_TRACE(address);
+    const CommandRun r = vsonar(dir, run + address);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("--serve " + address + ": " + message), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "r.jsonl"));
+  }
+  const CommandRun lone = vsonar(dir, "sim --seconds 1 --serve-remote -o " + (dir / "s"));
+  EXPECT_EQ(lone.code, 2);
+  EXPECT_NE(lone.err.find("--serve-remote needs --serve"), std::string::npos) << lone.err;
+  EXPECT_FALSE(fs::exists(dir / "s"));
+}
+
 TEST(Cli, TrainsOnTheShippedExampleAndSegmentsAnotherImage) {
   ScratchDir dir;
   const CommandRun t = vsonar(dir, trainArgs(dir / "field.tm") + " --col " + (dir / "field.col"));

@@ -347,6 +347,7 @@ StreamEnd streamFrames(const RunArgs& args, const Config& config, const Recorded
 void runRun(const RunArgs& args) {
   quietLibraries();
   if (args.max_frames < 0) throw UsageError("--max-frames must be >= 0");
+  checkServeArgs(args.serve);
   if (!(args.pose_tolerance_s >= 0.0)) throw UsageError("--pose-tolerance must be >= 0");
   if (!(args.fps == 0.0 || (args.fps > 0.0 && args.fps <= 10000.0)))
     throw UsageError("--fps must lie in (0, 10000]");

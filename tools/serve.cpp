@@ -20,6 +20,20 @@ void addServeOptions(CLI::App& command, ServeArgs& args) {
                    "authentication)");
 }
 
+void checkServeArgs(const ServeArgs& args) {
+  if (args.address.empty()) {
+    if (args.remote) throw UsageError("--serve-remote needs --serve");
+    return;
+  }
+#if VSONAR_WITH_WEB
+  const Result<web::ServeAddress> address = web::parseServeAddress(args.address, args.remote);
+  if (!address) throw UsageError(address.error());
+#else
+  throw UsageError("--serve: this vsonar was built without the live view (libcpp-httplib-dev "
+                   "was missing: make deps, then rebuild)");
+#endif
+}
+
 #if VSONAR_WITH_WEB
 namespace {
 
@@ -48,13 +62,10 @@ class WebServer : public LiveServer {
 
 std::unique_ptr<LiveServer> LiveServer::start(const ServeArgs& args, const Config& config,
                                               const std::string& source) {
-  if (args.address.empty()) {
-    if (args.remote) throw UsageError("--serve-remote needs --serve");
-    return nullptr;
-  }
+  checkServeArgs(args);
+  if (args.address.empty()) return nullptr;
 #if VSONAR_WITH_WEB
   const Result<web::ServeAddress> address = web::parseServeAddress(args.address, args.remote);
-  if (!address) throw UsageError(address.error());
   Result<std::unique_ptr<web::LiveView>> view = web::LiveView::start(*address, config, source);
   if (!view) throw RuntimeError(view.error());
   std::cerr << "vsonar: live view at " << (*view)->url() << " (Ctrl-C stops)" << std::endl;
@@ -62,8 +73,7 @@ std::unique_ptr<LiveServer> LiveServer::start(const ServeArgs& args, const Confi
 #else
   (void)config;
   (void)source;
-  throw RuntimeError("--serve: this vsonar was built without the live view (libcpp-httplib-dev "
-                     "was missing: make deps, then rebuild)");
+  return nullptr;  // checkServeArgs threw
 #endif
 }
 

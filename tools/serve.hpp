@@ -23,6 +23,10 @@ struct ServeArgs {
 // --serve [HOST:]PORT and --serve-remote.
 void addServeOptions(CLI::App& command, ServeArgs& args);
 
+// A UsageError for a bad or remote address (without --serve-remote), or for a
+// view this build does not have: before any work.
+void checkServeArgs(const ServeArgs& args);
+
 class LiveServer {
  public:
   // Null without --serve; else listening, its address said on stderr. A bad

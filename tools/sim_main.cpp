@@ -50,6 +50,7 @@ struct SimArgs {
 
 // What CLI11 cannot check of the arguments.
 void checkSimArgs(const SimArgs& args) {
+  checkServeArgs(args.serve);
   // A week of simulated time at most: a run's length must end (and fit the
   // clock's float arithmetic).
   if (!(args.seconds > 0 && args.seconds <= 604800.0))

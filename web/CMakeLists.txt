@@ -24,3 +24,4 @@ target_link_libraries(vsonar_web PUBLIC vsonar_io
   PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs
   Threads::Threads vsonar_warnings)
 set(VSONAR_HAVE_WEB ON)
+

@@ -218,6 +218,9 @@ Result<std::unique_ptr<LiveView>> LiveView::start(const ServeAddress& address, c
   c["types"] = types;
   v.config_json = c.dump();
   v.routes();
+  // An idle connection closes after 1 s (5 s by default): the command ends soon
+  // after its stream when a page is open.
+  v.server.set_keep_alive_timeout(1);
   v.host = address.host;
   if (address.port == 0) {
     v.port = v.server.bind_to_any_port(address.host);

@@ -99,11 +99,13 @@ demo:
 	  --image examples/data/field_train.png --labels examples/data/field_train_labels.png \
 	  -o $(DEMO_OUT)/field.tm --col $(DEMO_OUT)/field.col
 	$(DEMO_BIN) classify --config config/robocup_aibo.yaml --set colors.table=$(CURDIR)/$(DEMO_OUT)/field.tm \
-	  --image examples/data/field_test.png -o $(DEMO_OUT)/field_test_segmented.png
+	  --image examples/data/field_test.png -o $(DEMO_OUT)/field_test_segmented.png \
+	  --picture $(DEMO_OUT)/field_test_classes.png
 	$(DEMO_BIN) detect --config config/robocup_aibo.yaml --set colors.table=$(CURDIR)/$(DEMO_OUT)/field.tm \
 	  --image examples/data/field_test.png --json $(DEMO_OUT)/detect.json --overlay $(DEMO_OUT)/detect.png
-	@echo "== look at $(DEMO_OUT)/field_test_segmented.png and $(DEMO_OUT)/detect.png (scan lines and"
-	@echo "   detections, like the paper's Figure 1); ranges per ray are in $(DEMO_OUT)/detect.json"
+	@echo "== look at $(DEMO_OUT)/field_test_classes.png (the image beside its classes) and"
+	@echo "   $(DEMO_OUT)/detect.png (scan lines and detections with their ranges, like the paper's"
+	@echo "   Figure 1); ranges per ray are in $(DEMO_OUT)/detect.json"
 	@echo "== the closed loop: 50 s in the paper's arena with 8 random obstacles, on vision alone"
 	$(DEMO_BIN) sim --seconds 50 --seed 1 --video 0 -o $(DEMO_OUT)/sim
 	@echo "== with the video (camera | world | model, 5x real time): $(DEMO_BIN) sim --seconds 50 -o $(DEMO_OUT)/sim"

@@ -634,6 +634,73 @@ TEST(Cli, DetectWritesJsonAndOverlay) {
   EXPECT_EQ(nlohmann::json::parse(out.out), j);
 }
 
+// Issue 16: pictures that explain themselves. The overlay's options (every Nth
+// line, detections only, no ranges, another scale) each change what is drawn
+// as they say; classify --picture is the image beside its classes, scaled as
+// the overlay, with a legend.
+TEST(Cli, OverlayOptionsAndTheClassesPicture) {
+  ScratchDir dir;
+  ASSERT_EQ(vsonar(dir, trainArgs(dir / "field.tm")).code, 0);
+  const std::string table = " --set colors.table=" + (dir / "field.tm");
+  const std::string base = "detect" + table + " --image " + kData + "/field_test.png --overlay ";
+  auto draw = [&](const std::string& name, const std::string& options) {
+    const CommandRun r = vsonar(dir, base + (dir / name) + " " + options);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return io::readRgbImage(dir / name).value();
+  };
+  const io::RgbImage all = draw("all.png", ""), half = draw("half.png", "--overlay-every 2"),
+                     dots = draw("dots.png", "--overlay-detections-only --overlay-no-ranges"),
+                     bare = draw("bare.png", "--overlay-no-ranges"),
+                     small = draw("small.png", "--overlay-scale 2");
+  // The scaled image itself, to count what each overlay adds to it.
+  const io::RgbImage src = io::readRgbImage(kData + "/field_test.png").value();
+  auto added = [&](const io::RgbImage& o) {
+    int n = 0;
+    for (int v = 0; v < o.height; ++v)
+      for (int u = 0; u < o.width; ++u) {
+        const std::uint8_t* p = &o.rgb[(static_cast<std::size_t>(v) * o.width + u) * 3];
+        const std::uint8_t* q = &src.rgb[(static_cast<std::size_t>(v / 4) * 176 + u / 4) * 3];
+        n += std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) > 30;
+      }
+    return n;
+  };
+  const int a = added(all), h = added(half), d = added(dots), b = added(bare);
+  EXPECT_LT(h, a) << "every second line: fewer lines";
+  EXPECT_GT(h, d);
+  EXPECT_LT(b, a) << "the ranges are drawn";
+  EXPECT_LT(d, a / 3) << "detections only: no lines";
+  EXPECT_GT(d, 13 * 20) << "but every dot";
+  EXPECT_EQ(small.width, 352);
+  EXPECT_EQ(vsonar(dir, base + (dir / "x.png") + " --overlay-scale 0").code, 2);
+  // classify --picture.
+  const CommandRun c = vsonar(dir, "classify" + table + " --image " + kData +
+                                       "/field_test.png -o " + (dir / "seg.png") + " --picture " +
+                                       (dir / "pic.png"));
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find("wrote " + (dir / "pic.png")), std::string::npos) << c.out;
+  const io::RgbImage seg = io::readRgbImage(dir / "seg.png").value();
+  const io::RgbImage pic = io::readRgbImage(dir / "pic.png").value();
+  EXPECT_EQ(seg.width, 176);  // -o stays the exact segmentation
+  EXPECT_EQ(pic.width, 2 * 704 + 8);
+  EXPECT_GT(pic.height, 576 + 20) << "room for the legend";
+  // The right half is the segmentation scaled by 4: pixel (u, v) of seg.png.
+  for (const auto& [u, v] : {std::pair{10, 130}, std::pair{88, 100}, std::pair{150, 60}}) {
+    const std::uint8_t* p = &pic.rgb[(static_cast<std::size_t>(4 * v + 1) * pic.width + 712 + 4 * u + 1) * 3];
+    const std::uint8_t* q = &seg.rgb[(static_cast<std::size_t>(v) * 176 + u) * 3];
+    EXPECT_EQ(p[0], q[0]);
+    EXPECT_EQ(p[1], q[1]);
+    EXPECT_EQ(p[2], q[2]);
+  }
+  // The legend: the floor's colour in a swatch below the pictures.
+  int floor_swatch = 0;
+  for (int v = 576; v < pic.height; ++v)
+    for (int u = 0; u < pic.width; ++u) {
+      const std::uint8_t* p = &pic.rgb[(static_cast<std::size_t>(v) * pic.width + u) * 3];
+      floor_swatch += p[0] == 0 && p[1] == 160 && p[2] == 0;
+    }
+  EXPECT_GT(floor_swatch, 50);
+}
+
 TEST(Cli, DetectBadInputIsAClearError) {
   ScratchDir dir;
   ASSERT_EQ(vsonar(dir, trainArgs(dir / "field.tm")).code, 0);
@@ -695,6 +762,16 @@ TEST(Cli, SimWritesSummaryMetricsAndPictures) {
     EXPECT_GT(path.width, 600);  // the 4.2 m arena at 150 px/m
     EXPECT_GT(path.width, path.height);
     EXPECT_GT(pixelsOf(path, {200, 30, 30}), 30) << "the robot's footprint and arrow";
+    // Issue 16: a scale bar (1 m, white) bottom right, the path's time key top right.
+    int bar = 0, key = 0;
+    for (int v = 0; v < path.height; ++v)
+      for (int u = path.width - 200; u < path.width; ++u) {
+        const std::uint8_t* p = &path.rgb[(static_cast<std::size_t>(v) * path.width + u) * 3];
+        bar += v >= path.height - 30 && p[0] == 255 && p[1] == 255 && p[2] == 255;
+        key += v < 30 && p[0] == 255 && p[1] > 40 && p[1] < 200 && p[1] == p[2];
+      }
+    EXPECT_GT(bar, 150) << "a 150 px bar, 2 px thick";
+    EXPECT_GT(key, 50) << "the path's shades from start to now";
     const io::RgbImage model = io::readRgbImage(d + "model.png").value();
     EXPECT_EQ(model.width, 640);
     EXPECT_EQ(model.height, 640);

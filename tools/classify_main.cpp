@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "command.hpp"
+#include "vsonar/io/vision_io.hpp"
 
 namespace vsonar::tools {
 namespace {
@@ -11,11 +12,13 @@ struct ClassifyArgs {
   ImageArgs image;
   std::string input;
   std::string output;
+  std::string picture;
 };
 
 void runClassify(const ClassifyArgs& args) {
   const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
   requireFolderOf(args.output);
+  if (!args.picture.empty()) requireFolderOf(args.picture);
   const ColorOptions& colors = loaded.config.colors;
   const ColorTable table = loadTableOrThrow(loaded.config);
   const io::YuvImage image = readImageOrThrow(args.input, args.image);
@@ -23,6 +26,11 @@ void runClassify(const ClassifyArgs& args) {
   orThrow(classifyImage(table, image.view(), labels.data(), image.width()));
   orThrow(io::writePng(args.output,
                        io::renderLabels(labels, image.width(), image.height(), colors.classes)));
+  if (!args.picture.empty()) {
+    orThrow(io::writePng(args.picture,
+                         io::drawSegmentation(io::toRgb(image), labels, colors.classes,
+                                              io::overlayScale(image.width()))));
+  }
 
   std::vector<long long> counts(colors.classes.size(), 0);
   for (std::uint8_t id : labels) ++counts[id];
@@ -37,6 +45,7 @@ void runClassify(const ClassifyArgs& args) {
     }
   }
   say << ")\n";
+  if (!args.picture.empty()) say << "wrote " << args.picture << " (the image beside its classes, with a legend)\n";
 }
 
 }  // namespace
@@ -50,7 +59,14 @@ void addClassifyCommand(CLI::App& app) {
   addConfigOptions(*cmd, args->config);
   addImageOptions(*cmd, args->image);
   cmd->add_option("--image", args->input, "Input image")->required();
-  cmd->add_option("-o,--output", args->output, "Segmented PNG to write")->required();
+  cmd->add_option("-o,--output", args->output,
+                  "Segmented PNG to write: every pixel in its class's display_rgb, the image's "
+                  "own size")
+      ->required();
+  cmd->add_option("--picture", args->picture,
+                  "Also a PNG to look at: the image beside its classes, scaled up as detect's "
+                  "overlay (to at least 640 px wide), with a legend of the classes and their "
+                  "share of the pixels");
   cmd->callback([args] { runClassify(*args); });
 }
 

@@ -23,6 +23,10 @@ struct DetectArgs {
   std::vector<std::string> inputs;
   std::string json;
   std::string overlay;
+  int overlay_scale = 0;  // 0: io::overlayScale
+  int every_nth_ray = 1;
+  bool detections_only = false;
+  bool no_ranges = false;
 };
 
 // The images: each --image, a folder standing for its image files by name.
@@ -110,8 +114,13 @@ void runDetect(const DetectArgs& args) {
     lines += io::visionJson(pipeline->geometry(), frame, config.objects,
                             config.scan.angleIncrementRad(), several, several ? input : "");
     if (!args.overlay.empty()) {
+      io::OverlayOptions drawn;
+      drawn.every_nth_ray = args.every_nth_ray;
+      drawn.detections_only = args.detections_only;
+      drawn.ranges = !args.no_ranges;
+      const int scale = args.overlay_scale > 0 ? args.overlay_scale : io::overlayScale(image.width());
       const io::RgbImage overlay = io::drawOverlay(io::toRgb(image), pipeline->geometry(), frame,
-                                                   config.objects, io::overlayScale(image.width()));
+                                                   config.objects, scale, drawn);
       orThrow(io::writePng(several ? overlays[i] : args.overlay, overlay));
     }
   }
@@ -156,7 +165,21 @@ void addDetectCommand(CLI::App& app) {
                   "Write the detections as JSON (one JSON line per image for several)");
   cmd->add_option("--overlay", args->overlay,
                   "Write a PNG of the image with scan lines and detections (the paper's Figure "
-                  "1); for several images, a folder of them (made if missing)");
+                  "1): the image scaled up (nearest neighbour) by the smallest integer that makes "
+                  "it at least 640 pixels wide (4 at 176x144, 1 from 640 up), scan lines light "
+                  "where the floor was seen and dark behind the first obstacle, each detection a "
+                  "dot in its type's colour with its range (m) beside it where there is room; for "
+                  "several images, a folder of them (made if missing)");
+  cmd->add_option("--overlay-scale", args->overlay_scale,
+                  "Scale the overlay by this integer instead (1..16)")
+      ->check(CLI::Range(1, 16));
+  cmd->add_option("--overlay-every", args->every_nth_ray,
+                  "Draw every Nth scan line in view (detections on all of them)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_flag("--overlay-detections-only", args->detections_only,
+                "Draw the detections only, no scan lines");
+  cmd->add_flag("--overlay-no-ranges", args->no_ranges, "No range beside the detections");
   cmd->callback([args] { runDetect(*args); });
 }
 

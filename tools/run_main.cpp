@@ -387,9 +387,16 @@ void runRun(const RunArgs& args) {
   out.close();
 
   if (!model_png.empty()) {
+    // The last frame's scan and command with the model.
+    std::vector<double> scan;
+    sonar.scan(sonar.avoidMask(), scan);
+    const WanderCommand command = sonar.command(end.last_t);
+    io::ModelPictureOptions picture_options;
+    picture_options.scan = &scan;
+    picture_options.command = &command;
     const io::RgbImage picture =
         io::drawModel(sonar.model(), config.objects, end.last_t, config.model.too_old_s,
-                      sonar.hasVision() ? &sonar.vision() : nullptr);
+                      sonar.hasVision() ? &sonar.vision() : nullptr, picture_options);
     orThrow(io::writePng(model_png, picture));
   }
   // The summary goes beside the lines, not into them when they go to stdout.

@@ -230,9 +230,7 @@ void writeRunFiles(const std::string& dir, const sim::ClosedLoop& loop, const si
                    const Config& config) {
   orThrow(io::writeFileAtomic(dir + "/metrics.json", io::metricsJson(m)));
   orThrow(io::writePng(dir + "/path.png", io::drawPath(loop)));
-  orThrow(
-      io::writePng(dir + "/model.png", io::drawModel(loop.model(), config.objects, loop.time(),
-                                                     config.model.too_old_s, &loop.lastVision())));
+  orThrow(io::writePng(dir + "/model.png", io::drawSimModel(loop)));
   if (loop.hasFrame()) writeLastFrame(dir, loop, config);
 }
 

@@ -286,10 +286,25 @@ auto decodeValue(const YAML::Node& n, const std::string& path, const std::string
   d.rejectUnknown();
 }
 
+// P as a camera_info of this K gives it, [K | 0]: what vsonar assumes of a
+// camera_info without one (vsonar reads raw images through K and the
+// distortion; P and R describe a rectified image it does not use).
+RosMatrix projectionOf(const CameraInfo& info) {
+  const std::vector<double>& k = info.camera_matrix.data;
+  if (k.size() != 9) return info.projection_matrix;
+  return {3, 4, {k[0], k[1], k[2], 0.0, k[3], k[4], k[5], 0.0, k[6], k[7], k[8], 0.0}};
+}
+
+bool sameMatrix(const RosMatrix& a, const RosMatrix& b) {
+  return a.rows == b.rows && a.cols == b.cols && a.data == b.data;
+}
+
 void decodeValue(const YAML::Node& n, const std::string& path, const std::string& base,
                  CameraInfoField out) {
   if (!n.IsScalar()) {
     decodeValue(n, path, base, out.value);
+    if (n.IsMap() && n["camera_matrix"] && !n["projection_matrix"])
+      out.value.projection_matrix = projectionOf(out.value);
     return;
   }
   std::string file = n.Scalar();
@@ -313,6 +328,7 @@ void decodeValue(const YAML::Node& n, const std::string& path, const std::string
   } catch (const ConfigError& e) {
     fail(path, file + " is not a valid camera_info file: " + e.what());
   }
+  if (!root["projection_matrix"]) info.projection_matrix = projectionOf(info);
   out.value = info;
 }
 
@@ -387,7 +403,20 @@ YAML::Node encodeValue(std::vector<std::string>& v) {
 }
 template <class T>
 auto encodeValue(T& v) -> decltype(fields(std::declval<Encoder&>(), v), YAML::Node());
-YAML::Node encodeValue(CameraInfoField v) { return encodeValue(v.value); }
+// camera_info without what vsonar does not use and a reader would assume:
+// P = [K | 0] (or the built-in default) and R = I are left out; any other P or
+// R is written, as given.
+YAML::Node encodeValue(CameraInfoField v) {
+  YAML::Node n = encodeValue(v.value);
+  const CameraInfo& info = v.value;
+  static const CameraInfo kDefaults;  // named: GCC 12 misreads a temporary's vectors
+  if (sameMatrix(info.projection_matrix, projectionOf(info)) ||
+      sameMatrix(info.projection_matrix, kDefaults.projection_matrix))
+    n.remove("projection_matrix");
+  if (sameMatrix(info.rectification_matrix, kDefaults.rectification_matrix))
+    n.remove("rectification_matrix");
+  return n;
+}
 template <class T>
 YAML::Node encodeValue(std::vector<T>& v) {
   YAML::Node n(YAML::NodeType::Sequence);

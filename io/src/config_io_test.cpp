@@ -249,6 +249,27 @@ TEST(CameraInfoConfig, LoadsARosCameraInfoFileRelativeToTheConfig) {
   EXPECT_EQ(toYaml(*back), toYaml(r->config));
 }
 
+// Issue 16: print-config leaves out what vsonar does not use and a reader
+// assumes anyway: P = [K | 0] and R = I (a P of its own is kept, above). Read
+// back, a camera_info without P has [K | 0].
+TEST(CameraInfoConfig, PrintsNoUnusedProjectionOrRectification) {
+  const Config preset = loadConfig(sourceDir() + "/config/robocup_aibo.yaml", {}).value().config;
+  const std::string yaml = toYaml(preset);
+  EXPECT_EQ(yaml.find("projection_matrix"), std::string::npos) << yaml;
+  EXPECT_EQ(yaml.find("rectification_matrix"), std::string::npos);
+  EXPECT_NE(yaml.find("camera_matrix"), std::string::npos);
+  const Config wide =
+      loadConfig(sourceDir() + "/config/robocup_aibo.yaml",
+                 {"camera.camera_info.camera_matrix.data=[300, 0, 160, 0, 300, 120, 0, 0, 1]"})
+          .value()
+          .config;
+  EXPECT_EQ(wide.camera.camera_info.projection_matrix.data,
+            (std::vector<double>{300, 0, 160, 0, 0, 300, 120, 0, 0, 0, 1, 0}));
+  EXPECT_EQ(toYaml(wide).find("projection_matrix"), std::string::npos);
+  const Config back = parseConfig(yaml, "").value();
+  EXPECT_EQ(toYaml(back), yaml);
+}
+
 TEST(CameraInfoConfig, BadCameraInfoIsAClearError) {
   vsonar::testing::ScratchDir dir;
   ASSERT_TRUE(writeFileAtomic(dir / "notinfo.yaml", "some: [other, file]\n").ok());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "cv_image.hpp"
 #include "json_util.hpp"
@@ -252,6 +253,82 @@ std::vector<bool> drawPoints(ModelCanvas& m, const RadialModel& model, const Obj
   return drawn;
 }
 
+// The scan's non-finite ranges at the slices' angles, and the command.
+void drawScanAndCommand(ModelCanvas& m, const RadialModel& model, const std::vector<double>* scan,
+                        const WanderCommand* command) {
+  if (scan != nullptr) {
+    const double inc = model.angleIncrementRad();
+    for (std::size_t k = 0; k < scan->size(); ++k) {
+      const double r = (*scan)[k], a = static_cast<double>(k) * inc;
+      const double c = std::cos(a), s = std::sin(a);
+      if (std::isnan(r) || r == std::numeric_limits<double>::infinity()) {
+        const double from = m.radius * 0.94;
+        cv::line(m.canvas, m.ipx(from * c, from * s), m.ipx(m.radius * c, m.radius * s),
+                 std::isnan(r) ? cv::Scalar(110, 110, 110) : cv::Scalar(110, 190, 110), 2,
+                 cv::LINE_AA, kShift);
+      } else if (r == -std::numeric_limits<double>::infinity()) {
+        const double at = 0.16;
+        cv::circle(m.canvas, m.ipx(at * c, at * s), 3 * static_cast<int>(kSub),
+                   cv::Scalar(60, 60, 240), cv::FILLED, cv::LINE_AA, kShift);
+      }
+    }
+  }
+  if (command != nullptr) {
+    // Where the command takes the robot in 2 s: an arc, then a dot.
+    std::vector<cv::Point> arc{m.ipx(0, 0)};
+    double x = 0, y = 0, th = 0;
+    for (int i = 0; i < 20; ++i) {
+      const double dt = 0.1;
+      x += std::cos(th) * command->forward_mps * dt;
+      y += std::sin(th) * command->forward_mps * dt;
+      th += command->turn_rad_s * dt;
+      arc.push_back(m.ipx(x, y));
+    }
+    cv::polylines(m.canvas, arc, false, cv::Scalar(250, 200, 90), 3, cv::LINE_AA, kShift);
+    cv::circle(m.canvas, arc.back(), 4 * static_cast<int>(kSub), cv::Scalar(250, 200, 90),
+               cv::FILLED, cv::LINE_AA, kShift);
+  }
+}
+
+// Top right: how a point fades with age, and what the scan's marks mean.
+void drawKey(cv::Mat& canvas, double too_old_s, bool scan, bool command) {
+  // A small picture (a video's panel) has room beside the legend for the age only.
+  const bool compact = canvas.cols < 480;
+  if (compact) scan = command = false;
+  const int right = canvas.cols - 8;
+  int y = 16;
+  char text[64];
+  std::snprintf(text, sizeof text, compact ? "now .. %.3g s ago" : "seen now .. %.3g s ago",
+                too_old_s);
+  int base = 0;
+  const int tw = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.4, 1, &base).width;
+  const int bar = compact ? 36 : 60, x0 = right - tw - bar - 8;
+  for (int i = 0; i < bar; ++i) {  // drawPoints' fading of a white point
+    const double keep = 1.0 - 0.7 * i / (bar - 1.0);
+    const cv::Scalar c = cv::Scalar(255, 255, 255) * keep + kBackground * (1.0 - keep);
+    cv::line(canvas, cv::Point(x0 + i, y - 9), cv::Point(x0 + i, y), c, 1);
+  }
+  internal::drawLabel(canvas, text, cv::Point(right - tw, y), 0.4);
+  y += 17;
+  auto row = [&](const char* label, const cv::Scalar& c, bool dot) {
+    const int w = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.4, 1, &base).width;
+    const int gx = right - w - 20;
+    if (dot) {
+      cv::circle(canvas, cv::Point(gx + 6, y - 4), 3, c, cv::FILLED, cv::LINE_AA);
+    } else {
+      cv::line(canvas, cv::Point(gx, y - 4), cv::Point(gx + 12, y - 4), c, 2, cv::LINE_AA);
+    }
+    internal::drawLabel(canvas, label, cv::Point(right - w, y), 0.4);
+    y += 16;
+  };
+  if (scan) {
+    row("scan +inf: seen clear", cv::Scalar(110, 190, 110), false);
+    row("scan NaN: no knowledge", cv::Scalar(110, 110, 110), false);
+    row("scan -inf: blocked at the edge", cv::Scalar(60, 60, 240), true);
+  }
+  if (command) row("command: where it goes in 2 s", cv::Scalar(250, 200, 90), false);
+}
+
 // The legend of the types drawn, and the time in the bottom corner.
 void drawLegendAndCaption(cv::Mat& canvas, const ObjectOptions& objects,
                           const std::vector<bool>& drawn, double time_s, int size,
@@ -278,7 +355,9 @@ RgbImage drawModel(const RadialModel& model, const ObjectOptions& objects, doubl
   drawRings(m);
   drawRobot(m, o.robot_length_m, o.robot_width_m);
   const std::vector<bool> drawn = drawPoints(m, model, objects, time_s, too_old_s, size);
+  drawScanAndCommand(m, model, o.scan, o.command);
   drawLegendAndCaption(m.canvas, objects, drawn, time_s, size, ringStep(m.radius));
+  drawKey(m.canvas, too_old_s, o.scan != nullptr, o.command != nullptr);
   return internal::rgbFromBgr(m.canvas);
 }
 

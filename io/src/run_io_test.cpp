@@ -128,5 +128,69 @@ TEST(ModelPicture, AFarViewDrawsAFewWideRings) {
   EXPECT_EQ(drawModel(m, twoTypes(), 1.0, 4.0, nullptr, o).width, 400);
 }
 
+// Issue 16: model.png says what its marks mean. With the scan and the command:
+// +inf slices a green tick at the edge, NaN ones grey, -inf a red dot by the
+// robot, the command an arc to where it goes in 2 s; a key for them and for
+// the points' fading, top right.
+int pixelsOf(const RgbImage& img, std::uint8_t r, std::uint8_t g, std::uint8_t b, int u0 = 0,
+             int u1 = -1, int v0 = 0, int v1 = -1) {
+  if (u1 < 0) u1 = img.width;
+  if (v1 < 0) v1 = img.height;
+  int n = 0;
+  for (int v = v0; v < v1; ++v)
+    for (int u = u0; u < u1; ++u) {
+      const std::uint8_t* p = &img.rgb[(static_cast<std::size_t>(v) * img.width + u) * 3];
+      n += p[0] == r && p[1] == g && p[2] == b;
+    }
+  return n;
+}
+
+TEST(ModelPicture, DrawsTheScansMarksTheCommandAndAKey) {
+  const RadialModel m = modelWithBall();
+  ModelPictureOptions o;
+  o.size_px = 400;
+  o.radius_m = 2.0;
+  const RgbImage plain = drawModel(m, twoTypes(), 1.0, 4.0, nullptr, o);
+  std::vector<double> scan(72, std::numeric_limits<double>::quiet_NaN());
+  for (int k = 10; k < 20; ++k) scan[k] = std::numeric_limits<double>::infinity();
+  scan[0] = 1.0;
+  scan[36] = -std::numeric_limits<double>::infinity();  // behind
+  WanderCommand c;
+  c.forward_mps = 0.3;
+  c.turn_rad_s = 0.0;
+  o.scan = &scan;
+  o.command = &c;
+  const RgbImage img = drawModel(m, twoTypes(), 1.0, 4.0, nullptr, o);
+  // The marks below the key's rows (top 80 px): in the picture only with the scan.
+  EXPECT_EQ(pixelsOf(plain, 110, 190, 110), 0);
+  EXPECT_GT(pixelsOf(img, 110, 190, 110, 0, 400, 80, 400), 5) << "+inf ticks";
+  EXPECT_GT(pixelsOf(img, 110, 110, 110, 0, 400, 80, 400), 20) << "NaN ticks";
+  // -inf straight behind, 0.16 m: below the centre.
+  const double scale = (200.0 - 12.0) / 2.0;
+  const int v = static_cast<int>(std::lround(200 + 0.16 * scale));
+  EXPECT_GT(pixelsOf(img, 240, 60, 60, 190, 211, v - 4, v + 5), 5) << "-inf dot";
+  // The command: 0.6 m straight ahead, above the centre.
+  const int ahead = static_cast<int>(std::lround(200 - 0.6 * scale));
+  EXPECT_GT(pixelsOf(img, 90, 200, 250, 195, 206, ahead - 4, ahead + 5), 5) << "the command's end";
+  EXPECT_EQ(pixelsOf(plain, 90, 200, 250), 0);
+  // The key, top right: more light pixels there than without scan and command
+  // (at 640 px; a picture under 480 px keeps only the age's row).
+  auto light = [](const RgbImage& i) {
+    int n = 0;
+    for (int vv = 0; vv < 80; ++vv)
+      for (int u = i.width / 2; u < i.width; ++u)
+        n += i.rgb[(static_cast<std::size_t>(vv) * i.width + u) * 3] > 200;
+    return n;
+  };
+  EXPECT_GT(light(plain), 50) << "the age key";
+  EXPECT_LT(light(img), light(plain) + 50) << "small: the age's row only";
+  o.size_px = 640;
+  const RgbImage big = drawModel(m, twoTypes(), 1.0, 4.0, nullptr, o);
+  o.scan = nullptr;
+  o.command = nullptr;
+  const RgbImage big_plain = drawModel(m, twoTypes(), 1.0, 4.0, nullptr, o);
+  EXPECT_GT(light(big), light(big_plain) + 100) << "the scan's and the command's rows";
+}
+
 }  // namespace
 }  // namespace vsonar::io

@@ -136,22 +136,67 @@ RgbImage drawPath(const sim::ClosedLoop& loop, double ppm) {
   std::snprintf(caption, sizeof caption, "%.0f s  %.1f m  coverage %.0f%%  collisions %d",
                 loop.time(), loop.distance(), 100 * loop.coverage(), loop.collisions());
   internal::drawLabel(canvas, caption, cv::Point(8, h - 10), 0.5);
+  // Bottom right: a scale bar of 1 m (0.5 m on a small picture).
+  const double bar_m = w >= 300 ? 1.0 : 0.5;
+  const int bar = static_cast<int>(std::lround(bar_m * ppm));
+  const int bx = w - bar - 12, by = h - 14;
+  for (const auto& [c, t] : {std::pair{cv::Scalar(0, 0, 0), 4}, std::pair{cv::Scalar(255, 255, 255), 2}}) {
+    cv::line(canvas, cv::Point(bx, by), cv::Point(bx + bar, by), c, t);
+    cv::line(canvas, cv::Point(bx, by - 5), cv::Point(bx, by + 2), c, t);
+    cv::line(canvas, cv::Point(bx + bar, by - 5), cv::Point(bx + bar, by + 2), c, t);
+  }
+  internal::drawLabel(canvas, bar_m == 1.0 ? "1 m" : "0.5 m", cv::Point(bx + bar / 2 - 12, by - 8),
+                      0.45);
+  // Top right: the path's shade from start to now, and the marks.
+  if (!path.empty() && w >= 260) {
+    char end_s[32];
+    std::snprintf(end_s, sizeof end_s, "%.0f s", loop.time());
+    int base = 0;
+    const int ew = cv::getTextSize(end_s, cv::FONT_HERSHEY_SIMPLEX, 0.42, 1, &base).width;
+    const int kx1 = w - 12 - ew - 6, kx0 = kx1 - 70, ky = 18;
+    internal::drawLabel(canvas, "path 0 s", cv::Point(kx0 - 68, ky), 0.42);
+    for (int i = 0; i <= kx1 - kx0; ++i) {
+      const double f = static_cast<double>(i) / (kx1 - kx0);
+      cv::line(canvas, cv::Point(kx0 + i, ky - 9), cv::Point(kx0 + i, ky - 1),
+               cv::Scalar(40 + 160 * (1 - f), 40 + 160 * (1 - f), 255), 1);
+    }
+    internal::drawLabel(canvas, end_s, cv::Point(kx1 + 6, ky), 0.42);
+    const char* marks = "o start   > now   x collision";
+    const int mw = cv::getTextSize(marks, cv::FONT_HERSHEY_SIMPLEX, 0.42, 1, &base).width;
+    internal::drawLabel(canvas, marks, cv::Point(w - 12 - mw, ky + 18), 0.42);
+  }
   return internal::rgbFromBgr(canvas);
+}
+
+RgbImage drawSimModel(const sim::ClosedLoop& loop, int size_px) {
+  const Config& config = loop.config();
+  std::vector<double> scan;
+  loop.sonar().scan(loop.sonar().avoidMask(), scan);
+  const WanderCommand command = loop.sonar().command(loop.time());
+  ModelPictureOptions o;
+  o.size_px = size_px;
+  o.scan = &scan;
+  o.command = &command;
+  o.robot_length_m = loop.options().robot.length_m;
+  o.robot_width_m = loop.options().robot.width_m;
+  return drawModel(loop.model(), config.objects, loop.time(), config.model.too_old_s,
+                   loop.hasFrame() ? &loop.lastVision() : nullptr, o);
 }
 
 RgbImage drawVideoFrame(const sim::ClosedLoop& loop, int height) {
   const Config& config = loop.config();
   std::vector<cv::Mat> panels;
+  // Each panel drawn near the video's height, so that its legends and keys are
+  // read at their own size, not shrunk with the picture.
   if (loop.hasFrame()) {
     const CameraModel& cam = loop.pipeline().camera();
     const RgbImage frame{cam.width(), cam.height(), loop.lastRgb()};
-    panels.push_back(
-        internal::bgrFromRgb(drawOverlay(frame, loop.pipeline().geometry(), loop.lastVision(),
-                                         config.objects, overlayScale(cam.width()))));
+    const int scale = std::max(1, static_cast<int>(std::lround(double(height) / cam.height())));
+    panels.push_back(internal::bgrFromRgb(
+        drawOverlay(frame, loop.pipeline().geometry(), loop.lastVision(), config.objects, scale)));
   }
   panels.push_back(internal::bgrFromRgb(drawPath(loop, 100.0)));
-  panels.push_back(internal::bgrFromRgb(drawModel(loop.model(), config.objects, loop.time(),
-                                                  config.model.too_old_s, &loop.lastVision())));
+  panels.push_back(internal::bgrFromRgb(drawSimModel(loop, height)));
   std::vector<cv::Mat> scaled;
   for (const cv::Mat& p : panels) {
     cv::Mat s;

@@ -60,13 +60,21 @@ struct ModelPictureOptions {
   double radius_m = 0.0;
   double robot_length_m = 0.2;  // the AIBO's body
   double robot_width_m = 0.15;
+  // Also drawn when given: the REP-117 scan (one range per slice from angle 0,
+  // RadialModel's grid): +inf a short green tick at the edge (seen clear), NaN a
+  // grey one (no knowledge), -inf a red dot by the robot (blocked at the near
+  // edge; finite ranges are the points themselves); and the command, an arrow
+  // to where it takes the robot in 2 s.
+  const std::vector<double>* scan = nullptr;
+  const WanderCommand* command = nullptr;
 };
 
 // The paper's Figure 6, seen from above, the robot's forward up: the robot's
 // box, rings every 0.5 m, every remembered point in its type's display_rgb
 // (fading with age towards too_old_s), and the camera's current view: the
 // visible part of every ray in view of `last_frame` (null: none drawn), with
-// the field of view's edges. A legend names the types drawn.
+// the field of view's edges. A legend names the types drawn; a key says how
+// points fade with age (and what the scan's marks mean, when it is drawn).
 RgbImage drawModel(const RadialModel& model, const ObjectOptions& objects, double time_s,
                    double too_old_s, const VisionFrame* last_frame,
                    const ModelPictureOptions& options = {});

@@ -40,6 +40,10 @@ class SimVideo {
   int frames_ = 0;
 };
 
+// model.png of a run: the radial model (Figure 6) with the last frame's view,
+// the REP-117 scan's marks and the command (ModelPictureOptions).
+RgbImage drawSimModel(const sim::ClosedLoop& loop, int size_px = 640);
+
 // One video frame (the three pictures side by side, each scaled to `height`).
 RgbImage drawVideoFrame(const sim::ClosedLoop& loop, int height = 320);
 

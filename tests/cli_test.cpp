@@ -142,6 +142,14 @@ TEST(Cli, ServeRefusesBadAndRemoteAddressesBeforeAnyWork) {
     EXPECT_NE(r.err.find("--serve " + address + ": " + message), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir / "r.jsonl"));
   }
+  // A stream that cannot be opened ends the command at once, view or not (review
+  // finding: a server stopped before it listened was waited for, for ever).
+  for (int i = 0; i < 5; ++i) {
+    const CommandRun bad = vsonar(dir, "run --set colors.table=" + R + "/table.tm --input " +
+                                           (dir / "none.avi") + " -o " + (dir / "r.jsonl") +
+                                           " --serve 127.0.0.1:0");
+    EXPECT_EQ(bad.code, 1) << bad.err;
+  }
   const CommandRun lone = vsonar(dir, "sim --seconds 1 --serve-remote -o " + (dir / "s"));
   EXPECT_EQ(lone.code, 2);
   EXPECT_NE(lone.err.find("--serve-remote needs --serve"), std::string::npos) << lone.err;

@@ -362,7 +362,6 @@ void runRun(const RunArgs& args) {
   if (args.fps > 0) sonar_options.max_frame_gap_s = std::max(0.5, 2.5 / args.fps);
   VisualSonar sonar = orThrow(VisualSonar::create(config, table, sonar_options));
   const Recorded recorded = readRecorded(args);
-  const std::unique_ptr<LiveServer> view = LiveServer::start(args.serve, config, "vsonar run");
   io::FrameSourceOptions source_options;
   source_options.fps = args.fps;
   source_options.format = image_args.format;
@@ -379,6 +378,8 @@ void runRun(const RunArgs& args) {
   if (!model_png.empty()) requireFolderOf(model_png);
 
   LineFile out(args.output);
+  // The view last: everything that can fail before the stream has.
+  const std::unique_ptr<LiveServer> view = LiveServer::start(args.serve, config, "vsonar run");
   Reporter report(stderrIsTty());
   for (const std::string& m : recorded.skipped_poses) report.warn("pose file", m);
   const StreamEnd end =

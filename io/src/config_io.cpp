@@ -403,19 +403,21 @@ YAML::Node encodeValue(std::vector<std::string>& v) {
 }
 template <class T>
 auto encodeValue(T& v) -> decltype(fields(std::declval<Encoder&>(), v), YAML::Node());
-// camera_info without what vsonar does not use and a reader would assume:
-// P = [K | 0] (or the built-in default) and R = I are left out; any other P or
-// R is written, as given.
-YAML::Node encodeValue(CameraInfoField v) {
-  YAML::Node n = encodeValue(v.value);
-  const CameraInfo& info = v.value;
+YAML::Node encodeValue(CameraInfoField v) { return encodeValue(v.value); }
+
+// For people (print-config, a recording's config.yaml): camera_info without
+// what vsonar does not use and a reader would assume, P = [K | 0] (or the
+// built-in default) and R = I; any other P or R is written, as given. (--set
+// encodes everything: a key can be set only where it is.)
+void dropUnusedCameraKeys(YAML::Node& root, const CameraInfo& info) {
+  YAML::Node n = root["camera"]["camera_info"];
+  if (!n.IsMap()) return;
   static const CameraInfo kDefaults;  // named: GCC 12 misreads a temporary's vectors
   if (sameMatrix(info.projection_matrix, projectionOf(info)) ||
       sameMatrix(info.projection_matrix, kDefaults.projection_matrix))
     n.remove("projection_matrix");
   if (sameMatrix(info.rectification_matrix, kDefaults.rectification_matrix))
     n.remove("rectification_matrix");
-  return n;
 }
 template <class T>
 YAML::Node encodeValue(std::vector<T>& v) {
@@ -550,8 +552,10 @@ Result<Config> applySet(const Config& config, const std::string& assignment,
 
 std::string toYaml(const Config& config) {
   Config copy = config;
+  YAML::Node root = encodeValue(copy);
+  dropUnusedCameraKeys(root, config.camera.camera_info);
   YAML::Emitter out;
-  out << encodeValue(copy);
+  out << root;
   // Angles are stored in radians (`rpy`); a config usually gives them in
   // degrees (`rpy_deg`), so each rpy line also says them in degrees, as a
   // comment that the loader skips (issue 16).

@@ -263,11 +263,26 @@ TEST(CameraInfoConfig, PrintsNoUnusedProjectionOrRectification) {
                  {"camera.camera_info.camera_matrix.data=[300, 0, 160, 0, 300, 120, 0, 0, 1]"})
           .value()
           .config;
-  EXPECT_EQ(wide.camera.camera_info.projection_matrix.data,
-            (std::vector<double>{300, 0, 160, 0, 0, 300, 120, 0, 0, 0, 1, 0}));
+  // --set keeps the P it had (the built-in default): still not printed.
   EXPECT_EQ(toYaml(wide).find("projection_matrix"), std::string::npos);
+  // A camera_info map given without P reads as [K | 0].
+  const Config inline_k =
+      parseConfig("camera: {camera_info: {image_width: 320, image_height: 240, camera_matrix: "
+                  "{rows: 3, cols: 3, data: [300, 0, 160, 0, 300, 120, 0, 0, 1]}}}\n",
+                  "")
+          .value();
+  EXPECT_EQ(inline_k.camera.camera_info.projection_matrix.data,
+            (std::vector<double>{300, 0, 160, 0, 0, 300, 120, 0, 0, 0, 1, 0}));
   const Config back = parseConfig(yaml, "").value();
   EXPECT_EQ(toYaml(back), yaml);
+  // Review finding: --set still reaches P and R key by key.
+  const Result<LoadedConfig> set =
+      loadConfig(sourceDir() + "/config/robocup_aibo.yaml",
+                 {"camera.camera_info.projection_matrix.data=[1,0,2,0,0,1,3,0,0,0,1,0]",
+                  "camera.camera_info.rectification_matrix.data=[1,0,0,0,1,0,0,0,1]"});
+  ASSERT_TRUE(set.ok()) << set.error();
+  EXPECT_EQ(set->config.camera.camera_info.projection_matrix.data[2], 2.0);
+  EXPECT_NE(toYaml(set->config).find("projection_matrix"), std::string::npos) << "its own P";
 }
 
 TEST(CameraInfoConfig, BadCameraInfoIsAClearError) {

@@ -8,7 +8,9 @@ if(VSONAR_BUILD_TESTS)
   if(VSONAR_NODE AND VSONAR_NPM AND VSONAR_CHROMIUM)
     add_test(NAME browser_view
       COMMAND ${PROJECT_SOURCE_DIR}/tests/browser/run.sh ${PROJECT_BINARY_DIR}/browser $<TARGET_FILE:vsonar_cli>)
-    set_tests_properties(browser_view PROPERTIES TIMEOUT 300 ENVIRONMENT "CHROMIUM=${VSONAR_CHROMIUM}")
+    # COST: started first, so that its minute or so overlaps the rest of the suite.
+    set_tests_properties(browser_view PROPERTIES TIMEOUT 300 COST 1000
+      ENVIRONMENT "CHROMIUM=${VSONAR_CHROMIUM}")
   else()
     message(STATUS "vsonar: the browser test is left out (needs node, npm and chromium: make deps)")
   endif()

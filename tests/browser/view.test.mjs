@@ -10,6 +10,7 @@
 import { chromium } from "playwright-core";
 import { spawn } from "node:child_process";
 import { readFileSync } from "node:fs";
+import http from "node:http";
 import assert from "node:assert/strict";
 
 const cli = process.env.VSONAR_CLI;
@@ -34,7 +35,8 @@ function startServing(args) {
       if (m) resolve(m[1]);
     });
     child.on("exit", (code) => reject(new Error(`vsonar exited ${code} before serving: ${err}`)));
-    setTimeout(() => reject(new Error("no 'live view at' line in 60 s: " + err)), 60000);
+    // unref: a pending timer must not keep node alive after the test.
+    setTimeout(() => reject(new Error("no 'live view at' line in 60 s: " + err)), 60000).unref();
   });
   return { child, url, exited, output: () => ({ stdout, err }) };
 }
@@ -50,11 +52,13 @@ const drawnPixels = (page) =>
     return n;
   });
 
+const kFrames = 120;  // of the recording's 251: 4.8 s at 25 fps
+
 async function testRun(browser) {
   const R = `${src}/examples/recording`;
   const run = startServing(["run", "--set", `colors.table=${R}/table.tm`, "--input", `${R}/camera.avi`,
     "--poses", `${R}/poses.jsonl`, "--odometry", `${R}/odometry.csv`, "-o", `${out}/run.jsonl`,
-    "--model-png", "none", "--serve", "127.0.0.1:0"]);
+    "--model-png", "none", "--max-frames", String(kFrames), "--serve", "127.0.0.1:0"]);
   const url = await run.url;
   log("run serves", url);
   const page = await browser.newPage({ viewport: { width: 1600, height: 1000 } });
@@ -83,6 +87,17 @@ async function testRun(browser) {
   await page.waitForFunction((f) => Number(document.body.dataset.frame) === f + 1, before, { timeout: 5000 });
   await page.waitForTimeout(500);
   assert.equal(await frameOf(page), before + 1, "a step is one frame");
+  // Another site's page cannot drive the loop (Origin), nor can a rebound name read it (Host).
+  const evil = await fetch(url + "control", { method: "POST", body: "resume", headers: { Origin: "http://evil.example" } });
+  assert.equal(evil.status, 403, "a foreign Origin is refused");
+  // (fetch sets Host itself: node's http module says what a rebound name would.)
+  const rebound = await new Promise((resolve, reject) => {
+    const u = new URL(url);
+    http.get({ host: u.hostname, port: u.port, path: "/frame.json", headers: { Host: "attacker.example:80" } },
+      (res) => { res.resume(); resolve(res.statusCode); }).on("error", reject);
+  });
+  assert.equal(rebound, 403, "a foreign Host is refused");
+  assert.equal(await page.textContent("#status"), "paused", "still paused");
   // Pick a ray: click the middle of the first scan line in view.
   const at = await page.evaluate(() => {
     const layer = document.getElementById("camlayer"), r = layer.getBoundingClientRect();
@@ -99,7 +114,7 @@ async function testRun(browser) {
   assert.ok(rows >= 2, "the picked ray's runs are listed");
   assert.match(await page.textContent("#ray"), new RegExp(`ray ${ray.k} at`));
   await page.screenshot({ path: `${out}/view_run.png` });
-  // Resume: the recording plays to its end (251 frames, 10 s at 25 fps) and the page says so.
+  // Resume: the stream plays to its end (kFrames at 25 fps) and the page says so.
   const t0 = Date.now();
   await page.click("#resume");
   await page.waitForFunction(() => document.getElementById("status").textContent === "stream ended", null, { timeout: 60000 });
@@ -108,11 +123,11 @@ async function testRun(browser) {
   const code = await run.exited;
   assert.equal(code, 0, "vsonar run exits 0: " + run.output().err);
   const lines = readFileSync(`${out}/run.jsonl`, "utf8").trim().split("\n");
-  assert.equal(lines.length, 251);
+  assert.equal(lines.length, kFrames);
   const last = await frameOf(page);
-  assert.ok(last >= 240, `the page saw the end of the stream (frame ${last})`);
-  // At the camera's pace: the rest of the 10 s, not as fast as it can be read.
-  const remaining = (250 - before) / 25;
+  assert.ok(last >= kFrames - 10, `the page saw the end of the stream (frame ${last})`);
+  // At the camera's pace: the rest of the frames' stamps, not as fast as they can be read.
+  const remaining = (kFrames - 1 - before) / 25;
   assert.ok(played > 0.7 * remaining, `played ${played} s for ${remaining} s of frames`);
   log(`run: ${lines.length} lines, ${rows - 1} runs on ray ${ray.k}, the rest played in ${played.toFixed(1)} s`);
   await page.close();

@@ -1,6 +1,8 @@
 #include "vsonar/web/live_view.hpp"
 
+#include <arpa/inet.h>
 #include <httplib.h>
+#include <netinet/in.h>
 
 #include <algorithm>
 #include <chrono>
@@ -35,9 +37,18 @@ double round3(double x) { return std::round(x * 1e3) / 1e3; }
 
 Json rgb(const std::array<std::uint8_t, 3>& c) { return Json::array({c[0], c[1], c[2]}); }
 
+// localhost, 127.0.0.0/8 or ::1, as addresses (not a name that starts with "127.").
 bool isLoopback(const std::string& host) {
-  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+  if (host == "localhost") return true;
+  in_addr v4{};
+  if (::inet_pton(AF_INET, host.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
+  in6_addr v6{};
+  return ::inet_pton(AF_INET6, host.c_str(), &v6) == 1 && IN6_IS_ADDR_LOOPBACK(&v6);
 }
+
+// Open event streams at most (each holds one of the server's few threads; the
+// page needs one).
+constexpr int kMaxStreams = 4;
 
 }  // namespace
 
@@ -71,6 +82,7 @@ struct LiveView::Impl {
   std::thread thread;
   std::string host;
   int port = 0;
+  bool remote = false;  // not loopback: any Host header is accepted
   Config config;
   std::string source;
   std::string config_json;
@@ -98,6 +110,25 @@ struct LiveView::Impl {
 };
 
 void LiveView::Impl::routes() {
+  // The page's own origin only: a request from another site's page (a form
+  // posting to /control, DNS rebinding reading the frames) is refused.
+  server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    const std::string p = std::to_string(port);
+    const std::string hostname = host.find(':') != std::string::npos ? "[" + host + "]" : host;
+    auto ours = [&](const std::string& h) {
+      return h == hostname + ":" + p || h == "localhost:" + p || h == "127.0.0.1:" + p ||
+             h == "[::1]:" + p;
+    };
+    const std::string host_header = req.get_header_value("Host");
+    const std::string origin = req.get_header_value("Origin");
+    const bool host_ok = remote || ours(host_header);
+    const bool origin_ok = origin.empty() || (origin.rfind("http://", 0) == 0 &&
+                                              (remote || ours(origin.substr(7))));
+    if (host_ok && origin_ok) return httplib::Server::HandlerResponse::Unhandled;
+    res.status = 403;
+    res.set_content("the live view answers its own page only\n", "text/plain");
+    return httplib::Server::HandlerResponse::Handled;
+  });
   server.Get("/", [](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-store");
     res.set_content(kViewPage, "text/html; charset=utf-8");
@@ -148,6 +179,12 @@ void LiveView::Impl::routes() {
     auto last = std::make_shared<std::uint64_t>(0);
     {
       std::lock_guard<std::mutex> lock(mutex);
+      if (clients >= kMaxStreams) {
+        res.status = 503;
+        res.set_content("too many open views (" + std::to_string(kMaxStreams) + ")\n",
+                        "text/plain");
+        return;
+      }
       ++clients;
     }
     res.set_chunked_content_provider(
@@ -156,7 +193,8 @@ void LiveView::Impl::routes() {
           std::unique_lock<std::mutex> lock(mutex);
           changed.wait_for(lock, std::chrono::seconds(1),
                            [&] { return stopping || seq != *last; });
-          if (stopping) {
+          // The last frame still goes out before the stream ends.
+          if (stopping && seq == *last) {
             lock.unlock();
             sink.done();
             return true;
@@ -171,8 +209,15 @@ void LiveView::Impl::routes() {
           return sink.write(message.data(), message.size());
         },
         [this](bool) {
-          std::lock_guard<std::mutex> lock(mutex);
-          --clients;
+          {
+            std::lock_guard<std::mutex> lock(mutex);
+            // The last page gone: a paused loop goes on (nobody could resume it).
+            if (--clients == 0) {
+              paused = false;
+              steps = 0;
+            }
+          }
+          changed.notify_all();
         });
   });
 }
@@ -231,7 +276,12 @@ Result<std::unique_ptr<LiveView>> LiveView::start(const ServeAddress& address, c
                    ": cannot listen there (in use, or not an address of this machine)"};
     v.port = address.port;
   }
+  v.remote = !isLoopback(address.host);
   v.thread = std::thread([&v] { v.server.listen_after_bind(); });
+  // Running before start() returns: stop() does nothing to a server that has
+  // not started listening yet, and the destructor would wait for ever.
+  for (int i = 0; i < 2000 && !v.server.is_running(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   return view;
 }
 
@@ -322,7 +372,7 @@ void LiveView::publish(const VisualSonar& sonar, const FrameInfo& info) {
   e["model"] = model;
   // The picture, Figure 1.
   std::vector<unsigned char> jpeg;
-  if (info.camera != nullptr && sonar.hasVision()) {
+  if (info.camera != nullptr && sonar.lastFrameHadVision()) {  // else the last picture stays
     const io::RgbImage overlay = io::drawOverlay(*info.camera, geometry, vision, objects, v.scale);
     cv::Mat rgb(overlay.height, overlay.width, CV_8UC3, const_cast<std::uint8_t*>(overlay.rgb.data()));
     cv::Mat bgr;

@@ -19,7 +19,8 @@ configure_file(${PROJECT_SOURCE_DIR}/web/page/view_page.cpp.in
   ${PROJECT_BINARY_DIR}/generated/view_page.cpp @ONLY)
 
 add_library(vsonar_web STATIC web/src/live_view.cpp ${PROJECT_BINARY_DIR}/generated/view_page.cpp)
-target_include_directories(vsonar_web PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/web/include>)
+target_include_directories(vsonar_web PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/web/include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/io/src)  # io's private helpers (JSON), as sim_io uses them
 target_link_libraries(vsonar_web PUBLIC vsonar_io
   PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs
   Threads::Threads vsonar_warnings)

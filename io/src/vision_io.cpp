@@ -67,12 +67,13 @@ std::string visionJson(int width, int height, const VisionFrame& frame,
   return (one_line ? root.dump() : root.dump(2)) + "\n";
 }
 
-RgbImage toRgb(const YuvImage& image) {
+RgbImage toRgb(const YuvImage& image) { return toRgb(image.view()); }
+
+RgbImage toRgb(const ImageView& v) {
   RgbImage out;
-  out.width = image.width();
-  out.height = image.height();
+  out.width = v.width;
+  out.height = v.height;
   out.rgb.resize(static_cast<std::size_t>(out.width) * out.height * 3);
-  const ImageView v = image.view();
   for (int y = 0; y < out.height; ++y) {
     for (int x = 0; x < out.width; ++x) {
       std::uint8_t* p = &out.rgb[(static_cast<std::size_t>(y) * out.width + x) * 3];

@@ -435,12 +435,7 @@ void SonarRecorder::onFrame(double t, const ImageView& image,
   // The plain video: each pixel back to RGB by vsonar's own full-range inverse
   // (OpenCV's YUYV conversion is the limited-range one), which vsonar run's
   // reading of the video undoes.
-  cv::Mat bgr(image.height, image.width, CV_8UC3);
-  for (int v = 0; v < image.height; ++v) {
-    std::uint8_t* out = bgr.ptr<std::uint8_t>(v);
-    for (int u = 0; u < image.width; ++u, out += 3) yuvToRgb(pixelAt(image, u, v), out[2], out[1], out[0]);
-  }
-  if (Status s = camera_->add(bgr); !s) {
+  if (Status s = camera_->add(internal::bgrFromRgb(toRgb(image))); !s) {
     fail(s.error());
     return;
   }

@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 #include <thread>
 
+#include "json_util.hpp"  // io's REP-117 JSON helpers
 #include "vsonar/io/vision_io.hpp"
 
 namespace vsonar::web {
@@ -23,15 +24,11 @@ extern const char* const kViewPage;  // web/page/view.html, embedded by CMake
 
 namespace {
 
-using Json = nlohmann::ordered_json;
+using io::internal::Json;
 using Clock = std::chrono::steady_clock;
 
-// REP 117 in JSON as vsonar run writes it: numbers, "inf", "-inf", null (NaN).
-Json range(double r) {
-  if (std::isnan(r)) return nullptr;
-  if (std::isinf(r)) return r > 0 ? Json("inf") : Json("-inf");
-  return std::round(r * 1e4) / 1e4;
-}
+// REP 117 in JSON as vsonar run writes it: numbers (0.1 mm), "inf", "-inf", null (NaN).
+Json range(double r) { return io::internal::number(std::isfinite(r) ? io::internal::round4(r) : r); }
 
 double round3(double x) { return std::round(x * 1e3) / 1e3; }
 

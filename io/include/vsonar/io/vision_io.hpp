@@ -30,6 +30,7 @@ std::string visionJson(int width, int height, const VisionFrame& frame,
 
 // Every pixel of a frame as RGB (BT.601 full range), for pictures.
 RgbImage toRgb(const YuvImage& image);
+RgbImage toRgb(const ImageView& view);
 
 // What drawOverlay draws besides the picture.
 struct OverlayOptions {

@@ -263,6 +263,13 @@ endif()
 if(VSONAR_BUILD_ROS AND VSONAR_BUILD_IO)
   add_subdirectory(ros/vsonar_ros)
 endif()
+# `vsonar run --input FILE.bag`: when the ROS package built its bag reader. Only
+# the libraries the command uses are linked in (rosbag_storage, tf2; not roscpp).
+if(TARGET vsonar_bag AND TARGET vsonar_cli)
+  target_link_libraries(vsonar_cli PRIVATE vsonar_bag)
+  target_compile_definitions(vsonar_cli PRIVATE VSONAR_WITH_BAG=1)
+  target_link_options(vsonar_cli PRIVATE LINKER:--as-needed)
+endif()
 
 # --- install + CMake package -------------------------------------------------
 install(TARGETS ${vsonar_install_targets} EXPORT vsonarTargets

@@ -29,7 +29,7 @@ ROS_PACKAGES := ros-base-dev libimage-transport-dev libtf2-ros-dev libtf2-eigen-
   libtf2-geometry-msgs-dev libsensor-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev \
   libnav-msgs-dev libnodeletlib-dev libnodeletlib-tools python3-rostest librostest-dev \
   python3-roslaunch python3-rostopic python3-rosnode python3-rospy python3-sensor-msgs \
-  python3-geometry-msgs python3-nose
+  python3-geometry-msgs python3-nose librosbag-storage-dev libtf2-msgs-dev
 
 # What the library and the vsonar command need (make demo installs only these).
 DEMO_PACKAGES := build-essential cmake pkg-config \

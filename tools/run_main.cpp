@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <opencv2/core/utils/logger.hpp>
@@ -26,11 +27,22 @@
 #include "vsonar/io/stream_io.hpp"
 #include "vsonar/io/vision_io.hpp"
 #include "vsonar/sonar.hpp"
+#if VSONAR_WITH_BAG
+#include "vsonar_ros/bag_input.hpp"
+#endif
 
 namespace vsonar::tools {
 namespace {
 
 namespace fs = std::filesystem;
+
+// A ROS 1 bag's topics and frames (SPEC §4; docs/ros.md "Bags").
+struct BagArgs {
+  std::string image_topic, camera_info_topic;
+  std::string base_frame = "base_footprint";
+  std::string odom_frame = "odom";
+  bool given = false;  // any of them on the command line
+};
 
 struct RunArgs {
   ConfigArgs config;
@@ -43,6 +55,7 @@ struct RunArgs {
   double fps = 0.0;
   double pose_tolerance_s = 0.02;
   int max_frames = 0;
+  BagArgs bag;
   ServeArgs serve;
 };
 
@@ -137,11 +150,15 @@ void quietLibraries() {
 }
 
 // The recorded camera poses (the unusable ones said as warnings once the run
-// starts) and odometry; empty when not given.
+// starts) and odometry; empty when not given. A bag gives both from its tf:
+// the odometry as samples, the camera pose per frame (`frame_pose`).
 struct Recorded {
   std::vector<io::PoseSample> poses;
   std::vector<std::string> skipped_poses;
   std::vector<io::OdometrySample> odometry;
+  std::string odometry_name;  // in the odometry's warnings: the file, or the bag's tf
+  // The camera pose of the frame just read, or nothing with why not in the string.
+  std::function<std::optional<Eigen::Isometry3d>(std::string&)> frame_pose;
 };
 
 Recorded readRecorded(const RunArgs& args) {
@@ -150,7 +167,61 @@ Recorded readRecorded(const RunArgs& args) {
     r.poses = io::usablePoses(orThrow(io::readPosesJsonl(args.poses)), args.poses, r.skipped_poses);
   }
   if (!args.odometry.empty()) r.odometry = orThrow(io::readOdometryCsv(args.odometry));
+  r.odometry_name = fs::path(args.odometry).filename().string();
   return r;
+}
+
+// A ROS 1 bag: named .bag, or (with bag input built in) a file that starts as
+// one, such as rosbag record's X.bag.active.
+bool isBag(const std::string& input) {
+  std::string ext = fs::path(input).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+#if VSONAR_WITH_BAG
+  return ext == ".bag" || vsonar_ros::looksLikeBag(input);
+#else
+  return ext == ".bag";
+#endif
+}
+
+// The stream of a bag, its camera_info in `config` and the sonar, its tf in
+// `recorded`; what it found said on stderr.
+std::unique_ptr<io::FrameSource> openBag(const RunArgs& args, Config& config, VisualSonar& sonar,
+                                         Recorded& recorded) {
+#if VSONAR_WITH_BAG
+  vsonar_ros::BagOptions options;
+  options.image_topic = args.bag.image_topic;
+  options.camera_info_topic = args.bag.camera_info_topic;
+  options.use_camera_info = args.bag.camera_info_topic != "none";
+  options.base_frame = args.bag.base_frame;
+  options.odom_frame = args.bag.odom_frame == "none" ? "" : args.bag.odom_frame;
+  std::unique_ptr<vsonar_ros::BagSource> bag =
+      orThrow(vsonar_ros::BagSource::open(args.input, options));
+  for (const std::string& note : bag->notes()) std::cerr << "vsonar: " << args.input << ": " << note << "\n";
+  if (const std::optional<CameraInfo>& info = bag->cameraInfo()) {
+    config.camera.camera_info = *info;
+    if (Status s = sonar.setCameraInfo(*info); !s) {
+      throw RuntimeError(args.input + ": its camera_info: " + s.error());
+    }
+  }
+  recorded.odometry = bag->odometry();
+  recorded.odometry_name = bag->odometryName();
+  if (bag->hasCameraTf()) {
+    const vsonar_ros::BagSource* b = bag.get();
+    recorded.frame_pose = [b](std::string& why) {
+      why = b->pose().no_camera_pose;
+      return b->pose().robot_T_camera;
+    };
+  }
+  return bag;
+#else
+  (void)config;
+  (void)sonar;
+  (void)recorded;
+  throw RuntimeError(args.input +
+                     ": a ROS bag, and this vsonar was built without bag input (it needs the ROS "
+                     "packages and librosbag-storage-dev: make deps, then make build)");
+#endif
 }
 
 // Where model.png goes: --model-png, else beside the output; empty for 'none'.
@@ -245,7 +316,11 @@ void feedFrame(VisualSonar& sonar, const io::Frame& frame, io::FrameRead read,
   std::optional<Eigen::Isometry3d> pose;
   if (read == io::FrameRead::kFrame) {
     pose = sonar.pipeline().configuredPose();
-    if (!args.poses.empty()) {
+    if (recorded.frame_pose) {
+      std::string why;
+      pose = recorded.frame_pose(why);
+      if (!pose) warn("pose", frame.name + ": " + why + "; vision skipped");
+    } else if (!args.poses.empty()) {
       pose = io::poseAt(recorded.poses, frame.t, args.pose_tolerance_s);
       if (!pose) {
         warn("pose", frame.name + ": no camera pose within " +
@@ -262,12 +337,11 @@ void feedFrame(VisualSonar& sonar, const io::Frame& frame, io::FrameRead read,
 }
 
 // The sonar loop's warnings of this frame, each named by what it is about.
-void reportSonarWarnings(VisualSonar& sonar, const io::Frame& frame, const RunArgs& args,
+void reportSonarWarnings(VisualSonar& sonar, const io::Frame& frame, const Recorded& recorded,
                          FrameWarnings& warn) {
-  const std::string odometry_name = fs::path(args.odometry).filename().string();
   for (const SonarWarning& w : sonar.warnings()) {
     const char* kind = w.kind == SonarWarning::Kind::kVision ? "frame" : kindName(w.kind);
-    warn(kind, io::sonarWarningText(w, frame.name, odometry_name));
+    warn(kind, io::sonarWarningText(w, frame.name, recorded.odometry_name));
   }
   sonar.clearWarnings();
 }
@@ -312,7 +386,7 @@ StreamEnd streamFrames(const RunArgs& args, const Config& config, const Recorded
     feedFrame(sonar, frame, read, recorded, next_odometry, args, warn);
     const double loop_us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-    reportSonarWarnings(sonar, frame, args, warn);
+    reportSonarWarnings(sonar, frame, recorded, warn);
     if (sonar.lastFrameHadVision()) {
       // Once: a camera that sees no floor makes every line "nothing seen".
       // (The first frame: no progress line to clear yet.)
@@ -352,16 +426,29 @@ void runRun(const RunArgs& args) {
   if (!(args.fps == 0.0 || (args.fps > 0.0 && args.fps <= 10000.0)))
     throw UsageError("--fps must lie in (0, 10000]");
   const ParsedImageArgs image_args = parseImageArgs(args.image);
+  const bool bag = isBag(args.input);
+  if (bag && (!args.poses.empty() || !args.odometry.empty())) {
+    throw UsageError("--poses and --odometry are for videos and folders: a bag's come from its tf "
+                     "(--base-frame, --odom-frame)");
+  }
+  if (bag && (args.fps > 0 || image_args.size || image_args.format != io::ImageFileFormat::kAuto)) {
+    throw UsageError("--fps, --size and --format are for videos and folders: a bag's frames carry "
+                     "their stamps, sizes and encodings");
+  }
+  if (!bag && args.bag.given) {
+    throw UsageError("--image-topic, --camera-info-topic, --base-frame and --odom-frame are for a "
+                     "ROS bag (--input FILE.bag)");
+  }
 
   // Everything that can fail before the stream starts fails before the output exists.
   const io::LoadedConfig loaded = loadConfigOrThrow(args.config);
-  const Config& config = loaded.config;
+  Config config = loaded.config;  // a bag's camera_info replaces the config's
   const ColorTable table = loadTableOrThrow(config);
   // A gap of more than 2.5 frame periods (0.5 s at least) warns of dropped frames.
   SonarOptions sonar_options;
   if (args.fps > 0) sonar_options.max_frame_gap_s = std::max(0.5, 2.5 / args.fps);
   VisualSonar sonar = orThrow(VisualSonar::create(config, table, sonar_options));
-  const Recorded recorded = readRecorded(args);
+  Recorded recorded = readRecorded(args);
   io::FrameSourceOptions source_options;
   source_options.fps = args.fps;
   source_options.format = image_args.format;
@@ -371,7 +458,8 @@ void runRun(const RunArgs& args) {
   source_options.waiting = [](const std::string& m) { std::cerr << "vsonar: " << m << "\n"; };
   source_options.stop = [] { return g_stop.load(); };
   std::unique_ptr<io::FrameSource> source =
-      orThrow(io::FrameSource::open(args.input, source_options));
+      bag ? openBag(args, config, sonar, recorded)
+          : orThrow(io::FrameSource::open(args.input, source_options));
   // Both outputs' folders before the first frame (README, "Commands").
   requireFolderOf(args.output);
   const std::string model_png = modelPngPath(args);
@@ -429,14 +517,16 @@ void addRunCommand(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand(
       "run",
-      "Run a stream (video file, image folder, V4L2 camera or FIFO) through vision, the radial "
-      "model and the wander behaviour: one JSON line per frame with the model, the REP-117 scan "
-      "of the avoid set and the command; model.png (the paper's Figure 6) at the end. Ctrl-C "
-      "stops cleanly, keeping every line written");
+      "Run a stream (video file, image folder, V4L2 camera, FIFO or ROS 1 bag) through vision, "
+      "the radial model and the wander behaviour: one JSON line per frame with the model, the "
+      "REP-117 scan of the avoid set and the command; model.png (the paper's Figure 6) at the "
+      "end. Ctrl-C stops cleanly, keeping every line written");
   addConfigOptions(*cmd, args->config);
   addImageOptions(*cmd, args->image);
   cmd->add_option("--input", args->input,
-                  "A video file, a folder of images (sorted by name), /dev/videoN, or a FIFO")
+                  "A video file, a folder of images (sorted by name), /dev/videoN, a FIFO, or a "
+                  "ROS 1 bag (FILE.bag: frames, camera_info, camera pose and odometry from the "
+                  "bag; t = 0 at its first frame)")
       ->required();
   cmd->add_option("--poses", args->poses,
                   "Camera pose per frame: JSON lines {\"t\": s, \"xyz\": [..], \"rpy\": [..]} "
@@ -455,6 +545,24 @@ void addRunCommand(CLI::App& app) {
                   "A frame uses the pose with the nearest stamp within this many seconds")
       ->capture_default_str();
   cmd->add_option("--max-frames", args->max_frames, "Stop after this many frames (0: all)");
+  const auto bag_given = [args](const std::string&) { args->bag.given = true; };
+  cmd->add_option("--image-topic", args->bag.image_topic,
+                  "Bag: the image topic (sensor_msgs/Image or CompressedImage; default: the "
+                  "bag's only one)")
+      ->each(bag_given);
+  cmd->add_option("--camera-info-topic", args->bag.camera_info_topic,
+                  "Bag: the camera_info topic (default: camera_info beside the image topic; "
+                  "none in the bag, or 'none': the config's)")
+      ->each(bag_given);
+  cmd->add_option("--base-frame", args->bag.base_frame,
+                  "Bag: the robot's tf frame; the camera pose is tf base <- the image's frame_id "
+                  "(none in the bag: the config's camera.pose)")
+      ->capture_default_str()
+      ->each(bag_given);
+  cmd->add_option("--odom-frame", args->bag.odom_frame,
+                  "Bag: the odometry's tf frame ('none': the robot stands still)")
+      ->capture_default_str()
+      ->each(bag_given);
   addServeOptions(*cmd, args->serve);
   cmd->callback([args] { runRun(*args); });
 }

@@ -58,6 +58,31 @@ if(TARGET vsonar_warnings)
   target_link_libraries(vsonar_ros PRIVATE vsonar_warnings)
 endif()
 
+# ROS 1 bags as `vsonar run --input FILE.bag` (bag_input.hpp), for the command
+# of the top-level build (it uses io's private decoders): rosbag_storage reads
+# bags without a master. The command links this library when it is there.
+find_package(rosbag_storage QUIET)
+find_package(tf2_msgs QUIET)
+if(rosbag_storage_FOUND AND tf2_msgs_FOUND AND TARGET vsonar_io AND DEFINED vsonar_SOURCE_DIR)
+  add_library(vsonar_bag STATIC src/bag_input.cpp)
+  target_include_directories(vsonar_bag PUBLIC include
+    PRIVATE ${rosbag_storage_INCLUDE_DIRS} ${tf2_msgs_INCLUDE_DIRS} ${vsonar_SOURCE_DIR}/io/src)
+  target_link_libraries(vsonar_bag PUBLIC vsonar_io
+    PRIVATE vsonar_ros ${rosbag_storage_LIBRARIES} ${tf2_msgs_LIBRARIES})
+  if(TARGET vsonar_warnings)
+    target_link_libraries(vsonar_bag PRIVATE vsonar_warnings)
+  endif()
+  # Writes a bag of a `vsonar sim --record` recording (its test, and a bag to try).
+  add_executable(recording_to_bag src/recording_to_bag_main.cpp)
+  target_include_directories(recording_to_bag PRIVATE ${rosbag_storage_INCLUDE_DIRS})
+  target_link_libraries(recording_to_bag PRIVATE vsonar_ros ${rosbag_storage_LIBRARIES} opencv_imgcodecs)
+  set_target_properties(recording_to_bag PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(TARGETS recording_to_bag RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+else()
+  message(STATUS "vsonar_ros: run --input FILE.bag left out (needs librosbag-storage-dev: make deps)")
+endif()
+
 add_executable(vsonar_node src/sonar_node_main.cpp)
 find_package(console_bridge REQUIRED)  # tf2's messages, throttled (sonar_node_main.cpp)
 target_link_libraries(vsonar_node PRIVATE vsonar_ros console_bridge::console_bridge)
@@ -116,6 +141,18 @@ if(CATKIN_ENABLE_TESTING OR NOT DEFINED CATKIN_ENABLE_TESTING)
     target_link_libraries(vsonar_ros_conversions_test PRIVATE vsonar_ros GTest::gtest_main)
     include(GoogleTest)
     gtest_discover_tests(vsonar_ros_conversions_test DISCOVERY_TIMEOUT 60)
+    # Bags: the reader on bags written by the test, the command on a sim recording's bag.
+    if(TARGET vsonar_bag AND TARGET vsonar_cli)
+      add_executable(vsonar_bag_test test/bag_input_test.cpp)
+      target_include_directories(vsonar_bag_test PRIVATE ${rosbag_storage_INCLUDE_DIRS})
+      target_compile_definitions(vsonar_bag_test PRIVATE VSONAR_SOURCE_DIR="${vsonar_SOURCE_DIR}"
+        VSONAR_DATA_DIR="${VSONAR_DATA_DIR}"
+        VSONAR_CLI="$<TARGET_FILE:vsonar_cli>" RECORDING_TO_BAG="$<TARGET_FILE:recording_to_bag>")
+      target_link_libraries(vsonar_bag_test PRIVATE vsonar_bag vsonar_ros ${rosbag_storage_LIBRARIES}
+        nlohmann_json::nlohmann_json GTest::gtest_main)
+      add_dependencies(vsonar_bag_test vsonar_cli recording_to_bag)
+      gtest_discover_tests(vsonar_bag_test DISCOVERY_TIMEOUT 60)
+    endif()
     foreach(t scan_truth turned_away bad_input hostile whole_loop replay)
       add_test(NAME rostest_${t}
         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/run_rostest ${CATKIN_DEVEL_PREFIX}

@@ -223,6 +223,14 @@ if(VSONAR_BUILD_TESTS)
     add_dependencies(vsonar_cli_tests vsonar_cli)
     gtest_discover_tests(vsonar_cli_tests DISCOVERY_TIMEOUT 60)
 
+    if(TARGET vsonar_web)
+      add_executable(vsonar_web_tests web/src/live_view_test.cpp)
+      target_compile_definitions(vsonar_web_tests PRIVATE
+        VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VSONAR_DATA_DIR="${VSONAR_DATA_DIR}")
+      target_link_libraries(vsonar_web_tests PRIVATE vsonar_web GTest::gtest_main vsonar_warnings)
+      gtest_discover_tests(vsonar_web_tests DISCOVERY_TIMEOUT 60)
+    endif()
+
     add_executable(vsonar_run_tests tests/run_test.cpp)
     target_compile_definitions(vsonar_run_tests PRIVATE
       VSONAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VSONAR_DATA_DIR="${VSONAR_DATA_DIR}"

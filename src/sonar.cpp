@@ -123,6 +123,7 @@ void VisualSonar::addOdometry(double t, double x, double y, double theta, long i
 }
 
 bool VisualSonar::beginFrame(double t) {
+  last_had_vision_ = false;  // also for a frame skipped here: no vision of its own
   if (!std::isfinite(t) || (have_frame_ && !(t > last_frame_s_))) {
     warn(SonarWarning::Kind::kFrameOrder, t,
          "frame at " + secondsText(t) + " s is not after the previous one at " +

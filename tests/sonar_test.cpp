@@ -171,10 +171,14 @@ TEST(VisualSonar, ReportsWhatGoesWrongAsWarnings) {
   EXPECT_EQ(sonar.warnings()[0].event, OdometryEvent::kBackInTime);
   sonar.clearWarnings();
 
-  // Out of order: skipped, nothing changes.
+  // Out of order: skipped, nothing changes; the skipped frame has no vision of
+  // its own (its line must not show the previous frame's detections).
   std::vector<double> before, after;
   sonar.scan(~0u, before);
+  ASSERT_TRUE(sonar.lastFrameHadVision()) << "the frame at 0.04 s had";
   EXPECT_FALSE(sonar.addFrame(0.02, seq.view(2), cameraAt(0.02)));
+  EXPECT_FALSE(sonar.lastFrameHadVision());
+  EXPECT_TRUE(sonar.hasVision()) << "what was seen stays";
   EXPECT_FALSE(sonar.addFrameWithoutVision(std::numeric_limits<double>::quiet_NaN()));
   ASSERT_EQ(sonar.warnings().size(), 2u);
   EXPECT_EQ(sonar.warnings()[0].kind, SonarWarning::Kind::kFrameOrder);

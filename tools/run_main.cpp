@@ -201,7 +201,8 @@ std::unique_ptr<io::FrameSource> openBag(const RunArgs& args, Config& config, Vi
   if (const std::optional<CameraInfo>& info = bag->cameraInfo()) {
     config.camera.camera_info = *info;
     if (Status s = sonar.setCameraInfo(*info); !s) {
-      throw RuntimeError(args.input + ": its camera_info: " + s.error());
+      throw RuntimeError(args.input + ": its camera_info: " + s.error() +
+                         " (--camera-info-topic none: the config's)");
     }
   }
   recorded.odometry = bag->odometry();

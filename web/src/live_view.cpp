@@ -24,6 +24,9 @@ extern const char* const kViewPage;  // web/page/view.html, embedded by CMake
 
 namespace {
 
+// The longest a frame waits for its turn at the camera's pace (s).
+constexpr double kMaxPaceWaitS = 1.0;
+
 using io::internal::Json;
 using Clock = std::chrono::steady_clock;
 
@@ -418,6 +421,14 @@ void LiveView::pace(double t, const std::function<bool()>& stop) {
   }
   if (held || !v.paced || t < v.t0) {  // after a pause, the pace starts afresh
     v.paced = true;
+    v.t0 = t;
+    v.wall0 = Clock::now();
+    return;
+  }
+  // A stamp far ahead of the pace (a jump in a recording's time) starts it
+  // afresh: the stream must not stand still for as long as the jump.
+  const double ahead_s = (t - v.t0) - std::chrono::duration<double>(Clock::now() - v.wall0).count();
+  if (ahead_s > kMaxPaceWaitS) {
     v.t0 = t;
     v.wall0 = Clock::now();
     return;

@@ -1,5 +1,6 @@
 #include "vsonar_ros/bag_input.hpp"
 
+#include <console_bridge/console.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -10,9 +11,8 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_msgs/TFMessage.h>
 
-#include <console_bridge/console.h>
-
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -31,6 +31,8 @@ constexpr const char* kImageType = "sensor_msgs/Image";
 constexpr const char* kCompressedType = "sensor_msgs/CompressedImage";
 constexpr const char* kCameraInfoType = "sensor_msgs/CameraInfo";
 constexpr const char* kTfType = "tf2_msgs/TFMessage";
+// Unreadable messages in a row after which the bag is taken to end there.
+constexpr int kMaxUnreadableInARow = 25;
 
 // /camera/image_raw -> /camera/camera_info; /camera/image_raw/compressed -> the same.
 std::string siblingCameraInfo(std::string topic) {
@@ -43,13 +45,46 @@ std::string siblingCameraInfo(std::string topic) {
   return (slash == std::string::npos ? std::string() : topic.substr(0, slash + 1)) + "camera_info";
 }
 
+// tf1's "/odom" is tf2's "odom" (tf2 strips the slash when it stores a transform).
+std::string frameId(const std::string& id) {
+  return !id.empty() && id.front() == '/' ? id.substr(1) : id;
+}
+
 std::string stampText(const ros::Time& t) {
   char text[40];
   std::snprintf(text, sizeof text, "%u.%09u", t.sec, t.nsec);
   return text;
 }
 
+// b - a in seconds, as ros::Duration::toSec() gives it, without its 32-bit
+// range: stamps of one bag may lie further apart than 68 years.
+double secondsBetween(const ros::Time& a, const ros::Time& b) {
+  const std::int64_t ns =
+      static_cast<std::int64_t>(b.toNSec()) - static_cast<std::int64_t>(a.toNSec());
+  std::int64_t sec = ns / 1000000000, nsec = ns % 1000000000;
+  if (nsec < 0) {
+    nsec += 1000000000;
+    --sec;
+  }
+  return static_cast<double>(sec) + 1e-9 * static_cast<double>(nsec);
+}
+
 bool isImageType(const std::string& type) { return type == kImageType || type == kCompressedType; }
+
+// tf2 and rosbag say on the console why they refuse something (a bad
+// transform, a bad header): vsonar says it once, in its own words.
+class QuietConsole {
+ public:
+  QuietConsole() : level_(console_bridge::getLogLevel()) {
+    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+  }
+  ~QuietConsole() { console_bridge::setLogLevel(level_); }
+  QuietConsole(const QuietConsole&) = delete;
+  QuietConsole& operator=(const QuietConsole&) = delete;
+
+ private:
+  console_bridge::LogLevel level_;
+};
 
 // A compressed image as a raw one: "jpeg", "png", or image_transport's
 // "<encoding>; jpeg compressed <encoding>" / "...; png compressed ...".
@@ -58,7 +93,8 @@ vsonar::Result<sensor_msgs::Image> decompress(const sensor_msgs::CompressedImage
   std::transform(format.begin(), format.end(), format.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   const bool png = format.find("png") != std::string::npos;
-  const bool jpeg = format.find("jpeg") != std::string::npos || format.find("jpg") != std::string::npos;
+  const bool jpeg =
+      format.find("jpeg") != std::string::npos || format.find("jpg") != std::string::npos;
   if (!png && !jpeg) {
     return vsonar::Error{"compressed format '" + msg.format + "' (vsonar reads jpeg and png)"};
   }
@@ -76,21 +112,70 @@ vsonar::Result<sensor_msgs::Image> decompress(const sensor_msgs::CompressedImage
   return image;
 }
 
-// The image of a message on the image topic (raw or compressed), or why not.
-vsonar::Result<sensor_msgs::Image> imageOf(const rosbag::MessageInstance& m) {
+// The image of a message on the image topic (raw or compressed), or why not;
+// `header` is the message's whenever it deserializes (a JPEG that does not
+// decode still has its stamp).
+vsonar::Result<sensor_msgs::Image> imageOf(const rosbag::MessageInstance& m,
+                                           std::optional<std_msgs::Header>& header) {
+  header.reset();
   if (m.getDataType() == kCompressedType) {
     sensor_msgs::CompressedImage::ConstPtr c = m.instantiate<sensor_msgs::CompressedImage>();
     if (!c) return vsonar::Error{"not a sensor_msgs/CompressedImage"};
+    header = c->header;
     return decompress(*c);
   }
   sensor_msgs::Image::ConstPtr image = m.instantiate<sensor_msgs::Image>();
   if (!image) return vsonar::Error{"not a sensor_msgs/Image"};
+  header = image->header;
   return *image;
 }
+
+// The stamp a frame goes at: its header's, or the time the bag recorded it.
+ros::Time frameStamp(const std::optional<std_msgs::Header>& header, const rosbag::MessageInstance& m) {
+  return header && !header->stamp.isZero() ? header->stamp : m.getTime();
+}
+
+// The tf tree as the bag's transforms draw it: each child's parent.
+struct TfEdges {
+  std::map<std::string, std::string> parent;
+  // The frames from `a` up to the root, `a` first.
+  std::vector<std::string> up(const std::string& a) const {
+    std::vector<std::string> path{a};
+    std::set<std::string> seen{a};
+    for (auto it = parent.find(a); it != parent.end(); it = parent.find(it->second)) {
+      if (!seen.insert(it->second).second) break;  // a cycle: tf2 refuses to look it up
+      path.push_back(it->second);
+    }
+    return path;
+  }
+  // The edges (named by their child) on the way between a and b, if they join.
+  std::set<std::string> between(const std::string& a, const std::string& b) const {
+    const std::vector<std::string> ua = up(a), ub = up(b);
+    const std::set<std::string> in_b(ub.begin(), ub.end());
+    std::set<std::string> edges;
+    for (const std::string& f : ua) {
+      if (in_b.count(f)) {  // the common ancestor: the edges below it on both sides
+        for (const std::string& g : ua) {
+          if (g == f) break;
+          edges.insert(g);
+        }
+        for (const std::string& g : ub) {
+          if (g == f) break;
+          edges.insert(g);
+        }
+        return edges;
+      }
+    }
+    return {};
+  }
+};
 
 }  // namespace
 
 bool looksLikeBag(const std::string& path) {
+  // Only a file: a FIFO or a camera must not be opened (nor a byte of it read) to look.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
   std::ifstream in(path, std::ios::binary);
   char magic[13] = {};
   in.read(magic, 13);
@@ -104,7 +189,6 @@ struct BagSource::State {
   std::unique_ptr<rosbag::View> images;
   rosbag::View::iterator next;
   int count = 0, index = 0;
-  bool have_t0 = false;
   ros::Time t0;  // the first frame's stamp
   std::optional<vsonar::CameraInfo> camera_info;
   std::string camera_frame;  // the first image's frame_id (or the camera_info's)
@@ -114,19 +198,21 @@ struct BagSource::State {
   BagFramePose pose;
   std::vector<vsonar::io::OdometrySample> odometry;
   std::vector<std::uint8_t> scratch;
+  int unreadable_in_a_row = 0;
+  std::optional<double> last_t;  // the last frame's t
 
-  // base_frame <- source at `stamp`, or why not.
+  // target <- source at `stamp`, or why not.
   std::optional<Eigen::Isometry3d> lookup(const std::string& target, const std::string& source,
                                           const ros::Time& stamp, std::string& why) const {
     try {
       return tf2::transformToEigen(tf->lookupTransform(target, source, stamp));
-    } catch (const tf2::TransformException& e) {
+    } catch (const std::exception& e) {  // tf2's, and ros::Time's range
       why = "no tf " + target + " <- " + source + " at " + stampText(stamp) + " (" + e.what() + ")";
     }
     return std::nullopt;
   }
   bool connected(const std::string& target, const std::string& source) const {
-    return !source.empty() && tf->canTransform(target, source, ros::Time(0));
+    return !source.empty() && !target.empty() && tf->canTransform(target, source, ros::Time(0));
   }
 };
 
@@ -138,13 +224,15 @@ vsonar::Result<std::unique_ptr<BagSource>> BagSource::open(const std::string& pa
   auto s = std::make_unique<State>();
   s->path = path;
   s->options = options;
+  s->options.base_frame = frameId(options.base_frame);
+  s->options.odom_frame = frameId(options.odom_frame);
+  const std::string& base = s->options.base_frame;
+  const std::string& odom = s->options.odom_frame;
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return vsonar::Error{path + ": no such file"};
+  const QuietConsole quiet;
   try {
     s->bag.open(path, rosbag::bagmode::Read);
-  } catch (const rosbag::BagUnindexedException&) {
-    return vsonar::Error{path + ": the bag has no index (a recording cut off?); `rosbag reindex " +
-                         path + "` mends it"};
   } catch (const rosbag::BagException& e) {
     if (looksLikeBag(path)) {
       return vsonar::Error{path + ": a ROS bag that cannot be read (" + std::string(e.what()) +
@@ -157,9 +245,11 @@ vsonar::Result<std::unique_ptr<BagSource>> BagSource::open(const std::string& pa
     rosbag::View all(s->bag);
     std::set<std::string> image_topics;
     std::string image_type;
+    std::map<std::string, std::string> tf_types;  // /tf, /tf_static: what they hold
     for (const rosbag::ConnectionInfo* c : all.getConnections()) {
       if (isImageType(c->datatype)) image_topics.insert(c->topic);
       if (c->topic == options.image_topic) image_type = c->datatype;
+      if (c->topic == "/tf" || c->topic == "/tf_static") tf_types[c->topic] = c->datatype;
     }
     std::string listed;
     for (const std::string& t : image_topics) listed += (listed.empty() ? "" : ", ") + t;
@@ -183,18 +273,20 @@ vsonar::Result<std::unique_ptr<BagSource>> BagSource::open(const std::string& pa
     s->images = std::make_unique<rosbag::View>(s->bag, rosbag::TopicQuery(topic));
     s->count = static_cast<int>(s->images->size());
     s->next = s->images->begin();
-    std::string notes_topic = "frames from " + topic + " (" + std::to_string(s->count) + ")";
 
     // The first frame's stamp is t = 0 (the time it was recorded, if it
     // has none); the first image's frame_id is the camera's frame.
+    int tried = 0;
     for (const rosbag::MessageInstance& m : *s->images) {
-      vsonar::Result<sensor_msgs::Image> image = imageOf(m);
-      if (!s->have_t0) {
-        s->t0 = image && !image->header.stamp.isZero() ? image->header.stamp : m.getTime();
-        s->have_t0 = true;
+      if (tried++ == kMaxUnreadableInARow) break;
+      std::optional<std_msgs::Header> header;
+      try {
+        (void)imageOf(m, header);
+      } catch (const std::exception&) {  // unreadable: next() says so
       }
-      if (!image) continue;
-      s->camera_frame = image->header.frame_id;
+      s->t0 = frameStamp(header, m);
+      if (!header) continue;  // a frame without a header goes at its record time
+      s->camera_frame = frameId(header->frame_id);
       break;
     }
 
@@ -202,109 +294,124 @@ vsonar::Result<std::unique_ptr<BagSource>> BagSource::open(const std::string& pa
     const std::string info_topic = options.camera_info_topic.empty()
                                        ? siblingCameraInfo(topic)
                                        : options.camera_info_topic;
-    rosbag::View infos(s->bag, rosbag::TopicQuery(info_topic));
-    bool info_found = false;
-    for (const rosbag::MessageInstance& m : infos) {
-      if (!options.use_camera_info) break;
-      if (m.getDataType() != kCameraInfoType) {
-        return vsonar::Error{path + ": " + info_topic + " holds " + m.getDataType() +
-                             ", not sensor_msgs/CameraInfo"};
-      }
-      sensor_msgs::CameraInfo::ConstPtr info = m.instantiate<sensor_msgs::CameraInfo>();
-      if (!info) continue;
-      s->camera_info = fromCameraInfoMsg(*info);
-      if (s->camera_frame.empty()) s->camera_frame = info->header.frame_id;
-      info_found = true;
-      break;
-    }
-    if (!info_found && options.use_camera_info && !options.camera_info_topic.empty()) {
-      return vsonar::Error{path + ": no sensor_msgs/CameraInfo on " + info_topic};
-    }
-    s->notes.push_back(notes_topic + (info_found ? ", camera_info from " + info_topic
-                                      : !options.use_camera_info
-                                          ? ", the config's camera_info (--camera-info-topic none)"
-                                          : ", no " + info_topic + ": the config's camera_info"));
-
-    // tf: every transform of the bag, kept for its whole length.
-    rosbag::View tfs(s->bag, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static"}));
-    // (An empty view begins at the end of time and ends at its start.)
-    const auto seconds = [](rosbag::View& v) {
-      return v.size() == 0 ? 0.0 : (v.getEndTime() - v.getBeginTime()).toSec();
-    };
-    const double span = std::max(seconds(*s->images), seconds(tfs));
-    s->tf = std::make_unique<tf2::BufferCore>(ros::Duration(span + 10.0));
-    int tf_messages = 0, refused = 0;
-    // child frame -> the stamps of its moving transforms (the odometry's samples)
-    std::map<std::string, std::set<ros::Time>> moving;
-    {
-      // tf2 says on the console why it refuses a transform (NaN, no frame,
-      // repeated data): counted here and said once, in the notes.
-      const console_bridge::LogLevel level = console_bridge::getLogLevel();
-      console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
-      for (const rosbag::MessageInstance& m : tfs) {
-        tf2_msgs::TFMessage::ConstPtr msg = m.instantiate<tf2_msgs::TFMessage>();
-        if (!msg) continue;
-        const bool is_static = m.getTopic() == "/tf_static";
-        for (const geometry_msgs::TransformStamped& t : msg->transforms) {
-          if (!s->tf->setTransform(t, "bag", is_static)) {
-            ++refused;
-          } else if (!is_static) {
-            moving[t.child_frame_id].insert(t.header.stamp);
-          }
+    std::string info_note;
+    if (!options.use_camera_info) {
+      info_note = "the config's camera_info (--camera-info-topic none)";
+    } else {
+      rosbag::View infos(s->bag, rosbag::TopicQuery(info_topic));
+      for (const rosbag::MessageInstance& m : infos) {
+        if (m.getDataType() != kCameraInfoType) {
+          return vsonar::Error{path + ": " + info_topic + " holds " + m.getDataType() +
+                               ", not sensor_msgs/CameraInfo"};
         }
-        ++tf_messages;
+        sensor_msgs::CameraInfo::ConstPtr info = m.instantiate<sensor_msgs::CameraInfo>();
+        if (!info) continue;
+        if (s->camera_frame.empty()) s->camera_frame = frameId(info->header.frame_id);
+        if (std::all_of(info->K.begin(), info->K.end(), [](double k) { return k == 0.0; })) {
+          // What a driver without a calibration publishes.
+          info_note = info_topic + " is not calibrated (K all 0): the config's camera_info";
+        } else {
+          s->camera_info = fromCameraInfoMsg(*info);
+          info_note = "camera_info from " + info_topic;
+        }
+        break;
       }
-      console_bridge::setLogLevel(level);
+      if (info_note.empty()) {
+        if (!options.camera_info_topic.empty()) {
+          return vsonar::Error{path + ": no sensor_msgs/CameraInfo on " + info_topic};
+        }
+        info_note = "no " + info_topic + ": the config's camera_info";
+      }
     }
-    s->camera_tf = s->connected(options.base_frame, s->camera_frame);
-    s->odometry_tf =
-        !options.odom_frame.empty() && s->connected(options.odom_frame, options.base_frame);
-    if (s->odometry_tf) {
-      // The samples: the stamps at which a transform on the chain moved.
-      std::vector<std::string> chain;
-      s->tf->_chainAsVector(options.odom_frame, ros::Time(0), options.base_frame, ros::Time(0),
-                            options.odom_frame, chain);
-      std::set<ros::Time> stamps;
-      for (const std::string& frame : chain) {
-        if (frame == options.odom_frame) continue;
-        const auto it = moving.find(frame);
-        if (it != moving.end()) stamps.insert(it->second.begin(), it->second.end());
+    s->notes.push_back("frames from " + topic + " (" + std::to_string(s->count) + "), " +
+                       info_note);
+
+    // tf: the tree first (which edges join base and the camera, odom and
+    // base), then the transforms of those edges only, for the whole bag: a
+    // bag's other links at 100 Hz would cost memory for nothing.
+    std::vector<std::string> tf_topics;
+    std::string tf_note;
+    for (const auto& [t, type] : tf_types) {
+      if (type == kTfType) {
+        tf_topics.push_back(t);
+      } else {
+        tf_note += "; " + t + " holds " + type + ", not " + kTfType + ": not read";
       }
-      for (const ros::Time& stamp : stamps) {
+    }
+    rosbag::View tfs(s->bag, rosbag::TopicQuery(tf_topics));
+    TfEdges edges;
+    for (const rosbag::MessageInstance& m : tfs) {
+      tf2_msgs::TFMessage::ConstPtr msg = m.instantiate<tf2_msgs::TFMessage>();
+      if (!msg) continue;
+      for (const geometry_msgs::TransformStamped& t : msg->transforms) {
+        const std::string child = frameId(t.child_frame_id), parent = frameId(t.header.frame_id);
+        if (!child.empty() && !parent.empty() && child != parent) edges.parent.emplace(child, parent);
+      }
+    }
+    const std::set<std::string> camera_edges = edges.between(base, s->camera_frame);
+    const std::set<std::string> odometry_edges =
+        odom.empty() ? std::set<std::string>{} : edges.between(odom, base);
+    // Kept as long as the bag and then some: transforms are pruned by their
+    // stamps, and one stamped in the future must not drop all before it.
+    s->tf = std::make_unique<tf2::BufferCore>(ros::Duration(1e9));
+    std::set<ros::Time> moved;  // the stamps at which the odometry's chain moved
+    int kept = 0, refused = 0;
+    for (const rosbag::MessageInstance& m : tfs) {
+      tf2_msgs::TFMessage::ConstPtr msg = m.instantiate<tf2_msgs::TFMessage>();
+      if (!msg) continue;
+      const bool is_static = m.getTopic() == "/tf_static";
+      for (const geometry_msgs::TransformStamped& t : msg->transforms) {
+        const std::string child = frameId(t.child_frame_id);
+        const bool for_odometry = odometry_edges.count(child) > 0;
+        if (!for_odometry && camera_edges.count(child) == 0) continue;
+        bool set = false;
+        try {
+          set = s->tf->setTransform(t, "bag", is_static);
+        } catch (const std::exception&) {  // a stamp out of ros::Time's range
+        }
+        if (!set) {
+          ++refused;
+          continue;
+        }
+        ++kept;
+        if (for_odometry && !is_static) moved.insert(t.header.stamp);
+      }
+    }
+    s->camera_tf = s->connected(base, s->camera_frame);
+    s->odometry_tf = !odom.empty() && s->connected(odom, base);
+    if (s->odometry_tf) {
+      for (const ros::Time& stamp : moved) {
         std::string why;
-        std::optional<Eigen::Isometry3d> odom_T_robot =
-            s->lookup(options.odom_frame, options.base_frame, stamp, why);
+        std::optional<Eigen::Isometry3d> odom_T_robot = s->lookup(odom, base, stamp, why);
         if (!odom_T_robot) continue;  // another part of the chain not known yet at this stamp
         const Eigen::Vector3d p = planarPose(*odom_T_robot);
         vsonar::io::OdometrySample sample;
         sample.line = static_cast<int>(s->odometry.size()) + 1;
-        sample.t = (stamp - s->t0).toSec();
+        sample.t = secondsBetween(s->t0, stamp);
         sample.x = p.x();
         sample.y = p.y();
         sample.theta = p.z();
         s->odometry.push_back(sample);
       }
       // A chain of static transforms only: the robot stands where they say.
-      if (stamps.empty()) s->odometry_tf = false;
+      if (s->odometry.empty()) s->odometry_tf = false;
     }
     const std::string camera = s->camera_frame.empty() ? "(no frame_id)" : s->camera_frame;
     s->notes.push_back(
-        std::to_string(tf_messages) + " tf messages: " +
-        (s->camera_tf ? "camera pose from tf " + options.base_frame + " <- " + camera
-                      : "no tf " + options.base_frame + " <- " + camera +
-                            " in the bag: the config's camera.pose") +
-        (options.odom_frame.empty()
-             ? ", no odometry (--odom-frame none)"
-             : s->odometry_tf ? ", odometry from tf " + options.odom_frame + " <- " +
-                                    options.base_frame + " (" +
-                                    std::to_string(s->odometry.size()) + " samples)"
-                              : ", no moving tf " + options.odom_frame + " <- " +
-                                    options.base_frame + " in the bag: the robot stands still") +
-        (refused > 0 ? "; " + std::to_string(refused) + " transforms refused by tf2 (NaN, no frame)"
-                     : ""));
-  } catch (const rosbag::BagException& e) {
-    return vsonar::Error{path + ": " + e.what()};
-  } catch (const ros::Exception& e) {  // a message that does not deserialize
+        std::to_string(kept) + " transforms of tf: " +
+        (s->camera_tf ? "camera pose from tf " + base + " <- " + camera
+                      : "no tf " + base + " <- " + camera + " in the bag: the config's camera.pose") +
+        (odom.empty() ? ", no odometry (--odom-frame none)"
+         : s->odometry_tf
+             ? ", odometry from tf " + odom + " <- " + base + " (" +
+                   std::to_string(s->odometry.size()) + " samples)"
+             : ", no moving tf " + odom + " <- " + base + " in the bag: the robot stands still") +
+        (refused > 0 ? "; " + std::to_string(refused) +
+                           " transforms refused by tf2 (not finite, no frame id, a repeated "
+                           "stamp or one out of range)"
+                     : "") +
+        tf_note);
+  } catch (const std::exception& e) {  // rosbag's, a message that does not deserialize
     return vsonar::Error{path + ": " + e.what()};
   }
   return std::unique_ptr<BagSource>(new BagSource(std::move(s)));
@@ -314,15 +421,27 @@ vsonar::io::FrameRead BagSource::next(vsonar::io::Frame& frame, std::string& mes
   State& s = *state_;
   s.pose = BagFramePose{};
   if (s.next == s.images->end()) return vsonar::io::FrameRead::kEnd;
+  if (s.unreadable_in_a_row == kMaxUnreadableInARow) {
+    // A bag damaged from here on: the stream ends, the frames before it stay.
+    message = s.path + ": " + std::to_string(kMaxUnreadableInARow) +
+              " messages in a row cannot be read: the stream ends after " +
+              std::to_string(s.index) + " frames";
+    s.next = s.images->end();
+    return vsonar::io::FrameRead::kEnd;
+  }
+  const QuietConsole quiet;
   frame.index = s.index++;
+  // The index gives the message and the time it was recorded; its data is
+  // read by instantiate (where a damaged chunk throws).
+  const rosbag::MessageInstance m = *s.next;
+  ++s.next;
   try {
-    const rosbag::MessageInstance m = *s.next;
-    ++s.next;  // first: a message that throws is passed, not read again
-    const ros::Time received = m.getTime();
-    vsonar::Result<sensor_msgs::Image> image = imageOf(m);
-    // A frame without a stamp goes at the time the bag recorded it.
-    const ros::Time stamp = image && !image->header.stamp.isZero() ? image->header.stamp : received;
-    frame.t = (stamp - s.t0).toSec();
+    std::optional<std_msgs::Header> header;
+    vsonar::Result<sensor_msgs::Image> image = imageOf(m, header);
+    s.unreadable_in_a_row = 0;
+    const ros::Time stamp = frameStamp(header, m);
+    frame.t = secondsBetween(s.t0, stamp);
+    s.last_t = frame.t;
     frame.name = "frame " + std::to_string(frame.index) + " (stamp " + stampText(stamp) + ")";
     if (!image) {
       message = image.error();
@@ -349,10 +468,9 @@ vsonar::io::FrameRead BagSource::next(vsonar::io::Frame& frame, std::string& mes
       std::memcpy(bytes.data() + row * y, view->data + view->stride_bytes * y, row);
     }
     frame.image = vsonar::io::YuvImage(view->width, view->height, view->format, std::move(bytes));
-
-    const std::string& camera =
-        image->header.frame_id.empty() ? s.camera_frame : image->header.frame_id;
     if (s.camera_tf) {
+      const std::string camera =
+          image->header.frame_id.empty() ? s.camera_frame : frameId(image->header.frame_id);
       std::string why;
       if (std::optional<Eigen::Isometry3d> robot_T_optical =
               s.lookup(s.options.base_frame, camera, stamp, why)) {
@@ -361,16 +479,17 @@ vsonar::io::FrameRead BagSource::next(vsonar::io::Frame& frame, std::string& mes
         s.pose.no_camera_pose = why;
       }
     }
-  } catch (const rosbag::BagException& e) {
-    // The bag's data ends early (cut off after its index was written): the end.
-    message = s.path + ": " + e.what() + " after " + std::to_string(frame.index) + " frames";
-    s.next = s.images->end();
-    return vsonar::io::FrameRead::kEnd;
-  } catch (const ros::Exception& e) {  // an image message that does not deserialize
-    message = e.what();
+    return vsonar::io::FrameRead::kFrame;
+  } catch (const std::exception& e) {  // rosbag's (a damaged chunk), deserialization's
+    // No stamp to be read: just after the frame before (the time it was
+    // recorded could lie after the next frame's stamp and push it out of order).
+    ++s.unreadable_in_a_row;
+    frame.t = s.last_t ? *s.last_t + 1e-6 : secondsBetween(s.t0, m.getTime());
+    s.last_t = frame.t;
+    frame.name = "frame " + std::to_string(frame.index) + " (unreadable)";
+    message = std::string("the message cannot be read (") + e.what() + ")";
     return vsonar::io::FrameRead::kBadFrame;
   }
-  return vsonar::io::FrameRead::kFrame;
 }
 
 int BagSource::frameCount() const { return state_->count; }

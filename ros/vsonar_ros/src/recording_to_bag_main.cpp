@@ -15,8 +15,10 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -110,8 +112,10 @@ int main(int argc, char** argv) {
     }
     for (std::size_t k = 0; k < frames.size(); ++k) {
       const ros::Time stamp = t0 + ros::Duration(static_cast<double>(k) / fps);
-      const vsonar::io::YuvImage yuyv =
-          orDie(vsonar::io::readImage(frames[k], vsonar::io::ImageFileFormat::kYuyv, size));
+      vsonar::Result<vsonar::io::YuvImage> read =
+          vsonar::io::readImage(frames[k], vsonar::io::ImageFileFormat::kYuyv, size);
+      if (!read) throw std::runtime_error(read.error());
+      const vsonar::io::YuvImage& yuyv = *read;
       std_msgs::Header header;
       header.seq = static_cast<std::uint32_t>(k);
       header.stamp = stamp;
@@ -144,8 +148,10 @@ int main(int argc, char** argv) {
       }
     }
     bag.close();
-  } catch (const rosbag::BagException& e) {
+  } catch (const std::exception& e) {  // rosbag's, ros::Time's range (--start)
     std::cerr << "recording_to_bag: " << out << ": " << e.what() << "\n";
+    std::error_code ec;
+    std::filesystem::remove(out, ec);  // no half-written bag left behind
     return 1;
   }
   std::cout << "wrote " << out << " (" << frames.size() << " frames, " << odometry.size()

@@ -86,6 +86,10 @@ TEST(BagSource, TimeStartsAtTheFirstFrameAndTheAbsoluteStampIsInTheName) {
       const ros::Time stamp(500.0 + 0.1 * k);
       bag.write("/cam/image_raw", stamp, greyImage(stamp, 8, 4));
     }
+    // Not tf's message type on /tf: said, not read.
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = ros::Time(500.0);
+    bag.write("/tf", t.header.stamp, t);
   }
   std::unique_ptr<BagSource> bag = openOrFail(path);
   ASSERT_TRUE(bag);
@@ -99,6 +103,10 @@ TEST(BagSource, TimeStartsAtTheFirstFrameAndTheAbsoluteStampIsInTheName) {
       << notes(*bag);
   EXPECT_NE(notes(*bag).find("the config's camera.pose"), std::string::npos) << notes(*bag);
   EXPECT_NE(notes(*bag).find("the robot stands still"), std::string::npos) << notes(*bag);
+  EXPECT_NE(notes(*bag).find("/tf holds geometry_msgs/TransformStamped, not tf2_msgs/TFMessage: "
+                             "not read"),
+            std::string::npos)
+      << notes(*bag);
   Frame frame;
   std::string message;
   for (int k = 0; k < 3; ++k) {
@@ -176,13 +184,29 @@ TEST(BagSource, CameraPoseAndOdometryComeFromTheBagsTf) {
       const ros::Time stamp = start + ros::Duration(0.04 * k);
       bag.write("/camera/image_raw", stamp, greyImage(stamp, 8, 4));
     }
+    // One transform stamped far ahead (a clock that jumped), recorded midway:
+    // it must not push the others out of tf's buffer.
+    const ros::Time future = start + ros::Duration(100000.0);
+    bag.write("/tf", start + ros::Duration(0.5),
+              tf(vsonar::sim::worldTRobot(vsonar::sim::makePose(9.0, 9.0, 0.0)), "odom",
+                 "base_link", future));
+    // Links the sonar does not need are not kept (nor counted).
+    for (int k = 0; k <= 50; ++k) {
+      const ros::Time stamp = start + ros::Duration(0.02 * k);
+      bag.write("/tf", stamp, tf(Eigen::Isometry3d::Identity(), "base_link", "wheel", stamp));
+    }
+    // A static map -> odom: above the odometry's chain, not on it.
+    bag.write("/tf_static", start, tf(Eigen::Isometry3d::Identity(), "map", "odom", start));
   }
   std::unique_ptr<BagSource> bag = openOrFail(path);
   ASSERT_TRUE(bag);
   EXPECT_TRUE(bag->hasCameraTf()) << notes(*bag);
   EXPECT_TRUE(bag->hasOdometryTf()) << notes(*bag);
-  ASSERT_EQ(bag->odometry().size(), 51u) << notes(*bag);
-  for (std::size_t k = 0; k < bag->odometry().size(); ++k) {
+  EXPECT_NE(notes(*bag).find("54 transforms of tf"), std::string::npos)
+      << "the 2 static ones, 51 + 1 of the odometry; not the wheel's nor map's: " << notes(*bag);
+  ASSERT_EQ(bag->odometry().size(), 52u) << notes(*bag);
+  EXPECT_NEAR(bag->odometry().back().t, 100000.0, 1e-6);
+  for (std::size_t k = 0; k + 1 < bag->odometry().size(); ++k) {
     const vsonar::io::OdometrySample& s = bag->odometry()[k];
     EXPECT_EQ(s.line, static_cast<int>(k) + 1);
     EXPECT_NEAR(s.t, 0.02 * k, 1e-9);
@@ -201,15 +225,106 @@ TEST(BagSource, CameraPoseAndOdometryComeFromTheBagsTf) {
 
   // Without the odometry's frame in the bag, or asked not to: no odometry.
   BagOptions options;
-  options.odom_frame = "map";
+  options.odom_frame = "world";
   std::unique_ptr<BagSource> no_map = openOrFail(path, options);
   ASSERT_TRUE(no_map);
   EXPECT_FALSE(no_map->hasOdometryTf());
   EXPECT_TRUE(no_map->odometry().empty());
-  EXPECT_NE(notes(*no_map).find("no moving tf map <- base_footprint in the bag: the robot stands "
+  EXPECT_NE(notes(*no_map).find("no moving tf world <- base_footprint in the bag: the robot stands "
                                 "still"),
             std::string::npos)
       << notes(*no_map);
+}
+
+// tf1's frame names ("/odom") are tf2's without the slash; a camera_info of an
+// uncalibrated camera (K all 0) is the config's; stamps more than 2^31 s apart
+// (ros::Duration's range) are still frames.
+TEST(BagSource, Tf1NamesUncalibratedCamerasAndFarStampsAreRead) {
+  ScratchDir dir;
+  const std::string path = dir / "tf1.bag";
+  const ros::Time start(100.0);
+  {
+    rosbag::Bag bag(path, rosbag::bagmode::Write);
+    for (int k = 0; k < 3; ++k) {
+      const ros::Time stamp = start + ros::Duration(0.04 * k);
+      tf2_msgs::TFMessage m =
+          tf(vsonar::sim::worldTRobot(vsonar::sim::makePose(0.1 * k, 0.0, 0.0)), "/odom",
+             "/base_footprint", stamp);
+      m.transforms.push_back(vsonar_ros::toTransformMsg(
+          Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.2)), "/base_footprint",
+          "/camera_optical_frame", stamp));
+      bag.write("/tf", stamp, m);
+      sensor_msgs::Image image = greyImage(stamp, 8, 4);
+      image.header.frame_id = "/camera_optical_frame";
+      bag.write("/camera/image_raw", stamp, image);
+      sensor_msgs::CameraInfo info;  // all zeros: what a driver without a calibration sends
+      info.header = image.header;
+      info.width = 8;
+      info.height = 4;
+      bag.write("/camera/camera_info", stamp, info);
+    }
+    const ros::Time far(4000000000.0);
+    bag.write("/camera/image_raw", start + ros::Duration(1.0), greyImage(far, 8, 4));
+    bag.write("/camera/image_raw", start + ros::Duration(2.0), greyImage(ros::Time(1.0), 8, 4));
+  }
+  std::unique_ptr<BagSource> bag = openOrFail(path);
+  ASSERT_TRUE(bag);
+  EXPECT_TRUE(bag->hasCameraTf()) << notes(*bag);
+  EXPECT_TRUE(bag->hasOdometryTf()) << notes(*bag);
+  EXPECT_EQ(bag->odometry().size(), 3u) << notes(*bag);
+  EXPECT_FALSE(bag->cameraInfo());
+  EXPECT_NE(notes(*bag).find("/camera/camera_info is not calibrated (K all 0): the config's "
+                             "camera_info"),
+            std::string::npos)
+      << notes(*bag);
+  Frame frame;
+  std::string message;
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(bag->next(frame, message), FrameRead::kFrame) << message;
+    ASSERT_TRUE(bag->pose().robot_T_camera) << bag->pose().no_camera_pose;
+  }
+  ASSERT_EQ(bag->next(frame, message), FrameRead::kFrame) << message;
+  EXPECT_NEAR(frame.t, 4000000000.0 - 100.0, 1e-3);
+  ASSERT_EQ(bag->next(frame, message), FrameRead::kFrame) << message;
+  EXPECT_NEAR(frame.t, -99.0, 1e-6) << "time went back: the sonar says so, not the reader";
+  EXPECT_EQ(bag->next(frame, message), FrameRead::kEnd);
+}
+
+// A bag damaged in its middle (a disk error): the messages there are bad
+// frames, and the stream goes on after them.
+TEST(BagSource, MessagesDamagedInTheMiddleAreBadFramesAndTheRestIsRead) {
+  ScratchDir dir;
+  const std::string path = dir / "damaged.bag";
+  {
+    rosbag::Bag bag(path, rosbag::bagmode::Write);
+    for (int k = 0; k < 60; ++k) {
+      const ros::Time stamp(100.0 + 0.04 * k);
+      bag.write("/camera/image_raw", stamp, greyImage(stamp, 64, 48));
+    }
+  }
+  std::string bytes = vsonar::testing::slurp(path);
+  // Frames are ~6.3 KB: 20 KB of garbage from 40 % of the file hits about 4.
+  const std::size_t from = bytes.size() * 2 / 5;
+  for (std::size_t i = from; i < from + 20000; ++i) bytes[i] = static_cast<char>(0xA5);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  std::unique_ptr<BagSource> bag = openOrFail(path);
+  ASSERT_TRUE(bag);
+  Frame frame;
+  std::string message;
+  int good = 0, bad = 0, good_after_bad = 0;
+  for (FrameRead r; (r = bag->next(frame, message)) != FrameRead::kEnd;) {
+    if (r == FrameRead::kFrame) {
+      ++good;
+      good_after_bad += bad > 0;
+    } else {
+      ++bad;
+      EXPECT_EQ(r, FrameRead::kBadFrame);
+      EXPECT_FALSE(message.empty());
+    }
+  }
+  EXPECT_EQ(good + bad, 60);
+  EXPECT_GE(bad, 1);
+  EXPECT_GT(good_after_bad, 20) << "the frames after the damage are read";
 }
 
 // A camera pose that tf cannot give at a frame's stamp (before the camera's
@@ -299,8 +414,8 @@ TEST(BagSource, BadFramesSayWhyAndTheStreamGoesOn) {
     out.write("/camera/image_raw/compressed", start, image);
     image.header.stamp = start + ros::Duration(0.04);
     image.format = "rgb8; jpeg compressed bgr8";
-    image.data.assign(100, 7);  // not a JPEG
-    out.write("/camera/image_raw/compressed", image.header.stamp, image);
+    image.data.assign(100, 7);  // not a JPEG, recorded 0.5 s late
+    out.write("/camera/image_raw/compressed", start + ros::Duration(0.54), image);
   }
   std::unique_ptr<BagSource> c = openOrFail(compressed);
   ASSERT_TRUE(c);
@@ -310,6 +425,7 @@ TEST(BagSource, BadFramesSayWhyAndTheStreamGoesOn) {
   EXPECT_NEAR(frame.image.bytes()[0], 200, 1) << "Y of a grey 200";
   ASSERT_EQ(c->next(frame, message), FrameRead::kBadFrame);
   EXPECT_FALSE(message.empty());
+  EXPECT_NEAR(frame.t, 0.04, 1e-9) << "its header's stamp, not the time it was recorded";
   EXPECT_EQ(c->next(frame, message), FrameRead::kEnd);
 }
 
@@ -402,6 +518,13 @@ TEST(BagRun, ABagOfASimRecordingReplaysLineForLine) {
             0.2)
       << "the robot moved";
   EXPECT_EQ(last["name"], "frame 150 (stamp 1006.000000000)");
+
+  // A stamp ros::Time cannot hold: an error, and no half-written bag.
+  EXPECT_NE(std::system((std::string(RECORDING_TO_BAG) + " " + rec + " " + (dir / "bad.bag") +
+                         " --start 5e9 >/dev/null 2>&1")
+                            .c_str()),
+            0);
+  EXPECT_FALSE(fs::exists(dir / "bad.bag"));
 
   // The same frames as JPEG (what `rosbag record` of image_raw/compressed
   // holds): close, not exact.

@@ -32,6 +32,7 @@ Config issue12Config(int w, int h, double step) {
   Config c = benchConfig(w, h, step);
   c.scan.max_range_m = 3.0;
   c.objects.near_ground_classes.clear();
+  c.objects.darker_type.clear();
   for (ObjectRule& r : c.objects.types) {
     r.bridge_px = 0;
     r.edge_px = 0;

@@ -86,6 +86,9 @@ objects:
   # Ground the robot stands on: a mat read as unknown or white at the near edge
   # of the view, ended by floor, is not an obstacle (docs/algorithm.md §5).
   near_ground_classes: [unknown, white]
+  # Obstacles of the floor's colour but darker: a floor set under 0.6x the
+  # floor before it that rises (a shadow is flat) is an unknown obstacle (§5).
+  darker_type: unknown_obstacle
   types:
     - {name: wall, ok: [white], best: white, k: 3, min_width_m: 0.05, min_width_rel: 0.25,
        max_floor_after: 0.5, min_across_m: 0.1, display_rgb: [255, 255, 255]}

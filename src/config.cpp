@@ -199,6 +199,29 @@ Status validate(const Config& config) {
     return Error{"objects.near_ground_floor_px: must lie in [1, 10000], got " +
                  std::to_string(objects.near_ground_floor_px)};
   }
+  if (!objects.darker_type.empty() && objectTypeId(objects, objects.darker_type) < 0) {
+    return Error{"objects.darker_type: no object type '" + objects.darker_type + "'"};
+  }
+  if (!(objects.darker_ratio > 0.0 && objects.darker_ratio < 1.0)) {
+    return Error{"objects.darker_ratio: must lie in (0, 1), got " +
+                 std::to_string(objects.darker_ratio)};
+  }
+  if (objects.darker_min_px < 1 || objects.darker_min_px > 10000) {
+    return Error{"objects.darker_min_px: must lie in [1, 10000], got " +
+                 std::to_string(objects.darker_min_px)};
+  }
+  if (objects.darker_ref_px < 1 || objects.darker_ref_px > kMaxDarkerRefPx) {
+    return Error{"objects.darker_ref_px: must lie in [1, " + std::to_string(kMaxDarkerRefPx) +
+                 "], got " + std::to_string(objects.darker_ref_px)};
+  }
+  if (!(objects.darker_min_width_rel >= 0.0 && objects.darker_min_width_rel <= 100.0)) {
+    return Error{"objects.darker_min_width_rel: must lie in [0, 100], got " +
+                 std::to_string(objects.darker_min_width_rel)};
+  }
+  if (!(objects.darker_max_range_m >= 0.0 && objects.darker_max_range_m <= 1000.0)) {
+    return Error{"objects.darker_max_range_m: must lie in [0, 1000] m, got " +
+                 std::to_string(objects.darker_max_range_m)};
+  }
   if (objects.types.size() > static_cast<std::size_t>(kMaxObjectTypes)) {
     return Error{"objects.types: at most " + std::to_string(kMaxObjectTypes) +
                  " object types (sets of types are 32-bit masks), got " +

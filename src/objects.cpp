@@ -1,6 +1,8 @@
 #include "vsonar/objects.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <optional>
 
 #include "vsonar/config.hpp"
@@ -21,6 +23,11 @@ Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
   if (Status s = validate(probe); !s) return Error{s.error()};
   ObjectIdentifier id;
   for (const std::string& f : objects.floor_classes) id.floor_[classId(colors, f)] = true;
+  if (!objects.darker_type.empty()) {
+    id.shade_type_ = objectTypeId(objects, objects.darker_type);
+    id.shade_ = {objects.darker_ratio, objects.darker_min_width_rel, objects.darker_max_range_m,
+                 objects.darker_min_px, objects.darker_ref_px};
+  }
   for (const std::string& c : objects.near_ground_classes) id.ground_[classId(colors, c)] = true;
   id.near_ground_m_ = objects.near_ground_m;
   id.near_ground_share_ = objects.near_ground_share;
@@ -259,6 +266,83 @@ std::uint32_t ObjectIdentifier::nearGroundEnd(const ScanGeometry& g, const ScanR
   return 0;  // no floor after it: whatever it is, it is not ground under the robot
 }
 
+void ObjectIdentifier::floorShade(const ScanGeometry& g, const ScanRay& ray,
+                                  const std::uint8_t* luma, const Run* runs, std::uint32_t n,
+                                  Detection& d) const {
+  const ScanPixel* px = g.pixels(ray);
+  const std::uint32_t limit = d.valid ? d.first_pixel : ray.num_pixels;
+  // The reference: the last ref_px floor pixels of the floor's own shade (a
+  // ring), so that light changing slowly along the ray moves it along.
+  std::array<int, kMaxDarkerRefPx> ring{};
+  const int ref_px = shade_.ref_px;
+  const int ratio_q8 = static_cast<int>(std::lround(shade_.ratio * 256.0));
+  int ref_count = 0, ref_sum = 0, ref_next = 0;
+  std::uint32_t set_first = 0, set_last = 0;
+  int set_px = 0, gap = 0;
+  bool in_set = false;
+  // The set as a detection, if it is big enough and rises; a set that runs to
+  // the end of the view rises beyond it as far as it is concerned.
+  const auto report = [&](bool to_end) {
+    if (!in_set || set_px < shade_.min_px) return false;
+    const double near = g.rangeBefore(ray, set_first);
+    if (near > shade_.max_range_m) return false;
+    const double far = to_end ? ray.far_m : g.rangeBefore(ray, set_last + 1);
+    if (far - near < shade_.min_width_rel * near) return false;
+    d = Detection{};
+    d.valid = true;
+    d.first_pixel = set_first;
+    d.last_pixel = set_last;
+    d.at_near_edge = set_first == 0;
+    d.range_m = near;
+    d.x_m = near * ray.cos;
+    d.y_m = near * ray.sin;
+    d.u = px[set_first].u;
+    d.v = px[set_first].v;
+    return true;
+  };
+  constexpr int kNoisePx = 2;  // pixels of another class or shade inside a set
+  for (std::uint32_t j = 0; j < n && runs[j].first < limit; ++j) {
+    const Run& r = runs[j];
+    if (!floor_[r.class_id]) {
+      if (in_set && r.count <= kNoisePx) continue;
+      if (report(false)) return;
+      in_set = false;
+      continue;
+    }
+    const std::uint32_t end = std::min<std::uint32_t>(r.first + r.count, limit);
+    for (std::uint32_t i = r.first; i < end; ++i) {
+      const int y = luma[i];
+      // y < ratio · (ref_sum / ref_px), in integers: ratio in 1/256ths.
+      if (ref_count == ref_px && y * ref_px * 256 < ratio_q8 * ref_sum) {
+        if (!in_set) {
+          in_set = true;
+          set_first = i;
+          set_px = 0;
+        }
+        set_last = i;
+        ++set_px;
+        gap = 0;
+        continue;
+      }
+      if (in_set) {
+        if (++gap <= kNoisePx) continue;
+        if (report(false)) return;
+        in_set = false;
+      }
+      gap = 0;
+      if (ref_count == ref_px) {
+        ref_sum -= ring[static_cast<std::size_t>(ref_next)];
+      } else {
+        ++ref_count;
+      }
+      ring[static_cast<std::size_t>(ref_next)] = y;
+      ref_sum += y;
+      if (++ref_next == ref_px) ref_next = 0;
+    }
+  }
+  report(limit >= ray.num_pixels && in_set && set_last + 1 + static_cast<std::uint32_t>(gap) >= limit);
+}
+
 void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, VisionFrame& out,
                                 const PixelClasses& pixels) const {
   const Frame frame{g, pixels};
@@ -350,6 +434,10 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
         }
         j = last + 1;
       }
+    }
+
+    if (shade_type_ >= 0 && scan.luma(ray) != nullptr) {
+      floorShade(g, ray, scan.luma(ray), runs, n, out.at(static_cast<int>(k), shade_type_));
     }
 
     // Peek ahead: an obstacle followed closely by an identifiable type becomes

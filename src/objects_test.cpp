@@ -122,6 +122,40 @@ class Bands {
                 beside ? PixelClasses(geometry_, labels_.data(), 320) : PixelClasses{});
     return out;
   }
+  // Sets the luminance of the rows between the two ranges (the rest: 150),
+  // for frames classified from an image (imageFrame).
+  Bands& shade(double near_m, double far_m, std::uint8_t y) {
+    const double v_near = row(near_m), v_far = far_m > 1e3 ? -1.0 : row(far_m);
+    for (int v = 0; v < 240; ++v) {
+      if (v > v_far && v <= v_near) std::fill_n(luma_.begin() + v * 320, 320, y);
+    }
+    return *this;
+  }
+  void shadeRow(int v, std::uint8_t y) { std::fill_n(luma_.begin() + v * 320, 320, y); }
+  // The frame of a YUYV image of the bands: each class its own U, the
+  // luminance shade() painted; classified with a table of those U values and
+  // the luminance kept, as the vision pipeline does for ObjectOptions::darker_type.
+  VisionFrame imageFrame() {
+    std::vector<std::uint8_t> yuyv(320 * 240 * 2);
+    for (int i = 0; i < 320 * 240; i += 2) {
+      yuyv[2 * i] = luma_[i];
+      yuyv[2 * i + 1] = classU(labels_[i]);
+      yuyv[2 * i + 2] = luma_[i + 1];
+      yuyv[2 * i + 3] = 128;
+    }
+    ColorTable table(kUnknown);
+    for (std::uint8_t c : {kUnknown, kFloor, kWhite, kRed}) {
+      for (int y = 0; y < ColorTable::kYBins; ++y)
+        for (int v = 0; v < ColorTable::kVBins; ++v) table.setBox(y, classU(c) >> 2, v, c);
+    }
+    const ImageView image{yuyv.data(), 320, 240, 640, PixelFormat::kYuyv};
+    ScanRuns runs;
+    EXPECT_TRUE(classifyScanLines(geometry_, table, image, runs, true, true).ok());
+    const ObjectIdentifier id = ObjectIdentifier::create(config_.colors, config_.objects).value();
+    VisionFrame out;
+    id.identify(geometry_, runs, out, PixelClasses(geometry_, table, image));
+    return out;
+  }
   // Paints the columns u0..u1 (inclusive) of the rows between the two ranges.
   Bands& paintColumns(double near_m, double far_m, int u0, int u1, std::uint8_t cls) {
     const double v_near = row(near_m), v_far = far_m > 1e3 ? -1.0 : row(far_m);
@@ -138,6 +172,8 @@ class Bands {
   PlacedCamera camera_;  // refers to model_
   ScanGeometry geometry_;
   std::vector<std::uint8_t> labels_;
+  std::vector<std::uint8_t> luma_ = std::vector<std::uint8_t>(320 * 240, 150);
+  static std::uint8_t classU(std::uint8_t c) { return static_cast<std::uint8_t>(40 + 40 * c); }
 };
 
 // Ranges are where the set's first pixel begins: within a pixel row of the band.
@@ -445,6 +481,98 @@ TEST(NearGround, OnlyWhenHalfTheRaysInViewShowIt) {
   EXPECT_FALSE(a.detect(kObstacleType).valid);
 }
 
+// --- obstacles of the floor's colour, darker (objects.darker_type) -----------
+
+Config darkerConfig() {
+  Config c = config();
+  c.objects.darker_type = "unknown_obstacle";
+  return c;
+}
+
+TEST(Darker, AFloorColouredObstacleDarkerThanTheFloorThatRisesIsAnObstacle) {
+  {  // taller than the camera: dark up to the end of the view
+    Bands b(5.0, darkerConfig());
+    b.shade(1.0, 1e9, 70);
+    const Detection d = b.imageFrame().at(0, kObstacleType);
+    ASSERT_TRUE(d.valid);
+    EXPECT_NEAR(d.range_m, 1.0, kRowTol);
+    EXPECT_FALSE(d.at_near_edge);
+  }
+  {  // lower: its face covers 1.0-2.5 m as if flat (rises: 1.5 >= 0.8 x 1.0), floor beyond
+    Bands b(5.0, darkerConfig());
+    b.shade(1.0, 2.5, 70);
+    const Detection d = b.imageFrame().at(0, kObstacleType);
+    ASSERT_TRUE(d.valid);
+    EXPECT_NEAR(d.range_m, 1.0, kRowTol);
+  }
+  {  // noise inside it (2 rows of the floor's shade) keeps it one set
+    Bands b(5.0, darkerConfig());
+    b.shade(1.0, 1e9, 70);
+    const int v = static_cast<int>(b.row(1.6));
+    b.shadeRow(v, 150);
+    b.shadeRow(v - 1, 150);
+    const Detection d = b.imageFrame().at(0, kObstacleType);
+    ASSERT_TRUE(d.valid);
+    EXPECT_NEAR(d.range_m, 1.0, kRowTol);
+  }
+}
+
+TEST(Darker, AFlatShadowAndSlightlyDarkerFloorAreFloor) {
+  {  // a shadow 0.3 m deep at 1 m: flat (0.3 < 0.8 x 1.0), whatever its darkness
+    Bands b(5.0, darkerConfig());
+    b.shade(1.0, 1.3, 40);
+    EXPECT_FALSE(b.imageFrame().at(0, kObstacleType).valid);
+  }
+  {  // 100 of 150 is above 0.6 x 150: a darker patch of the floor
+    Bands b(5.0, darkerConfig());
+    b.shade(1.0, 1e9, 100);
+    EXPECT_FALSE(b.imageFrame().at(0, kObstacleType).valid);
+  }
+  {  // light that fades slowly along the ray (150 to 60 over 4 m) is followed
+    Bands b(5.0, darkerConfig());
+    for (double r = 0.5; r < 4.5; r += 0.05) {
+      b.shade(r, r + 0.05, static_cast<std::uint8_t>(150 - 90 * (r - 0.5) / 4.0));
+    }
+    EXPECT_FALSE(b.imageFrame().at(0, kObstacleType).valid);
+  }
+}
+
+TEST(Darker, OnlyBeforeTheTypesOwnDetectionAndOnlyWhenAsked) {
+  {  // an unknown obstacle at 0.8 m comes first: it stays the detection
+    Bands b(5.0, darkerConfig());
+    b.paint(0.8, 0.9, kUnknown);
+    b.shade(1.0, 1e9, 70);
+    const Detection d = b.imageFrame().at(0, kObstacleType);
+    ASSERT_TRUE(d.valid);
+    EXPECT_NEAR(d.range_m, 0.8, kRowTol);
+  }
+  {  // the dark set at 1.0 m before an unknown obstacle at 2 m is nearer: it is the detection
+    Bands b(5.0, darkerConfig());
+    b.shade(1.0, 1e9, 70);
+    b.paint(2.0, 2.2, kUnknown);
+    const Detection d = b.imageFrame().at(0, kObstacleType);
+    ASSERT_TRUE(d.valid);
+    EXPECT_NEAR(d.range_m, 1.0, kRowTol);
+  }
+  {  // within darker_max_range_m (3 m) it is found; beyond it, it may be light falling off
+    Bands b(5.0, darkerConfig());
+    b.shade(2.5, 1e9, 70);
+    const Detection d = b.imageFrame().at(0, kObstacleType);
+    ASSERT_TRUE(d.valid);
+    EXPECT_NEAR(d.range_m, 2.5, 0.1);
+    Config c = darkerConfig();
+    c.objects.darker_max_range_m = 2.0;
+    Bands nearer(5.0, c);
+    nearer.shade(2.5, 1e9, 70);
+    EXPECT_FALSE(nearer.imageFrame().at(0, kObstacleType).valid);
+  }
+  {  // darker_type unset (the library's default): the floor's colour is floor
+    Bands b;
+    b.shade(1.0, 1e9, 70);
+    EXPECT_FALSE(b.imageFrame().at(0, kObstacleType).valid);
+  }
+}
+
 TEST(ObjectRules, NewKeysAreValidated) {
   {
     Config c = groundConfig();
@@ -462,6 +590,28 @@ TEST(ObjectRules, NewKeysAreValidated) {
     c = groundConfig();
     c.objects.near_ground_floor_px = 0;
     EXPECT_NE(validate(c).error().find("near_ground_floor_px"), std::string::npos);
+  }
+  {
+    Config c = darkerConfig();
+    EXPECT_TRUE(validate(c).ok());
+    c.objects.darker_type = "purple_blob";
+    EXPECT_NE(validate(c).error().find("objects.darker_type: no object type 'purple_blob'"),
+              std::string::npos);
+    c = darkerConfig();
+    c.objects.darker_ratio = 1.0;
+    EXPECT_NE(validate(c).error().find("darker_ratio"), std::string::npos);
+    c = darkerConfig();
+    c.objects.darker_ref_px = kMaxDarkerRefPx + 1;
+    EXPECT_NE(validate(c).error().find("darker_ref_px"), std::string::npos);
+    c = darkerConfig();
+    c.objects.darker_min_px = 0;
+    EXPECT_NE(validate(c).error().find("darker_min_px"), std::string::npos);
+    c = darkerConfig();
+    c.objects.darker_min_width_rel = std::nan("");
+    EXPECT_NE(validate(c).error().find("darker_min_width_rel"), std::string::npos);
+    c = darkerConfig();
+    c.objects.darker_max_range_m = -1.0;
+    EXPECT_NE(validate(c).error().find("darker_max_range_m"), std::string::npos);
   }
   Config c = config();
   c.objects.types[kWallType].max_floor_after = 1.5;

@@ -442,15 +442,18 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
   return okStatus();
 }
 
-void ScanRuns::prepare(const ScanGeometry& geometry) {
+void ScanRuns::prepare(const ScanGeometry& geometry, bool keep_luma) {
   if (runs_.capacity() < geometry.numPixels()) runs_.reserve(geometry.numPixels());
   runs_.clear();
+  has_luma_ = keep_luma;
+  if (keep_luma) luma_.resize(geometry.numPixels());  // within the reserve: no allocation
   first_.resize(geometry.rays().size());
   count_.resize(geometry.rays().size());
 }
 
 void ScanRuns::reserve(const ScanGeometry& geometry) {
   runs_.reserve(geometry.pixelCapacity());
+  luma_.reserve(geometry.pixelCapacity());
   first_.reserve(geometry.rays().capacity());
   count_.reserve(geometry.rays().capacity());
 }
@@ -460,7 +463,7 @@ namespace {
 // Class of pixel `p` of the frame at `data` (ScanPixel::offset semantics).
 template <PixelFormat kFormat>
 inline std::uint8_t classifyAt(const std::uint8_t* lut, const std::uint8_t* data,
-                               const ImageLayout& l, const ScanPixel& p) {
+                               const ImageLayout& l, const ScanPixel& p, std::uint8_t& luma) {
   if constexpr (kFormat == PixelFormat::kYuyv || kFormat == PixelFormat::kUyvy) {
     std::uint32_t w;
     std::memcpy(&w, data + p.offset, 4);
@@ -475,26 +478,32 @@ inline std::uint8_t classifyAt(const std::uint8_t* lut, const std::uint8_t* data
       u = w & 0xFFu;
       v = (w >> 16) & 0xFFu;
     }
+    luma = static_cast<std::uint8_t>(y);
     return lut[((y >> 4) << 12) | ((u >> 2) << 6) | (v >> 2)];
   } else if constexpr (kFormat == PixelFormat::kNv12) {
     const std::uint8_t* uv =
         data + l.chroma_offset + l.chroma_stride_bytes * (p.v >> 1) + (p.u & ~1);
+    luma = data[p.offset];
     return lut[ColorTable::index(data[p.offset], uv[0], uv[1])];
   } else if constexpr (kFormat == PixelFormat::kRgb) {
     const std::uint8_t* q = data + p.offset;
     const Yuv c = rgbToYuv(q[0], q[1], q[2]);
+    luma = c.y;
     return lut[ColorTable::index(c.y, c.u, c.v)];
   } else {
     const std::uint8_t* q = data + p.offset;
+    luma = q[0];
     return lut[ColorTable::index(q[0], q[1], q[2])];
   }
 }
 
-// Run-length encodes every ray; classOf(px, i) gives the class of pixel i of a
-// ray whose pixels start at px.
-template <class ClassOf>
+// Run-length encodes every ray; classOf(px, i, ray, luma) gives the class of
+// pixel i of a ray whose pixels start at px (and its luminance in `luma`,
+// kept per scan pixel in `lumas` when kLuma).
+template <bool kLuma, class ClassOf>
 void encodeAll(const ScanGeometry& g, ClassOf classOf, std::vector<Run>& runs,
-               std::vector<std::uint32_t>& first, std::vector<std::uint32_t>& count) {
+               std::vector<std::uint32_t>& first, std::vector<std::uint32_t>& count,
+               std::uint8_t* lumas = nullptr) {
   for (std::size_t k = 0; k < g.rays().size(); ++k) {
     const ScanRay& ray = g.rays()[k];
     first[k] = static_cast<std::uint32_t>(runs.size());
@@ -503,7 +512,9 @@ void encodeAll(const ScanGeometry& g, ClassOf classOf, std::vector<Run>& runs,
     const ScanPixel* px = g.pixels(ray);
     Run run;
     for (std::uint32_t i = 0; i < ray.num_pixels; ++i) {
-      const std::uint8_t c = classOf(px, i, ray);
+      std::uint8_t luma = 0;
+      const std::uint8_t c = classOf(px, i, ray, luma);
+      if constexpr (kLuma) lumas[ray.first_pixel + i] = luma;
       if (i == 0 || c != run.class_id) {
         if (i != 0) {
           run.u1 = px[i - 1].u;
@@ -525,37 +536,47 @@ void encodeAll(const ScanGeometry& g, ClassOf classOf, std::vector<Run>& runs,
   }
 }
 
-template <PixelFormat kFormat>
+template <PixelFormat kFormat, bool kLuma>
 void scanAll(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t* data,
              std::vector<Run>& runs, std::vector<std::uint32_t>& first,
-             std::vector<std::uint32_t>& count, bool prefetch) {
+             std::vector<std::uint32_t>& count, bool prefetch, std::uint8_t* lumas) {
   // Scan pixels are mostly a row apart, so each is a new cache line that the
   // hardware prefetcher cannot guess; their addresses are known in advance.
   constexpr std::uint32_t kAhead = 12;
   const ImageLayout& l = g.layout();
   const std::size_t total = g.numPixels();
   const ScanPixel* all = g.allPixels();
-  auto classOf = [&](const ScanPixel* px, std::uint32_t i, const ScanRay& ray) {
+  auto classOf = [&](const ScanPixel* px, std::uint32_t i, const ScanRay& ray,
+                     std::uint8_t& luma) {
     const std::size_t next = ray.first_pixel + i + kAhead;
     if (prefetch && next < total) __builtin_prefetch(data + all[next].offset);
-    return classifyAt<kFormat>(lut, data, l, px[i]);
+    return classifyAt<kFormat>(lut, data, l, px[i], luma);
   };
-  encodeAll(g, classOf, runs, first, count);
+  encodeAll<kLuma>(g, classOf, runs, first, count, lumas);
 }
 
 // scanAll with ScanOptions::smooth_px: each pixel's class from its mean across
 // the line, as PixelClasses gives it for any pixel.
+template <bool kLuma>
 void scanAllSmoothed(const ScanGeometry& g, const PixelClasses& pixels, std::vector<Run>& runs,
-                     std::vector<std::uint32_t>& first, std::vector<std::uint32_t>& count) {
-  auto classOf = [&](const ScanPixel* px, std::uint32_t i, const ScanRay& ray) {
-    return pixels.classOf(px[i].u, px[i].v, ray.across_u, ray.across_v);
+                     std::vector<std::uint32_t>& first, std::vector<std::uint32_t>& count,
+                     std::uint8_t* lumas) {
+  auto classOf = [&](const ScanPixel* px, std::uint32_t i, const ScanRay& ray,
+                     std::uint8_t& luma) {
+    return pixels.classOf(px[i].u, px[i].v, ray.across_u, ray.across_v, luma);
   };
-  encodeAll(g, classOf, runs, first, count);
+  encodeAll<kLuma>(g, classOf, runs, first, count, lumas);
 }
 
 }  // namespace
 
 std::uint8_t PixelClasses::classOf(int u, int v, int across_u, int across_v) const {
+  std::uint8_t luma = 0;
+  return classOf(u, v, across_u, across_v, luma);
+}
+
+std::uint8_t PixelClasses::classOf(int u, int v, int across_u, int across_v,
+                                   std::uint8_t& luma) const {
   if (labels_ != nullptr) return labels_[labels_stride_ * v + u];
   if (lut_ == nullptr) return 0;
   // The mean of 2 s + 1 pixels (clamped to the image), rounded: a multiply by
@@ -573,7 +594,8 @@ std::uint8_t PixelClasses::classOf(int u, int v, int across_u, int across_v) con
   const auto mean = [n, scale](std::uint32_t x) {
     return static_cast<std::uint8_t>(((x + n / 2) * scale) >> 16);
   };
-  return lut_[ColorTable::index(mean(sy), mean(su), mean(sv))];
+  luma = mean(sy);
+  return lut_[ColorTable::index(luma, mean(su), mean(sv))];
 }
 
 Status runLengthEncodeLabels(const ScanGeometry& geometry, const std::uint8_t* labels,
@@ -581,50 +603,67 @@ Status runLengthEncodeLabels(const ScanGeometry& geometry, const std::uint8_t* l
   if (labels == nullptr || labels_stride < geometry.layout().width) {
     return Error{"label image is missing or its stride is below the width"};
   }
-  out.prepare(geometry);
-  encodeAll(
+  out.prepare(geometry, false);
+  encodeAll<false>(
       geometry,
-      [&](const ScanPixel* px, std::uint32_t i, const ScanRay&) {
+      [&](const ScanPixel* px, std::uint32_t i, const ScanRay&, std::uint8_t&) {
         return labels[labels_stride * px[i].v + px[i].u];
       },
       out.runs_, out.first_, out.count_);
   return okStatus();
 }
 
+namespace {
+
+template <bool kLuma>
+void classifyAll(const ScanGeometry& geometry, const ColorTable& table, const ImageView& image,
+                 std::vector<Run>& runs, std::vector<std::uint32_t>& first,
+                 std::vector<std::uint32_t>& count, bool prefetch, std::uint8_t* lumas) {
+  const std::uint8_t* lut = table.data();
+  if (geometry.smoothPx() > 0) {
+    scanAllSmoothed<kLuma>(geometry, PixelClasses(geometry, table, image), runs, first, count,
+                           lumas);
+    return;
+  }
+  switch (image.format) {
+    case PixelFormat::kYuyv:
+      scanAll<PixelFormat::kYuyv, kLuma>(geometry, lut, image.data, runs, first, count, prefetch,
+                                         lumas);
+      break;
+    case PixelFormat::kUyvy:
+      scanAll<PixelFormat::kUyvy, kLuma>(geometry, lut, image.data, runs, first, count, prefetch,
+                                         lumas);
+      break;
+    case PixelFormat::kNv12:
+      scanAll<PixelFormat::kNv12, kLuma>(geometry, lut, image.data, runs, first, count, prefetch,
+                                         lumas);
+      break;
+    case PixelFormat::kYuv444:
+      scanAll<PixelFormat::kYuv444, kLuma>(geometry, lut, image.data, runs, first, count,
+                                           prefetch, lumas);
+      break;
+    case PixelFormat::kRgb:
+      scanAll<PixelFormat::kRgb, kLuma>(geometry, lut, image.data, runs, first, count, prefetch,
+                                        lumas);
+      break;
+  }
+}
+
+}  // namespace
+
 Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
-                         const ImageView& image, ScanRuns& out, bool prefetch) {
+                         const ImageView& image, ScanRuns& out, bool prefetch, bool keep_luma) {
   if (Status s = validate(image); !s) return s;
   if (!(ImageLayout::of(image) == geometry.layout())) {
     return Error{"image layout (size, stride or format) differs from the scan geometry's"};
   }
-  out.prepare(geometry);
-  const std::uint8_t* lut = table.data();
-  if (geometry.smoothPx() > 0) {
-    scanAllSmoothed(geometry, PixelClasses(geometry, table, image), out.runs_, out.first_,
-                    out.count_);
-    return okStatus();
-  }
-  switch (image.format) {
-    case PixelFormat::kYuyv:
-      scanAll<PixelFormat::kYuyv>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
-                                  prefetch);
-      break;
-    case PixelFormat::kUyvy:
-      scanAll<PixelFormat::kUyvy>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
-                                  prefetch);
-      break;
-    case PixelFormat::kNv12:
-      scanAll<PixelFormat::kNv12>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
-                                  prefetch);
-      break;
-    case PixelFormat::kYuv444:
-      scanAll<PixelFormat::kYuv444>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
-                                    prefetch);
-      break;
-    case PixelFormat::kRgb:
-      scanAll<PixelFormat::kRgb>(geometry, lut, image.data, out.runs_, out.first_, out.count_,
-                                 prefetch);
-      break;
+  out.prepare(geometry, keep_luma);
+  if (keep_luma) {
+    classifyAll<true>(geometry, table, image, out.runs_, out.first_, out.count_, prefetch,
+                      out.luma_.data());
+  } else {
+    classifyAll<false>(geometry, table, image, out.runs_, out.first_, out.count_, prefetch,
+                       nullptr);
   }
   return okStatus();
 }

@@ -53,7 +53,8 @@ Status VisionPipeline::process(const ImageView& image, const Eigen::Isometry3d& 
     have_geometry_ = true;
     geometry_pose_ = robot_T_camera;
   }
-  if (Status s = classifyScanLines(geometry_, table_, image, runs_, true); !s) return s;
+  if (Status s = classifyScanLines(geometry_, table_, image, runs_, true, objects_.needsLuma()); !s)
+    return s;
   objects_.identify(geometry_, runs_, out, PixelClasses(geometry_, table_, image));
   return okStatus();
 }

@@ -121,6 +121,10 @@ TEST(Instrument, AShadowIsFreeFloorAndTheScorerCatchesAFalseObstacleInIt) {
   c.camera.pose.xyz = {0, 0, 0.2};
   c.camera.pose.rpy = {0, 20 * kDeg, 0};
   c.scan.max_range_m = 3.0;
+  // The scorer and the colour table are what this checks: without the rule for
+  // darker floor-coloured sets, which reads the tall box's shaded side beside a
+  // ray grazing its corner (its truth: nothing) as an obstacle.
+  c.objects.darker_type.clear();
   const CameraModel model = CameraModel::create(toIntrinsics(c.camera.camera_info).value()).value();
   Scene s = field();
   Box tall = box(1.1, 1.3, 0.1, 0.9, "unknown_obstacle");

@@ -69,6 +69,8 @@ struct ObjectRule {
 // At most this many object types: sets of types (behavior.avoid_types, the
 // model's queries) are 32-bit masks.
 inline constexpr int kMaxObjectTypes = 32;
+// The longest reference of ObjectOptions::darker_ref_px (floor pixels kept per ray).
+inline constexpr int kMaxDarkerRefPx = 16;
 
 struct ObjectOptions {
   // Classes that are free floor. A floor may have several colours.
@@ -92,6 +94,22 @@ struct ObjectOptions {
   int near_ground_floor_px = 3;
   // ... and only when at least this share of the rays in view shows it.
   double near_ground_share = 0.5;
+  // Obstacles of the floor's colour but darker (issue 13; "": off). On each
+  // ray, before `darker_type`'s own detection, a set of floor-class pixels
+  // (other classes of at most 2 pixels inside it: noise) whose luminance is
+  // below `darker_ratio` times the mean of the `darker_ref_px` floor pixels of
+  // the floor's own shade before it, of at least `darker_min_px` pixels, and
+  // which rises — its ground width as if flat at least `darker_min_width_rel`
+  // times its range, which a flat shadow or a darker patch of carpet is not —
+  // is a detection of `darker_type`, when it begins within `darker_max_range_m`
+  // (further, a pixel row covers so much floor that light falling off reads as
+  // an edge; algorithm.md §5).
+  std::string darker_type;
+  double darker_ratio = 0.6;
+  int darker_min_px = 5;
+  int darker_ref_px = 8;
+  double darker_min_width_rel = 0.8;
+  double darker_max_range_m = 3.0;
 };
 
 // Index of an object type by name, or -1.

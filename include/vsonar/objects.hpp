@@ -81,6 +81,9 @@ class VisionFrame {
 
 class ObjectIdentifier {
  public:
+  // ObjectOptions::darker_type is on: classification must keep each scan
+  // pixel's luminance (classifyScanLines' keep_luma).
+  bool needsLuma() const { return shade_type_ >= 0; }
   static Result<ObjectIdentifier> create(const ColorOptions& colors, const ObjectOptions& objects);
 
   int numTypes() const { return static_cast<int>(rules_.size()); }
@@ -147,6 +150,17 @@ class ObjectIdentifier {
   // the robot stands on at the near edge of the ray, or 0 when there is none.
   std::uint32_t nearGroundEnd(const ScanGeometry& g, const ScanRay& ray, const Run* runs,
                               std::uint32_t n) const;
+  // ObjectOptions::floor_shade: a floor-class set far darker than the floor
+  // before it, which rises, becomes (or comes before) detection `d`.
+  // `luma`: the luminance of the ray's pixels (ScanRuns::luma).
+  void floorShade(const ScanGeometry& g, const ScanRay& ray, const std::uint8_t* luma,
+                  const Run* runs, std::uint32_t n, Detection& d) const;
+  struct Shade {
+    double ratio = 0.6, min_width_rel = 0.8, max_range_m = 3.0;
+    int min_px = 5, ref_px = 8;
+  };
+  Shade shade_;
+  int shade_type_ = -1;  // ObjectOptions::darker_type, -1: off
 
   std::vector<Rule> rules_;
   std::vector<std::string> names_;

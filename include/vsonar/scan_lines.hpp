@@ -171,15 +171,22 @@ class ScanRuns {
   const Run* runs(int ray) const { return runs_.data() + first_[ray]; }
   std::uint32_t numRuns(int ray) const { return count_[ray]; }
   int numRays() const { return static_cast<int>(count_.size()); }
+  // The luminance (Y; with smoothing, its mean across the line) of each pixel
+  // of `ray`, when classifyScanLines was asked to keep it; else nullptr.
+  const std::uint8_t* luma(const ScanRay& ray) const {
+    return has_luma_ ? luma_.data() + ray.first_pixel : nullptr;
+  }
 
  private:
   friend Status classifyScanLines(const ScanGeometry&, const ColorTable&, const ImageView&,
-                                  ScanRuns&, bool);
+                                  ScanRuns&, bool, bool);
   friend Status runLengthEncodeLabels(const ScanGeometry&, const std::uint8_t*, std::ptrdiff_t,
                                       ScanRuns&);
   // Empties the runs and sizes the per-ray index for `geometry` (allocates only
   // before warm-up).
-  void prepare(const ScanGeometry& geometry);
+  void prepare(const ScanGeometry& geometry, bool keep_luma);
+  std::vector<std::uint8_t> luma_;  // per scan pixel, when has_luma_
+  bool has_luma_ = false;
   std::vector<Run> runs_;
   std::vector<std::uint32_t> first_;
   std::vector<std::uint32_t> count_;
@@ -190,8 +197,11 @@ class ScanRuns {
 // and run-length encodes them. The image must have the geometry's layout.
 // `prefetch` issues software prefetches a few pixels ahead (the addresses are
 // known in advance); false gives the plain loop (bench: pipeline_noprefetch).
+// `keep_luma` also keeps each scan pixel's luminance (ScanRuns::luma; for
+// ObjectOptions::darker_type).
 Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
-                         const ImageView& image, ScanRuns& out, bool prefetch = true);
+                         const ImageView& image, ScanRuns& out, bool prefetch = true,
+                         bool keep_luma = false);
 
 // The class of any pixel of a frame, for rules that look beside a scan line
 // (ObjectRule::min_across_m): the colour table's (with the geometry's
@@ -214,6 +224,8 @@ class PixelClasses {
   int height() const { return image_.height; }
   // (u, v) must lie in the image.
   std::uint8_t classOf(int u, int v, int across_u, int across_v) const;
+  // ... and its (smoothed) luminance in `luma` (0 for labels).
+  std::uint8_t classOf(int u, int v, int across_u, int across_v, std::uint8_t& luma) const;
 
  private:
   ImageView image_;

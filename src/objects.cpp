@@ -78,6 +78,23 @@ std::uint32_t setEnd(const Rule& rule, const Run* runs, std::uint32_t n, std::ui
   }
 }
 
+// The detection of the set of pixels first..last of `ray`: at the boundary
+// before its first pixel.
+Detection setDetection(const ScanGeometry& g, const ScanRay& ray, std::uint32_t first,
+                       std::uint32_t last) {
+  Detection d;
+  d.valid = true;
+  d.first_pixel = first;
+  d.last_pixel = last;
+  d.at_near_edge = first == 0;
+  d.range_m = g.rangeBefore(ray, first);
+  d.x_m = d.range_m * ray.cos;
+  d.y_m = d.range_m * ray.sin;
+  d.u = g.pixels(ray)[first].u;
+  d.v = g.pixels(ray)[first].v;
+  return d;
+}
+
 template <class Rule>
 std::uint32_t walkStartPixel(const Rule& rule, const Run* runs, std::uint32_t a, std::uint32_t b) {
   const std::uint32_t mid = (runs[a].first + runs[b].first + runs[b].count - 1) / 2;
@@ -269,7 +286,6 @@ std::uint32_t ObjectIdentifier::nearGroundEnd(const ScanGeometry& g, const ScanR
 void ObjectIdentifier::floorShade(const ScanGeometry& g, const ScanRay& ray,
                                   const std::uint8_t* luma, const Run* runs, std::uint32_t n,
                                   Detection& d) const {
-  const ScanPixel* px = g.pixels(ray);
   const std::uint32_t limit = d.valid ? d.first_pixel : ray.num_pixels;
   // The reference: the last ref_px floor pixels of the floor's own shade (a
   // ring), so that light changing slowly along the ray moves it along.
@@ -288,16 +304,7 @@ void ObjectIdentifier::floorShade(const ScanGeometry& g, const ScanRay& ray,
     if (near > shade_.max_range_m) return false;
     const double far = to_end ? ray.far_m : g.rangeBefore(ray, set_last + 1);
     if (far - near < shade_.min_width_rel * near) return false;
-    d = Detection{};
-    d.valid = true;
-    d.first_pixel = set_first;
-    d.last_pixel = set_last;
-    d.at_near_edge = set_first == 0;
-    d.range_m = near;
-    d.x_m = near * ray.cos;
-    d.y_m = near * ray.sin;
-    d.u = px[set_first].u;
-    d.v = px[set_first].v;
+    d = setDetection(g, ray, set_first, set_last);
     return true;
   };
   constexpr int kNoisePx = 2;  // pixels of another class or shade inside a set
@@ -419,17 +426,9 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
           }
         }
         if (found) {
-          Detection& d = out.at(static_cast<int>(k), t);
-          d = Detection{};
-          d.valid = true;
-          d.first_pixel = runs[c.first_run].first;
-          d.last_pixel = runs[c.last_run].first + runs[c.last_run].count - 1u;
-          d.at_near_edge = d.first_pixel == 0;
-          d.range_m = g.rangeBefore(ray, d.first_pixel);
-          d.x_m = d.range_m * ray.cos;
-          d.y_m = d.range_m * ray.sin;
-          d.u = runs[c.first_run].u0;
-          d.v = runs[c.first_run].v0;
+          out.at(static_cast<int>(k), t) =
+              setDetection(g, ray, runs[c.first_run].first,
+                           runs[c.last_run].first + runs[c.last_run].count - 1u);
           break;
         }
         j = last + 1;

@@ -75,7 +75,8 @@ if(rosbag_storage_FOUND AND tf2_msgs_FOUND AND TARGET vsonar_io AND DEFINED vson
   # Writes a bag of a `vsonar sim --record` recording (its test, and a bag to try).
   add_executable(recording_to_bag src/recording_to_bag_main.cpp)
   target_include_directories(recording_to_bag PRIVATE ${rosbag_storage_INCLUDE_DIRS})
-  target_link_libraries(recording_to_bag PRIVATE vsonar_ros ${rosbag_storage_LIBRARIES} opencv_imgcodecs)
+  target_link_libraries(recording_to_bag PRIVATE vsonar_ros ${rosbag_storage_LIBRARIES} opencv_imgcodecs
+    opencv_imgproc)
   set_target_properties(recording_to_bag PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
   install(TARGETS recording_to_bag RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

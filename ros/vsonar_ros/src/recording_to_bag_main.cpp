@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -124,13 +125,10 @@ int main(int argc, char** argv) {
       info.header = header;
       bag.write("/camera/camera_info", stamp, info);
       if (compressed) {
-        const vsonar::io::RgbImage rgb = vsonar::io::toRgb(yuyv);
-        cv::Mat bgr(rgb.height, rgb.width, CV_8UC3);
-        for (int i = 0; i < rgb.width * rgb.height; ++i) {
-          bgr.data[3 * i] = rgb.rgb[3 * i + 2];
-          bgr.data[3 * i + 1] = rgb.rgb[3 * i + 1];
-          bgr.data[3 * i + 2] = rgb.rgb[3 * i];
-        }
+        vsonar::io::RgbImage rgb = vsonar::io::toRgb(yuyv);
+        cv::Mat bgr;
+        cv::cvtColor(cv::Mat(rgb.height, rgb.width, CV_8UC3, rgb.rgb.data()), bgr,
+                     cv::COLOR_RGB2BGR);
         sensor_msgs::CompressedImage image;
         image.header = header;
         image.format = "rgb8; jpeg compressed bgr8";

@@ -1,6 +1,7 @@
 #include "vsonar/evaluation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -113,6 +114,7 @@ Result<Scorer> Scorer::create(const Config& config, const EvalOptions& options) 
     scorer.obstacle_type_.push_back(r.occludes);
   }
   scorer.ignore_classes_ = config.objects.ignore_classes;
+  for (const ColorClass& c : config.colors.classes) scorer.class_names_.push_back(c.name);
   return scorer;
 }
 
@@ -121,8 +123,26 @@ bool Scorer::lineLike(const TruthObject& t) const {
          (t.kind == TruthKind::kTape && contains(ignore_classes_, t.color_class));
 }
 
+namespace {
+
+// The class of most of the scan pixels i..i+2 of `ray` (no two alike: the
+// nearest pixel's), from the ray's runs.
+int classAround(const ScanRay& ray, const Run* runs, std::uint32_t n, std::uint32_t i) {
+  std::array<int, 3> ids{-1, -1, -1};
+  std::uint32_t j = 0;
+  for (std::uint32_t p = i; p < std::min<std::uint32_t>(i + 3, ray.num_pixels); ++p) {
+    while (j < n && runs[j].first + runs[j].count <= p) ++j;
+    if (j < n && runs[j].first <= p) ids[p - i] = runs[j].class_id;
+  }
+  if (ids[0] != ids[1] && ids[0] != ids[2] && ids[1] == ids[2]) return ids[1];
+  return ids[0];
+}
+
+}  // namespace
+
 SceneScore Scorer::score(const std::string& name, const ScanGeometry& geometry,
-                         const VisionFrame& frame, const SceneTruth& truth) const {
+                         const VisionFrame& frame, const SceneTruth& truth,
+                         const ScanRuns* runs) const {
   SceneScore s;
   s.name = name;
   const double tol = options_.match_tolerance;
@@ -183,6 +203,20 @@ SceneScore Scorer::score(const std::string& name, const ScanGeometry& geometry,
       const int type = closestAt(t, true);
       if (type < 0) {
         ++s.confusion[truthKindName(t.kind)]["none"];
+        if (runs != nullptr && k < runs->numRays()) {
+          // The object's first pixel: the first wholly beyond its near boundary
+          // (the one the boundary crosses is mixed).
+          const ScanRay& ray = geometry.rays()[static_cast<std::size_t>(k)];
+          std::uint32_t i = 0;
+          while (i + 1 < ray.num_pixels && geometry.rangeBefore(ray, i) < t.range_m) ++i;
+          const int id = ray.num_pixels > 0
+                             ? classAround(ray, runs->runs(k), runs->numRuns(k), i)
+                             : -1;
+          ++s.missed_seen_as[truthKindName(t.kind)]
+                            [id >= 0 && static_cast<std::size_t>(id) < class_names_.size()
+                                 ? class_names_[static_cast<std::size_t>(id)]
+                                 : "none"];
+        }
         s.marks.push_back(
             {EvalMark::What::kMissed, k, rt.angle_rad, t.range_m, truthKindName(t.kind), false});
         continue;
@@ -244,6 +278,9 @@ EvalSummary summarize(const std::vector<SceneScore>& scenes) {
     rel.insert(rel.end(), s.errors_rel.begin(), s.errors_rel.end());
     for (const auto& [kind, row] : s.confusion) {
       for (const auto& [type, n] : row) out.confusion[kind][type] += n;
+    }
+    for (const auto& [kind, row] : s.missed_seen_as) {
+      for (const auto& [cls, n] : row) out.missed_seen_as[kind][cls] += n;
     }
   }
   out.recall = out.objects > 0 ? static_cast<double>(out.found) / out.objects : 0.0;

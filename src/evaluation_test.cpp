@@ -121,6 +121,47 @@ TEST(Scorer, AnObjectWithinTenPercentIsFoundAndItsErrorMeasured) {
   EXPECT_EQ(r.marks[0].what, EvalMark::What::kMissed);
 }
 
+// What a missed object was seen as: the class of most of its first three
+// scan pixels (the pixel its near boundary crosses is mixed, left out).
+TEST(Scorer, AMissedObjectIsCountedUnderTheClassItsPixelsWereSeenAs) {
+  ScoredRays s;
+  // Labels: floor, and from the image row of the ground 1 m ahead up unknown,
+  // except a band of floor rows 2 m ahead to 2.5 m: what the table saw.
+  const int w = 320, h = 240;
+  const PlacedCamera& cam = s.geometry.camera();
+  auto row = [&](double range) {
+    return static_cast<int>(std::lround(cam.pointToPixel({range, 0, 0})->y()));
+  };
+  std::vector<std::uint8_t> labels(static_cast<std::size_t>(w) * h, 1);  // floor
+  for (int v = 0; v < h; ++v) {
+    const bool unknown = v < row(1.0) && !(v < row(2.0) && v >= row(2.5));
+    if (unknown) std::fill_n(labels.begin() + static_cast<std::ptrdiff_t>(v) * w, w, 0);
+  }
+  ScanRuns runs;
+  ASSERT_TRUE(runLengthEncodeLabels(s.geometry, labels.data(), w, runs).ok());
+  // Nothing reported: an unknown box at 1 m, a floor-hued one at 2.2 m and
+  // tape of the floor's colour at 2.3 m are missed (rays of 0, 5 and 10
+  // degrees: 2.19 and 2.27 m ahead, inside the band).
+  const SceneTruth truth{{ray(0, {object("box", TruthKind::kObstacle, 1.0)}),
+                          ray(1, {object("box", TruthKind::kObstacle, 2.2)}),
+                          ray(2, {object("tape", TruthKind::kTape, 2.3)})}};
+  const Scorer scorer = Scorer::create(config()).value();
+  const SceneScore r = scorer.score("scene", s.geometry, s.frame, truth, &runs);
+  EXPECT_EQ(r.found, 0);
+  EXPECT_EQ(r.missed_seen_as.at("obstacle").at("unknown"), 1);
+  EXPECT_EQ(r.missed_seen_as.at("obstacle").at("floor"), 1);
+  EXPECT_EQ(r.missed_seen_as.at("tape").at("floor"), 1);
+  // A found object is not counted; without runs nothing is.
+  s.report(0, kObstacle, 1.0);
+  const SceneScore f = scorer.score("scene", s.geometry, s.frame, truth, &runs);
+  EXPECT_EQ(f.missed_seen_as.at("obstacle").count("unknown"), 0u);
+  EXPECT_TRUE(scorer.score("scene", s.geometry, s.frame, truth).missed_seen_as.empty());
+  // The summary adds them up.
+  const EvalSummary sum = summarize({r, f});
+  EXPECT_EQ(sum.missed_seen_as.at("obstacle").at("unknown"), 1);
+  EXPECT_EQ(sum.missed_seen_as.at("obstacle").at("floor"), 2);
+}
+
 TEST(Scorer, AnyObstacleTypeFindsAnObjectButAStripeDoesNot) {
   ScoredRays s;
   s.report(0, kObstacle, 1.0);  // a wall reported as an unknown obstacle: found

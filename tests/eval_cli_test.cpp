@@ -124,6 +124,14 @@ TEST_F(DatasetCli, EvalScoresATableAndDrawsTheWorstScenesFirst) {
   EXPECT_EQ(marked_misses, misses);
   EXPECT_EQ(marked_false, false_rays);
   EXPECT_GT(misses + false_rays, 0);
+  // Every miss is counted once under what the table saw there, and printed.
+  int seen_as = 0;
+  for (const auto& [kind, row] : e["missed_seen_as"].items())
+    for (const auto& [cls, n] : row.items()) seen_as += n.get<int>();
+  EXPECT_EQ(seen_as, misses);
+  if (misses > 0) {
+    EXPECT_NE(r.out.find(" seen as: "), std::string::npos) << r.out;
+  }
   // Worst first: the first picture is the worst scene's.
   const std::string worst = e["worst_scenes"][0]["name"];
   EXPECT_TRUE(fs::exists(d / ("eval_overlays/001_" + worst + ".png")));

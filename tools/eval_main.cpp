@@ -243,7 +243,7 @@ Scored scoreScene(const EvalScene& e, const Config& config, Pipelines& pipelines
     out.truth = truthFromLabels(pipeline.geometry(), ids.data(), image.width(), config.colors,
                                 config.objects);
   }
-  out.score = scorer.score(e.name, pipeline.geometry(), frame, out.truth);
+  out.score = scorer.score(e.name, pipeline.geometry(), frame, out.truth, &pipeline.runs());
   return out;
 }
 

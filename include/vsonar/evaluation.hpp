@@ -123,6 +123,10 @@ struct SceneScore {
   // True kind ("floor" for a false obstacle where nothing is) → reported type
   // ("none" when nothing was reported) → count.
   std::map<std::string, std::map<std::string, int>> confusion;
+  // Missed objects: true kind → the colour class most of the object's first
+  // three scan pixels were classified as ("floor_green": the table took it for
+  // floor) → count. Empty when the scorer was given no runs.
+  std::map<std::string, std::map<std::string, int>> missed_seen_as;
   std::vector<EvalMark> marks;
 
   int misses() const { return objects - found; }
@@ -140,8 +144,10 @@ class Scorer {
   // truth of the same rays (matched by angle; truth rays the pipeline does not
   // have are left out). Pixel errors project both ground points with the
   // geometry's camera.
+  // `runs`, if given, are the frame's classified scan lines (the pipeline's
+  // ScanRuns): what each missed object was seen as (SceneScore::missed_seen_as).
   SceneScore score(const std::string& name, const ScanGeometry& geometry, const VisionFrame& frame,
-                   const SceneTruth& truth) const;
+                   const SceneTruth& truth, const ScanRuns* runs = nullptr) const;
 
   const EvalOptions& options() const { return options_; }
 
@@ -153,6 +159,7 @@ class Scorer {
   std::vector<std::string> type_names_;
   std::vector<bool> obstacle_type_;
   std::vector<std::string> ignore_classes_;
+  std::vector<std::string> class_names_;
 };
 
 struct EvalSummary {
@@ -169,6 +176,7 @@ struct EvalSummary {
   double range_error_median_px = 0.0, range_error_p95_px = 0.0;
   double range_error_median_rel = 0.0, range_error_p95_rel = 0.0;
   std::map<std::string, std::map<std::string, int>> confusion;
+  std::map<std::string, std::map<std::string, int>> missed_seen_as;
   std::vector<int> worst;  // indices into the scenes, most errors first (ties: by name)
 };
 

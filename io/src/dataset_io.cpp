@@ -341,6 +341,7 @@ std::string evalJson(const EvalSummary& sum, const std::vector<SceneScore>& scen
   root["range_error_median_rel"] = round4(sum.range_error_median_rel);
   root["range_error_p95_rel"] = round4(sum.range_error_p95_rel);
   root["confusion"] = sum.confusion;
+  root["missed_seen_as"] = sum.missed_seen_as;
   auto sceneJson = [](const SceneScore& s) {
     Json j;
     j["name"] = s.name;
@@ -407,6 +408,18 @@ std::string evalTable(const EvalSummary& sum, const std::vector<SceneScore>& sce
       sum.range_samples, sum.range_error_median_px, 100 * sum.range_error_median_rel,
       sum.range_error_p95_px, 100 * sum.range_error_p95_rel);
   o << line;
+  // What the table saw where objects were missed, most first.
+  for (int i = 0; i < kNumTruthKinds; ++i) {
+    const auto row = sum.missed_seen_as.find(truthKindName(static_cast<TruthKind>(i)));
+    if (row == sum.missed_seen_as.end()) continue;
+    std::vector<std::pair<int, std::string>> by_count;
+    for (const auto& [cls, n] : row->second) by_count.emplace_back(-n, cls);
+    std::sort(by_count.begin(), by_count.end());
+    o << "missed " << row->first << " seen as:";
+    for (std::size_t j = 0; j < by_count.size(); ++j)
+      o << (j ? ", " : " ") << by_count[j].second << " " << -by_count[j].first;
+    o << "\n";
+  }
   if (!sum.worst.empty() && worst > 0) {
     o << "worst scenes:";
     for (std::size_t i = 0; i < sum.worst.size() && static_cast<int>(i) < worst; ++i) {

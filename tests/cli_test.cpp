@@ -823,6 +823,8 @@ TEST(Cli, HostileValuesAreClearErrorsAndWriteNothing) {
   expectFailure(dir, sim + " --head-period-s -3", 2, "--head-period-s", dir / "s");
   expectFailure(dir, sim + " --odometry-noise inf", 2, "--odometry-noise", dir / "s");
   expectFailure(dir, sim + " --obstacles 20000", 2, "--obstacles", dir / "s");
+  expectFailure(dir, sim + " --mats 11", 2, "--mats must be 0..10", dir / "s");
+  expectFailure(dir, sim + " --mats -1", 2, "--mats must be 0..10", dir / "s");
   expectFailure(dir, sim + " --set behavior.max_speed_mps=1e308", 2, "speeds must lie in",
                 dir / "s");
   // Worlds: too large a floor, a number out of range, a walk off the floor, a
@@ -907,6 +909,9 @@ TEST(Cli, SimWorldFilesAndTheirErrors) {
   const CommandRun both =
       vsonar(dir, "sim --obstacles 3 --world " + bad_world + " -o " + (dir / "both"));
   EXPECT_EQ(both.code, 2);
+  const CommandRun mats = vsonar(dir, "sim --mats 2 --world " + bad_world + " -o " + (dir / "both"));
+  EXPECT_EQ(mats.code, 2);
+  EXPECT_NE(mats.err.find("--world excludes --mats"), std::string::npos) << mats.err;
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "sim_fixture.hpp"
 #include "vsonar/angles.hpp"
 #include "vsonar/sim/arena.hpp"
+#include "vsonar/sim/hard_scene.hpp"
 #include "vsonar/sim/render.hpp"
 #include "vsonar/sim_io/world_io.hpp"
 
@@ -413,6 +414,56 @@ TEST(WorldFiles, TheShippedWorldsLoad) {
   const LoadedWorld clutter = loadWorld(worldPath("robocup_clutter.yaml"), 1).value();
   EXPECT_EQ(clutter.world.movers.size(), 2u);
   EXPECT_NEAR(clutter.world.start.translation().x(), -1.4, 1e-12);
+}
+
+// Mats (vsonar sim --mats): flat rectangles of the mat colours under the
+// stripe, drawn from their own stream, so the rest of the arena is the same.
+TEST(Arena, MatsLieUnderTheStripeAndLeaveTheRestAsItWas) {
+  for (unsigned seed : {3u, 11u}) {
+    const sim::World plain = sim::defaultWorld(seed, 8, 0);
+    const sim::World matted = sim::defaultWorld(seed, 8, 0, 3);
+    const std::vector<sim::FloorRegion>& r0 = plain.scene.regions;
+    const std::vector<sim::FloorRegion>& r3 = matted.scene.regions;
+    ASSERT_EQ(r3.size(), r0.size() + 3);
+    for (std::size_t i = 0; i < r0.size(); ++i) {  // the stripe last: painted over the mats
+      ASSERT_EQ(r3[i + 3].polygon.size(), r0[i].polygon.size());
+      for (std::size_t k = 0; k < r0[i].polygon.size(); ++k)
+        EXPECT_TRUE(r3[i + 3].polygon[k].isApprox(r0[i].polygon[k]));
+    }
+    for (int i = 0; i < 3; ++i) {
+      const sim::FloorRegion& m = r3[static_cast<std::size_t>(i)];
+      EXPECT_EQ(m.surface.color_class, "floor_green");  // floor, flat: nothing to hit
+      EXPECT_EQ(m.surface.object_type, "");
+      ASSERT_EQ(m.polygon.size(), 4u);
+      const double a = (m.polygon[1] - m.polygon[0]).norm(), b = (m.polygon[2] - m.polygon[1]).norm();
+      EXPECT_GE(a * b, 0.5 * 0.4 - 1e-9);
+      EXPECT_LE(a * b, 1.6 * 1.2 + 1e-9);
+      for (const Eigen::Vector2d& p : m.polygon)  // on the carpet
+        EXPECT_TRUE(std::abs(p.x()) <= 2.1 + 1e-9 && std::abs(p.y()) <= 1.35 + 1e-9) << p.transpose();
+      bool a_mat_colour = false;
+      for (const Eigen::Vector3d& c : sim::matColours()) {
+        const Eigen::Vector3d q = m.surface.rgb.cwiseQuotient(c);
+        a_mat_colour = a_mat_colour || (q.maxCoeff() <= 1.15 + 1e-9 && q.minCoeff() >= 0.85 - 1e-9 &&
+                                        q.maxCoeff() - q.minCoeff() < 1e-9);
+      }
+      EXPECT_TRUE(a_mat_colour) << m.surface.rgb.transpose();
+    }
+    ASSERT_EQ(matted.scene.boxes.size(), plain.scene.boxes.size());
+    for (std::size_t i = 0; i < plain.scene.boxes.size(); ++i)
+      EXPECT_TRUE(matted.scene.boxes[i].centre.isApprox(plain.scene.boxes[i].centre)) << i;
+    ASSERT_EQ(matted.scene.cylinders.size(), plain.scene.cylinders.size());
+    for (std::size_t i = 0; i < plain.scene.cylinders.size(); ++i)
+      EXPECT_TRUE(matted.scene.cylinders[i].centre.isApprox(plain.scene.cylinders[i].centre)) << i;
+  }
+  // Mats are clutter: an arena without clutter has none; a world file asks for them.
+  sim::ArenaOptions bare;
+  bare.clutter = false;
+  bare.mats = 3;
+  EXPECT_EQ(sim::paperArena(bare).regions.size(), 1u);
+  const Result<LoadedWorld> w = parseWorld("base: paper_arena\nclutter: {mats: 2}\n", "w.yaml", 1);
+  ASSERT_TRUE(w.ok()) << w.error();
+  EXPECT_EQ(w.value().world.scene.regions.size(), 3u);
+  expectWorldError("base: paper_arena\nclutter: {mats: 11}\n", "clutter.mats: at most 10");
 }
 
 TEST(WorldFiles, PaperArenaFileIsTheDefaultWorld) {

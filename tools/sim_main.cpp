@@ -33,6 +33,7 @@ struct SimArgs {
   int runs = 1;
   int obstacles = sim::ArenaOptions{}.obstacles;
   int moving_robots = 0;
+  int mats = 0;
   std::string world;
   sim::RobotOptions robot;
   bool headless = false;
@@ -60,6 +61,7 @@ void checkSimArgs(const SimArgs& args) {
     throw UsageError("--obstacles must be 0..40 (the arena holds no more clear of each other)");
   if (args.moving_robots < 0 || args.moving_robots > 20)
     throw UsageError("--moving-robots must be 0..20");
+  if (args.mats < 0 || args.mats > 10) throw UsageError("--mats must be 0..10");
   if (!(std::abs(args.robot.head_pan_amplitude_deg) <= 180.0))
     throw UsageError("--head-pan-deg must lie in [-180, 180]");
   if (!(args.robot.head_pan_period_s >= 0.0 && args.robot.head_pan_period_s <= 3600.0))
@@ -151,7 +153,7 @@ sim::World worldFor(const SimArgs& args, const Config& config, unsigned seed, in
                     const sim::RobotOptions& robot) {
   sim::World world;
   if (args.world.empty()) {
-    world = sim::defaultWorld(seed, args.obstacles, args.moving_robots);
+    world = sim::defaultWorld(seed, args.obstacles, args.moving_robots, args.mats);
   } else {
     io::LoadedWorld loaded_world = orThrow(io::loadWorld(args.world, seed, robot));
     if (r == 0)
@@ -356,6 +358,12 @@ void addSimCommand(CLI::App& app) {
       ->excludes(world);
   cmd->add_option("--moving-robots", args->moving_robots,
                   "Robots walking to and fro in the default arena")
+      ->capture_default_str()
+      ->excludes(world);
+  cmd->add_option("--mats", args->mats,
+                  "Mats of other floor colours in the default arena (grey, beige, blue-grey, dark "
+                  "green, brown: flat, 0.5-1.6 m by 0.4-1.2 m, anywhere on the carpet), which the "
+                  "colour table may read as obstacles; the rest of the arena stays as without them")
       ->capture_default_str()
       ->excludes(world);
   cmd->add_option("--video", args->videos,

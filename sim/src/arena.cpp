@@ -5,6 +5,7 @@
 #include <random>
 
 #include "vsonar/angles.hpp"
+#include "vsonar/sim/hard_scene.hpp"
 
 namespace vsonar::sim {
 namespace {
@@ -197,10 +198,33 @@ void addObstacles(ArenaScene& a, Clutter& clutter, int obstacles) {
   }
 }
 
+// Mats under everything flat the arena has (the centre stripe is painted over
+// them), from their own generator.
+void addMats(ArenaScene& a, const ArenaOptions& o) {
+  std::mt19937 rng(o.clutter_seed * 0x9E3779B1u + 0x6D617473u);  // "mats"
+  std::uniform_real_distribution<double> length(0.5, 1.6), width(0.4, 1.2), yaw(0, kPi),
+      shade(0.85, 1.15), unit(0, 1);
+  std::vector<FloorRegion> mats;
+  for (int i = 0; i < o.mats; ++i) {
+    const double l = length(rng), w = width(rng), r = 0.5 * std::hypot(l, w);
+    const double hx = std::max(0.0, kLength / 2 - r), hy = std::max(0.0, kWidth / 2 - r);
+    const double x = (2 * unit(rng) - 1) * hx, y = (2 * unit(rng) - 1) * hy;
+    const double turn = yaw(rng);
+    const Eigen::Vector3d rgb = matColours()[rng() % matColours().size()] * shade(rng);
+    FloorRegion m;
+    for (const Eigen::Vector2d& p : rectangle({x, y}, l, w, turn))
+      m.polygon.push_back(a.toRobot(p.x(), p.y()));
+    m.surface = surf(rgb.cwiseMin(255.0), "floor_green", "");
+    mats.push_back(std::move(m));
+  }
+  a.scene.regions.insert(a.scene.regions.begin(), mats.begin(), mats.end());
+}
+
 Scene buildArena(const ArenaOptions& o, std::vector<Mover>* movers) {
   ArenaScene a(o);
   addWallsAndGoals(a);
   if (!o.clutter) return a.scene;
+  addMats(a, o);
   Clutter clutter(o);
   if (o.robots_and_ball) addRobotsAndBall(a, clutter);
   if (movers != nullptr) addMovers(a, clutter, o, *movers);
@@ -227,7 +251,7 @@ World paperWorld(const ArenaOptions& options) {
   return w;
 }
 
-World defaultWorld(unsigned seed, int obstacles, int moving_robots) {
+World defaultWorld(unsigned seed, int obstacles, int moving_robots, int mats) {
   ArenaOptions a;
   a.robot_x = 0.0;
   a.robot_y = 0.0;
@@ -235,6 +259,7 @@ World defaultWorld(unsigned seed, int obstacles, int moving_robots) {
   a.clutter_seed = seed;
   a.obstacles = obstacles;
   a.moving_robots = moving_robots;
+  a.mats = mats;
   return paperWorld(a);
 }
 

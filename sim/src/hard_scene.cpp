@@ -11,6 +11,21 @@
 
 namespace vsonar::sim {
 
+std::vector<Eigen::Vector2d> rectangle(const Eigen::Vector2d& c, double length, double width,
+                                       double yaw) {
+  const Eigen::Vector2d a(std::cos(yaw), std::sin(yaw)), n(-a.y(), a.x());
+  const Eigen::Vector2d l = 0.5 * length * a, w = 0.5 * width * n;
+  return {c - l - w, c + l - w, c + l + w, c - l + w};
+}
+
+const std::array<Eigen::Vector3d, 6>& matColours() {
+  static const std::array<Eigen::Vector3d, 6> colours = {
+      Eigen::Vector3d(120, 120, 118), Eigen::Vector3d(190, 170, 130),
+      Eigen::Vector3d(90, 105, 130),  Eigen::Vector3d(40, 90, 50),
+      Eigen::Vector3d(110, 80, 60),   Eigen::Vector3d(170, 170, 165)};
+  return colours;
+}
+
 // Random draws are named before they are used together: C++ leaves the order
 // of a call's arguments open, and a scene must be the same on every compiler
 // (each is named in the order GCC drew them as arguments, right to left, so
@@ -45,14 +60,6 @@ Eigen::Vector3d hsv(double h, double s, double v) {
   const double f = h - i, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
   const double rgb[6][3] = {{v, t, p}, {q, v, p}, {p, v, t}, {p, q, v}, {t, p, v}, {v, p, q}};
   return 255.0 * Eigen::Vector3d(rgb[i % 6][0], rgb[i % 6][1], rgb[i % 6][2]);
-}
-
-// A rectangle (centre, length along yaw, width) as a polygon.
-std::vector<Eigen::Vector2d> rectangle(const Eigen::Vector2d& c, double length, double width,
-                                       double yaw) {
-  const Eigen::Vector2d a(std::cos(yaw), std::sin(yaw)), n(-a.y(), a.x());
-  const Eigen::Vector2d l = 0.5 * length * a, w = 0.5 * width * n;
-  return {c - l - w, c + l - w, c + l + w, c - l + w};
 }
 
 // The part of segment p + t d, t in [t0, t1], inside |x| <= hx, |y| <= hy.
@@ -490,8 +497,6 @@ HardScene randomHardScene(const SceneRoles& roles, const Eigen::Isometry3d& moun
   };
 
   // Mats of the other floor colours.
-  const Eigen::Vector3d mat_colours[] = {{120, 120, 118}, {190, 170, 130}, {90, 105, 130},
-                                         {40, 90, 50},    {110, 80, 60},   {170, 170, 165}};
   const int mats = mat_draw.integer(0, o.max_mats);
   for (int i = 0; i < mats; ++i) {
     const double a = mat_draw.uniform(0.5, 1.6), b = mat_draw.uniform(0.4, 1.2);
@@ -504,7 +509,8 @@ HardScene randomHardScene(const SceneRoles& roles, const Eigen::Isometry3d& moun
     FloorRegion m;
     m.polygon = rectangle(c, a, b, mat_draw.uniform(0, kPi));
     m.surface =
-        Surface(clampRgb(mat_colours[mat_draw.integer(0, 5)] * mat_draw.uniform(0.85, 1.15)),
+        Surface(clampRgb(matColours()[static_cast<std::size_t>(mat_draw.integer(0, 5))] *
+                         mat_draw.uniform(0.85, 1.15)),
                 roles.floor_classes[k], "");
     s.regions.push_back(m);
   }

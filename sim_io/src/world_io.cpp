@@ -26,6 +26,7 @@ constexpr int kMaxWorldCount = 10000;
 constexpr double kMaxFloorSpanM = 200.0;
 constexpr std::size_t kMaxSolids = 2000;
 constexpr int kMaxClutter = 40;  // random obstacles in the paper's arena (vsonar sim --obstacles)
+constexpr int kMaxMats = 10;     // mats in it (vsonar sim --mats)
 
 using internal::describe;
 using internal::fail;
@@ -425,7 +426,7 @@ void readMovers(Map& top, FileObjects& file) {
   });
 }
 
-// `clutter: {obstacles, moving_robots, robots_and_ball}`: the paper arena's
+// `clutter: {obstacles, moving_robots, robots_and_ball, mats}`: the paper arena's
 // random objects (none without the section).
 sim::ArenaOptions readClutter(Map& top, const std::string& base, unsigned seed) {
   sim::ArenaOptions arena;
@@ -441,6 +442,9 @@ sim::ArenaOptions readClutter(Map& top, const std::string& base, unsigned seed) 
       fail(c->child("obstacles"), "at most " + std::to_string(kMaxClutter) + " (the arena holds no more)");
     arena.moving_robots = c->count("moving_robots", 0);
     arena.robots_and_ball = c->flag("robots_and_ball", true);
+    arena.mats = c->count("mats", 0);
+    if (arena.mats > kMaxMats)
+      fail(c->child("mats"), "at most " + std::to_string(kMaxMats));
     c->done();
   }
   return arena;

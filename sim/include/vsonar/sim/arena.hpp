@@ -22,6 +22,11 @@ struct ArenaOptions {
   // Robots (red, blue, ...) walking to and fro on lines clear of the rest
   // (paperWorld only: a Scene cannot move).
   int moving_robots = 0;
+  // Mats of other floor colours (matColours(): flat rectangles 0.5-1.6 m by
+  // 0.4-1.2 m, anywhere on the carpet, under the robot's start too), which a
+  // table may read as obstacles or walls. Drawn from a stream of their own:
+  // the rest of an arena is the same with or without them.
+  int mats = 0;
   // Circles (x, y, radius in the arena's frame) that random objects' centres
   // and walking robots' lines keep out of.
   std::vector<Eigen::Vector3d> keep_clear;
@@ -47,6 +52,6 @@ World paperWorld(const ArenaOptions& options);
 // sim_node without ~world): the paper's arena, the robot starting at its
 // centre facing along it, `obstacles` random objects and `moving_robots`
 // walkers placed from `seed`.
-World defaultWorld(unsigned seed, int obstacles, int moving_robots);
+World defaultWorld(unsigned seed, int obstacles, int moving_robots, int mats = 0);
 
 }  // namespace vsonar::sim

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,14 @@ namespace vsonar::sim {
 
 // A colour class (what a labeller paints) and an object type (what the truth
 // calls it) for one kind of surface.
+// A rectangle (centre, length along yaw, width) as a polygon.
+std::vector<Eigen::Vector2d> rectangle(const Eigen::Vector2d& centre, double length, double width,
+                                       double yaw);
+// The colours of the mats random scenes and the closed loop's arena lay on the
+// carpet (each scaled by 0.85-1.15): grey, beige, blue-grey, dark green, brown,
+// light grey — the room's, the obstacles' and the shadowed walls' colours too.
+const std::array<Eigen::Vector3d, 6>& matColours();
+
 struct SurfaceRole {
   std::string color_class;
   std::string object_type;

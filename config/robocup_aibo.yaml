@@ -86,6 +86,8 @@ objects:
   # Ground the robot stands on: a mat read as unknown or white at the near edge
   # of the view, ended by floor, is not an obstacle (docs/algorithm.md §5).
   near_ground_classes: [unknown, white]
+  # ... also when it begins after up to 20 cm of floor: a mat about to be stepped on.
+  near_ground_gap_m: 0.2
   # Obstacles of the floor's colour but darker: a floor set under 0.6x the
   # floor before it that rises (a shadow is flat) is an unknown obstacle (§5).
   darker_type: unknown_obstacle

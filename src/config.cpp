@@ -195,6 +195,10 @@ Status validate(const Config& config) {
     return Error{"objects.near_ground_share: must lie in [0, 1], got " +
                  std::to_string(objects.near_ground_share)};
   }
+  if (!(objects.near_ground_gap_m >= 0.0 && objects.near_ground_gap_m <= 100.0)) {
+    return Error{"objects.near_ground_gap_m: must lie in [0, 100] m, got " +
+                 std::to_string(objects.near_ground_gap_m)};
+  }
   if (objects.near_ground_floor_px < 1 || objects.near_ground_floor_px > 10000) {
     return Error{"objects.near_ground_floor_px: must lie in [1, 10000], got " +
                  std::to_string(objects.near_ground_floor_px)};

@@ -125,8 +125,8 @@ bool Scorer::lineLike(const TruthObject& t) const {
 
 namespace {
 
-// The class of most of the scan pixels i..i+2 of `ray` (no two alike: the
-// nearest pixel's), from the ray's runs.
+// The class of most of the scan pixels i..i+2 of `ray` that exist (no two
+// alike: the nearest pixel's), from the ray's runs; -1 when pixel i has none.
 int classAround(const ScanRay& ray, const Run* runs, std::uint32_t n, std::uint32_t i) {
   std::array<int, 3> ids{-1, -1, -1};
   std::uint32_t j = 0;
@@ -134,7 +134,7 @@ int classAround(const ScanRay& ray, const Run* runs, std::uint32_t n, std::uint3
     while (j < n && runs[j].first + runs[j].count <= p) ++j;
     if (j < n && runs[j].first <= p) ids[p - i] = runs[j].class_id;
   }
-  if (ids[0] != ids[1] && ids[0] != ids[2] && ids[1] == ids[2]) return ids[1];
+  if (ids[1] >= 0 && ids[1] == ids[2] && ids[0] != ids[1]) return ids[1];
   return ids[0];
 }
 
@@ -208,14 +208,15 @@ SceneScore Scorer::score(const std::string& name, const ScanGeometry& geometry,
           // (the one the boundary crosses is mixed).
           const ScanRay& ray = geometry.rays()[static_cast<std::size_t>(k)];
           std::uint32_t i = 0;
-          while (i + 1 < ray.num_pixels && geometry.rangeBefore(ray, i) < t.range_m) ++i;
-          const int id = ray.num_pixels > 0
-                             ? classAround(ray, runs->runs(k), runs->numRuns(k), i)
-                             : -1;
-          ++s.missed_seen_as[truthKindName(t.kind)]
-                            [id >= 0 && static_cast<std::size_t>(id) < class_names_.size()
-                                 ? class_names_[static_cast<std::size_t>(id)]
-                                 : "none"];
+          while (i < ray.num_pixels && geometry.rangeBefore(ray, i) < t.range_m) ++i;
+          std::string seen = "beyond_scan";  // it begins past the last scan pixel
+          if (i < ray.num_pixels) {
+            const int id = classAround(ray, runs->runs(k), runs->numRuns(k), i);
+            seen = id >= 0 && static_cast<std::size_t>(id) < class_names_.size()
+                       ? class_names_[static_cast<std::size_t>(id)]
+                       : "unclassified";
+          }
+          ++s.missed_seen_as[truthKindName(t.kind)][seen];
         }
         s.marks.push_back(
             {EvalMark::What::kMissed, k, rt.angle_rad, t.range_m, truthKindName(t.kind), false});

@@ -125,41 +125,49 @@ TEST(Scorer, AnObjectWithinTenPercentIsFoundAndItsErrorMeasured) {
 // scan pixels (the pixel its near boundary crosses is mixed, left out).
 TEST(Scorer, AMissedObjectIsCountedUnderTheClassItsPixelsWereSeenAs) {
   ScoredRays s;
-  // Labels: floor, and from the image row of the ground 1 m ahead up unknown,
-  // except a band of floor rows 2 m ahead to 2.5 m: what the table saw.
   const int w = 320, h = 240;
-  const PlacedCamera& cam = s.geometry.camera();
-  auto row = [&](double range) {
-    return static_cast<int>(std::lround(cam.pointToPixel({range, 0, 0})->y()));
+  constexpr std::uint8_t kU = 0, kF = 1, kW = 2;  // unknown, floor, white
+  std::vector<std::uint8_t> labels(static_cast<std::size_t>(w) * h, kF);
+  // Paints scan pixels of ray k (5k degrees) from pixel `first` on; returns the
+  // range of the boundary before `first`, where the truth's object begins.
+  auto paint = [&](int k, std::uint32_t first, std::vector<std::uint8_t> classes) {
+    const ScanRay& ray = s.geometry.rays()[static_cast<std::size_t>(s.ray(k))];
+    const ScanPixel* px = s.geometry.pixels(ray);
+    for (std::size_t q = 0; q < classes.size() && first + q < ray.num_pixels; ++q)
+      labels[static_cast<std::size_t>(px[first + q].v) * w + px[first + q].u] = classes[q];
+    return s.geometry.rangeBefore(ray, first);
   };
-  std::vector<std::uint8_t> labels(static_cast<std::size_t>(w) * h, 1);  // floor
-  for (int v = 0; v < h; ++v) {
-    const bool unknown = v < row(1.0) && !(v < row(2.0) && v >= row(2.5));
-    if (unknown) std::fill_n(labels.begin() + static_cast<std::ptrdiff_t>(v) * w, w, 0);
-  }
+  auto pixels = [&](int k) {
+    return s.geometry.rays()[static_cast<std::size_t>(s.ray(k))].num_pixels;
+  };
+  const double r0 = paint(0, 20, {kU, kU, kW, kW, kW});  // most of the first three: unknown
+  const double r1 = paint(1, 20, {kU, kW, kW, kU});      // two of three white: white
+  const double r2 = paint(2, 20, {});                    // floor-hued: floor
+  const double r3 = paint(3, pixels(3) - 1, {kU});       // the last pixel: only it counts
+  const double r4 = s.nearM(4) + 100.0;                  // beyond the scan
   ScanRuns runs;
   ASSERT_TRUE(runLengthEncodeLabels(s.geometry, labels.data(), w, runs).ok());
-  // Nothing reported: an unknown box at 1 m, a floor-hued one at 2.2 m and
-  // tape of the floor's colour at 2.3 m are missed (rays of 0, 5 and 10
-  // degrees: 2.19 and 2.27 m ahead, inside the band).
-  const SceneTruth truth{{ray(0, {object("box", TruthKind::kObstacle, 1.0)}),
-                          ray(1, {object("box", TruthKind::kObstacle, 2.2)}),
-                          ray(2, {object("tape", TruthKind::kTape, 2.3)})}};
+  const SceneTruth truth{{ray(0, {object("box", TruthKind::kObstacle, r0)}),
+                          ray(1, {object("box", TruthKind::kObstacle, r1)}),
+                          ray(2, {object("tape", TruthKind::kTape, r2)}),
+                          ray(3, {object("box", TruthKind::kObstacle, r3)}),
+                          ray(4, {object("wall", TruthKind::kWall, r4)})}};
   const Scorer scorer = Scorer::create(config()).value();
   const SceneScore r = scorer.score("scene", s.geometry, s.frame, truth, &runs);
-  EXPECT_EQ(r.found, 0);
-  EXPECT_EQ(r.missed_seen_as.at("obstacle").at("unknown"), 1);
-  EXPECT_EQ(r.missed_seen_as.at("obstacle").at("floor"), 1);
+  EXPECT_EQ(r.found, 0);  // nothing reported: all missed
+  EXPECT_EQ(r.missed_seen_as.at("obstacle").at("unknown"), 2);
+  EXPECT_EQ(r.missed_seen_as.at("obstacle").at("white"), 1);
   EXPECT_EQ(r.missed_seen_as.at("tape").at("floor"), 1);
+  EXPECT_EQ(r.missed_seen_as.at("wall").at("beyond_scan"), 1);
   // A found object is not counted; without runs nothing is.
-  s.report(0, kObstacle, 1.0);
+  s.report(0, kObstacle, r0);
   const SceneScore f = scorer.score("scene", s.geometry, s.frame, truth, &runs);
-  EXPECT_EQ(f.missed_seen_as.at("obstacle").count("unknown"), 0u);
+  EXPECT_EQ(f.missed_seen_as.at("obstacle").at("unknown"), 1);
   EXPECT_TRUE(scorer.score("scene", s.geometry, s.frame, truth).missed_seen_as.empty());
   // The summary adds them up.
   const EvalSummary sum = summarize({r, f});
-  EXPECT_EQ(sum.missed_seen_as.at("obstacle").at("unknown"), 1);
-  EXPECT_EQ(sum.missed_seen_as.at("obstacle").at("floor"), 2);
+  EXPECT_EQ(sum.missed_seen_as.at("obstacle").at("unknown"), 3);
+  EXPECT_EQ(sum.missed_seen_as.at("tape").at("floor"), 2);
 }
 
 TEST(Scorer, AnyObstacleTypeFindsAnObjectButAStripeDoesNot) {

@@ -32,6 +32,7 @@ Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
   id.near_ground_m_ = objects.near_ground_m;
   id.near_ground_share_ = objects.near_ground_share;
   id.near_ground_floor_px_ = objects.near_ground_floor_px;
+  id.near_ground_gap_m_ = objects.near_ground_gap_m;
   for (const ObjectRule& r : objects.types) {
     Rule rule;
     for (const std::string& c : r.ok) rule.ok[classId(colors, c)] = true;
@@ -267,16 +268,24 @@ bool ObjectIdentifier::wideAcross(const Rule& rule, Frame f, const ScanRay& ray,
 
 std::uint32_t ObjectIdentifier::nearGroundEnd(const ScanGeometry& g, const ScanRay& ray,
                                               const Run* runs, std::uint32_t n) const {
-  if (n == 0 || !ground_[runs[0].class_id]) return 0;
+  // A strip of floor at the near edge, up to near_ground_gap_m: ground the
+  // robot is about to step on.
+  std::uint32_t j0 = 0;
+  if (n > 1 && floor_[runs[0].class_id] &&
+      g.rangeBefore(ray, runs[1].first) - ray.near_m <= near_ground_gap_m_) {
+    j0 = 1;
+  }
+  if (n == 0 || !ground_[runs[j0].class_id]) return 0;
+  const double start = g.rangeBefore(ray, runs[j0].first);
   // Ground classes, with noise: runs of other classes of at most this many
   // pixels. Anything else before the floor (an object on or at the mat) ends
   // the test: the ray is left as it is.
   constexpr int kNoisePx = 2;
-  for (std::uint32_t j = 1; j < n; ++j) {
+  for (std::uint32_t j = j0 + 1; j < n; ++j) {
     const Run& r = runs[j];
     if (floor_[r.class_id]) {
       if (r.count < near_ground_floor_px_) continue;  // floor speckle on the stretch
-      return g.rangeBefore(ray, r.first) - ray.near_m >= near_ground_m_ ? j : 0;
+      return g.rangeBefore(ray, r.first) - start >= near_ground_m_ ? j : 0;
     }
     if (!ground_[r.class_id] && r.count > kNoisePx) return 0;
   }

@@ -463,6 +463,37 @@ TEST(NearGround, AnotherClassOnTheStretchLeavesTheRayAsItWas) {
   EXPECT_NEAR(n.frame().ray(0).visible_start_m, 0.7, kRowTol);
 }
 
+TEST(NearGround, AMatJustAheadIsGroundWithinTheGapOnly) {
+  Bands near;
+  const double near_m = near.frame().ray(0).visible_start_m;
+  // Floor for the first 10 cm of the view, a mat 40 cm long, floor, a box at 1.5 m.
+  auto scene = [&](double gap_m, double floor_m) {
+    Config c = groundConfig();
+    c.objects.near_ground_gap_m = gap_m;
+    Bands b(5.0, c);
+    b.paint(near_m + floor_m, near_m + floor_m + 0.4, kUnknown).paint(1.5, 1e9, kUnknown);
+    return b.frame();
+  };
+  {
+    const VisionFrame f = scene(0.0, 0.1);  // no gap: the mat is an obstacle (as the paper)
+    ASSERT_TRUE(f.at(0, kObstacleType).valid);
+    EXPECT_NEAR(f.at(0, kObstacleType).range_m, near_m + 0.1, kRowTol);
+  }
+  {
+    const VisionFrame f = scene(0.2, 0.1);  // within the gap: ground; the box is found
+    ASSERT_TRUE(f.at(0, kObstacleType).valid);
+    EXPECT_NEAR(f.at(0, kObstacleType).range_m, 1.5, kRowTol);
+    // The view starts where the floor after the mat does: the strip before
+    // it and the mat stay as the model remembers them.
+    EXPECT_NEAR(f.ray(0).visible_start_m, near_m + 0.5, kRowTol);
+  }
+  {
+    const VisionFrame f = scene(0.2, 0.3);  // beyond the gap: an obstacle again
+    ASSERT_TRUE(f.at(0, kObstacleType).valid);
+    EXPECT_NEAR(f.at(0, kObstacleType).range_m, near_m + 0.3, kRowTol);
+  }
+}
+
 TEST(NearGround, OnlyWhenHalfTheRaysInViewShowIt) {
   // A low box in front of the robot, narrower than the view (the centre fifth
   // of the image): the rays beside it start on floor, so it stays an obstacle.
@@ -590,6 +621,9 @@ TEST(ObjectRules, NewKeysAreValidated) {
     c = groundConfig();
     c.objects.near_ground_floor_px = 0;
     EXPECT_NE(validate(c).error().find("near_ground_floor_px"), std::string::npos);
+    c = config();
+    c.objects.near_ground_gap_m = -0.1;
+    EXPECT_NE(validate(c).error().find("near_ground_gap_m"), std::string::npos);
   }
   {
     Config c = darkerConfig();

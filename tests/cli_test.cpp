@@ -909,7 +909,8 @@ TEST(Cli, SimWorldFilesAndTheirErrors) {
   const CommandRun both =
       vsonar(dir, "sim --obstacles 3 --world " + bad_world + " -o " + (dir / "both"));
   EXPECT_EQ(both.code, 2);
-  const CommandRun mats = vsonar(dir, "sim --mats 2 --world " + bad_world + " -o " + (dir / "both"));
+  const CommandRun mats =
+      vsonar(dir, "sim --mats 2 --world " + bad_world + " -o " + (dir / "both"));
   EXPECT_EQ(mats.code, 2);
   EXPECT_NE(mats.err.find("--world excludes --mats"), std::string::npos) << mats.err;
 }

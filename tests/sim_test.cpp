@@ -435,16 +435,19 @@ TEST(Arena, MatsLieUnderTheStripeAndLeaveTheRestAsItWas) {
       EXPECT_EQ(m.surface.color_class, "floor_green");  // floor, flat: nothing to hit
       EXPECT_EQ(m.surface.object_type, "");
       ASSERT_EQ(m.polygon.size(), 4u);
-      const double a = (m.polygon[1] - m.polygon[0]).norm(), b = (m.polygon[2] - m.polygon[1]).norm();
+      const double a = (m.polygon[1] - m.polygon[0]).norm(),
+                   b = (m.polygon[2] - m.polygon[1]).norm();
       EXPECT_GE(a * b, 0.5 * 0.4 - 1e-9);
       EXPECT_LE(a * b, 1.6 * 1.2 + 1e-9);
       for (const Eigen::Vector2d& p : m.polygon)  // on the carpet
-        EXPECT_TRUE(std::abs(p.x()) <= 2.1 + 1e-9 && std::abs(p.y()) <= 1.35 + 1e-9) << p.transpose();
+        EXPECT_TRUE(std::abs(p.x()) <= 2.1 + 1e-9 && std::abs(p.y()) <= 1.35 + 1e-9)
+            << p.transpose();
       bool a_mat_colour = false;
       for (const Eigen::Vector3d& c : sim::matColours()) {
         const Eigen::Vector3d q = m.surface.rgb.cwiseQuotient(c);
-        a_mat_colour = a_mat_colour || (q.maxCoeff() <= 1.15 + 1e-9 && q.minCoeff() >= 0.85 - 1e-9 &&
-                                        q.maxCoeff() - q.minCoeff() < 1e-9);
+        a_mat_colour =
+            a_mat_colour || (q.maxCoeff() <= 1.15 + 1e-9 && q.minCoeff() >= 0.85 - 1e-9 &&
+                             q.maxCoeff() - q.minCoeff() < 1e-9);
       }
       EXPECT_TRUE(a_mat_colour) << m.surface.rgb.transpose();
     }
@@ -455,6 +458,13 @@ TEST(Arena, MatsLieUnderTheStripeAndLeaveTheRestAsItWas) {
     for (std::size_t i = 0; i < plain.scene.cylinders.size(); ++i)
       EXPECT_TRUE(matted.scene.cylinders[i].centre.isApprox(plain.scene.cylinders[i].centre)) << i;
   }
+  // One seed's first mat, pinned: the draws are named, so every compiler lays the same mats.
+  const sim::World pinned = sim::defaultWorld(3, 8, 0, 3);
+  const sim::FloorRegion& first = pinned.scene.regions[0];
+  EXPECT_TRUE(first.surface.rgb.isApprox(Eigen::Vector3d(81.412164, 94.980858, 117.595348), 1e-6))
+      << first.surface.rgb.transpose();  // the blue-grey, x 0.905
+  EXPECT_TRUE(first.polygon[0].isApprox(Eigen::Vector2d(0.673557, -0.365649), 1e-5))
+      << first.polygon[0].transpose();
   // Mats are clutter: an arena without clutter has none; a world file asks for them.
   sim::ArenaOptions bare;
   bare.clutter = false;
@@ -463,6 +473,14 @@ TEST(Arena, MatsLieUnderTheStripeAndLeaveTheRestAsItWas) {
   const Result<LoadedWorld> w = parseWorld("base: paper_arena\nclutter: {mats: 2}\n", "w.yaml", 1);
   ASSERT_TRUE(w.ok()) << w.error();
   EXPECT_EQ(w.value().world.scene.regions.size(), 3u);
+  // With a floor of its own the mats are labelled with its class.
+  const Result<LoadedWorld> turf = parseWorld(
+      "base: paper_arena\nfloor: {rgb: [60, 140, 70], class: turf}\nclutter: {mats: 2}\n", "w.yaml",
+      1);
+  ASSERT_TRUE(turf.ok()) << turf.error();
+  EXPECT_EQ(turf.value().world.scene.regions[0].surface.color_class, "turf");
+  EXPECT_EQ(turf.value().world.scene.regions[1].surface.color_class, "turf");
+  EXPECT_EQ(turf.value().world.scene.regions[2].surface.color_class, "white");  // the stripe
   expectWorldError("base: paper_arena\nclutter: {mats: 11}\n", "clutter.mats: at most 10");
 }
 

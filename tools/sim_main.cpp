@@ -362,7 +362,8 @@ void addSimCommand(CLI::App& app) {
       ->excludes(world);
   cmd->add_option("--mats", args->mats,
                   "Mats of other floor colours in the default arena (grey, beige, blue-grey, dark "
-                  "green, brown: flat, 0.5-1.6 m by 0.4-1.2 m, anywhere on the carpet), which the "
+                  "green, brown, light grey: flat, 0.5-1.6 m by 0.4-1.2 m, anywhere on the "
+                  "carpet), which the "
                   "colour table may read as obstacles; the rest of the arena stays as without them")
       ->capture_default_str()
       ->excludes(world);

@@ -94,6 +94,11 @@ struct ObjectOptions {
   int near_ground_floor_px = 3;
   // ... and only when at least this share of the rays in view shows it.
   double near_ground_share = 0.5;
+  // The stretch may also begin after a strip of floor of at most this length
+  // (m of ground) at the near edge of the view: a mat the robot is about to
+  // step on, which the same argument covers — what it remembers of the strip
+  // and the stretch stays (0: the stretch must begin at the near edge).
+  double near_ground_gap_m = 0.0;
   // Obstacles of the floor's colour but darker (issue 13; "": off). On each
   // ray, before `darker_type`'s own detection, a set of floor-class pixels
   // (other classes of at most 2 pixels inside it: noise) whose luminance is

@@ -169,6 +169,7 @@ class ObjectIdentifier {
   double near_ground_m_ = 0.15;
   double near_ground_share_ = 0.5;
   int near_ground_floor_px_ = 3;
+  double near_ground_gap_m_ = 0.0;
 };
 
 }  // namespace vsonar

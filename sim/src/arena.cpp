@@ -210,11 +210,15 @@ void addMats(ArenaScene& a, const ArenaOptions& o) {
     const double hx = std::max(0.0, kLength / 2 - r), hy = std::max(0.0, kWidth / 2 - r);
     const double x = (2 * unit(rng) - 1) * hx, y = (2 * unit(rng) - 1) * hy;
     const double turn = yaw(rng);
-    const Eigen::Vector3d rgb = matColours()[rng() % matColours().size()] * shade(rng);
+    // Named draws, in this order on every compiler (an expression's operands
+    // are not sequenced).
+    const double k = shade(rng);
+    const std::size_t colour = rng() % matColours().size();
+    const Eigen::Vector3d rgb = matColours()[colour] * k;
     FloorRegion m;
     for (const Eigen::Vector2d& p : rectangle({x, y}, l, w, turn))
       m.polygon.push_back(a.toRobot(p.x(), p.y()));
-    m.surface = surf(rgb.cwiseMin(255.0), "floor_green", "");
+    m.surface = Surface{rgb.cwiseMin(255.0), a.scene.floor.color_class, ""};  // floor to a labeller
     mats.push_back(std::move(m));
   }
   a.scene.regions.insert(a.scene.regions.begin(), mats.begin(), mats.end());

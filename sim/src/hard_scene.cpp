@@ -508,10 +508,9 @@ HardScene randomHardScene(const SceneRoles& roles, const Eigen::Isometry3d& moun
                               : 0;
     FloorRegion m;
     m.polygon = rectangle(c, a, b, mat_draw.uniform(0, kPi));
-    m.surface =
-        Surface(clampRgb(matColours()[static_cast<std::size_t>(mat_draw.integer(0, 5))] *
-                         mat_draw.uniform(0.85, 1.15)),
-                roles.floor_classes[k], "");
+    m.surface = Surface(clampRgb(matColours()[static_cast<std::size_t>(mat_draw.integer(0, 5))] *
+                                 mat_draw.uniform(0.85, 1.15)),
+                        roles.floor_classes[k], "");
     s.regions.push_back(m);
   }
   // White lines: one the camera looks along, a border line, the rest anywhere.

@@ -443,8 +443,7 @@ sim::ArenaOptions readClutter(Map& top, const std::string& base, unsigned seed) 
     arena.moving_robots = c->count("moving_robots", 0);
     arena.robots_and_ball = c->flag("robots_and_ball", true);
     arena.mats = c->count("mats", 0);
-    if (arena.mats > kMaxMats)
-      fail(c->child("mats"), "at most " + std::to_string(kMaxMats));
+    if (arena.mats > kMaxMats) fail(c->child("mats"), "at most " + std::to_string(kMaxMats));
     c->done();
   }
   return arena;
@@ -488,7 +487,12 @@ std::vector<Solid> buildOnPaperArena(const YAML::Node& root, const sim::RobotOpt
   a.scene.cylinders.insert(a.scene.cylinders.end(), scene.cylinders.begin(), scene.cylinders.end());
   a.scene.spheres.insert(a.scene.spheres.end(), scene.spheres.begin(), scene.spheres.end());
   a.scene.regions.insert(a.scene.regions.end(), scene.regions.begin(), scene.regions.end());
-  if (root["floor"]) a.scene.floor = scene.floor;
+  if (root["floor"]) {
+    // The mats (the first regions) are labelled as the floor: the file's floor class.
+    for (int i = 0; i < arena.mats; ++i)
+      a.scene.regions[static_cast<std::size_t>(i)].surface.color_class = scene.floor.color_class;
+    a.scene.floor = scene.floor;
+  }
   if (root["lamp"]) {
     a.scene.lamp_xy = scene.lamp_xy;
     a.scene.lamp_falloff = scene.lamp_falloff;

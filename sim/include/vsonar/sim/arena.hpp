@@ -50,8 +50,8 @@ World paperWorld(const ArenaOptions& options);
 
 // The simulator's default world (`vsonar sim` without --world, the ROS
 // sim_node without ~world): the paper's arena, the robot starting at its
-// centre facing along it, `obstacles` random objects and `moving_robots`
-// walkers placed from `seed`.
+// centre facing along it, `obstacles` random objects, `moving_robots`
+// walkers and `mats` mats placed from `seed`.
 World defaultWorld(unsigned seed, int obstacles, int moving_robots, int mats = 0);
 
 }  // namespace vsonar::sim

@@ -26,8 +26,6 @@
 
 namespace vsonar::sim {
 
-// A colour class (what a labeller paints) and an object type (what the truth
-// calls it) for one kind of surface.
 // A rectangle (centre, length along yaw, width) as a polygon.
 std::vector<Eigen::Vector2d> rectangle(const Eigen::Vector2d& centre, double length, double width,
                                        double yaw);
@@ -36,6 +34,8 @@ std::vector<Eigen::Vector2d> rectangle(const Eigen::Vector2d& centre, double len
 // light grey — the room's, the obstacles' and the shadowed walls' colours too.
 const std::array<Eigen::Vector3d, 6>& matColours();
 
+// A colour class (what a labeller paints) and an object type (what the truth
+// calls it) for one kind of surface.
 struct SurfaceRole {
   std::string color_class;
   std::string object_type;

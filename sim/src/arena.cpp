@@ -218,7 +218,7 @@ void addMats(ArenaScene& a, const ArenaOptions& o) {
     FloorRegion m;
     for (const Eigen::Vector2d& p : rectangle({x, y}, l, w, turn))
       m.polygon.push_back(a.toRobot(p.x(), p.y()));
-    m.surface = Surface{rgb.cwiseMin(255.0), a.scene.floor.color_class, ""};  // floor to a labeller
+    m.surface = surf(rgb.cwiseMin(255.0), a.scene.floor.color_class.c_str(), "");  // floor
     mats.push_back(std::move(m));
   }
   a.scene.regions.insert(a.scene.regions.begin(), mats.begin(), mats.end());

@@ -486,13 +486,15 @@ std::vector<Solid> buildOnPaperArena(const YAML::Node& root, const sim::RobotOpt
   a.scene.boxes.insert(a.scene.boxes.end(), scene.boxes.begin(), scene.boxes.end());
   a.scene.cylinders.insert(a.scene.cylinders.end(), scene.cylinders.begin(), scene.cylinders.end());
   a.scene.spheres.insert(a.scene.spheres.end(), scene.spheres.begin(), scene.spheres.end());
-  a.scene.regions.insert(a.scene.regions.end(), scene.regions.begin(), scene.regions.end());
   if (root["floor"]) {
-    // The mats (the first regions) are labelled as the floor: the file's floor class.
-    for (int i = 0; i < arena.mats; ++i)
-      a.scene.regions[static_cast<std::size_t>(i)].surface.color_class = scene.floor.color_class;
+    // What the arena labels as its floor (its mats) is the file's floor, before
+    // the file's own regions join it.
+    for (sim::FloorRegion& r : a.scene.regions)
+      if (r.surface.color_class == a.scene.floor.color_class)
+        r.surface.color_class = scene.floor.color_class;
     a.scene.floor = scene.floor;
   }
+  a.scene.regions.insert(a.scene.regions.end(), scene.regions.begin(), scene.regions.end());
   if (root["lamp"]) {
     a.scene.lamp_xy = scene.lamp_xy;
     a.scene.lamp_falloff = scene.lamp_falloff;

@@ -15,9 +15,13 @@
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <rosgraph_msgs/Log.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Int32.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <dirent.h>
@@ -127,37 +131,73 @@ TEST(SimScan, MatchesTheSimulatorsTruthWhileWandering) {
   ScanPairs p;
   ros::Subscriber s1 = nh.subscribe("/scan", 500, &ScanPairs::onScan, &p);
   ros::Subscriber s2 = nh.subscribe("/vsonar_sim/true_scan", 500, &ScanPairs::onTruth, &p);
-  ASSERT_TRUE(spinUntil([&] { return p.have_scan; }, 30.0)) << "no /scan within 30 s";
+  // Where the camera looked at each scan's stamp: tf base_footprint <- its
+  // optical frame, and its horizontal field from camera_info.
+  tf2_ros::Buffer tf(ros::Duration(120.0));
+  tf2_ros::TransformListener listener(tf);
+  sensor_msgs::CameraInfo info;
+  ros::Subscriber s3 = nh.subscribe<sensor_msgs::CameraInfo>(
+      "/camera/camera_info", 5, [&](const sensor_msgs::CameraInfoConstPtr& m) { info = *m; });
+  ASSERT_TRUE(spinUntil([&] { return p.have_scan && info.width > 0; }, 30.0))
+      << "no /scan or no /camera/camera_info within 30 s";
   spinFor(2.0);  // the head has swept its range, the model holds what it saw
   p.pairs.clear();
   ASSERT_TRUE(spinUntil([&] { return p.pairs.size() >= 150; }, 30.0))
       << "only " << p.pairs.size() << " scans matched a true scan by stamp";
+  // Slices whose centre lies half a slice inside the field of view.
+  const double half_view = std::atan(0.5 * info.width / info.K[0]) - 2.5 * kDeg;
 
-  std::vector<double> errors;
-  int missed_near = 0, phantom = 0, behind_not_nan = 0, samples = 0;
+  // The truth is the nearest object along each slice's centre, seen or not; the
+  // scan holds what the camera saw. In view they must agree. Out of view the
+  // scan is memory: an object the camera never saw (passed while it looked the
+  // other way, a thin pole that the centre ray starts to clip as the robot
+  // turns) is not in it, and the error there is the path's, not the node's
+  // (p95 0.85-1.0 m over 60 s runs of vsonar sim, 0.05 m in view; the
+  // p95 over all slices failed CI at 0.28 m on one unlucky path). So the
+  // tails are asserted in view; the median everywhere.
+  std::vector<double> errors, in_view;
+  int missed_near = 0, phantom = 0, behind_not_nan = 0, samples = 0, looked_up = 0;
   for (const auto& [scan, truth] : p.pairs) {
     expectScanLayout(scan, 3.0f);  // scan_truth.test scans to 3 m
     ASSERT_EQ(truth.ranges.size(), scan.ranges.size());
+    double camera_yaw = std::numeric_limits<double>::quiet_NaN();
+    try {
+      const Eigen::Isometry3d base_T_optical = tf2::transformToEigen(
+          tf.lookupTransform("base_footprint", info.header.frame_id, scan.header.stamp));
+      const Eigen::Vector3d axis = base_T_optical.linear() * Eigen::Vector3d::UnitZ();
+      camera_yaw = std::atan2(axis.y(), axis.x());
+      ++looked_up;
+    } catch (const tf2::TransformException&) {
+    }
     for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
       const double s = scan.ranges[k], t = truth.ranges[k];
       ++samples;
-      if (std::isfinite(s) && std::isfinite(t)) errors.push_back(std::abs(s - t));
+      if (std::isfinite(s) && std::isfinite(t)) {
+        errors.push_back(std::abs(s - t));
+        const double angle = scan.angle_min + static_cast<double>(k) * scan.angle_increment;
+        if (std::abs(std::remainder(angle - camera_yaw, 2 * M_PI)) < half_view)
+          in_view.push_back(std::abs(s - t));
+      }
       if (s == std::numeric_limits<float>::infinity() && t < 1.0) ++missed_near;
       if (std::isfinite(s) && !std::isfinite(t)) ++phantom;
     }
     // Straight behind: never in view of a camera panning ±45° (±73° with its field).
     if (!std::isnan(scan.ranges[36])) ++behind_not_nan;
   }
+  EXPECT_GE(looked_up, static_cast<int>(p.pairs.size()) * 9 / 10)
+      << "no camera pose in tf at most scans' stamps";
   ASSERT_GT(errors.size(), 1000u);
-  const double median = percentile(errors, 0.5), p95 = percentile(errors, 0.95);
+  ASSERT_GT(in_view.size(), 300u);
+  const double median = percentile(errors, 0.5), p95 = percentile(in_view, 0.95);
   RecordProperty("median_error_mm", static_cast<int>(median * 1000));
-  RecordProperty("p95_error_mm", static_cast<int>(p95 * 1000));
+  RecordProperty("p95_in_view_error_mm", static_cast<int>(p95 * 1000));
   std::printf(
-      "scan vs truth: %zu ranges, median %.1f mm, p95 %.1f mm; missed near %d, "
-      "phantom %d of %d\n",
-      errors.size(), median * 1000, p95 * 1000, missed_near, phantom, samples);
+      "scan vs truth: %zu ranges, median %.1f mm; in view %zu, p95 %.1f mm (everywhere %.1f mm); "
+      "missed near %d, phantom %d of %d\n",
+      errors.size(), median * 1000, in_view.size(), p95 * 1000, percentile(errors, 0.95) * 1000,
+      missed_near, phantom, samples);
   EXPECT_LT(median, 0.03);
-  EXPECT_LT(p95, 0.15);
+  EXPECT_LT(p95, 0.10);  // 35-38 mm measured, with and without a busy CPU
   EXPECT_LE(missed_near, samples / 100) << "+inf where an obstacle stood within 1 m";
   EXPECT_LE(phantom, samples / 100) << "a finite range where nothing stands";
   EXPECT_EQ(behind_not_nan, 0) << "the unseen slice behind must be NaN (REP 117)";

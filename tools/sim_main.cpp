@@ -61,7 +61,9 @@ void checkSimArgs(const SimArgs& args) {
     throw UsageError("--obstacles must be 0..40 (the arena holds no more clear of each other)");
   if (args.moving_robots < 0 || args.moving_robots > 20)
     throw UsageError("--moving-robots must be 0..20");
-  if (args.mats < 0 || args.mats > 10) throw UsageError("--mats must be 0..10");
+  if (args.mats < 0 || args.mats > sim::kMaxMats) {
+    throw UsageError("--mats must be 0.." + std::to_string(sim::kMaxMats));
+  }
   if (!(std::abs(args.robot.head_pan_amplitude_deg) <= 180.0))
     throw UsageError("--head-pan-deg must lie in [-180, 180]");
   if (!(args.robot.head_pan_period_s >= 0.0 && args.robot.head_pan_period_s <= 3600.0))

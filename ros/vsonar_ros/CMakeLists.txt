@@ -140,6 +140,8 @@ if(CATKIN_ENABLE_TESTING OR NOT DEFINED CATKIN_ENABLE_TESTING)
       RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
     add_executable(vsonar_ros_conversions_test test/conversions_test.cpp)
     target_link_libraries(vsonar_ros_conversions_test PRIVATE vsonar_ros GTest::gtest_main)
+    target_compile_definitions(vsonar_ros_conversions_test
+      PRIVATE VSONAR_ROS_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test")
     include(GoogleTest)
     gtest_discover_tests(vsonar_ros_conversions_test DISCOVERY_TIMEOUT 60)
     # Bags: the reader on bags written by the test, the command on a sim recording's bag.

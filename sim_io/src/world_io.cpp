@@ -26,7 +26,6 @@ constexpr int kMaxWorldCount = 10000;
 constexpr double kMaxFloorSpanM = 200.0;
 constexpr std::size_t kMaxSolids = 2000;
 constexpr int kMaxClutter = 40;  // random obstacles in the paper's arena (vsonar sim --obstacles)
-constexpr int kMaxMats = 10;     // mats in it (vsonar sim --mats)
 
 using internal::describe;
 using internal::fail;
@@ -443,7 +442,8 @@ sim::ArenaOptions readClutter(Map& top, const std::string& base, unsigned seed) 
     arena.moving_robots = c->count("moving_robots", 0);
     arena.robots_and_ball = c->flag("robots_and_ball", true);
     arena.mats = c->count("mats", 0);
-    if (arena.mats > kMaxMats) fail(c->child("mats"), "at most " + std::to_string(kMaxMats));
+    if (arena.mats > sim::kMaxMats)
+      fail(c->child("mats"), "at most " + std::to_string(sim::kMaxMats));
     c->done();
   }
   return arena;

@@ -18,6 +18,7 @@
   <arg name="seed" default="1"/>
   <arg name="obstacles" default="" doc="random obstacles in the paper's arena; empty: sim_node's default (8)"/>
   <arg name="moving_robots" default="0"/>
+  <arg name="mats" default="0" doc="mats of other floor colours in the paper's arena (0-10; not with world)"/>
   <arg name="encoding" default="yuv422_yuy2" doc="the simulated camera's encoding"/>
   <arg name="head_pan_deg" default="" doc="the head's pan amplitude; empty: sim_node's default (45)"/>
   <arg name="render" default="hard" doc="the simulated camera: hard (real light, docs/dataset.md) or plain"/>
@@ -45,6 +46,7 @@
       <param name="seed" value="$(arg seed)"/>
       <param if="$(eval arg('obstacles') != '')" name="obstacles" value="$(arg obstacles)"/>
       <param name="moving_robots" value="$(arg moving_robots)"/>
+      <param name="mats" value="$(arg mats)"/>
       <param name="encoding" value="$(arg encoding)"/>
       <param if="$(eval arg('head_pan_deg') != '')" name="head_pan_deg" value="$(arg head_pan_deg)"/>
       <param name="table_out" value="$(arg table)"/>

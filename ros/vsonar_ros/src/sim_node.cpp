@@ -38,6 +38,29 @@ void setColor(visualization_msgs::Marker& m, const Eigen::Vector3d& rgb) {
 
 }  // namespace
 
+vsonar::Result<vsonar::sim::World> makeSimWorld(const SimWorldParams& p,
+                                                const vsonar::sim::RobotOptions& robot,
+                                                std::vector<std::string>& warnings) {
+  if (p.obstacles < 0 || p.moving_robots < 0) {
+    return vsonar::Error{"~obstacles and ~moving_robots must be >= 0"};
+  }
+  if (p.mats < 0 || p.mats > vsonar::sim::kMaxMats) {
+    return vsonar::Error{"~mats must be 0.." + std::to_string(vsonar::sim::kMaxMats) + ", got " +
+                         std::to_string(p.mats)};
+  }
+  if (p.world.empty()) {
+    return vsonar::sim::defaultWorld(p.seed, p.obstacles, p.moving_robots, p.mats);
+  }
+  if (p.mats > 0) {
+    return vsonar::Error{"~mats is for the paper's arena: ~world " + p.world +
+                         " sets its own (clutter.mats, docs/worlds.md)"};
+  }
+  vsonar::Result<vsonar::io::LoadedWorld> loaded = vsonar::io::loadWorld(p.world, p.seed, robot);
+  if (!loaded) return vsonar::Error{loaded.error()};
+  warnings = loaded->warnings;
+  return std::move(loaded->world);
+}
+
 SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), it_(nh) {
   std::string config_path, world_path, table_out;
   std::vector<std::string> sets;
@@ -45,7 +68,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
     throw std::runtime_error(s.error());
   }
   const vsonar::Config config = orThrow(vsonar::io::loadConfig(config_path, sets)).config;
-  int seed = 1, obstacles = vsonar::sim::ArenaOptions{}.obstacles, moving_robots = 0;
+  int seed = 1, obstacles = vsonar::sim::ArenaOptions{}.obstacles, moving_robots = 0, mats = 0;
   // The hard renderer (area lights, soft shadows, a lagging automatic camera, a
   // light that changes) and a colour table calibrated on other scenes, as
   // `vsonar sim`; "plain" and ~train_on_world give issue 5's simulator.
@@ -64,6 +87,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   pnh_.param("seed", seed, seed);
   pnh_.param("obstacles", obstacles, obstacles);
   pnh_.param("moving_robots", moving_robots, moving_robots);
+  pnh_.param("mats", mats, mats);
   pnh_.param("table_out", table_out, table_out);
   pnh_.param("encoding", encoding_, encoding_);
   pnh_.param("rate", rate_, rate_);
@@ -83,9 +107,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
     throw std::runtime_error("~encoding: '" + encoding_ +
                              "' is not one of yuv422, yuv422_yuy2, rgb8, bgr8");
   }
-  if (seed < 0 || obstacles < 0 || moving_robots < 0) {
-    throw std::runtime_error("~seed, ~obstacles and ~moving_robots must be >= 0");
-  }
+  if (seed < 0) throw std::runtime_error("~seed must be >= 0");
   if (!(rate_ > 0.0)) throw std::runtime_error("~rate must be > 0");
   if (!(cmd_vel_timeout_s_ > 0.0)) throw std::runtime_error("~cmd_vel_timeout_s must be > 0");
   if (!(lockstep_timeout_s_ > 0.0)) throw std::runtime_error("~lockstep_timeout_s must be > 0");
@@ -101,15 +123,10 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   if (config.behavior.body_length_m > 0) options.robot.length_m = config.behavior.body_length_m;
   if (config.behavior.body_width_m > 0) options.robot.width_m = config.behavior.body_width_m;
 
-  vsonar::sim::World world;
-  if (world_path.empty()) {
-    world = vsonar::sim::defaultWorld(options.seed, obstacles, moving_robots);
-  } else {
-    vsonar::io::LoadedWorld loaded =
-        orThrow(vsonar::io::loadWorld(world_path, options.seed, options.robot));
-    for (const std::string& w : loaded.warnings) ROS_WARN_STREAM(world_path << ": " << w);
-    world = std::move(loaded.world);
-  }
+  std::vector<std::string> warnings;
+  vsonar::sim::World world = orThrow(makeSimWorld(
+      {world_path, options.seed, obstacles, moving_robots, mats}, options.robot, warnings));
+  for (const std::string& w : warnings) ROS_WARN_STREAM(world_path << ": " << w);
   if (hard) vsonar::sim::addRandomLighting(world.scene, options.seed * 31u + 7u);
   // The colour table a robot would have been trained with, written before the
   // first frame so that a vsonar node reading it finds it.
@@ -148,6 +165,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   publishWorldMarkers();
   timer_ = nh_.createWallTimer(ros::WallDuration(0.005), &SimNode::onTimer, this);
   ROS_INFO_STREAM("vsonar sim: " << (world_path.empty() ? "the paper's arena" : world_path)
+                                 << (mats > 0 ? " with " + std::to_string(mats) + " mats" : "")
                                  << ", seed " << seed << ", camera " << encoding_ << " "
                                  << loop_->pipeline().camera().width() << "x"
                                  << loop_->pipeline().camera().height()

@@ -7,8 +7,11 @@
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "vsonar_sim");
+  // Alive until the end: with the last handle gone ROS shuts down, and a
+  // constructor's error would leave no FATAL line (it did, before 2026-12-21).
+  ros::NodeHandle nh, pnh("~");
   try {
-    vsonar_ros::SimNode node(ros::NodeHandle(), ros::NodeHandle("~"));
+    vsonar_ros::SimNode node(nh, pnh);
     ros::spin();
   } catch (const std::exception& e) {
     ROS_FATAL_STREAM("vsonar sim: " << e.what());

@@ -10,6 +10,8 @@
 
 #include "vsonar/camera.hpp"
 #include "vsonar/config.hpp"
+#include "vsonar/sim/arena.hpp"
+#include "vsonar_ros/sim_node.hpp"
 
 namespace vsonar_ros {
 namespace {
@@ -225,3 +227,38 @@ TEST(Conversions, ParametersBecomeYamlValues) {
 
 }  // namespace
 }  // namespace vsonar_ros
+
+// sim_node's world (~world, ~seed, ~obstacles, ~moving_robots, ~mats): the
+// arena with the mats the CLI's --mats gives, and clear errors.
+TEST(SimWorld, MatsJoinTheArenaAndBadCountsAreClearErrors) {
+  std::vector<std::string> warnings;
+  const vsonar::sim::RobotOptions robot;
+  const vsonar::Result<vsonar::sim::World> plain =
+      vsonar_ros::makeSimWorld({"", 55, 8, 0, 0}, robot, warnings);
+  const vsonar::Result<vsonar::sim::World> matted =
+      vsonar_ros::makeSimWorld({"", 55, 8, 0, 3}, robot, warnings);
+  ASSERT_TRUE(plain.ok()) << plain.error();
+  ASSERT_TRUE(matted.ok()) << matted.error();
+  // vsonar sim --mats 3's arena, region for region.
+  const vsonar::sim::World cli = vsonar::sim::defaultWorld(55, 8, 0, 3);
+  ASSERT_EQ(matted->scene.regions.size(), plain->scene.regions.size() + 3);
+  ASSERT_EQ(matted->scene.regions.size(), cli.scene.regions.size());
+  for (std::size_t i = 0; i < cli.scene.regions.size(); ++i) {
+    ASSERT_EQ(matted->scene.regions[i].polygon.size(), cli.scene.regions[i].polygon.size());
+    for (std::size_t k = 0; k < cli.scene.regions[i].polygon.size(); ++k)
+      EXPECT_TRUE(matted->scene.regions[i].polygon[k].isApprox(cli.scene.regions[i].polygon[k]));
+  }
+  EXPECT_EQ(matted->scene.boxes.size(), plain->scene.boxes.size());  // mats are flat
+
+  auto error = [&](const vsonar_ros::SimWorldParams& p) {
+    const vsonar::Result<vsonar::sim::World> w = vsonar_ros::makeSimWorld(p, robot, warnings);
+    return w.ok() ? std::string("(no error)") : w.error();
+  };
+  EXPECT_EQ(error({"", 1, 8, 0, 11}), "~mats must be 0..10, got 11");
+  EXPECT_EQ(error({"", 1, 8, 0, -1}), "~mats must be 0..10, got -1");
+  EXPECT_EQ(error({"", 1, -1, 0, 0}), "~obstacles and ~moving_robots must be >= 0");
+  const std::string world = std::string(VSONAR_ROS_TEST_DIR) + "/worlds/one_box.yaml";
+  EXPECT_NE(error({world, 1, 8, 0, 2}).find("~mats is for the paper's arena"), std::string::npos);
+  EXPECT_TRUE(vsonar_ros::makeSimWorld({world, 1, 8, 0, 0}, robot, warnings).ok());
+  EXPECT_NE(error({"/nonexistent/world.yaml", 1, 8, 0, 0}), "(no error)");
+}

@@ -37,9 +37,26 @@
 #include <string>
 #include <vector>
 
+#include "vsonar/sim/arena.hpp"
 #include "vsonar/sim/closed_loop.hpp"
 
 namespace vsonar_ros {
+
+// The simulator's world from sim_node's parameters: the ~world file, or the
+// paper's arena with random clutter from ~seed (~obstacles, ~moving_robots,
+// ~mats). A clear error for counts out of range, for ~mats with a ~world (a
+// file says its own, clutter.mats) and for a bad file; its warnings in
+// `warnings`.
+struct SimWorldParams {
+  std::string world;
+  unsigned seed = 1;
+  int obstacles = vsonar::sim::ArenaOptions{}.obstacles;
+  int moving_robots = 0;
+  int mats = 0;
+};
+vsonar::Result<vsonar::sim::World> makeSimWorld(const SimWorldParams& params,
+                                                const vsonar::sim::RobotOptions& robot,
+                                                std::vector<std::string>& warnings);
 
 class SimNode {
  public:

@@ -10,6 +10,10 @@
 
 namespace vsonar::sim {
 
+// The most mats an arena takes (vsonar sim --mats, a world's clutter.mats,
+// sim_node's ~mats): more leave little carpet.
+inline constexpr int kMaxMats = 10;
+
 struct ArenaOptions {
   double robot_x = -1.2;
   double robot_y = 0.0;
@@ -26,7 +30,7 @@ struct ArenaOptions {
   // 0.4-1.2 m, anywhere on the carpet, under the robot's start too), which a
   // table may read as obstacles or walls. Drawn from a stream of their own:
   // the rest of an arena is the same with or without them.
-  int mats = 0;
+  int mats = 0;  // at most kMaxMats
   // Circles (x, y, radius in the arena's frame) that random objects' centres
   // and walking robots' lines keep out of.
   std::vector<Eigen::Vector3d> keep_clear;

@@ -482,6 +482,8 @@ TEST(Arena, MatsLieUnderTheStripeAndLeaveTheRestAsItWas) {
   EXPECT_EQ(turf.value().world.scene.regions[1].surface.color_class, "turf");
   EXPECT_EQ(turf.value().world.scene.regions[2].surface.color_class, "white");  // the stripe
   expectWorldError("base: paper_arena\nclutter: {mats: 11}\n", "clutter.mats: at most 10");
+  expectWorldError("base: paper_arena\nclutter: {moving_robots: 21}\n",
+                   "clutter.moving_robots: at most 20");
 }
 
 TEST(WorldFiles, PaperArenaFileIsTheDefaultWorld) {

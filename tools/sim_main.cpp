@@ -57,10 +57,13 @@ void checkSimArgs(const SimArgs& args) {
   if (!(args.seconds > 0 && args.seconds <= 604800.0))
     throw UsageError("--seconds must lie in (0, 604800] (a week)");
   if (args.runs < 1 || args.runs > 100000) throw UsageError("--runs must be 1..100000");
-  if (args.obstacles < 0 || args.obstacles > 40)
-    throw UsageError("--obstacles must be 0..40 (the arena holds no more clear of each other)");
-  if (args.moving_robots < 0 || args.moving_robots > 20)
-    throw UsageError("--moving-robots must be 0..20");
+  if (args.obstacles < 0 || args.obstacles > sim::kMaxObstacles) {
+    throw UsageError("--obstacles must be 0.." + std::to_string(sim::kMaxObstacles) +
+                     " (the arena holds no more clear of each other)");
+  }
+  if (args.moving_robots < 0 || args.moving_robots > sim::kMaxMovingRobots) {
+    throw UsageError("--moving-robots must be 0.." + std::to_string(sim::kMaxMovingRobots));
+  }
   if (args.mats < 0 || args.mats > sim::kMaxMats) {
     throw UsageError("--mats must be 0.." + std::to_string(sim::kMaxMats));
   }

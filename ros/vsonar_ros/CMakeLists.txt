@@ -164,5 +164,11 @@ if(CATKIN_ENABLE_TESTING OR NOT DEFINED CATKIN_ENABLE_TESTING)
       # bad_input runs on the wall clock, and two roscores at once only slow both.
       set_tests_properties(rostest_${t} PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
     endforeach()
+    # The launch file's arguments reach sim_node (read without starting anything).
+    add_test(NAME launch_sim_mats
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/dump_launch_params ${CATKIN_DEVEL_PREFIX}
+              vsonar_ros vsonar.launch sim:=true mats:=2 seed:=7 obstacles:=5 moving_robots:=1)
+    set_tests_properties(launch_sim_mats PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION
+      "/vsonar_sim/mats: 2\n.*/vsonar_sim/moving_robots: 1\n.*/vsonar_sim/obstacles: 5\n.*/vsonar_sim/seed: 7\n")
   endif()
 endif()

@@ -25,7 +25,6 @@ constexpr double kMaxWorldNumber = 1e5;
 constexpr int kMaxWorldCount = 10000;
 constexpr double kMaxFloorSpanM = 200.0;
 constexpr std::size_t kMaxSolids = 2000;
-constexpr int kMaxClutter = 40;  // random obstacles in the paper's arena (vsonar sim --obstacles)
 
 using internal::describe;
 using internal::fail;
@@ -437,9 +436,12 @@ sim::ArenaOptions readClutter(Map& top, const std::string& base, unsigned seed) 
     if (base != "paper_arena") fail("clutter", "random clutter needs base: paper_arena");
     arena.clutter = true;
     arena.obstacles = c->count("obstacles", sim::ArenaOptions{}.obstacles);
-    if (arena.obstacles > kMaxClutter)
-      fail(c->child("obstacles"), "at most " + std::to_string(kMaxClutter) + " (the arena holds no more)");
+    if (arena.obstacles > sim::kMaxObstacles)
+      fail(c->child("obstacles"),
+           "at most " + std::to_string(sim::kMaxObstacles) + " (the arena holds no more)");
     arena.moving_robots = c->count("moving_robots", 0);
+    if (arena.moving_robots > sim::kMaxMovingRobots)
+      fail(c->child("moving_robots"), "at most " + std::to_string(sim::kMaxMovingRobots));
     arena.robots_and_ball = c->flag("robots_and_ball", true);
     arena.mats = c->count("mats", 0);
     if (arena.mats > sim::kMaxMats)

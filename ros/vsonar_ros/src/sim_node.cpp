@@ -41,8 +41,15 @@ void setColor(visualization_msgs::Marker& m, const Eigen::Vector3d& rgb) {
 vsonar::Result<vsonar::sim::World> makeSimWorld(const SimWorldParams& p,
                                                 const vsonar::sim::RobotOptions& robot,
                                                 std::vector<std::string>& warnings) {
-  if (p.obstacles < 0 || p.moving_robots < 0) {
-    return vsonar::Error{"~obstacles and ~moving_robots must be >= 0"};
+  warnings.clear();
+  if (p.obstacles < 0 || p.obstacles > vsonar::sim::kMaxObstacles) {
+    return vsonar::Error{"~obstacles must be 0.." + std::to_string(vsonar::sim::kMaxObstacles) +
+                         ", got " + std::to_string(p.obstacles)};
+  }
+  if (p.moving_robots < 0 || p.moving_robots > vsonar::sim::kMaxMovingRobots) {
+    return vsonar::Error{"~moving_robots must be 0.." +
+                         std::to_string(vsonar::sim::kMaxMovingRobots) + ", got " +
+                         std::to_string(p.moving_robots)};
   }
   if (p.mats < 0 || p.mats > vsonar::sim::kMaxMats) {
     return vsonar::Error{"~mats must be 0.." + std::to_string(vsonar::sim::kMaxMats) + ", got " +

@@ -239,15 +239,10 @@ TEST(SimWorld, MatsJoinTheArenaAndBadCountsAreClearErrors) {
       vsonar_ros::makeSimWorld({"", 55, 8, 0, 3}, robot, warnings);
   ASSERT_TRUE(plain.ok()) << plain.error();
   ASSERT_TRUE(matted.ok()) << matted.error();
-  // vsonar sim --mats 3's arena, region for region.
-  const vsonar::sim::World cli = vsonar::sim::defaultWorld(55, 8, 0, 3);
-  ASSERT_EQ(matted->scene.regions.size(), plain->scene.regions.size() + 3);
-  ASSERT_EQ(matted->scene.regions.size(), cli.scene.regions.size());
-  for (std::size_t i = 0; i < cli.scene.regions.size(); ++i) {
-    ASSERT_EQ(matted->scene.regions[i].polygon.size(), cli.scene.regions[i].polygon.size());
-    for (std::size_t k = 0; k < cli.scene.regions[i].polygon.size(); ++k)
-      EXPECT_TRUE(matted->scene.regions[i].polygon[k].isApprox(cli.scene.regions[i].polygon[k]));
-  }
+  // vsonar sim --mats 3's arena (tests/sim_test.cpp checks the mats themselves).
+  EXPECT_EQ(matted->scene.regions.size(), plain->scene.regions.size() + 3);
+  EXPECT_EQ(matted->scene.regions.size(),
+            vsonar::sim::defaultWorld(55, 8, 0, 3).scene.regions.size());
   EXPECT_EQ(matted->scene.boxes.size(), plain->scene.boxes.size());  // mats are flat
 
   auto error = [&](const vsonar_ros::SimWorldParams& p) {
@@ -256,9 +251,13 @@ TEST(SimWorld, MatsJoinTheArenaAndBadCountsAreClearErrors) {
   };
   EXPECT_EQ(error({"", 1, 8, 0, 11}), "~mats must be 0..10, got 11");
   EXPECT_EQ(error({"", 1, 8, 0, -1}), "~mats must be 0..10, got -1");
-  EXPECT_EQ(error({"", 1, -1, 0, 0}), "~obstacles and ~moving_robots must be >= 0");
+  EXPECT_EQ(error({"", 1, -1, 0, 0}), "~obstacles must be 0..40, got -1");
+  EXPECT_EQ(error({"", 1, 41, 0, 0}), "~obstacles must be 0..40, got 41");
+  EXPECT_EQ(error({"", 1, 8, 21, 0}), "~moving_robots must be 0..20, got 21");
   const std::string world = std::string(VSONAR_ROS_TEST_DIR) + "/worlds/one_box.yaml";
   EXPECT_NE(error({world, 1, 8, 0, 2}).find("~mats is for the paper's arena"), std::string::npos);
+  warnings.assign(1, "left over");
   EXPECT_TRUE(vsonar_ros::makeSimWorld({world, 1, 8, 0, 0}, robot, warnings).ok());
+  EXPECT_TRUE(warnings.empty());  // cleared: one_box.yaml warns of nothing
   EXPECT_NE(error({"/nonexistent/world.yaml", 1, 8, 0, 0}), "(no error)");
 }

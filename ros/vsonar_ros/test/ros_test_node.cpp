@@ -144,30 +144,36 @@ TEST(SimScan, MatchesTheSimulatorsTruthWhileWandering) {
   p.pairs.clear();
   ASSERT_TRUE(spinUntil([&] { return p.pairs.size() >= 150; }, 30.0))
       << "only " << p.pairs.size() << " scans matched a true scan by stamp";
-  // Slices whose centre lies half a slice inside the field of view.
-  const double half_view = std::atan(0.5 * info.width / info.K[0]) - 2.5 * kDeg;
 
   // The truth is the nearest object along each slice's centre, seen or not; the
   // scan holds what the camera saw. In view they must agree. Out of view the
   // scan is memory: an object the camera never saw (passed while it looked the
   // other way, a thin pole that the centre ray starts to clip as the robot
   // turns) is not in it, and the error there is the path's, not the node's
-  // (p95 0.85-1.0 m over 60 s runs of vsonar sim, 0.05 m in view; the
-  // p95 over all slices failed CI at 0.28 m on one unlucky path). So the
-  // tails are asserted in view; the median everywhere.
+  // (p95 0.85-1.0 m out of view over 60 s runs of vsonar sim, 0.05 m in view;
+  // the p95 over all slices failed CI at 0.28 m on one unlucky path). So the
+  // tails are asserted in view (35-38 mm measured here), the median everywhere,
+  // and memory gets a loose bound: the p95 over all slices below 0.5 m
+  // (72-109 mm measured; turned_away.test checks one remembered box closely).
   std::vector<double> errors, in_view;
   int missed_near = 0, phantom = 0, behind_not_nan = 0, samples = 0, looked_up = 0;
+  std::string tf_error;
   for (const auto& [scan, truth] : p.pairs) {
     expectScanLayout(scan, 3.0f);  // scan_truth.test scans to 3 m
     ASSERT_EQ(truth.ranges.size(), scan.ranges.size());
+    // Slices whose centre lies half a slice inside the camera's horizontal
+    // field (the preset's camera: centred, no roll; its optical +Z looks ahead).
+    const double half_view =
+        std::atan(0.5 * info.width / info.K[0]) - 0.5 * static_cast<double>(scan.angle_increment);
     double camera_yaw = std::numeric_limits<double>::quiet_NaN();
     try {
       const Eigen::Isometry3d base_T_optical = tf2::transformToEigen(
-          tf.lookupTransform("base_footprint", info.header.frame_id, scan.header.stamp));
+          tf.lookupTransform(scan.header.frame_id, info.header.frame_id, scan.header.stamp));
       const Eigen::Vector3d axis = base_T_optical.linear() * Eigen::Vector3d::UnitZ();
       camera_yaw = std::atan2(axis.y(), axis.x());
       ++looked_up;
-    } catch (const tf2::TransformException&) {
+    } catch (const tf2::TransformException& e) {
+      if (tf_error.empty()) tf_error = e.what();
     }
     for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
       const double s = scan.ranges[k], t = truth.ranges[k];
@@ -185,19 +191,21 @@ TEST(SimScan, MatchesTheSimulatorsTruthWhileWandering) {
     if (!std::isnan(scan.ranges[36])) ++behind_not_nan;
   }
   EXPECT_GE(looked_up, static_cast<int>(p.pairs.size()) * 9 / 10)
-      << "no camera pose in tf at most scans' stamps";
+      << "no camera pose in tf at most scans' stamps: " << tf_error;
   ASSERT_GT(errors.size(), 1000u);
   ASSERT_GT(in_view.size(), 300u);
-  const double median = percentile(errors, 0.5), p95 = percentile(in_view, 0.95);
+  const double median = percentile(errors, 0.5), p95 = percentile(in_view, 0.95),
+               p95_everywhere = percentile(errors, 0.95);
   RecordProperty("median_error_mm", static_cast<int>(median * 1000));
   RecordProperty("p95_in_view_error_mm", static_cast<int>(p95 * 1000));
   std::printf(
       "scan vs truth: %zu ranges, median %.1f mm; in view %zu, p95 %.1f mm (everywhere %.1f mm); "
       "missed near %d, phantom %d of %d\n",
-      errors.size(), median * 1000, in_view.size(), p95 * 1000, percentile(errors, 0.95) * 1000,
-      missed_near, phantom, samples);
+      errors.size(), median * 1000, in_view.size(), p95 * 1000, p95_everywhere * 1000, missed_near,
+      phantom, samples);
   EXPECT_LT(median, 0.03);
   EXPECT_LT(p95, 0.10);  // 35-38 mm measured, with and without a busy CPU
+  EXPECT_LT(p95_everywhere, 0.5) << "the memory out of view is far off";
   EXPECT_LE(missed_near, samples / 100) << "+inf where an obstacle stood within 1 m";
   EXPECT_LE(phantom, samples / 100) << "a finite range where nothing stands";
   EXPECT_EQ(behind_not_nan, 0) << "the unseen slice behind must be NaN (REP 117)";

@@ -10,8 +10,12 @@
 
 namespace vsonar::sim {
 
-// The most mats an arena takes (vsonar sim --mats, a world's clutter.mats,
-// sim_node's ~mats): more leave little carpet.
+// The most clutter an arena takes (vsonar sim --obstacles / --moving-robots /
+// --mats, a world's clutter, sim_node's ~obstacles / ~moving_robots / ~mats):
+// it holds no more obstacles clear of each other and of the start, walkers on
+// lines clear of the rest, mats with carpet between them.
+inline constexpr int kMaxObstacles = 40;
+inline constexpr int kMaxMovingRobots = 20;
 inline constexpr int kMaxMats = 10;
 
 struct ArenaOptions {

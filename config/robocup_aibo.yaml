@@ -88,6 +88,9 @@ objects:
   near_ground_classes: [unknown, white]
   # ... also when it begins after up to 20 cm of floor: a mat about to be stepped on.
   near_ground_gap_m: 0.2
+  # ... in a sequence, only while the robot stands on such ground: averaged over
+  # its last 0.1 m of travel (turning towards a low box does not make it ground).
+  near_ground_memory_m: 0.1
   # Obstacles of the floor's colour but darker: a floor set under 0.6x the
   # floor before it that rises (a shadow is flat) is an unknown obstacle (§5).
   darker_type: unknown_obstacle

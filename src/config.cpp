@@ -195,6 +195,10 @@ Status validate(const Config& config) {
     return Error{"objects.near_ground_share: must lie in [0, 1], got " +
                  std::to_string(objects.near_ground_share)};
   }
+  if (!(objects.near_ground_memory_m >= 0.0 && objects.near_ground_memory_m <= 100.0)) {
+    return Error{"objects.near_ground_memory_m: must lie in [0, 100] m, got " +
+                 std::to_string(objects.near_ground_memory_m)};
+  }
   if (!(objects.near_ground_gap_m >= 0.0 && objects.near_ground_gap_m <= 100.0)) {
     return Error{"objects.near_ground_gap_m: must lie in [0, 100] m, got " +
                  std::to_string(objects.near_ground_gap_m)};

@@ -360,7 +360,7 @@ void ObjectIdentifier::floorShade(const ScanGeometry& g, const ScanRay& ray,
 }
 
 void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, VisionFrame& out,
-                                const PixelClasses& pixels) const {
+                                const PixelClasses& pixels, bool near_ground) const {
   const Frame frame{g, pixels};
   const int num_types = numTypes();
   out.reset(static_cast<int>(g.rays().size()), num_types);
@@ -378,7 +378,9 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
                                   scan.numRuns(static_cast<int>(k)));
     on_ground += ground_end[k] > 0;
   }
-  const bool standing_on_ground = on_ground > 0 && on_ground >= near_ground_share_ * in_view;
+  out.setNearGroundShare(in_view > 0 ? static_cast<double>(on_ground) / in_view : 0.0);
+  const bool standing_on_ground =
+      near_ground && on_ground > 0 && on_ground >= near_ground_share_ * in_view;
   for (std::size_t k = 0; k < g.rays().size(); ++k) {
     const ScanRay& ray = g.rays()[k];
     RayResult& result = out.ray(static_cast<int>(k));

@@ -113,13 +113,16 @@ class Bands {
   Detection detect(int type, bool beside = true) {
     return frame(beside).at(0, type);  // ray 0: straight ahead
   }
-  VisionFrame frame(bool beside = true) {
+  // `near_ground`: identify()'s (false: the sonar loop's robot has not stood
+  // on such ground, ObjectOptions::near_ground_memory_m).
+  VisionFrame frame(bool beside = true, bool near_ground = true) {
     ScanRuns runs;
     EXPECT_TRUE(runLengthEncodeLabels(geometry_, labels_.data(), 320, runs).ok());
     const ObjectIdentifier id = ObjectIdentifier::create(config_.colors, config_.objects).value();
     VisionFrame out;
     id.identify(geometry_, runs, out,
-                beside ? PixelClasses(geometry_, labels_.data(), 320) : PixelClasses{});
+                beside ? PixelClasses(geometry_, labels_.data(), 320) : PixelClasses{},
+                near_ground);
     return out;
   }
   // Sets the luminance of the rows between the two ranges (the rest: 150),
@@ -422,6 +425,25 @@ TEST(NearGround, AMatUnderTheRobotEndedByFloorIsGroundAndWhatLiesBeyondIsFound) 
     // The view starts where the floor does: the model keeps what it knew nearer.
     EXPECT_NEAR(f.ray(0).visible_start_m, 0.6, kRowTol);
   }
+}
+
+// The sonar loop's word (near_ground_memory_m): the robot has not stood on
+// such ground, so the same mat is what the paper reads, an obstacle at the
+// near edge; the share of rays that showed it is measured either way.
+TEST(NearGround, NotAllowedTheStretchIsAnObstacleAndItsShareIsStillMeasured) {
+  Bands b(5.0, groundConfig());
+  b.paint(0.0, 0.6, kUnknown).paint(1.2, 1e9, kUnknown);
+  const VisionFrame allowed = b.frame(true, true), refused = b.frame(true, false);
+  EXPECT_FALSE(allowed.at(0, kObstacleType).at_near_edge);
+  ASSERT_TRUE(refused.at(0, kObstacleType).valid);
+  EXPECT_TRUE(refused.at(0, kObstacleType).at_near_edge);
+  // Most rays in view begin with it (the outer ones cross the painted rows on
+  // less than near_ground_m of ground), allowed or not.
+  EXPECT_GT(allowed.nearGroundShare(), 0.5);
+  EXPECT_DOUBLE_EQ(refused.nearGroundShare(), allowed.nearGroundShare());
+  Bands carpet(5.0, groundConfig());  // floor at the near edge: no such ground
+  carpet.paint(1.2, 1e9, kUnknown);
+  EXPECT_DOUBLE_EQ(carpet.frame().nearGroundShare(), 0.0);
 }
 
 TEST(NearGround, WithoutFloorAfterItOrTooShortItIsStillAnObstacle) {

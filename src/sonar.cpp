@@ -160,11 +160,28 @@ void VisualSonar::endFrame(double) {
 bool VisualSonar::addFrame(double t, const ImageView& image,
                            const Eigen::Isometry3d& robot_T_camera) {
   if (!beginFrame(t)) return false;
+  pipeline_->setNearGroundAllowed(nearGroundAllowed());
   if (Status s = pipeline_->process(image, robot_T_camera, scratch_vision_); !s) {
     warn(SonarWarning::Kind::kVision, t, "image at " + secondsText(t) + " s: " + s.error());
   } else if (Status u = model_.visionUpdate(scratch_vision_, t); !u) {
     warn(SonarWarning::Kind::kVision, t, "image at " + secondsText(t) + " s: " + u.error());
   } else {
+    // What the robot stands on changes only as it travels: the frame's share
+    // weighs by the distance since the last update (none while it turns, none
+    // without odometry). The first pose, and one after a jump (the model was
+    // cleared: the robot was carried), is where it was put down.
+    if (const double memory_m = config_.objects.near_ground_memory_m;
+        memory_m > 0.0 && tracker_.started()) {
+      const Eigen::Vector2d at = tracker_.pose().translation();
+      const double moved = (at - standing_at_).norm();
+      if (!standing_placed_ || moved > kMaxStandingStepM) {
+        standing_placed_ = true;
+      } else {
+        standing_share_ +=
+            std::min(1.0, moved / memory_m) * (scratch_vision_.nearGroundShare() - standing_share_);
+      }
+      standing_at_ = at;
+    }
     std::swap(vision_, scratch_vision_);
     if (have_vision_ && interval_known_) vision_interval_s_ = t - last_vision_s_;
     have_vision_ = true;

@@ -55,7 +55,8 @@ Status VisionPipeline::process(const ImageView& image, const Eigen::Isometry3d& 
   }
   if (Status s = classifyScanLines(geometry_, table_, image, runs_, true, objects_.needsLuma()); !s)
     return s;
-  objects_.identify(geometry_, runs_, out, PixelClasses(geometry_, table_, image));
+  objects_.identify(geometry_, runs_, out, PixelClasses(geometry_, table_, image),
+                    near_ground_allowed_);
   return okStatus();
 }
 

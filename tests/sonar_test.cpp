@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -267,6 +268,79 @@ TEST(SlowForStaleness, CapsTheForwardSpeedByTheBlindTime) {
   o.max_blind_travel_m = 0.0;
   o.stale_stop_s = 0.0;  // off
   EXPECT_EQ(slowForStaleness(c, 100.0, 1.0, o).forward_mps, -0.08);
+}
+
+// Ground the robot stands on, in a sequence (objects.near_ground_memory_m):
+// what it stands on changes only as it travels. A robot that walked on the
+// carpet and turns in place towards a low wide box right in front (floor
+// beyond it: one frame reads it as a mat it stands on) sees an obstacle at the
+// near edge; a robot put down on a mat walks on it as ground.
+struct Walk {
+  double x0, x1, yaw1;  // along +x from x0 to x1 in 2 s, then a turn in place to yaw1 in 1 s
+  Eigen::Vector3d at(double t) const {
+    if (t <= 2.0) return {x0 + (x1 - x0) * t / 2.0, 0.0, 0.0};
+    return {x1, 0.0, yaw1 * std::min(1.0, t - 2.0)};
+  }
+};
+
+// The centre ray's unknown obstacle after each frame of `walk` in `scene`.
+std::vector<Detection> walkAndLook(const sim::Scene& scene, const Walk& walk, double memory_m,
+                                   std::vector<double>* standing = nullptr) {
+  Config config = testing::robocupConfig(176, 144, 56.9);
+  config.objects.near_ground_memory_m = memory_m;
+  const ColorTable table = testing::trainOnArena(config);
+  const CameraModel model =
+      CameraModel::create(toIntrinsics(config.camera.camera_info).value()).value();
+  const Eigen::Isometry3d camera = poseFromXyzRpy({0.05, 0, 0.25}, {0, 25 * kDeg, 0}).value();
+  VisualSonar sonar = VisualSonar::create(config, table).value();
+  const int type = objectTypeId(config.objects, "unknown_obstacle");
+  std::vector<Detection> seen;
+  for (int i = 0; i <= 75; ++i) {  // 3 s at 25 Hz
+    const double t = i * kFrameS;
+    const Eigen::Vector3d p = walk.at(t);
+    const Eigen::Isometry3d world_T_robot =
+        Eigen::Translation3d(p.x(), p.y(), 0) * Eigen::AngleAxisd(p.z(), Eigen::Vector3d::UnitZ());
+    const testing::Frame f = testing::render(scene, model, world_T_robot * camera, config, 50 + i);
+    sonar.addOdometry(t, p.x(), p.y(), p.z());
+    EXPECT_TRUE(sonar.addFrame(t, f.view(176, 144), camera));
+    const VisionFrame& v = sonar.vision();
+    int centre = 0;
+    for (int k = 0; k < v.numRays(); ++k)
+      if (std::abs(v.ray(k).angle_rad) < std::abs(v.ray(centre).angle_rad)) centre = k;
+    seen.push_back(v.at(centre, type));
+    if (standing) standing->push_back(sonar.standingShare());
+  }
+  return seen;
+}
+
+TEST(VisualSonar, GroundItStandsOnChangesOnlyAsItTravels) {
+  sim::Scene with_box = testing::arena();
+  sim::Box low;  // 10 cm high, 30 cm wide: from y = 0.25 m its top shows floor beyond it
+  low.centre = {-0.15, 0.45};
+  low.size = {0.3, 0.4, 0.1};
+  low.surface = testing::surface({120, 82, 52}, "unknown", "unknown_obstacle");
+  with_box.boxes.push_back(low);
+  const Walk to_the_box{-0.45, -0.15, 90 * kDeg};  // the box never in view until the turn
+  const std::vector<Detection> gated = walkAndLook(with_box, to_the_box, 0.1);
+  const std::vector<Detection> alone = walkAndLook(with_box, to_the_box, 0.0);
+  // Facing it: each frame on its own reads ground the robot stands on; the
+  // loop knows it walked on carpet and turned without moving.
+  EXPECT_FALSE(alone.back().valid && alone.back().at_near_edge);
+  ASSERT_TRUE(gated.back().valid);
+  EXPECT_TRUE(gated.back().at_near_edge);
+
+  sim::Scene with_mat = testing::arena();
+  sim::FloorRegion mat;  // grey like the room beyond the carpet (unknown), under the start
+  mat.polygon = {{-1.0, -0.6}, {0.6, -0.6}, {0.6, 0.6}, {-1.0, 0.6}};
+  mat.surface = testing::surface({105, 98, 92}, "unknown", "");
+  with_mat.regions.insert(with_mat.regions.begin(), mat);
+  std::vector<double> standing;
+  const std::vector<Detection> on_mat =
+      walkAndLook(with_mat, Walk{-0.8, -0.35, 0.0}, 0.1, &standing);
+  for (std::size_t i = 0; i < on_mat.size(); ++i) {
+    EXPECT_GE(standing[i], 0.5) << "frame " << i;
+    EXPECT_FALSE(on_mat[i].valid && on_mat[i].at_near_edge) << "frame " << i;
+  }
 }
 
 }  // namespace

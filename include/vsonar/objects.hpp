@@ -64,9 +64,15 @@ class VisionFrame {
   const Detection& at(int k, int type) const {
     return detections_[static_cast<std::size_t>(k) * num_types_ + type];
   }
+  // The share of the rays in view that began with ground the robot may stand
+  // on (ObjectOptions::near_ground_classes; 0 with none in view or the rule
+  // off), whether or not it was taken for ground.
+  double nearGroundShare() const { return near_ground_share_; }
+  void setNearGroundShare(double share) { near_ground_share_ = share; }
 
  private:
   std::vector<RayResult> rays_;
+  double near_ground_share_ = 0.0;
   std::vector<Detection> detections_;
   int num_types_ = 0;
 
@@ -104,9 +110,11 @@ class ObjectIdentifier {
   // Identifies objects on every ray of `geometry` from its runs into `out`
   // (sized to the geometry's rays and numTypes()). `pixels` are the frame's
   // classes off the scan lines, for ObjectRule::min_across_m (without them
-  // that test is skipped).
+  // that test is skipped). `near_ground`: false leaves ground the robot stands
+  // on to the object rules (ObjectOptions::near_ground_memory_m: the robot has
+  // not stood on such ground); out.nearGroundShare() is measured either way.
   void identify(const ScanGeometry& geometry, const ScanRuns& runs, VisionFrame& out,
-                const PixelClasses& pixels = PixelClasses{}) const;
+                const PixelClasses& pixels = PixelClasses{}, bool near_ground = true) const;
 
  private:
   struct Rule {

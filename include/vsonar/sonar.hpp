@@ -114,6 +114,14 @@ class VisualSonar {
   VisionPipeline& pipeline() { return *pipeline_; }
   const RadialModel& model() const { return model_; }
   const OdometryTracker& odometry() const { return tracker_; }
+  // ObjectOptions::near_ground_memory_m: the share of rays that showed ground
+  // the robot may stand on, averaged over its last metres of travel (1 at the
+  // start), and whether the rule holds for the next frame.
+  double standingShare() const { return standing_share_; }
+  bool nearGroundAllowed() const {
+    return config_.objects.near_ground_memory_m <= 0.0 ||
+           standing_share_ >= config_.objects.near_ground_share;
+  }
 
  private:
   struct Sample {
@@ -140,6 +148,11 @@ class VisualSonar {
   std::vector<Sample> held_;  // ring buffer of odometry newer than the last frame
   std::size_t held_first_ = 0, held_count_ = 0;
 
+  double standing_share_ = 1.0;            // near_ground_memory_m's average
+  Eigen::Vector2d standing_at_{0.0, 0.0};  // where it was last updated (odometry frame)
+  bool standing_placed_ = false;
+  // A longer step between two frames is a jump (the robot carried), not travel.
+  static constexpr double kMaxStandingStepM = 0.5;
   bool have_frame_ = false, have_vision_ = false, last_had_vision_ = false;
   bool expect_gap_ = false, interval_known_ = true;
   double last_frame_s_ = 0.0, last_vision_s_ = 0.0, vision_interval_s_ = 0.0;

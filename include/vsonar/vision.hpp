@@ -30,6 +30,10 @@ class VisionPipeline {
   Status process(const ImageView& image, const Eigen::Isometry3d& robot_T_camera, VisionFrame& out);
   // The same, from the configured camera.pose.
   Status process(const ImageView& image, VisionFrame& out);
+  // Whether ground the robot stands on applies to the next frames (the sonar
+  // loop's ObjectOptions::near_ground_memory_m; true: the rule as configured).
+  void setNearGroundAllowed(bool allowed) { near_ground_allowed_ = allowed; }
+  bool nearGroundAllowed() const { return near_ground_allowed_; }
 
   const CameraModel& camera() const { return *camera_; }
   const ScanOptions& scanOptions() const { return scan_; }
@@ -53,6 +57,7 @@ class VisionPipeline {
   ScanRuns runs_;
   bool have_geometry_ = false;
   Eigen::Isometry3d geometry_pose_ = Eigen::Isometry3d::Identity();
+  bool near_ground_allowed_ = true;
 };
 
 }  // namespace vsonar

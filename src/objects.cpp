@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "vsonar/config.hpp"
@@ -378,7 +379,15 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
                                   scan.numRuns(static_cast<int>(k)));
     on_ground += ground_end[k] > 0;
   }
-  out.setNearGroundShare(in_view > 0 ? static_cast<double>(on_ground) / in_view : 0.0);
+  // What the robot stands on: rays whose stretch begins at the near edge (not
+  // after the gap's strip of floor: that is ground it is about to step on).
+  int under = 0;
+  for (std::size_t k = 0; k < g.rays().size(); ++k) {
+    const int ray = static_cast<int>(k);
+    under += ground_end[k] > 0 && scan.numRuns(ray) > 0 && !floor_[scan.runs(ray)[0].class_id];
+  }
+  out.setNearGroundShare(in_view > 0 ? static_cast<double>(under) / in_view
+                                     : std::numeric_limits<double>::quiet_NaN());
   const bool standing_on_ground =
       near_ground && on_ground > 0 && on_ground >= near_ground_share_ * in_view;
   for (std::size_t k = 0; k < g.rays().size(); ++k) {

@@ -508,6 +508,8 @@ TEST(NearGround, AMatJustAheadIsGroundWithinTheGapOnly) {
     // The view starts where the floor after the mat does: the strip before
     // it and the mat stay as the model remembers them.
     EXPECT_NEAR(f.ray(0).visible_start_m, near_m + 0.5, kRowTol);
+    // Ground just ahead is not ground under the robot (near_ground_memory_m's share).
+    EXPECT_DOUBLE_EQ(f.nearGroundShare(), 0.0);
   }
   {
     const VisionFrame f = scene(0.2, 0.3);  // beyond the gap: an obstacle again
@@ -646,6 +648,11 @@ TEST(ObjectRules, NewKeysAreValidated) {
     c = config();
     c.objects.near_ground_gap_m = -0.1;
     EXPECT_NE(validate(c).error().find("near_ground_gap_m"), std::string::npos);
+  }
+  for (double bad : {-0.1, std::nan(""), 1e9}) {
+    Config c = groundConfig();
+    c.objects.near_ground_memory_m = bad;
+    EXPECT_NE(validate(c).error().find("near_ground_memory_m"), std::string::npos) << bad;
   }
   {
     Config c = darkerConfig();

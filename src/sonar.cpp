@@ -95,6 +95,8 @@ void VisualSonar::warn(SonarWarning::Kind kind, double t, std::string text) {
 
 void VisualSonar::applyOdometry(const Sample& s) {
   const OdometryEvent e = feedOdometry(tracker_, model_, s.t, s.x, s.y, s.theta);
+  // A jump (the robot carried, the model cleared): put down anew, perhaps on a mat.
+  if (e == OdometryEvent::kJump || e == OdometryEvent::kFirst) standing_restart_ = true;
   if (e == OdometryEvent::kMoved || e == OdometryEvent::kFirst) return;
   SonarWarning w;
   w.kind = SonarWarning::Kind::kOdometry;
@@ -168,19 +170,21 @@ bool VisualSonar::addFrame(double t, const ImageView& image,
   } else {
     // What the robot stands on changes only as it travels: the frame's share
     // weighs by the distance since the last update (none while it turns, none
-    // without odometry). The first pose, and one after a jump (the model was
-    // cleared: the robot was carried), is where it was put down.
+    // without odometry; a frame with no ray in view says nothing). The first
+    // pose, and one after an odometry jump, is where it was put down: 1.
     if (const double memory_m = config_.objects.near_ground_memory_m;
         memory_m > 0.0 && tracker_.started()) {
       const Eigen::Vector2d at = tracker_.pose().translation();
-      const double moved = (at - standing_at_).norm();
-      if (!standing_placed_ || moved > kMaxStandingStepM) {
-        standing_placed_ = true;
-      } else {
-        standing_share_ +=
-            std::min(1.0, moved / memory_m) * (scratch_vision_.nearGroundShare() - standing_share_);
+      const double share = scratch_vision_.nearGroundShare();
+      if (standing_restart_) {
+        standing_share_ = 1.0;
+        standing_at_ = at;
+        standing_restart_ = false;
+      } else if (std::isfinite(share)) {
+        const double w = std::min(1.0, (at - standing_at_).norm() / memory_m);
+        standing_share_ += w * (share - standing_share_);
+        standing_at_ = at;
       }
-      standing_at_ = at;
     }
     std::swap(vision_, scratch_vision_);
     if (have_vision_ && interval_known_) vision_interval_s_ = t - last_vision_s_;

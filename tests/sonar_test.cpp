@@ -283,12 +283,13 @@ struct Walk {
   }
 };
 
-// The centre ray's unknown obstacle after each frame of `walk` in `scene`.
+// The centre ray's unknown obstacle after each frame of `walk` in `scene`;
+// from frame `jump_at` on, the odometry says the robot is 5 m further (carried).
 std::vector<Detection> walkAndLook(const sim::Scene& scene, const Walk& walk, double memory_m,
-                                   std::vector<double>* standing = nullptr) {
+                                   std::vector<double>* standing = nullptr, int jump_at = -1) {
   Config config = testing::robocupConfig(176, 144, 56.9);
   config.objects.near_ground_memory_m = memory_m;
-  const ColorTable table = testing::trainOnArena(config);
+  static const ColorTable table = testing::trainOnArena(config);
   const CameraModel model =
       CameraModel::create(toIntrinsics(config.camera.camera_info).value()).value();
   const Eigen::Isometry3d camera = poseFromXyzRpy({0.05, 0, 0.25}, {0, 25 * kDeg, 0}).value();
@@ -301,7 +302,7 @@ std::vector<Detection> walkAndLook(const sim::Scene& scene, const Walk& walk, do
     const Eigen::Isometry3d world_T_robot =
         Eigen::Translation3d(p.x(), p.y(), 0) * Eigen::AngleAxisd(p.z(), Eigen::Vector3d::UnitZ());
     const testing::Frame f = testing::render(scene, model, world_T_robot * camera, config, 50 + i);
-    sonar.addOdometry(t, p.x(), p.y(), p.z());
+    sonar.addOdometry(t, p.x() + (jump_at >= 0 && i >= jump_at ? 5.0 : 0.0), p.y(), p.z());
     EXPECT_TRUE(sonar.addFrame(t, f.view(176, 144), camera));
     const VisionFrame& v = sonar.vision();
     int centre = 0;
@@ -341,6 +342,14 @@ TEST(VisualSonar, GroundItStandsOnChangesOnlyAsItTravels) {
     EXPECT_GE(standing[i], 0.5) << "frame " << i;
     EXPECT_FALSE(on_mat[i].valid && on_mat[i].at_near_edge) << "frame " << i;
   }
+
+  // Carried (an odometry jump, the model cleared) after walking on the carpet:
+  // put down anew, perhaps on a mat; the memory starts again at 1.
+  std::vector<double> carried;
+  walkAndLook(with_box, to_the_box, 0.1, &carried, 50);
+  EXPECT_LT(carried[49], 0.5);  // 0.3 m on the carpet
+  EXPECT_DOUBLE_EQ(carried[50], 1.0);
+  EXPECT_DOUBLE_EQ(carried.back(), 1.0);  // and turning in place does not change it
 }
 
 }  // namespace

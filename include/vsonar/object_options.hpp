@@ -99,14 +99,14 @@ struct ObjectOptions {
   // step on, which the same argument covers — what it remembers of the strip
   // and the stretch stays (0: the stretch must begin at the near edge).
   double near_ground_gap_m = 0.0;
-  // In a sequence (the sonar loop of vsonar run, vsonar sim and the ROS node),
+  // In a sequence (the sonar loop of vsonar run, vsonar sim, the ROS node),
   // ground the robot stands on is what it has stood on: the rule holds in a
-  // frame only while the share of rays that showed such ground, averaged over
-  // the last `near_ground_memory_m` of the robot's travel (by odometry; 1 at
-  // the start: a robot may be put down on a mat), is at least
-  // `near_ground_share`. What the robot stands on changes only when it moves:
-  // turning on the carpet towards a low box that fills the view does not make
-  // the box ground (0: off, each frame on its own, as vsonar eval's).
+  // frame only while the share of rays that showed such ground at the near
+  // edge, an exponential average over the robot's travel (by odometry) with a
+  // scale of `near_ground_memory_m` (1 at the start and after an odometry
+  // jump: a robot may be put down on a mat), is at least `near_ground_share`. What the robot stands
+  // on changes only when it moves: turning on the carpet towards a low box that fills the view does
+  // not make the box ground (0: off, each frame on its own, as vsonar eval's).
   double near_ground_memory_m = 0.0;
   // Obstacles of the floor's colour but darker (issue 13; "": off). On each
   // ray, before `darker_type`'s own detection, a set of floor-class pixels

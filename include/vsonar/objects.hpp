@@ -64,9 +64,10 @@ class VisionFrame {
   const Detection& at(int k, int type) const {
     return detections_[static_cast<std::size_t>(k) * num_types_ + type];
   }
-  // The share of the rays in view that began with ground the robot may stand
-  // on (ObjectOptions::near_ground_classes; 0 with none in view or the rule
-  // off), whether or not it was taken for ground.
+  // The share of the rays in view that began, at the near edge of the view,
+  // with ground the robot may stand on (ObjectOptions::near_ground_classes;
+  // not the gap rule's ground just ahead; 0 with the rule off; NaN with no ray
+  // in view), whether or not it was taken for ground.
   double nearGroundShare() const { return near_ground_share_; }
   void setNearGroundShare(double share) { near_ground_share_ = share; }
 

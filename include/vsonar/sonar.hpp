@@ -150,9 +150,7 @@ class VisualSonar {
 
   double standing_share_ = 1.0;            // near_ground_memory_m's average
   Eigen::Vector2d standing_at_{0.0, 0.0};  // where it was last updated (odometry frame)
-  bool standing_placed_ = false;
-  // A longer step between two frames is a jump (the robot carried), not travel.
-  static constexpr double kMaxStandingStepM = 0.5;
+  bool standing_restart_ = true;           // the first odometry, or a jump: put down anew
   bool have_frame_ = false, have_vision_ = false, last_had_vision_ = false;
   bool expect_gap_ = false, interval_known_ = true;
   double last_frame_s_ = 0.0, last_vision_s_ = 0.0, vision_interval_s_ = 0.0;

@@ -369,22 +369,18 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
   // object near the robot, narrower than the view, leaves the other rays alone.
   std::vector<std::uint32_t>& ground_end = out.identifyScratch();  // per ray; 0: none
   ground_end.resize(g.rays().size());  // allocates when the geometry changes only
-  int in_view = 0, on_ground = 0;
+  // `under`: what the robot stands on, the rays whose stretch begins at the
+  // near edge (not after the gap's strip of floor: ground it is about to step on).
+  int in_view = 0, on_ground = 0, under = 0;
   for (std::size_t k = 0; k < g.rays().size(); ++k) {
     const ScanRay& ray = g.rays()[k];
     ground_end[k] = 0;
     if (!ray.in_view) continue;
     ++in_view;
-    ground_end[k] = nearGroundEnd(g, ray, scan.runs(static_cast<int>(k)),
-                                  scan.numRuns(static_cast<int>(k)));
+    const Run* runs = scan.runs(static_cast<int>(k));
+    ground_end[k] = nearGroundEnd(g, ray, runs, scan.numRuns(static_cast<int>(k)));
     on_ground += ground_end[k] > 0;
-  }
-  // What the robot stands on: rays whose stretch begins at the near edge (not
-  // after the gap's strip of floor: that is ground it is about to step on).
-  int under = 0;
-  for (std::size_t k = 0; k < g.rays().size(); ++k) {
-    const int ray = static_cast<int>(k);
-    under += ground_end[k] > 0 && scan.numRuns(ray) > 0 && !floor_[scan.runs(ray)[0].class_id];
+    under += ground_end[k] > 0 && !floor_[runs[0].class_id];  // > 0: the ray has runs
   }
   out.setNearGroundShare(in_view > 0 ? static_cast<double>(under) / in_view
                                      : std::numeric_limits<double>::quiet_NaN());

@@ -58,7 +58,8 @@ scan:
 # all the others. A white set is a wall when it rises in the image as upright
 # things do (as if flat, it covers at least 50 mm and a quarter of its range of
 # floor: a wall of 4 cm or more seen from 0.2 m), no more than half of the
-# pixels right after it are carpet (beyond a line lies floor) and, walked across
+# pixels right after it (as many as it has, at most 3) are carpet (beyond a
+# line or a mat lies floor) and, walked across
 # the scan line, it covers at least 10 cm of floor (a line seen end-on is long
 # along the ray but only 2.5-5 cm across); otherwise a stripe, which does not
 # hide what lies behind it. An unknown set of 1-2 pixels
@@ -96,7 +97,7 @@ objects:
   darker_type: unknown_obstacle
   types:
     - {name: wall, ok: [white], best: white, k: 3, min_width_m: 0.05, min_width_rel: 0.25,
-       max_floor_after: 0.5, min_across_m: 0.1, display_rgb: [255, 255, 255]}
+       max_floor_after: 0.5, floor_after_px: 3, min_across_m: 0.1, display_rgb: [255, 255, 255]}
     - {name: stripe, ok: [white], best: white, k: 5, unless: wall, occludes: false,
        display_rgb: [180, 180, 255]}
     - {name: unknown_obstacle, ok: [unknown], best: unknown, k: 5, edge_of: [white], edge_px: 2,

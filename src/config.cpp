@@ -263,6 +263,7 @@ Status validate(const Config& config) {
       return Error{key + ".max_floor_after: must lie in [0, 1], got " +
                    std::to_string(rule.max_floor_after)};
     }
+    if (rule.floor_after_px < 0) return Error{key + ".floor_after_px: must be >= 0"};
     if (rule.edge_px < 0) return Error{key + ".edge_px: must be >= 0"};
     if (rule.bridge_px < 0) return Error{key + ".bridge_px: must be >= 0"};
     if (Status s = checkDefined(colors, key + ".edge_of", rule.edge_of); !s) return s;

@@ -43,6 +43,7 @@ Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
     rule.min_width_rel = r.min_width_rel;
     rule.min_across_m = r.min_across_m;
     rule.max_floor_after = r.max_floor_after;
+    rule.floor_after_px = r.floor_after_px;
     rule.min_best_to_floor_after = r.min_best_to_floor_after;
     for (const std::string& c : r.edge_of) rule.edge_of[classId(colors, c)] = true;
     rule.edge_px = r.edge_px;
@@ -150,7 +151,8 @@ bool ObjectIdentifier::passes(const Rule& rule, Frame f, const ScanRay& ray, Ray
   if (rule.max_floor_after < 1.0) {
     // The pixels right after the set: as many as it has (at least k); those
     // beyond the end of the view are not floor.
-    const int window = std::max(size, std::max(rule.k, 1));
+    const int as_set = rule.floor_after_px > 0 ? std::min(size, rule.floor_after_px) : size;
+    const int window = std::max(as_set, std::max(rule.k, 1));
     int seen = 0, floor = 0;
     for (std::uint32_t j = c.last_run + 1; j < r.n && seen < window; ++j) {
       const int take = std::min<int>(runs[j].count, window - seen);

@@ -33,6 +33,7 @@ Config config() {
   wall.min_width_m = 0.05;
   wall.min_width_rel = 0.25;
   wall.max_floor_after = 0.5;
+  wall.floor_after_px = 3;
   wall.min_across_m = 0.1;
   ObjectRule stripe;
   stripe.name = "stripe";
@@ -229,6 +230,37 @@ TEST(WallOrStripe, ABorderLineBeforeAWallIsAStripeAndTheWallBehindIsStillFound) 
   const Detection s = b.detect(kStripeType);
   ASSERT_TRUE(s.valid);
   EXPECT_NEAR(s.range_m, 1.0, kRowTol);
+}
+
+TEST(WallOrStripe, AMatBeforeAWallIsFlatForFloorFollowsItRightAway) {
+  // A white mat from 0.6 to 1.6 m, 15 cm of floor, then a 10 cm wall: the mat
+  // rises as far as a wall would, and of as many pixels after it as it has,
+  // most are the wall's; only the first few are floor.
+  const double wall_top = 1.75 * 0.25 / 0.15;
+  auto scene = [&](Bands& b) {
+    b.paint(0.6, 1.6, kWhite).paint(1.75, wall_top, kWhite).paint(wall_top, 1e9, kUnknown);
+  };
+  Config whole = config();
+  whole.objects.types[kWallType].floor_after_px = 0;  // the window as long as the set
+  Bands before(5.0, whole);
+  scene(before);
+  const Detection mat = before.detect(kWallType);
+  ASSERT_TRUE(mat.valid);
+  EXPECT_NEAR(mat.range_m, 0.6, kRowTol) << "the mat taken for a wall hides the wall";
+
+  Bands b;
+  scene(b);
+  const Detection w = b.detect(kWallType);
+  ASSERT_TRUE(w.valid);
+  EXPECT_NEAR(w.range_m, 1.75, 0.05);
+  const Detection s = b.detect(kStripeType);
+  ASSERT_TRUE(s.valid);
+  EXPECT_NEAR(s.range_m, 0.6, kRowTol);
+  // One floor pixel (noise) right above a wall does not make it flat.
+  Bands n;
+  n.paint(2.0, 2.0 * 0.25 / 0.15, kWhite).paint(2.0 * 0.25 / 0.15, 1e9, kUnknown);
+  n.paintRow(static_cast<int>(std::floor(n.row(2.0 * 0.25 / 0.15))), kFloor);
+  EXPECT_TRUE(n.detect(kWallType).valid);
 }
 
 TEST(WallOrStripe, ASetRunningToTheEndOfTheViewNeedsOnlyItsAbsoluteWidth) {
@@ -685,6 +717,9 @@ TEST(ObjectRules, NewKeysAreValidated) {
   c = config();
   c.objects.types[kObstacleType].edge_of = {"purple"};
   EXPECT_NE(validate(c).error().find("purple"), std::string::npos);
+  c = config();
+  c.objects.types[kWallType].floor_after_px = -1;
+  EXPECT_NE(validate(c).error().find("floor_after_px"), std::string::npos);
   c = config();
   c.objects.types[kObstacleType].edge_px = -1;
   EXPECT_FALSE(validate(c).ok());

@@ -42,6 +42,11 @@ struct ObjectRule {
   // right after it (as many as the set has, at least k) is floor: beyond a line
   // lies floor, above a wall stands whatever is behind it (1: off).
   double max_floor_after = 1.0;
+  // The window of max_floor_after holds at most this many pixels (0: as many
+  // as the set has). A large flat set (a mat) followed by a strip of floor and
+  // then a wall has floor right after it, but little of it in a window as
+  // long as itself.
+  int floor_after_px = 0;
   // `best` pixels of the set must be >= this times the floor pixels after it to
   // the end of the scan line (0: off; the rule before max_floor_after).
   double min_best_to_floor_after = 0.0;

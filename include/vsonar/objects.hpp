@@ -126,6 +126,7 @@ class ObjectIdentifier {
     double min_width_rel = 0.0;
     double min_across_m = 0.0;
     double max_floor_after = 1.0;
+    int floor_after_px = 0;
     double min_best_to_floor_after = 0.0;
     int bridge_px = 0;
     std::array<bool, 256> edge_of{};

@@ -117,6 +117,7 @@ void fields(V& v, ObjectRule& o) {
   v.field("min_width_rel", o.min_width_rel);
   v.field("min_across_m", o.min_across_m);
   v.field("max_floor_after", o.max_floor_after);
+  v.field("floor_after_px", o.floor_after_px);
   v.field("min_best_to_floor_after", o.min_best_to_floor_after);
   v.field("bridge_px", o.bridge_px);
   v.field("edge_of", o.edge_of);

@@ -323,6 +323,20 @@ void ObjectIdentifier::floorShade(const ScanGeometry& g, const ScanRay& ray,
   for (std::uint32_t j = 0; j < n && runs[j].first < limit; ++j) {
     const Run& r = runs[j];
     if (!floor_[r.class_id]) {
+      // Pixels of the type's own classes belong to the set whatever their
+      // shade: a dark box the table calls partly floor, partly unknown.
+      if (rules_[static_cast<std::size_t>(shade_type_)].ok[r.class_id]) {
+        if (!in_set) {
+          in_set = true;
+          set_first = r.first;
+          set_px = 0;
+        }
+        const std::uint32_t e = std::min<std::uint32_t>(r.first + r.count, limit);
+        set_last = e - 1;
+        set_px += static_cast<int>(e - r.first);
+        gap = 0;
+        continue;
+      }
       if (in_set && r.count <= kNoisePx) continue;
       if (report(false)) return;
       in_set = false;

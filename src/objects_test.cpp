@@ -604,6 +604,35 @@ TEST(Darker, AFloorColouredObstacleDarkerThanTheFloorThatRisesIsAnObstacle) {
   }
 }
 
+TEST(Darker, ADarkBoxThatIsPartlyUnknownIsOneSet) {
+  // A dark box of the floor's hue from 1 m to the end of the view whose rows
+  // the table gives alternately to floor (dark) and to unknown, 3 rows each:
+  // no unknown set reaches k = 5, no floor set is unbroken by more than the
+  // 2 pixels of noise; together they are one set that rises.
+  auto box = [](Bands& b, double far_m) {
+    b.shade(1.0, far_m, 70);
+    const int v0 = static_cast<int>(std::floor(b.row(1.0)));
+    const int v1 = far_m > 1e3 ? 0 : static_cast<int>(std::ceil(b.row(far_m)));
+    for (int v = v0; v > v1; v -= 6) {
+      for (int i = 0; i < 3 && v - i > v1; ++i) b.paintRow(v - i, kUnknown);
+    }
+  };
+  Config plain = darkerConfig();
+  plain.objects.darker_type.clear();
+  Bands without(5.0, plain);
+  box(without, 1e9);
+  EXPECT_FALSE(without.imageFrame().at(0, kObstacleType).valid) << "the classes alone miss it";
+  Bands b(5.0, darkerConfig());
+  box(b, 1e9);
+  const Detection d = b.imageFrame().at(0, kObstacleType);
+  ASSERT_TRUE(d.valid);
+  EXPECT_NEAR(d.range_m, 1.0, kRowTol);
+  // The same mixture flat on the floor (a speckled shadow 0.3 m deep) does not rise.
+  Bands flat(5.0, darkerConfig());
+  box(flat, 1.3);
+  EXPECT_FALSE(flat.imageFrame().at(0, kObstacleType).valid);
+}
+
 TEST(Darker, AFlatShadowAndSlightlyDarkerFloorAreFloor) {
   {  // a shadow 0.3 m deep at 1 m: flat (0.3 < 0.8 x 1.0), whatever its darkness
     Bands b(5.0, darkerConfig());

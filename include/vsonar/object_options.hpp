@@ -117,7 +117,9 @@ struct ObjectOptions {
   // ray, before `darker_type`'s own detection, a set of floor-class pixels
   // (other classes of at most 2 pixels inside it: noise) whose luminance is
   // below `darker_ratio` times the mean of the `darker_ref_px` floor pixels of
-  // the floor's own shade before it, of at least `darker_min_px` pixels, and
+  // the floor's own shade before it (pixels of `darker_type`'s own classes
+  // join the set whatever their shade: a dark box the table calls partly
+  // floor, partly unknown), of at least `darker_min_px` pixels, and
   // which rises — its ground width as if flat at least `darker_min_width_rel`
   // times its range, which a flat shadow or a darker patch of carpet is not —
   // is a detection of `darker_type`, when it begins within `darker_max_range_m`

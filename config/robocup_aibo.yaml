@@ -55,13 +55,15 @@ scan:
 
 # The paper's object types (section II "Object detection"): the first set of
 # runs made only of `ok` classes with at least k more pixels of `best` than of
-# all the others. A white set is a wall when it rises in the image as upright
-# things do (as if flat, it covers at least 50 mm and a quarter of its range of
-# floor: a wall of 4 cm or more seen from 0.2 m), no more than half of the
-# pixels right after it (as many as it has, at most 3) are carpet (beyond a
-# line or a mat lies floor) and, walked across
-# the scan line, it covers at least 10 cm of floor (a line seen end-on is long
-# along the ray but only 2.5-5 cm across); otherwise a stripe, which does not
+# all the others. A white set (white, and unknown pixels while white still
+# leads by k: shaded and beige walls lie between the two) is a wall when it
+# rises in the image as upright things do (as if flat, it covers at least
+# 50 mm and a quarter of its range of floor: a wall of 4 cm or more seen from
+# 0.2 m), no more than half of the pixels right after it (as many as it has,
+# at most 3) are carpet (beyond a line or a mat lies floor) and, walked
+# across the scan line over white, it covers at least 10 cm of floor (a line
+# seen end-on is long along the ray but only 2.5-5 cm across); otherwise a
+# stripe, which does not
 # hide what lies behind it. An unknown set of 1-2 pixels
 # beside white is a blurred line edge. Robots, the ball and goals bridge noise
 # of up to 2 pixels inside them. An unknown obstacle followed within 20
@@ -96,7 +98,7 @@ objects:
   # floor before it that rises (a shadow is flat) is an unknown obstacle (§5).
   darker_type: unknown_obstacle
   types:
-    - {name: wall, ok: [white], best: white, k: 3, min_width_m: 0.05, min_width_rel: 0.25,
+    - {name: wall, ok: [white, unknown], best: white, k: 3, min_width_m: 0.05, min_width_rel: 0.25,
        max_floor_after: 0.5, floor_after_px: 3, min_across_m: 0.1, display_rgb: [255, 255, 255]}
     - {name: stripe, ok: [white], best: white, k: 5, unless: wall, occludes: false,
        display_rgb: [180, 180, 255]}

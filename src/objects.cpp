@@ -38,6 +38,8 @@ Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
     Rule rule;
     for (const std::string& c : r.ok) rule.ok[classId(colors, c)] = true;
     rule.best = classId(colors, r.best);
+    rule.several_ok = r.ok.size() > 1;
+    rule.best_only[rule.best] = true;
     rule.k = r.k;
     rule.min_width_m = r.min_width_m;
     rule.min_width_rel = r.min_width_rel;
@@ -76,9 +78,25 @@ std::uint32_t setEnd(const Rule& rule, const Run* runs, std::uint32_t n, std::ui
                rule.ok[runs[last + 2].class_id]) {
       last += 2;
     } else {
-      return last;
+      break;
     }
   }
+  if (!rule.several_ok) return last;
+  // Of several ok classes, a set that fails the count may have a part that
+  // passes: a white wall under a room the table calls unknown. The set is
+  // then its prefix that ends on a run of `best` with the most `best` pixels
+  // more than others (the nearest such prefix), when that reaches k.
+  int diff = 0, most = 0;
+  std::uint32_t end = last;
+  for (std::uint32_t q = j; q <= last; ++q) {
+    const bool best = runs[q].class_id == rule.best;
+    diff += best ? static_cast<int>(runs[q].count) : -static_cast<int>(runs[q].count);
+    if (best && diff > most) {
+      most = diff;
+      end = q;
+    }
+  }
+  return diff >= rule.k || most < rule.k ? last : end;
 }
 
 // The detection of the set of pixels first..last of `ray`: at the boundary
@@ -105,6 +123,28 @@ std::uint32_t walkStartPixel(const Rule& rule, const Run* runs, std::uint32_t a,
   while (j < b && runs[j].first + runs[j].count <= mid) ++j;
   if (rule.ok[runs[j].class_id] || j == a) return mid;
   return runs[j].first - 1;  // runs[j - 1] is ok: bridged runs lie between ok runs
+}
+
+// The last run of the lead of the set of runs a..b: its runs before the first
+// run of another class than `best` longer than 2 pixels (noise).
+template <class Rule>
+std::uint32_t leadEnd(const Rule& rule, const Run* runs, std::uint32_t a, std::uint32_t b) {
+  std::uint32_t lead = a;
+  while (lead < b && (runs[lead + 1].class_id == rule.best || runs[lead + 1].count <= 2)) ++lead;
+  return lead;
+}
+
+// The second pixel a walk across starts from: the middle of the set's lead,
+// when the lead is a thing of its own (at least k, and 3, pixels) and not the
+// whole set; else the set's middle pixel. A line seen end-on that runs into a
+// box is a set of white, then unknown: wide across in the box, thin in its lead.
+template <class Rule>
+std::uint32_t baseWalkPixel(const Rule& rule, const Run* runs, std::uint32_t a, std::uint32_t b) {
+  const std::uint32_t lead = leadEnd(rule, runs, a, b);
+  const std::uint32_t size = runs[lead].first + runs[lead].count - runs[a].first;
+  if (lead == b || size < static_cast<std::uint32_t>(std::max(rule.k, 3)))
+    return walkStartPixel(rule, runs, a, b);
+  return walkStartPixel(rule, runs, a, lead);
 }
 
 }  // namespace
@@ -144,10 +184,6 @@ bool ObjectIdentifier::passes(const Rule& rule, Frame f, const ScanRay& ray, Ray
       return false;
     }
   }
-  if (rule.min_across_m > 0.0 && f.pixels.known() &&
-      !wideAcross(rule, f, ray, walkStartPixel(rule, runs, c.first_run, c.last_run))) {
-    return false;
-  }
   if (rule.max_floor_after < 1.0) {
     // The pixels right after the set: as many as it has (at least k); those
     // beyond the end of the view are not floor.
@@ -163,6 +199,15 @@ bool ObjectIdentifier::passes(const Rule& rule, Frame f, const ScanRay& ray, Ray
   }
   if (rule.min_best_to_floor_after > 0.0 && best < rule.min_best_to_floor_after * floor_after) {
     return false;
+  }
+  if (rule.min_across_m > 0.0 && f.pixels.known()) {
+    // Wide across at its middle and at its lead: a line seen end-on that runs
+    // into something of another ok class is wide only beyond its lead. (Last
+    // of the tests on the set itself: the walks read pixels, the rest runs.)
+    const std::uint32_t mid = walkStartPixel(rule, runs, c.first_run, c.last_run);
+    const std::uint32_t base = baseWalkPixel(rule, runs, c.first_run, c.last_run);
+    if (!wideAcross(rule, f, ray, mid)) return false;
+    if (base != mid && !wideAcross(rule, f, ray, base)) return false;
   }
   if (rule.unless >= 0 &&
       passes(rules_[static_cast<std::size_t>(rule.unless)], f, ray, r, c, floor_after, bridge_px)) {
@@ -212,14 +257,17 @@ void ObjectIdentifier::walkStarts(const ScanGeometry& g, const ScanRuns& scan,
       const std::uint32_t n = scan.numRuns(static_cast<int>(k));
       const ScanRay& ray = g.rays()[k];
       auto middle = [&](std::uint32_t a, std::uint32_t b) {
-        const std::uint32_t i = walkStartPixel(rule, runs, a, b);
-        out.push_back(
-            {static_cast<int>(k), i, reachPx(g.camera(), ray, g.pixels(ray)[i], metres)});
+        for (const std::uint32_t i :
+             {walkStartPixel(rule, runs, a, b), baseWalkPixel(rule, runs, a, b)}) {
+          out.push_back(
+              {static_cast<int>(k), i, reachPx(g.camera(), ray, g.pixels(ray)[i], metres)});
+        }
       };
       // The sets identify() forms: maximal across bridged runs, and the
       // unbridged pieces within them.
       for (std::uint32_t j = 0; j < n; ++j) {
         if (!rule.ok[runs[j].class_id]) continue;
+        if (rule.several_ok && runs[j].class_id != rule.best) continue;
         const std::uint32_t last = setEnd(rule, runs, n, j);
         middle(j, last);
         for (std::uint32_t q = j; q <= last; ++q) {
@@ -228,7 +276,9 @@ void ObjectIdentifier::walkStarts(const ScanGeometry& g, const ScanRuns& scan,
           while (q + 1 <= last && rule.ok[runs[q + 1].class_id]) ++q;
           middle(first, q);
         }
-        j = last;
+        // Several ok classes: identify() may try a set from any later run of
+        // `best` (after a set's lead); every such set is walked.
+        if (!rule.several_ok) j = last;
       }
     }
   }
@@ -252,7 +302,10 @@ bool ObjectIdentifier::wideAcross(const Rule& rule, Frame f, const ScanRay& ray,
     for (int t = 1; t <= reach && !closed; ++t) {
       const int u = p.u + step * t * au, v = p.v + step * t * av;
       if (u < 0 || v < 0 || u >= w || v >= h) break;  // runs out of the image: open
-      if (!rule.ok[f.pixels.classOf(u, v, au, av)]) {
+      // Over the best class only (other pixels of up to kMaxGap: noise): a
+      // line's end that touches a mat the table calls unknown, an ok class
+      // of a wall, is not made wide by the mat.
+      if (!rule.best_only[f.pixels.classOf(u, v, au, av)]) {
         closed = ++gap > kMaxGap;
         continue;
       }
@@ -429,7 +482,8 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
       int floor_through = 0;  // floor pixels up to the current run
       std::uint32_t j = 0;
       while (j < n) {
-        if (!rule.ok[runs[j].class_id]) {
+        // A set of several ok classes begins with its best (a white set).
+        if (!rule.ok[runs[j].class_id] || (rule.several_ok && runs[j].class_id != rule.best)) {
           floor_through += floor_[runs[j].class_id] ? runs[j].count : 0;
           ++j;
           continue;
@@ -443,7 +497,7 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
         Candidate c{j, last};
         bool found =
             passes(rule, frame, ray, {runs, n}, c, floor_total - floor_through, rule.bridge_px);
-        if (!found && last > j + 1) {  // it bridged something
+        if (!found && rule.bridge_px > 0 && last > j + 1) {  // it bridged something
           int through = floor_before;  // floor pixels up to the piece's end
           for (std::uint32_t q = j; q <= last && !found; ++q) {
             through += floor_[runs[q].class_id] ? runs[q].count : 0;
@@ -462,6 +516,18 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
               setDetection(g, ray, runs[c.first_run].first,
                            runs[c.last_run].first + runs[c.last_run].count - 1u);
           break;
+        }
+        if (rule.several_ok) {
+          // What follows its lead may be a set of its own: a wall behind a
+          // border line and a strip the table calls unknown.
+          const std::uint32_t lead = leadEnd(rule, runs, j, last);
+          if (lead < last) {
+            floor_through = floor_before;
+            for (std::uint32_t q = j; q <= lead; ++q)
+              floor_through += floor_[runs[q].class_id] ? runs[q].count : 0;
+            j = lead + 1;
+            continue;
+          }
         }
         j = last + 1;
       }

@@ -27,7 +27,7 @@ Config config() {
   c.objects.floor_classes = {"floor"};
   ObjectRule wall;
   wall.name = "wall";
-  wall.ok = {"white"};
+  wall.ok = {"white", "unknown"};
   wall.best = "white";
   wall.k = 3;
   wall.min_width_m = 0.05;
@@ -183,6 +183,13 @@ class Bands {
 // Ranges are where the set's first pixel begins: within a pixel row of the band.
 constexpr double kRowTol = 0.03;
 
+// `type` is found straight ahead, its range within `tol` of `range_m`.
+void expectFoundAt(Bands& b, int type, double range_m, double tol = kRowTol) {
+  const Detection d = b.detect(type);
+  ASSERT_TRUE(d.valid) << "type " << type << " not found";
+  EXPECT_NEAR(d.range_m, range_m, tol) << "type " << type;
+}
+
 TEST(WallOrStripe, ALineWithFloorBeyondItIsAStripe) {
   Bands b;
   b.paint(1.0, 1.05, kWhite);
@@ -250,17 +257,66 @@ TEST(WallOrStripe, AMatBeforeAWallIsFlatForFloorFollowsItRightAway) {
 
   Bands b;
   scene(b);
-  const Detection w = b.detect(kWallType);
-  ASSERT_TRUE(w.valid);
-  EXPECT_NEAR(w.range_m, 1.75, 0.05);
-  const Detection s = b.detect(kStripeType);
-  ASSERT_TRUE(s.valid);
-  EXPECT_NEAR(s.range_m, 0.6, kRowTol);
+  expectFoundAt(b, kWallType, 1.75, 0.05);
+  expectFoundAt(b, kStripeType, 0.6);
   // One floor pixel (noise) right above a wall does not make it flat.
   Bands n;
   n.paint(2.0, 2.0 * 0.25 / 0.15, kWhite).paint(2.0 * 0.25 / 0.15, 1e9, kUnknown);
   n.paintRow(static_cast<int>(std::floor(n.row(2.0 * 0.25 / 0.15))), kFloor);
   EXPECT_TRUE(n.detect(kWallType).valid);
+}
+
+TEST(WallOrStripe, AWallTheTableCallsPartlyUnknownIsOneSet) {
+  // A beige wall 10 cm high at 1 m whose rows go 2 to white, 1 to unknown: no
+  // white run reaches k = 3, white and unknown together do (white 2/3 of it).
+  const double top = 1.0 * 0.25 / 0.15;
+  auto wall = [&](Bands& b, std::uint8_t room = kRed) {
+    b.paint(1.0, top, kWhite).paint(top, 1e9, room);
+    const int v0 = static_cast<int>(std::floor(b.row(1.0)));
+    const int v1 = static_cast<int>(std::ceil(b.row(top)));
+    for (int v = v0 - 2; v > v1; v -= 3) b.paintRow(v, kUnknown);
+  };
+  Config white_only = config();
+  white_only.objects.types[kWallType].ok = {"white"};
+  Bands before(5.0, white_only);
+  wall(before);
+  EXPECT_FALSE(before.detect(kWallType).valid);
+  Bands b;
+  wall(b);
+  expectFoundAt(b, kWallType, 1.0);
+  // Under a room the table calls unknown too (more unknown than white in all),
+  // the set is its part that passes the count: the wall, ending at its top.
+  Bands r;
+  wall(r, kUnknown);
+  const Detection u = r.detect(kWallType);
+  ASSERT_TRUE(u.valid);
+  EXPECT_NEAR(u.range_m, 1.0, kRowTol);
+  const double wall_rows = r.row(1.0) - r.row(top);  // one pixel per row straight ahead
+  EXPECT_LE(u.last_pixel - u.first_pixel + 1, wall_rows + 2);
+}
+
+TEST(WallOrStripe, ALineSeenEndOnThatRunsIntoABoxIsThinInItsLead) {
+  // A 5 cm line from 0.6 to 1.5 m straight ahead, an unknown box beyond it:
+  // one set of white, then unknown, wide across in the box but thin where it
+  // begins. The line is a stripe and the box an obstacle at its own range.
+  Bands b;
+  b.paintStrip(0.6, 1.5, 0.025, kWhite).paint(1.5, 1e9, kUnknown);
+  EXPECT_FALSE(b.detect(kWallType).valid);
+  expectFoundAt(b, kStripeType, 0.6);
+  expectFoundAt(b, kObstacleType, 1.5);
+}
+
+TEST(WallOrStripe, ALineRunningOntoAMatIsThinInItsOwnClassAndTheWallBehindIsFound) {
+  // A 5 cm line from 0.6 to 1.5 m straight ahead runs onto a mat the table
+  // calls unknown (beside it from 0.8 m, across the ray from 1.5 to 1.7 m);
+  // behind the mat, a 10 cm wall. Walked over white and unknown, the line's
+  // middle is wide (the mat beside it); over white alone it is 5 cm.
+  const double top = 1.7 * 0.25 / 0.15;
+  Bands b;
+  b.paintStrip(0.8, 1.7, 0.6, kUnknown).paintStrip(0.6, 1.5, 0.025, kWhite);
+  b.paint(1.7, top, kWhite).paint(top, 1e9, kRed);
+  expectFoundAt(b, kWallType, 1.7, 0.05);
+  expectFoundAt(b, kStripeType, 0.6);
 }
 
 TEST(WallOrStripe, ASetRunningToTheEndOfTheViewNeedsOnlyItsAbsoluteWidth) {
@@ -293,31 +349,31 @@ TEST(WallOrStripe, ALineSeenEndOnIsThinAcrossTheRayAndSoAStripe) {
 }
 
 TEST(WallOrStripe, TheWalkAcrossStepsOverNoiseAndCountsTheImageSideAsWide) {
-  // A wall of full rows with unknown speckle: columns of 1-2 pixels beside the
+  // A wall of full rows with speckle of another class: columns of 1-2 pixels beside the
   // ray do not end the walk across it.
   Bands b;
   b.paint(1.0, 1.5, kWhite).paint(1.5, 1e9, kUnknown);
   for (int v = 0; v < 240; ++v) {
-    for (int u : {157, 158, 163, 170, 171}) b.set(u, v, kUnknown);
+    for (int u : {157, 158, 163, 170, 171}) b.set(u, v, kRed);
   }
   EXPECT_TRUE(b.detect(kWallType).valid);
-  // Three unknown columns in a row end it on that side: 4 cm of white between
+  // Three such columns in a row end it on that side: 4 cm of white between
   // them, and the other side reaches the image's border: still wide.
   Bands c;
   c.paint(1.0, 1.5, kWhite).paint(1.5, 1e9, kUnknown);
   for (int v = 0; v < 240; ++v) {
-    for (int u : {163, 164, 165}) c.set(u, v, kUnknown);
+    for (int u : {163, 164, 165}) c.set(u, v, kRed);
   }
   EXPECT_TRUE(c.detect(kWallType).valid);
   // Closed on both sides within 5 cm: a line.
   for (int v = 0; v < 240; ++v) {
-    for (int u : {153, 154, 155}) c.set(u, v, kUnknown);
+    for (int u : {153, 154, 155}) c.set(u, v, kRed);
   }
   EXPECT_FALSE(c.detect(kWallType).valid);
 }
 
 TEST(WallOrStripe, AWalkAcrossABridgedSetStartsOnItsOwnClass) {
-  // A wall that bridges noise: a 2-row band of unknown across the ray right at
+  // A wall that bridges noise: a 2-row band of another class across the ray right at
   // the set's middle pixel must not close the walk at once.
   Config c = config();
   c.objects.types[kWallType].bridge_px = 2;
@@ -326,8 +382,8 @@ TEST(WallOrStripe, AWalkAcrossABridgedSetStartsOnItsOwnClass) {
   const int v_hi = static_cast<int>(std::floor(b.row(1.0)));
   const int v_lo = static_cast<int>(std::floor(b.row(1.5))) + 1;
   const int mid = v_hi - (v_hi - v_lo) / 2;
-  b.paintRow(mid, kUnknown);
-  b.paintRow(mid + 1, kUnknown);
+  b.paintRow(mid, kRed);
+  b.paintRow(mid + 1, kRed);
   const Detection w = b.detect(kWallType);
   ASSERT_TRUE(w.valid);
   EXPECT_NEAR(w.range_m, 1.0, kRowTol);

@@ -31,8 +31,10 @@ struct ObjectRule {
   // covers at least d·H/(h−H) of ground as if flat; a flat line only its width.
   double min_width_rel = 0.0;
   // Ground width (m) the set must also cover *across* the ray (0: off): from
-  // the set's middle pixel, the image is walked across the scan line both ways
-  // over pixels of the `ok` classes (gaps of up to 2 other pixels), and the two
+  // the set's middle pixel (and, of a set of several ok classes, from the
+  // middle of its lead: algorithm.md §5), the image is walked across the scan
+  // line both ways over pixels of the `best` class (gaps of up to 2 other
+  // pixels), and the two
   // ends are placed on the floor. A field line is thin on the ground in some
   // direction: seen end-on it is long along the ray but only its width across
   // it. An upright wall is wide across (and its pixels above the horizon, or

@@ -120,6 +120,8 @@ class ObjectIdentifier {
  private:
   struct Rule {
     std::array<bool, 256> ok{};
+    bool several_ok = false;            // more than one ok class
+    std::array<bool, 256> best_only{};  // `best` alone: what walks across go over
     int best = 0;
     int k = 5;
     double min_width_m = 0.0;

@@ -126,11 +126,15 @@ std::uint32_t walkStartPixel(const Rule& rule, const Run* runs, std::uint32_t a,
 }
 
 // The last run of the lead of the set of runs a..b: its runs before the first
-// run of another class than `best` longer than 2 pixels (noise).
+// run of another class than `best` longer than kLeadNoisePx (noise).
+constexpr std::uint32_t kLeadNoisePx = 2;
 template <class Rule>
 std::uint32_t leadEnd(const Rule& rule, const Run* runs, std::uint32_t a, std::uint32_t b) {
   std::uint32_t lead = a;
-  while (lead < b && (runs[lead + 1].class_id == rule.best || runs[lead + 1].count <= 2)) ++lead;
+  while (lead < b &&
+         (runs[lead + 1].class_id == rule.best || runs[lead + 1].count <= kLeadNoisePx)) {
+    ++lead;
+  }
   return lead;
 }
 
@@ -256,21 +260,23 @@ void ObjectIdentifier::walkStarts(const ScanGeometry& g, const ScanRuns& scan,
       const Run* runs = scan.runs(static_cast<int>(k));
       const std::uint32_t n = scan.numRuns(static_cast<int>(k));
       const ScanRay& ray = g.rays()[k];
-      auto middle = [&](std::uint32_t a, std::uint32_t b) {
-        for (const std::uint32_t i :
-             {walkStartPixel(rule, runs, a, b), baseWalkPixel(rule, runs, a, b)}) {
-          out.push_back(
-              {static_cast<int>(k), i, reachPx(g.camera(), ray, g.pixels(ray)[i], metres)});
-        }
+      auto start = [&](std::uint32_t i) {
+        out.push_back({static_cast<int>(k), i, reachPx(g.camera(), ray, g.pixels(ray)[i], metres)});
+      };
+      auto middle = [&](std::uint32_t a, std::uint32_t b) {  // as passes() walks
+        const std::uint32_t mid = walkStartPixel(rule, runs, a, b);
+        const std::uint32_t base = baseWalkPixel(rule, runs, a, b);
+        start(mid);
+        if (base != mid) start(base);
       };
       // The sets identify() forms: maximal across bridged runs, and the
-      // unbridged pieces within them.
+      // unbridged pieces within them (tried only where the rule bridges).
       for (std::uint32_t j = 0; j < n; ++j) {
         if (!rule.ok[runs[j].class_id]) continue;
         if (rule.several_ok && runs[j].class_id != rule.best) continue;
         const std::uint32_t last = setEnd(rule, runs, n, j);
         middle(j, last);
-        for (std::uint32_t q = j; q <= last; ++q) {
+        for (std::uint32_t q = j; rule.bridge_px > 0 && q <= last; ++q) {
           if (!rule.ok[runs[q].class_id]) continue;
           const std::uint32_t first = q;
           while (q + 1 <= last && rule.ok[runs[q + 1].class_id]) ++q;
@@ -372,22 +378,26 @@ void ObjectIdentifier::floorShade(const ScanGeometry& g, const ScanRay& ray,
     d = setDetection(g, ray, set_first, set_last);
     return true;
   };
+  // Pixels first..last join the set (begin it, if there is none).
+  const auto join = [&](std::uint32_t first, std::uint32_t last) {
+    if (!in_set) {
+      in_set = true;
+      set_first = first;
+      set_px = 0;
+    }
+    set_last = last;
+    set_px += static_cast<int>(last - first + 1);
+    gap = 0;
+  };
+  const Rule& own = rules_[static_cast<std::size_t>(shade_type_)];
   constexpr int kNoisePx = 2;  // pixels of another class or shade inside a set
   for (std::uint32_t j = 0; j < n && runs[j].first < limit; ++j) {
     const Run& r = runs[j];
     if (!floor_[r.class_id]) {
       // Pixels of the type's own classes belong to the set whatever their
       // shade: a dark box the table calls partly floor, partly unknown.
-      if (rules_[static_cast<std::size_t>(shade_type_)].ok[r.class_id]) {
-        if (!in_set) {
-          in_set = true;
-          set_first = r.first;
-          set_px = 0;
-        }
-        const std::uint32_t e = std::min<std::uint32_t>(r.first + r.count, limit);
-        set_last = e - 1;
-        set_px += static_cast<int>(e - r.first);
-        gap = 0;
+      if (own.ok[r.class_id]) {
+        join(r.first, std::min<std::uint32_t>(r.first + r.count, limit) - 1);
         continue;
       }
       if (in_set && r.count <= kNoisePx) continue;
@@ -400,14 +410,7 @@ void ObjectIdentifier::floorShade(const ScanGeometry& g, const ScanRay& ray,
       const int y = luma[i];
       // y < ratio · (ref_sum / ref_px), in integers: ratio in 1/256ths.
       if (ref_count == ref_px && y * ref_px * 256 < ratio_q8 * ref_sum) {
-        if (!in_set) {
-          in_set = true;
-          set_first = i;
-          set_px = 0;
-        }
-        set_last = i;
-        ++set_px;
-        gap = 0;
+        join(i, i);
         continue;
       }
       if (in_set) {

@@ -3,6 +3,8 @@
 //
 //   model_vision   RadialModel::visionUpdate of one frame (Figure 3)
 //   model_motion   RadialModel::motionUpdate for one odometry step (Figure 4)
+//   model_motion_keep_near   the same with model.keep_near_m 0.3 (the presets'):
+//                  each point's motion since it was seen is counted too
 //   grid_raytrace  the same frame into a robot-centred occupancy grid at 5 cm:
 //                  every in-view ray traced cell by cell (free) to its end (occupied),
 //                  as costmap_2d's ObstacleLayer does
@@ -52,8 +54,8 @@ VisionFrame makeFrame(int angles, int types, double heading, unsigned seed) {
 }
 
 // A model that has looked all around (the motion update moves every point).
-RadialModel fullModel(int angles, int types) {
-  RadialModel m({}, angles, types);
+RadialModel fullModel(int angles, int types, const ModelOptions& options = {}) {
+  RadialModel m(options, angles, types);
   for (int h = 0; h < 6; ++h) (void)m.visionUpdate(makeFrame(angles, types, h * kPi / 3, h), 0.0);
   return m;
 }
@@ -71,8 +73,10 @@ void BM_ModelVision(benchmark::State& state, int angles, int types) {
   state.counters["bytes"] = static_cast<double>(m.memoryBytes());
 }
 
-void BM_ModelMotion(benchmark::State& state, int angles, int types) {
-  RadialModel m = fullModel(angles, types);
+void BM_ModelMotion(benchmark::State& state, int angles, int types, double keep_near_m) {
+  ModelOptions options;
+  options.keep_near_m = keep_near_m;
+  RadialModel m = fullModel(angles, types, options);
   Eigen::Isometry2d step = Eigen::Isometry2d::Identity();
   step.translate(Eigen::Vector2d(-0.2 / 31.25, 0.0));  // 0.2 m/s at 31.25 Hz
   step.rotate(0.01);
@@ -182,7 +186,9 @@ void registerModelBenchmarks() {
   for (int angles : {72, 360}) {
     const std::string shape = std::to_string(angles) + "x8";
     benchmark::RegisterBenchmark(("model_vision/" + shape).c_str(), BM_ModelVision, angles, 8);
-    benchmark::RegisterBenchmark(("model_motion/" + shape).c_str(), BM_ModelMotion, angles, 8);
+    benchmark::RegisterBenchmark(("model_motion/" + shape).c_str(), BM_ModelMotion, angles, 8, 0.0);
+    benchmark::RegisterBenchmark(("model_motion_keep_near/" + shape).c_str(), BM_ModelMotion,
+                                 angles, 8, 0.3);
     for (double side : {5.0, 10.0, 20.0}) {
       const std::string r = "/r" + std::to_string(static_cast<int>(side / 2));
       benchmark::RegisterBenchmark(("grid_raytrace/" + shape + r).c_str(), BM_GridRaytrace, angles,
@@ -200,7 +206,7 @@ void registerModelBenchmarks() {
     const std::string name =
         std::to_string(angles) + "x8/r" + std::to_string(static_cast<int>(side / 2));
     benchmark::RegisterBenchmark(("model_vision/" + name).c_str(), BM_ModelVision, angles, 8);
-    benchmark::RegisterBenchmark(("model_motion/" + name).c_str(), BM_ModelMotion, angles, 8);
+    benchmark::RegisterBenchmark(("model_motion/" + name).c_str(), BM_ModelMotion, angles, 8, 0.0);
   }
   for (double side : {5.0, 10.0, 20.0}) {
     const std::string r = "/r" + std::to_string(static_cast<int>(side / 2));

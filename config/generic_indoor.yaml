@@ -37,6 +37,11 @@ scan:
 
 model:
   too_old_s: 4.0              # forget what was not seen again for 4 s
+  # ... except within 0.4 m of the body's centre (the view begins 0.37 m ahead
+  # of it: what is nearer the camera never sees again): forgotten once odometry
+  # has moved it 0.5 m since it was seen (docs/algorithm.md §6).
+  keep_near_m: 0.4
+  keep_near_moved_m: 0.5
   max_gap_m: 0.3              # connect neighbouring points closer than this
 
 behavior:

@@ -70,6 +70,11 @@ scan:
 # pixels and 0.1 m of floor by a robot's uniform becomes that robot.
 model:
   too_old_s: 4.0              # forget what was not seen again for 4 s
+  # ... except within 0.3 m of the body's centre (the camera sees the floor from
+  # 0.26 m: what is nearer it never sees again): forgotten once odometry has
+  # moved it 0.5 m since it was seen (drift grows with motion, not time; §6).
+  keep_near_m: 0.3
+  keep_near_moved_m: 0.5
   max_gap_m: 0.3              # connect neighbouring points closer than this
 
 # The paper's wander (section IV). Stripes and the ball are walked over / through.

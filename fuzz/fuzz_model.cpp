@@ -15,6 +15,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   vsonar::ModelOptions o;
   o.too_old_s = p.ConsumeFloatingPointInRange<double>(0.01, 100.0);
   o.max_gap_m = p.ConsumeFloatingPointInRange<double>(0.001, 10.0);
+  o.keep_near_m = p.ConsumeBool() ? p.ConsumeFloatingPointInRange<double>(0.0, 2.0) : 0.0;
+  o.keep_near_moved_m = p.ConsumeFloatingPointInRange<double>(0.001, 5.0);
   const int angles = p.PickValueInArray({4, 8, 72, 360});
   const int types = p.ConsumeIntegralInRange<int>(1, 32);
   vsonar::RadialModel model(o, angles, types);
@@ -46,7 +48,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const Eigen::Isometry2d m = Eigen::Translation2d(p.ConsumeFloatingPoint<double>(),
                                                        p.ConsumeFloatingPoint<double>()) *
                                   Eigen::Rotation2Dd(p.ConsumeFloatingPoint<double>());
-      model.motionUpdate(m, t);
+      if (p.ConsumeBool()) {
+        model.motionUpdate(m, t);
+      } else {
+        model.ageUpdate(t);
+      }
+    }
+    for (int k = 0; k < angles; ++k) {  // remembers() on every point, whatever it holds
+      const vsonar::ModelPoint q = model.at(k, 0);
+      (void)model.remembers(q, t);
+      vsonar::fuzz::check(!q.valid || (q.moved_m >= 0.0 && q.moved_m <= o.keep_near_moved_m),
+                          "a point has moved between 0 and keep_near_moved_m");
     }
     model.scan(p.ConsumeIntegral<std::uint32_t>(), t, ranges);
     for (double r : ranges)

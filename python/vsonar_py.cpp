@@ -334,8 +334,8 @@ struct Sonar {
     return d;
   }
 
-  // The model's points: one row (slice angle, type, x, y, last seen) per
-  // (slice, type) that holds one.
+  // The model's points: one row (slice angle, type, x, y, last seen, moved
+  // since) per (slice, type) that holds one.
   py::dict modelPoints() {
     std::lock_guard<std::mutex> lock(mutex);
     const RadialModel& m = sonar->model();
@@ -344,18 +344,21 @@ struct Sonar {
       for (int t = 0; t < m.numTypes(); ++t) {
         const ModelPoint p = m.at(k, t);
         if (!p.valid) continue;
-        rows.insert(rows.end(), {k * m.angleIncrementRad(), double(t), p.x_m, p.y_m,
-                                 p.last_seen_s});
+        rows.insert(rows.end(),
+                    {k * m.angleIncrementRad(), double(t), p.x_m, p.y_m, p.last_seen_s, p.moved_m});
       }
-    const py::ssize_t n = static_cast<py::ssize_t>(rows.size() / 5);
-    py::array_t<double> angle(n), x(n), y(n), seen(n);
+    constexpr std::size_t kCols = 6;
+    const py::ssize_t n = static_cast<py::ssize_t>(rows.size() / kCols);
+    py::array_t<double> angle(n), x(n), y(n), seen(n), moved(n);
     py::array_t<int> type(n);
     for (py::ssize_t i = 0; i < n; ++i) {
-      angle.mutable_data()[i] = rows[5 * i];
-      type.mutable_data()[i] = static_cast<int>(rows[5 * i + 1]);
-      x.mutable_data()[i] = rows[5 * i + 2];
-      y.mutable_data()[i] = rows[5 * i + 3];
-      seen.mutable_data()[i] = rows[5 * i + 4];
+      const double* row = &rows[kCols * static_cast<std::size_t>(i)];
+      angle.mutable_data()[i] = row[0];
+      type.mutable_data()[i] = static_cast<int>(row[1]);
+      x.mutable_data()[i] = row[2];
+      y.mutable_data()[i] = row[3];
+      seen.mutable_data()[i] = row[4];
+      moved.mutable_data()[i] = row[5];
     }
     py::dict d;
     d["angle_rad"] = angle;
@@ -363,6 +366,7 @@ struct Sonar {
     d["x_m"] = x;
     d["y_m"] = y;
     d["last_seen_s"] = seen;
+    d["moved_m"] = moved;
     return d;
   }
 
@@ -593,24 +597,31 @@ PYBIND11_MODULE(vsonar, m) {
       .def("add_frame", &Sonar::addFrame, py::arg("t"), py::arg("frame"),
            py::arg("pose") = py::none(), py::arg("format") = "auto",
            "A frame taken at t (None: a frame without a usable image); False when skipped")
-      .def("scan", &Sonar::scanArray, "REP-117 ranges of the avoid types, one per slice from angle 0")
-      .def_property_readonly("angle_increment", [](const Sonar& s) { return s.sonar->model().angleIncrementRad(); })
+      .def("scan", &Sonar::scanArray,
+           "REP-117 ranges of the avoid types, one per slice from angle 0")
+      .def_property_readonly("angle_increment",
+                             [](const Sonar& s) { return s.sonar->model().angleIncrementRad(); })
       .def("command", &Sonar::command, py::arg("now") = py::none(),
            "The wander command at now (default: the last frame's stamp)")
       .def("model_points", &Sonar::modelPoints,
-           "The radial model (Figure 6): arrays angle_rad, type, x_m, y_m, last_seen_s")
+           "The radial model (Figure 6): arrays angle_rad, type, x_m, y_m, last_seen_s, moved_m "
+           "(how far odometry moved the point since it was seen: model.keep_near_m)")
       .def("record", &Sonar::record, py::arg("frame") = 0, py::arg("name") = "",
            py::arg("odometry") = "odometry.csv",
            "vsonar run's JSON line of the last frame, as a dict (frame: its index, name: its "
            "name in the warnings, odometry: the odometry's name in them)")
       .def("warnings", &Sonar::warnings,
            "The loop's warnings about the last frame and the odometry given before it")
-      .def_property_readonly("time", [](Sonar& s) {
-        std::lock_guard<std::mutex> lock(s.mutex);
-        return s.sonar->time(); })
-      .def_property_readonly("last_frame_had_vision", [](Sonar& s) {
-        std::lock_guard<std::mutex> lock(s.mutex);
-        return s.sonar->lastFrameHadVision(); })
+      .def_property_readonly("time",
+                             [](Sonar& s) {
+                               std::lock_guard<std::mutex> lock(s.mutex);
+                               return s.sonar->time();
+                             })
+      .def_property_readonly("last_frame_had_vision",
+                             [](Sonar& s) {
+                               std::lock_guard<std::mutex> lock(s.mutex);
+                               return s.sonar->lastFrameHadVision();
+                             })
       .def_property_readonly("detections", &Sonar::detections,
                              "The detections of the last frame with vision");
 }

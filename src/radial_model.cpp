@@ -12,6 +12,12 @@ Status ModelOptions::validate() const {
   if (!(too_old_s > 0.0) || !std::isfinite(too_old_s)) {
     return Error{"model.too_old_s must be a positive number of seconds"};
   }
+  if (!(keep_near_m >= 0.0) || !std::isfinite(keep_near_m)) {
+    return Error{"model.keep_near_m must be a distance >= 0 (0: off)"};
+  }
+  if (!(keep_near_moved_m > 0.0) || !std::isfinite(keep_near_moved_m)) {
+    return Error{"model.keep_near_moved_m must be a positive distance"};
+  }
   if (!(max_gap_m > 0.0)) return Error{"model.max_gap_m must be > 0"};
   if (!(max_odometry_step_m > 0.0)) return Error{"model.max_odometry_step_m must be > 0"};
   if (!(max_odometry_step_rad > 0.0)) return Error{"model.max_odometry_step_rad must be > 0"};
@@ -27,11 +33,17 @@ RadialModel::RadialModel(const ModelOptions& options, int num_angles, int num_ty
       scratch_(static_cast<std::size_t>(num_angles)),
       moved_slice_(static_cast<std::size_t>(num_angles)),
       clear_seen_(points_.size(), -std::numeric_limits<float>::infinity()),
-      clear_scratch_(static_cast<std::size_t>(num_angles)) {
+      clear_scratch_(static_cast<std::size_t>(num_angles)),
+      half_cos_(std::cos(0.5 * increment_)),
+      half_sin_(std::sin(0.5 * increment_)) {
+  if (options_.keep_near_m > 0.0) {
+    moved_.assign(points_.size(), 0);
+    moved_scratch_.assign(scratch_.size(), 0);
+  }
+  lower_x_.reserve(static_cast<std::size_t>(num_angles));
+  lower_y_.reserve(static_cast<std::size_t>(num_angles));
   for (int k = 0; k < num_angles; ++k) {
-    const double c = k * increment_, lo = c - 0.5 * increment_;
-    centre_x_.push_back(std::cos(c));
-    centre_y_.push_back(std::sin(c));
+    const double lo = k * increment_ - 0.5 * increment_;
     lower_x_.push_back(std::cos(lo));
     lower_y_.push_back(std::sin(lo));
   }
@@ -51,22 +63,32 @@ ModelPoint RadialModel::at(int slice, int type) const {
     p.x_m = s.x;
     p.y_m = s.y;
     p.last_seen_s = epoch_s_ + s.t;
+    if (!moved_.empty())
+      p.moved_m = movedMetres(moved_[static_cast<std::size_t>(type) * num_angles_ + slice]);
   }
   return p;
+}
+
+bool RadialModel::remembers(const ModelPoint& p, double time_s) const {
+  if (!p.valid) return false;
+  if (time_s - p.last_seen_s <= options_.too_old_s) return true;
+  return !moved_.empty() && p.range() < options_.keep_near_m &&
+         p.moved_m < options_.keep_near_moved_m;
 }
 
 std::size_t RadialModel::memoryBytes() const {
   return sizeof(*this) + points_.capacity() * sizeof(Stored) +
          scratch_.capacity() * sizeof(Stored) + moved_slice_.capacity() * sizeof(int) +
+         (moved_.capacity() + moved_scratch_.capacity()) * sizeof(std::uint16_t) +
          (clear_seen_.capacity() + clear_scratch_.capacity()) * sizeof(float) +
-         (centre_x_.capacity() + centre_y_.capacity() + lower_x_.capacity() + lower_y_.capacity()) *
-             sizeof(double);
+         (lower_x_.capacity() + lower_y_.capacity()) * sizeof(double);
 }
 
 float RadialModel::relativeTime(double time_s) {
-  // Stored times are float seconds after the epoch. Every point that matters is
-  // younger than too_old_s, so moving the epoch up to now every ~17 minutes
-  // keeps their resolution below 0.1 ms however long the robot runs.
+  // Stored times are float seconds after the epoch. Every point whose age
+  // decides anything is younger than too_old_s (one kept by keep_near_m past it
+  // goes by its motion), so moving the epoch up to now every ~17 minutes keeps
+  // their resolution below 0.1 ms however long the robot runs.
   constexpr double kRebaseAfterS = 1024.0;
   if (!has_epoch_) {
     has_epoch_ = true;
@@ -156,6 +178,7 @@ Status RadialModel::visionUpdate(const VisionFrame& frame, double time_s) {
         m.x = static_cast<float>(v.x_m);
         m.y = static_cast<float>(v.y_m);
         m.t = now;
+        if (!moved_.empty()) moved_[static_cast<std::size_t>(i) * num_angles_ + a] = 0;
       }
     }
   }
@@ -164,8 +187,14 @@ Status RadialModel::visionUpdate(const VisionFrame& frame, double time_s) {
 
 void RadialModel::motionUpdate(const Eigen::Isometry2d& new_T_old, double time_s) {
   const float now = relativeTime(time_s);
-  for (int i = 0; i < num_types_; ++i) motionUpdateType(i, new_T_old, now);
+  for (int i = 0; i < num_types_; ++i) motionUpdateType(i, new_T_old, now, true);
   turnClearMarks(std::atan2(new_T_old.linear()(1, 0), new_T_old.linear()(0, 0)));
+}
+
+void RadialModel::ageUpdate(double time_s) {
+  const float now = relativeTime(time_s);
+  for (int i = 0; i < num_types_; ++i)
+    motionUpdateType(i, Eigen::Isometry2d::Identity(), now, false);
 }
 
 void RadialModel::turnClearMarks(double turn_rad) {
@@ -201,35 +230,53 @@ void RadialModel::turnClearMarks(double turn_rad) {
   }
 }
 
-void RadialModel::motionUpdateType(int type, const Eigen::Isometry2d& new_T_old, float now) {
+void RadialModel::motionUpdateType(int type, const Eigen::Isometry2d& new_T_old, float now,
+                                   bool keep_near) {
   Stored* const row = &points_[static_cast<std::size_t>(type) * num_angles_];
   const double too_old = options_.too_old_s;
+  // With keep_near_m: each point's share of keep_near_moved_m moved since seen.
+  std::uint16_t* const moved =
+      moved_.empty() ? nullptr : &moved_[static_cast<std::size_t>(type) * num_angles_];
+  const double near2 = options_.keep_near_m * options_.keep_near_m;
+  const double share_per_m = kFullyMoved / options_.keep_near_moved_m;
   // Age out and move every point (m_old). Each moved point is rounded to what
   // is stored before its slice is found, so a stored point always lies inside
   // its slice. A point (nearly) on the robot keeps its slice.
   for (int a = 0; a < num_angles_; ++a) {
     Stored& m = row[a];
     if (!m.valid()) continue;
-    if (double{now} - m.t > too_old) {
+    if (double{now} - m.t > too_old &&
+        !(keep_near && moved != nullptr && squaredRange(m.x, m.y) < near2 &&
+          moved[a] < kFullyMoved)) {
       m.x = std::numeric_limits<float>::quiet_NaN();
       continue;
     }
-    const Eigen::Vector2d p = new_T_old * Eigen::Vector2d(m.x, m.y);
+    const Eigen::Vector2d old(m.x, m.y);
+    const Eigen::Vector2d p = new_T_old * old;
+    if (moved != nullptr) {
+      // NaN (a transform that is not finite) saturates: such a point has moved.
+      const double share = moved[a] + std::round((p - old).norm() * share_per_m);
+      moved[a] = share < kFullyMoved ? static_cast<std::uint16_t>(share) : kFullyMoved;
+    }
     m.x = static_cast<float>(p.x());
     m.y = static_cast<float>(p.y());
     const double x = m.x, y = m.y;
     moved_slice_[static_cast<std::size_t>(a)] = x * x + y * y < 1e-6 ? a : sliceOfPoint(x, y);
   }
-  auto keepNearest = [&](int slice, float x, float y, float t) {
+  auto keepNearest = [&](int slice, float x, float y, float t, std::uint16_t share) {
     Stored& s = scratch_[static_cast<std::size_t>(slice)];
-    if (!s.valid() || squaredRange(x, y) <= squaredRange(s.x, s.y)) s = Stored{x, y, t};
+    if (!s.valid() || squaredRange(x, y) <= squaredRange(s.x, s.y)) {
+      s = Stored{x, y, t};
+      if (moved != nullptr) moved_scratch_[static_cast<std::size_t>(slice)] = share;
+    }
   };
   for (Stored& s : scratch_) s.x = std::numeric_limits<float>::quiet_NaN();
   for (int a = 0; a < num_angles_; ++a) {
     const Stored& p = row[a];
     if (!p.valid()) continue;
     const int theta = moved_slice_[static_cast<std::size_t>(a)];
-    keepNearest(theta, p.x, p.y, p.t);
+    const std::uint16_t p_moved = moved != nullptr ? moved[a] : 0;
+    keepNearest(theta, p.x, p.y, p.t, p_moved);
     const int b = (a + 1) % num_angles_;
     const Stored& q = row[b];
     if (!q.valid()) continue;
@@ -245,21 +292,24 @@ void RadialModel::motionUpdateType(int type, const Eigen::Isometry2d& new_T_old,
       steps = num_angles_ - steps;
       dir = -1;
     }
-    const float last_seen = std::min(p.t, q.t);
+    const float last_seen = std::min(p.t, q.t);  // the older of the two, in both
+    const std::uint16_t moved_since = moved != nullptr ? std::max(p_moved, moved[b]) : 0;
     for (int s = 1; s < steps; ++s) {
       const int nu = ((theta + dir * s) % num_angles_ + num_angles_) % num_angles_;
-      const Eigen::Vector2d u(centre_x_[static_cast<std::size_t>(nu)],
-                              centre_y_[static_cast<std::size_t>(nu)]);
+      const double lx = lower_x_[static_cast<std::size_t>(nu)];
+      const double ly = lower_y_[static_cast<std::size_t>(nu)];
+      const Eigen::Vector2d u(lx * half_cos_ - ly * half_sin_, lx * half_sin_ + ly * half_cos_);
       // pp + t d = r u, r > 0:  solve the 2x2 system by Cramer's rule.
       const double den = d.x() * u.y() - d.y() * u.x();
       if (std::abs(den) < 1e-12) continue;
       const double t = (pp.y() * u.x() - pp.x() * u.y()) / den;
       const Eigen::Vector2d x = pp + t * d;
       if (t < -1e-9 || t > 1 + 1e-9 || x.dot(u) <= 0) continue;  // Intersects(line, ν)
-      keepNearest(nu, static_cast<float>(x.x()), static_cast<float>(x.y()), last_seen);
+      keepNearest(nu, static_cast<float>(x.x()), static_cast<float>(x.y()), last_seen, moved_since);
     }
   }
   std::copy(scratch_.begin(), scratch_.end(), row);
+  if (moved != nullptr) std::copy(moved_scratch_.begin(), moved_scratch_.end(), moved);
 }
 
 void RadialModel::nearestRanges(std::uint32_t type_mask, std::vector<double>& out) const {

@@ -199,6 +199,134 @@ TEST(RadialModel, OldObservationsVanish) {
   EXPECT_FALSE(m.at(0, 0).valid);
 }
 
+// vsonar's addition to Figure 4 (model.keep_near_m): what lies beside the body,
+// where the camera cannot see it again, is forgotten as the robot moves, not as
+// time passes.
+ModelOptions keepNear() {
+  ModelOptions o;
+  o.too_old_s = 1.0;
+  o.keep_near_m = 0.3;
+  o.keep_near_moved_m = 0.5;
+  return o;
+}
+
+TEST(KeepNear, APointBesideARobotTurningInPlaceOutlivesTooOldUntilItHasMovedEnough) {
+  for (const bool on : {false, true}) {
+    RadialModel m(on ? keepNear() : ModelOptions{}, kAngles, kTypes);
+    ModelOptions paper;
+    paper.too_old_s = 1.0;
+    if (!on) m = RadialModel(paper, kAngles, kTypes);
+    ASSERT_TRUE(m.visionUpdate(frameSeeing(-2, 2, 0.2, 3.0, {{0, 0.25}}), 0.0).ok());
+    // Turning 0.1 rad every 0.25 s: the point 0.25 m away moves 0.025 m a step.
+    auto find = [&m] {
+      for (int k = 0; k < kAngles; ++k)
+        if (m.at(k, 0).valid) return m.at(k, 0);
+      return ModelPoint{};
+    };
+    int step = 0;
+    for (; step < 19; ++step) m.motionUpdate(motion(0, 0, 0.1), 0.25 * (step + 1));
+    const ModelPoint p = find();
+    if (!on) {
+      EXPECT_FALSE(p.valid) << "the paper: gone after too_old_s (1 s), 4.75 s ago";
+      continue;
+    }
+    ASSERT_TRUE(p.valid) << "4.75 s old, beside the body, 0.475 m moved";
+    EXPECT_NEAR(p.range(), 0.25, 1e-5);
+    EXPECT_NEAR(p.moved_m, 19 * 2 * 0.25 * std::sin(0.05), 1e-3);
+    EXPECT_TRUE(m.remembers(p, 4.75));
+    EXPECT_NEAR(std::atan2(p.y_m, p.x_m), -1.9, 1e-5);
+    for (; step < 23; ++step) m.motionUpdate(motion(0, 0, 0.1), 0.25 * (step + 1));
+    EXPECT_FALSE(find().valid) << "moved past keep_near_moved_m (0.5 m): forgotten";
+  }
+}
+
+TEST(KeepNear, SeeingThePointAgainStartsItsMotionAfresh) {
+  RadialModel m(keepNear(), kAngles, kTypes);
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(-2, 2, 0.2, 3.0, {{0, 0.25}}), 0.0).ok());
+  for (int step = 1; step <= 8; ++step) m.motionUpdate(motion(0, 0, 0.1), 0.25 * step);
+  for (int step = 1; step <= 8; ++step) m.motionUpdate(motion(0, 0, -0.1), 2.0 + 0.25 * step);
+  ASSERT_TRUE(m.at(0, 0).valid);
+  EXPECT_NEAR(m.at(0, 0).moved_m, 16 * 0.025, 2e-3);
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(-2, 2, 0.2, 3.0, {{0, 0.25}}), 4.0).ok());
+  EXPECT_EQ(m.at(0, 0).moved_m, 0.0);
+  EXPECT_EQ(m.at(0, 0).last_seen_s, 4.0);
+}
+
+TEST(KeepNear, FarPointsAndPointsTheRobotLeavesBehindGoByAgeAsInThePaper) {
+  RadialModel m(keepNear(), kAngles, kTypes);
+  // One point beyond keep_near_m, one within it that the robot backs away from.
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(-2, 2, 0.2, 3.0, {{0, 0.25}, {2, 1.0}}), 0.0).ok());
+  m.motionUpdate(Eigen::Isometry2d::Identity(), 0.9);
+  EXPECT_TRUE(m.at(2, 0).valid);
+  m.motionUpdate(Eigen::Isometry2d::Identity(), 1.1);
+  EXPECT_FALSE(m.at(2, 0).valid) << "1 m away: too old is too old, even standing still";
+  EXPECT_TRUE(m.at(0, 0).valid) << "beside the body, not moved: kept";
+  EXPECT_TRUE(m.remembers(m.at(0, 0), 1.2));
+  m.motionUpdate(motion(-0.1, 0, 0), 1.2);  // kept (it was near), then moved away
+  ASSERT_TRUE(m.at(0, 0).valid);
+  EXPECT_NEAR(m.at(0, 0).range(), 0.35, 1e-5);
+  EXPECT_FALSE(m.remembers(m.at(0, 0), 1.3)) << "0.35 m away now: age alone";
+  m.motionUpdate(Eigen::Isometry2d::Identity(), 1.3);
+  EXPECT_FALSE(m.at(0, 0).valid);
+}
+
+TEST(KeepNear, AFilledInPointHasMovedAsMuchAsTheMoreMovedOfItsTwo) {
+  for (const bool higher_moved_more : {false, true}) {
+    RadialModel m(keepNear(), kAngles, kTypes);
+    // A seen first and turned 2 degrees within its slice, then B seen in the
+    // neighbouring slice (A in slice 0 and B in 1, or the other way round).
+    const int a = higher_moved_more ? 1 : 0, b = 1 - a;
+    const double turn = (higher_moved_more ? -2 : 2) * kDeg;  // A: -2 or +7 degrees
+    ASSERT_TRUE(m.visionUpdate(frameSeeing(a, a, 0.1, 3.0, {{a, 0.25}}), 0.0).ok());
+    m.motionUpdate(motion(0, 0, turn), 0.1);
+    ASSERT_TRUE(m.visionUpdate(frameSeeing(b, b, 0.1, 3.0, {{b, 0.25}}), 0.1).ok());
+    const double a_moved = 2 * 0.25 * std::sin(kDeg);
+    ASSERT_TRUE(m.at(a, 0).valid);
+    EXPECT_NEAR(m.at(a, 0).moved_m, a_moved, 1e-4);
+    EXPECT_EQ(m.at(b, 0).moved_m, 0.0);
+    // 0.2 m forward: the two points spread over several slices, those between
+    // them filled.
+    m.motionUpdate(motion(0.2, 0, 0), 0.2);
+    auto sliceAfter = [&](double deg) {
+      return m.sliceOf(std::atan2(0.25 * std::sin(deg * kDeg), 0.25 * std::cos(deg * kDeg) - 0.2));
+    };
+    const int to_a = sliceAfter(a * 5 - turn / kDeg), to_b = sliceAfter(b * 5);
+    ASSERT_TRUE(m.at(to_a, 0).valid);
+    ASSERT_TRUE(m.at(to_b, 0).valid);
+    EXPECT_NEAR(m.at(to_a, 0).moved_m, a_moved + 0.2, 1e-4);
+    EXPECT_NEAR(m.at(to_b, 0).moved_m, 0.2, 1e-4);
+    auto signedSlice = [](int k) { return k > kAngles / 2 ? k - kAngles : k; };
+    const int lo = std::min(signedSlice(to_a), signedSlice(to_b));
+    const int hi = std::max(signedSlice(to_a), signedSlice(to_b));
+    ASSERT_GE(hi - lo, 4) << "slices to fill between them";
+    for (int k = lo + 1; k < hi; ++k) {
+      const ModelPoint p = m.at((k + kAngles) % kAngles, 0);
+      ASSERT_TRUE(p.valid) << "filled slice " << k;
+      EXPECT_NEAR(p.moved_m, a_moved + 0.2, 1e-4) << "filled slice " << k;
+      EXPECT_EQ(p.last_seen_s, 0.0) << "the older of the two";
+    }
+  }
+}
+
+TEST(KeepNear, WhereTwoPointsMeetInASliceTheNearerWinsWithItsOwnMotion) {
+  RadialModel m(keepNear(), kAngles, kTypes);
+  // F: 0.5 m in slice 0, turned to +2 degrees (moved 17 mm); then N seen at
+  // 0.2 m in slice 1 (+5 degrees).
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(0, 0, 0.1, 3.0, {{0, 0.5}}), 0.0).ok());
+  m.motionUpdate(motion(0, 0, -2 * kDeg), 0.1);
+  ASSERT_TRUE(m.visionUpdate(frameSeeing(1, 1, 0.1, 3.0, {{1, 0.2}}), 0.2).ok());
+  const double f_moved = 2 * 0.5 * std::sin(kDeg);
+  ASSERT_NEAR(m.at(0, 0).moved_m, f_moved, 1e-4);
+  // A 12 mm step to the left puts both in slice 0 (F at 0.6, N at 1.6 degrees).
+  m.motionUpdate(motion(0, 0.012, 0), 0.3);
+  const ModelPoint p = m.at(0, 0);
+  ASSERT_TRUE(p.valid);
+  EXPECT_FALSE(m.at(1, 0).valid);
+  EXPECT_NEAR(p.range(), 0.2, 0.01) << "the nearer wins";
+  EXPECT_NEAR(p.moved_m, 0.012, 1e-4) << "with its own motion, not F's " << f_moved + 0.012;
+  EXPECT_NEAR(p.last_seen_s, 0.2, 1e-6);
+}
+
 // As the robot walks towards a straight wall, the wall covers more and more
 // slices; connectivity fill-in keeps it whole (Figure 5's bold points).
 TEST(RadialModel, AStraightWallStaysConnectedAsTheRobotApproaches) {
@@ -332,6 +460,17 @@ TEST(RadialModel, RejectsFramesOfAnotherShape) {
   ModelOptions bad;
   bad.too_old_s = 0.0;
   EXPECT_FALSE(bad.validate().ok());
+  for (const double near : {-0.1, std::nan(""), double{INFINITY}}) {
+    ModelOptions o;
+    o.keep_near_m = near;
+    EXPECT_FALSE(o.validate().ok()) << near;
+  }
+  for (const double moved : {0.0, -1.0, std::nan(""), double{INFINITY}}) {
+    ModelOptions o;
+    o.keep_near_m = 0.3;
+    o.keep_near_moved_m = moved;
+    EXPECT_FALSE(o.validate().ok()) << moved;
+  }
 }
 
 }  // namespace

@@ -146,8 +146,9 @@ bool VisualSonar::beginFrame(double t) {
     held_first_ = (held_first_ + 1) % held_.size();
     --held_count_;
   }
-  // Without odometry the robot stands still: the motion update only ages.
-  if (!tracker_.started()) model_.motionUpdate(Eigen::Isometry2d::Identity(), t);
+  // Without odometry the robot stands still: the motion update only ages
+  // (model.keep_near_m needs odometry: without it, near points age too).
+  if (!tracker_.started()) model_.ageUpdate(t);
   have_frame_ = true;
   last_frame_s_ = t;
   last_had_vision_ = false;

@@ -283,27 +283,52 @@ struct Walk {
   }
 };
 
+// A sonar of the test config (176x144, the arena's table) with its camera
+// 0.25 m up, pitched 25 degrees, fed frames of a scene rendered where the
+// robot stands.
+struct Looker {
+  Config config;
+  CameraModel model;
+  Eigen::Isometry3d camera;
+  VisualSonar sonar;
+  int type;  // unknown_obstacle
+
+  explicit Looker(const Config& c)
+      : config(c),
+        model(CameraModel::create(toIntrinsics(c.camera.camera_info).value()).value()),
+        camera(poseFromXyzRpy({0.05, 0, 0.25}, {0, 25 * kDeg, 0}).value()),
+        sonar(VisualSonar::create(c, table(c)).value()),
+        type(objectTypeId(c.objects, "unknown_obstacle")) {}
+  static const ColorTable& table(const Config& c) {
+    static const ColorTable t = testing::trainOnArena(c);
+    return t;
+  }
+  // The frame at `t` with the robot at `p` (x, y, yaw), odometry `odom_dx` off in x.
+  void look(const sim::Scene& scene, double t, const Eigen::Vector3d& p, unsigned seed,
+            double odom_dx = 0.0) {
+    const Eigen::Isometry3d world_T_robot =
+        Eigen::Translation3d(p.x(), p.y(), 0) * Eigen::AngleAxisd(p.z(), Eigen::Vector3d::UnitZ());
+    const testing::Frame f = testing::render(scene, model, world_T_robot * camera, config, seed);
+    sonar.addOdometry(t, p.x() + odom_dx, p.y(), p.z());
+    EXPECT_TRUE(sonar.addFrame(t, f.view(176, 144), camera));
+  }
+};
+
+Config testConfig() { return testing::robocupConfig(176, 144, 56.9); }
+
 // The centre ray's unknown obstacle after each frame of `walk` in `scene`;
 // from frame `jump_at` on, the odometry says the robot is 5 m further (carried).
 std::vector<Detection> walkAndLook(const sim::Scene& scene, const Walk& walk, double memory_m,
                                    std::vector<double>* standing = nullptr, int jump_at = -1) {
-  Config config = testing::robocupConfig(176, 144, 56.9);
+  Config config = testConfig();
   config.objects.near_ground_memory_m = memory_m;
-  static const ColorTable table = testing::trainOnArena(config);
-  const CameraModel model =
-      CameraModel::create(toIntrinsics(config.camera.camera_info).value()).value();
-  const Eigen::Isometry3d camera = poseFromXyzRpy({0.05, 0, 0.25}, {0, 25 * kDeg, 0}).value();
-  VisualSonar sonar = VisualSonar::create(config, table).value();
-  const int type = objectTypeId(config.objects, "unknown_obstacle");
+  Looker l(config);
+  VisualSonar& sonar = l.sonar;
+  const int type = l.type;
   std::vector<Detection> seen;
   for (int i = 0; i <= 75; ++i) {  // 3 s at 25 Hz
     const double t = i * kFrameS;
-    const Eigen::Vector3d p = walk.at(t);
-    const Eigen::Isometry3d world_T_robot =
-        Eigen::Translation3d(p.x(), p.y(), 0) * Eigen::AngleAxisd(p.z(), Eigen::Vector3d::UnitZ());
-    const testing::Frame f = testing::render(scene, model, world_T_robot * camera, config, 50 + i);
-    sonar.addOdometry(t, p.x() + (jump_at >= 0 && i >= jump_at ? 5.0 : 0.0), p.y(), p.z());
-    EXPECT_TRUE(sonar.addFrame(t, f.view(176, 144), camera));
+    l.look(scene, t, walk.at(t), 50 + i, jump_at >= 0 && i >= jump_at ? 5.0 : 0.0);
     const VisionFrame& v = sonar.vision();
     int centre = 0;
     for (int k = 0; k < v.numRays(); ++k)
@@ -350,6 +375,92 @@ TEST(VisualSonar, GroundItStandsOnChangesOnlyAsItTravels) {
   EXPECT_LT(carried[49], 0.5);  // 0.3 m on the carpet
   EXPECT_DOUBLE_EQ(carried[50], 1.0);
   EXPECT_DOUBLE_EQ(carried.back(), 1.0);  // and turning in place does not change it
+}
+
+// model.keep_near_m (docs/algorithm.md §6): the robot sees a box ahead on its
+// right, walks on until the box is beside its body (out of view: below and
+// beside the camera's), then turns in place away from it. 5 s later the box
+// was last seen more than too_old_s (4 s) before: the paper's model has
+// forgotten it, the preset's holds it where it is. Turning on, faster, moves
+// it past keep_near_moved_m: then it is forgotten too.
+TEST(VisualSonar, WhatLiesBesideTheBodyIsForgottenByMotionNotByTime) {
+  sim::Scene scene = testing::arena();
+  sim::Box box;
+  box.centre = {0.0, -0.2};  // in the world; the robot starts at x = -0.5, facing +x
+  box.size = {0.1, 0.1, 0.15};
+  box.surface = testing::surface({120, 82, 52}, "unknown", "unknown_obstacle");
+  scene.boxes.push_back(box);
+  constexpr double kWalked = 4.0 / 3.0, kHeld = kWalked + 5.0, kEnd = kHeld + 4.0;
+  auto robotAt = [&](double t) -> Eigen::Vector3d {
+    if (t <= kWalked) return {-0.5 + 0.3 * t, 0.0, 0.0};      // 0.4 m at 0.3 m/s
+    if (t <= kHeld) return {-0.1, 0.0, 0.3 * (t - kWalked)};  // 0.3 rad/s to the left
+    return {-0.1, 0.0, 1.5 + 0.6 * (t - kHeld)};              // then 0.6 rad/s
+  };
+  for (const double keep_near_m : {0.0, 0.3}) {
+    Config config = testConfig();
+    config.model.keep_near_m = keep_near_m;
+    config.model.keep_near_moved_m = 0.8;
+    Looker l(config);
+    VisualSonar& sonar = l.sonar;
+    const int type = l.type;
+    const RadialModel& m = sonar.model();
+    double last_seen = -1.0;
+    // The box's points in the model (the slices within 20 degrees of its
+    // direction: it spans about 28): the nearest, how far it moved, and the scan there.
+    struct Held {
+      double nearest = std::numeric_limits<double>::infinity(), moved = 0.0;
+      double scanned = std::numeric_limits<double>::infinity(), range = 0.0;
+    };
+    auto held = [&](double t) {
+      const Eigen::Vector3d p = robotAt(t);
+      const Eigen::Vector2d rel =
+          Eigen::Rotation2Dd(-p.z()) * (box.centre - Eigen::Vector2d(p.x(), p.y()));
+      Held h;
+      h.range = rel.norm() - 0.05;
+      std::vector<double> scan;
+      sonar.scan(sonar.avoidMask(), scan);
+      const int centre = m.sliceOf(std::atan2(rel.y(), rel.x()));
+      for (int d = -4; d <= 4; ++d) {
+        const int k = (centre + d + m.numAngles()) % m.numAngles();
+        const ModelPoint q = m.at(k, type);
+        if (q.valid && q.range() < h.nearest) {
+          h.nearest = q.range();
+          h.moved = q.moved_m;
+        }
+        if (std::isfinite(scan[static_cast<std::size_t>(k)]))
+          h.scanned = std::min(h.scanned, scan[static_cast<std::size_t>(k)]);
+      }
+      return h;
+    };
+    for (int i = 0; i * 0.1 <= kEnd + 1e-9; ++i) {  // 10 Hz is enough for the model
+      const double t = i * 0.1;
+      const Eigen::Vector3d p = robotAt(t);
+      l.look(scene, t, p, 90 + i);
+      for (int k = 0; k < sonar.vision().numRays(); ++k) {
+        const Detection& d = sonar.vision().at(k, type);
+        const Eigen::Vector2d w = Eigen::Vector2d(p.x(), p.y()) +
+                                  Eigen::Rotation2Dd(p.z()) * Eigen::Vector2d(d.x_m, d.y_m);
+        if (d.valid && (w - box.centre).norm() < 0.15) last_seen = t;  // the box, not the room
+      }
+      if (i != static_cast<int>(std::lround(10 * kHeld)) - 1)
+        continue;  // the last frame before kHeld
+      ASSERT_GE(last_seen, 0.0) << "the box was seen";
+      ASSERT_LT(last_seen, t - config.model.too_old_s) << "and not since too_old_s";
+      const Held h = held(t);
+      if (keep_near_m == 0.0) {
+        EXPECT_FALSE(std::isfinite(h.nearest)) << "the paper: forgotten after too_old_s";
+        EXPECT_FALSE(std::isfinite(h.scanned));
+      } else {
+        EXPECT_NEAR(h.nearest, h.range, 0.05) << "kept where it is";
+        EXPECT_EQ(h.scanned, h.nearest) << "and the scan says so";
+        EXPECT_GT(h.moved, 0.2) << "it moved as the robot walked and turned";
+        EXPECT_LT(h.moved, 0.7) << "but well within keep_near_moved_m";
+      }
+    }
+    const Held gone = held(kEnd);
+    EXPECT_FALSE(std::isfinite(gone.nearest))
+        << "moved past keep_near_moved_m: forgotten (" << gone.moved << " m)";
+  }
 }
 
 }  // namespace

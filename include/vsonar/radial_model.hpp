@@ -28,6 +28,10 @@ struct ModelPoint {
   double x_m = 0.0;
   double y_m = 0.0;
   double last_seen_s = 0.0;
+  // How far it has moved in the robot's frame since it was last seen (odometry:
+  // the robot's travel and turn as they move this point), counted when
+  // model.keep_near_m > 0, up to model.keep_near_moved_m; else 0.
+  double moved_m = 0.0;
   double range() const { return std::hypot(x_m, y_m); }
 };
 
@@ -45,6 +49,9 @@ class RadialModel {
   int sliceOfPoint(double x, double y) const;
 
   ModelPoint at(int slice, int type) const;
+  // Whether a motion update at `time_s` keeps point `p` of at(): no older than
+  // too_old_s, or within keep_near_m with less than keep_near_moved_m moved.
+  bool remembers(const ModelPoint& p, double time_s) const;
 
   // Figure 3: replace the visible part of the model with what the frame saw at
   // `time_s`. Points closer than the ray's visible start are kept (too close to
@@ -55,13 +62,17 @@ class RadialModel {
 
   // Figure 4: the robot moved; `new_T_old` maps points of the old robot frame
   // into the new one (from odometry). Drops points older than too_old_s at
-  // `time_s`, moves the rest, re-bins them keeping the nearest per slice, and
-  // fills the slices between two connected neighbours by intersecting the line
-  // through them with each slice's bisector (last seen: the older of the two).
-  // The "seen clear" marks of scan() turn with the world, whole slices at a
-  // time, each taking the older of the two slices it overlaps (they fade as
-  // the robot turns; never younger).
+  // `time_s` (but not those within keep_near_m that have moved less than
+  // keep_near_moved_m since they were seen: remembers()), moves the rest, re-bins them keeping the
+  // nearest per slice, and fills the slices between two connected neighbours by intersecting the
+  // line through them with each slice's bisector (last seen: the older of the two). The "seen
+  // clear" marks of scan() turn with the world, whole slices at a time, each taking the older of
+  // the two slices it overlaps (they fade as the robot turns; never younger).
   void motionUpdate(const Eigen::Isometry2d& new_T_old, double time_s);
+  // The motion update without odometry (the robot is taken to stand still):
+  // nothing moves, and every point older than too_old_s goes, near ones too
+  // (how far they moved is not known).
+  void ageUpdate(double time_s);
 
   // Forgets everything (after an odometry jump: nothing remembered is where it was).
   void clear();
@@ -102,7 +113,12 @@ class RadialModel {
   }
   // Seconds after the epoch as stored; moves the epoch first when needed.
   float relativeTime(double time_s);
-  void motionUpdateType(int type, const Eigen::Isometry2d& new_T_old, float now);
+  static constexpr std::uint16_t kFullyMoved = 65535;
+  double movedMetres(std::uint16_t share) const {
+    return share == kFullyMoved ? options_.keep_near_moved_m
+                                : share * (options_.keep_near_moved_m / kFullyMoved);
+  }
+  void motionUpdateType(int type, const Eigen::Isometry2d& new_T_old, float now, bool keep_near);
   void turnClearMarks(double turn_rad);
 
   ModelOptions options_;
@@ -113,13 +129,18 @@ class RadialModel {
   double epoch_s_ = 0.0;
   std::vector<Stored> points_;     // type-major: [type][slice]
   std::vector<Stored> scratch_;    // the motion update's m_new, one type at a time
+  // Per point, the share of keep_near_moved_m it has moved since last seen
+  // (kFullyMoved: all of it), and its scratch row; empty when keep_near_m is 0.
+  std::vector<std::uint16_t> moved_, moved_scratch_;
   std::vector<int> moved_slice_;   // the motion update: slice of each moved point
   std::vector<float> clear_seen_;  // per (type, slice): last seen without it, -inf never
   std::vector<float> clear_scratch_;  // one row of it, while it turns
   double clear_turn_rad_ = 0.0;  // the turn the marks have not followed yet (<= half a slice)
-  // Unit vectors of each slice's centre (bisector) and lower boundary; the
-  // upper boundary of slice k is the lower one of k + 1.
-  std::vector<double> centre_x_, centre_y_, lower_x_, lower_y_;
+  // Unit vectors of each slice's lower boundary; the upper boundary of slice k
+  // is the lower one of k + 1, its centre (bisector) the lower one turned by
+  // half an increment (cos, sin).
+  std::vector<double> lower_x_, lower_y_;
+  double half_cos_, half_sin_;
 };
 
 }  // namespace vsonar

@@ -152,6 +152,8 @@ void fields(V& v, ObjectOptions& o) {
 template <class V>
 void fields(V& v, ModelOptions& o) {
   v.field("too_old_s", o.too_old_s);
+  v.field("keep_near_m", o.keep_near_m);
+  v.field("keep_near_moved_m", o.keep_near_moved_m);
   v.field("max_gap_m", o.max_gap_m);
   v.field("max_odometry_step_m", o.max_odometry_step_m);
   v.field("max_odometry_step_rad", o.max_odometry_step_rad);

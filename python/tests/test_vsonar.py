@@ -302,7 +302,8 @@ def test_sonar_replays_the_simulators_loop(tmp_path):
         turned += abs(sonar.command()["turn_rad_s"]) > 0.1
     points = sonar.model_points()
     assert len(points["x_m"]) > 10
-    assert set(points) == {"angle_rad", "type", "x_m", "y_m", "last_seen_s"}
+    assert set(points) == {"angle_rad", "type", "x_m", "y_m", "last_seen_s", "moved_m"}
+    assert (points["moved_m"] >= 0.0).all() and (points["moved_m"] <= 0.5).all()
     assert (points["last_seen_s"] <= 3.0).all() and points["type"].max() < len(config.types)
     assert sonar.warnings() == []
     assert sonar.last_frame_had_vision and sonar.time == pytest.approx(3.0)

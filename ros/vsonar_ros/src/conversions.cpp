@@ -218,7 +218,7 @@ void toLaserScan(const std::vector<double>& ranges, double angle_increment_rad, 
 }
 
 void toMarkers(const vsonar::RadialModel& model, const vsonar::ObjectOptions& objects,
-               double time_s, double too_old_s, visualization_msgs::MarkerArray& out) {
+               double time_s, visualization_msgs::MarkerArray& out) {
   out.markers.resize(static_cast<std::size_t>(model.numTypes()));
   for (int t = 0; t < model.numTypes(); ++t) {
     visualization_msgs::Marker& m = out.markers[static_cast<std::size_t>(t)];
@@ -240,7 +240,7 @@ void toMarkers(const vsonar::RadialModel& model, const vsonar::ObjectOptions& ob
     m.points.clear();
     for (int a = 0; a < model.numAngles(); ++a) {
       const vsonar::ModelPoint p = model.at(a, t);
-      if (!p.valid || time_s - p.last_seen_s > too_old_s) continue;
+      if (!model.remembers(p, time_s)) continue;
       geometry_msgs::Point q;
       q.x = p.x_m;
       q.y = p.y_m;

@@ -338,7 +338,7 @@ void SonarNode::publish(const std_msgs::Header& header, const vsonar::ImageView&
     type_pubs_[i].publish(scan_msg_);
   }
   if (markers_pub_.getNumSubscribers() > 0) {
-    toMarkers(sonar.model(), config_.objects, sonar.time(), config_.model.too_old_s, markers_msg_);
+    toMarkers(sonar.model(), config_.objects, sonar.time(), markers_msg_);
     for (visualization_msgs::Marker& m : markers_msg_.markers) m.header = header;
     markers_pub_.publish(markers_msg_);
   }

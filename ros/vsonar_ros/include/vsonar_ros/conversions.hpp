@@ -74,10 +74,11 @@ void toLaserScan(const std::vector<double>& ranges, double angle_increment_rad, 
 
 // The radial model as markers, one POINTS marker per object type (namespace
 // "vsonar/<type>", id = the type's index), coloured by the type's display_rgb;
-// points older than too_old_s at `time_s` are left out; a type without points
-// gets a DELETE of its marker (rviz refuses empty POINTS). Header left to the caller.
+// points the model would forget at `time_s` (RadialModel::remembers) are left
+// out; a type without points gets a DELETE of its marker (rviz refuses empty
+// POINTS). Header left to the caller.
 void toMarkers(const vsonar::RadialModel& model, const vsonar::ObjectOptions& objects,
-               double time_s, double too_old_s, visualization_msgs::MarkerArray& out);
+               double time_s, visualization_msgs::MarkerArray& out);
 
 geometry_msgs::Twist toTwist(const vsonar::WanderCommand& command);
 

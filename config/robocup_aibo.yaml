@@ -65,7 +65,9 @@ scan:
 # seen end-on is long along the ray but only 2.5-5 cm across); otherwise a
 # stripe, which does not
 # hide what lies behind it. An unknown set of 1-2 pixels
-# beside white is a blurred line edge. Robots, the ball and goals bridge noise
+# beside white is a blurred line edge; one that covers under 4 cm of floor as
+# if flat is speckle or a line's mixed pixels (an upright thing 1.5 cm tall at
+# 0.5 m covers 4 cm; tape narrower than 4 cm across the ray is lost with it). Robots, the ball and goals bridge noise
 # of up to 2 pixels inside them. An unknown obstacle followed within 20
 # pixels and 0.1 m of floor by a robot's uniform becomes that robot.
 model:
@@ -107,7 +109,8 @@ objects:
        max_floor_after: 0.5, floor_after_px: 3, min_across_m: 0.1, display_rgb: [255, 255, 255]}
     - {name: stripe, ok: [white], best: white, k: 5, unless: wall, occludes: false,
        display_rgb: [180, 180, 255]}
-    - {name: unknown_obstacle, ok: [unknown], best: unknown, k: 5, edge_of: [white], edge_px: 2,
+    - {name: unknown_obstacle, ok: [unknown], best: unknown, k: 5, min_width_m: 0.04,
+       edge_of: [white], edge_px: 2,
        peek_types: [red_robot, blue_robot], peek_px: 20, peek_m: 0.1, display_rgb: [255, 0, 255]}
     - {name: red_robot, ok: [red], best: red, k: 5, bridge_px: 2, display_rgb: [220, 0, 0]}
     - {name: blue_robot, ok: [blue], best: blue, k: 5, bridge_px: 2, display_rgb: [0, 0, 220]}

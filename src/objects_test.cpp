@@ -47,6 +47,7 @@ Config config() {
   obstacle.ok = {"unknown"};
   obstacle.best = "unknown";
   obstacle.k = 5;
+  obstacle.min_width_m = 0.04;
   obstacle.edge_of = {"white"};
   obstacle.edge_px = 2;
   obstacle.peek_types = {"red_robot"};
@@ -401,6 +402,26 @@ TEST(MinimumSize, AWidthInMetresCountsFarPixelsAndNotNearSpeckle) {
   const Detection d = far.detect(kObstacleType);
   ASSERT_TRUE(d.valid);
   EXPECT_NEAR(d.range_m, 2.0, 0.1);
+}
+
+// The preset's unknown obstacle: k = 5 pixels and 4 cm of floor as if flat.
+// Near the robot 5 rows are under 4 cm (speckle, a shadow's or a line's mixed
+// pixels); further out the same rows are an obstacle, and near one the 4 cm
+// are 8 or so rows.
+TEST(MinimumSize, ThePresetsUnknownObstacleCoversFourCentimetresOfFloor) {
+  Bands near;
+  near.paintRows(0.5, 5, kUnknown);  // 5 rows at 0.5 m: ~2.3 cm of floor
+  EXPECT_FALSE(near.detect(kObstacleType).valid);
+  Bands far;
+  far.paintRows(1.0, 5, kUnknown);  // 5 rows at 1 m: ~7.5 cm
+  const Detection d = far.detect(kObstacleType);
+  ASSERT_TRUE(d.valid);
+  EXPECT_NEAR(d.range_m, 1.0, kRowTol);
+  Bands deep;
+  deep.paint(0.5, 0.55, kUnknown);  // 5 cm at 0.5 m
+  const Detection e = deep.detect(kObstacleType);
+  ASSERT_TRUE(e.valid);
+  EXPECT_NEAR(e.range_m, 0.5, kRowTol);
 }
 
 TEST(MinimumSize, MixedPixelsAtTheEdgeOfALineAreNoObstacle) {

@@ -67,8 +67,8 @@ scan:
 # hide what lies behind it. An unknown set of 1-2 pixels
 # beside white is a blurred line edge; one that covers under 4 cm of floor as
 # if flat is speckle or a line's mixed pixels (an upright thing 1.5 cm tall at
-# 0.5 m covers 4 cm; tape narrower than 4 cm across the ray is lost with it). Robots, the ball and goals bridge noise
-# of up to 2 pixels inside them. An unknown obstacle followed within 20
+# 0.5 m covers 4 cm; tape less than 4 cm wide along the ray is lost with it).
+# Robots, the ball and goals bridge noise of up to 2 pixels inside them. An unknown obstacle followed within 20
 # pixels and 0.1 m of floor by a robot's uniform becomes that robot.
 model:
   too_old_s: 4.0              # forget what was not seen again for 4 s

@@ -237,6 +237,7 @@ void RadialModel::motionUpdateType(int type, const Eigen::Isometry2d& new_T_old,
   // With keep_near_m: each point's share of keep_near_moved_m moved since seen.
   std::uint16_t* const moved =
       moved_.empty() ? nullptr : &moved_[static_cast<std::size_t>(type) * num_angles_];
+  const bool keep_old_near = keep_near && moved != nullptr;
   const double near2 = options_.keep_near_m * options_.keep_near_m;
   const double share_per_m = kFullyMoved / options_.keep_near_moved_m;
   // Age out and move every point (m_old). Each moved point is rounded to what
@@ -246,8 +247,7 @@ void RadialModel::motionUpdateType(int type, const Eigen::Isometry2d& new_T_old,
     Stored& m = row[a];
     if (!m.valid()) continue;
     if (double{now} - m.t > too_old &&
-        !(keep_near && moved != nullptr && squaredRange(m.x, m.y) < near2 &&
-          moved[a] < kFullyMoved)) {
+        !(keep_old_near && squaredRange(m.x, m.y) < near2 && moved[a] < kFullyMoved)) {
       m.x = std::numeric_limits<float>::quiet_NaN();
       continue;
     }

@@ -63,11 +63,13 @@ class RadialModel {
   // Figure 4: the robot moved; `new_T_old` maps points of the old robot frame
   // into the new one (from odometry). Drops points older than too_old_s at
   // `time_s` (but not those within keep_near_m that have moved less than
-  // keep_near_moved_m since they were seen: remembers()), moves the rest, re-bins them keeping the
-  // nearest per slice, and fills the slices between two connected neighbours by intersecting the
-  // line through them with each slice's bisector (last seen: the older of the two). The "seen
-  // clear" marks of scan() turn with the world, whole slices at a time, each taking the older of
-  // the two slices it overlaps (they fade as the robot turns; never younger).
+  // keep_near_moved_m since they were seen: remembers()), moves the rest,
+  // re-bins them keeping the nearest per slice, and fills the slices between
+  // two connected neighbours by intersecting the line through them with each
+  // slice's bisector (last seen: the older of the two). The "seen clear" marks
+  // of scan() turn with the world, whole slices at a time, each taking the
+  // older of the two slices it overlaps (they fade as the robot turns; never
+  // younger).
   void motionUpdate(const Eigen::Isometry2d& new_T_old, double time_s);
   // The motion update without odometry (the robot is taken to stand still):
   // nothing moves, and every point older than too_old_s goes, near ones too

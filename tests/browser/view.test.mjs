@@ -42,6 +42,8 @@ function startServing(args) {
 }
 
 const frameOf = (page) => page.evaluate(() => Number(document.body.dataset.frame || -1));
+// The loop's latest frame, as the server has it (not as the page has drawn it so far).
+const serverFrame = async (url) => (await (await fetch(url + "frame.json")).json()).frame;
 
 // Pixels of the model's canvas that are not its background: something is drawn.
 const drawnPixels = (page) =>
@@ -71,22 +73,29 @@ async function testRun(browser) {
   assert.ok((await drawnPixels(page)) > 2000, "the model canvas is drawn");
   const health = await page.textContent("#health");
   assert.match(health, /rays in view/);
-  // Pause: the stream holds (a frame in flight may still come).
+  // Pause: the loop holds (a frame in flight may still come). Counted on the
+  // server's latest frame: on a busy machine the page may still be drawing
+  // frames the loop published before the pause.
   await page.click("#pause");
   await page.waitForFunction(() => document.getElementById("status").textContent === "paused", null, { timeout: 5000 });
-  const held = await frameOf(page);
+  const held = await serverFrame(url);
   await page.waitForTimeout(1000);
-  const still = await frameOf(page);
-  assert.ok(still <= held + 1, `paused, yet frames went on: ${held} -> ${still}`);
+  const still = await serverFrame(url);
+  assert.ok(still <= held + 1, `paused, yet the loop went on: ${held} -> ${still}`);
   await page.waitForTimeout(300);
-  const before = await frameOf(page);
+  const before = await serverFrame(url);
+  // The page catches up with the loop, and then nothing more comes.
+  await page.waitForFunction((f) => Number(document.body.dataset.frame) === f, before, { timeout: 10000 });
   await page.waitForTimeout(500);
-  assert.equal(await frameOf(page), before, "no frame while paused");
+  assert.equal(await serverFrame(url), before, "no frame while paused");
+  assert.equal(await frameOf(page), before, "the page shows no frame while paused");
+  assert.equal(await page.textContent("#status"), "paused", "frames from before the pause do not undo it");
   // Step: one frame.
   await page.click("#step");
-  await page.waitForFunction((f) => Number(document.body.dataset.frame) === f + 1, before, { timeout: 5000 });
+  await page.waitForFunction((f) => Number(document.body.dataset.frame) === f + 1, before, { timeout: 10000 });
   await page.waitForTimeout(500);
-  assert.equal(await frameOf(page), before + 1, "a step is one frame");
+  assert.equal(await serverFrame(url), before + 1, "a step is one frame");
+  assert.equal(await frameOf(page), before + 1, "the page shows the stepped frame");
   // Another site's page cannot drive the loop (Origin), nor can a rebound name read it (Host).
   const evil = await fetch(url + "control", { method: "POST", body: "resume", headers: { Origin: "http://evil.example" } });
   assert.equal(evil.status, 403, "a foreign Origin is refused");

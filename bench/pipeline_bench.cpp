@@ -11,12 +11,18 @@
 //                       from the label image, objects
 //   opencv_baseline     cvtColor YUYV->BGR->HSV, inRange on the floor colour, the first
 //                       non-floor pixel of every column from the bottom, pixel->ground
+//   pipeline_on_mat     pipeline with the robot on a mat the table calls unknown: the
+//                       near-ground rule holds and objects.near_ground_learn acts
+//                       (pipeline_on_mat_unlearned: the same frames, learning off)
 //   memcpy              copy the frame
 #include <benchmark/benchmark.h>
 
 #include <cstring>
+#include <map>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "bench_frames.hpp"
 #include "vsonar/vision.hpp"
@@ -32,6 +38,7 @@ Config issue12Config(int w, int h, double step) {
   Config c = benchConfig(w, h, step);
   c.scan.max_range_m = 3.0;
   c.objects.near_ground_classes.clear();
+  c.objects.near_ground_learn.clear();
   c.objects.darker_type.clear();
   for (ObjectRule& r : c.objects.types) {
     r.bridge_px = 0;
@@ -66,6 +73,46 @@ void BM_Pipeline(benchmark::State& state, int w, int h, double step, Pose pose_m
   rays = pipeline.geometry().raysInView();
   state.counters["rays_in_view"] = rays;
   state.counters["pixels_scanned"] = static_cast<double>(pipeline.geometry().numPixels());
+}
+
+// The robot on a grey mat the table calls unknown: the bench frame with its
+// lower 35 % of rows painted a noisy grey (floor beyond it), so that the
+// near-ground rule holds and, with `learn`, objects.near_ground_learn learns
+// the mat's colours and relabels them on every ray: the rule's cost when it acts.
+void BM_PipelineOnMat(benchmark::State& state, int w, int h, bool learn) {
+  Config c = benchConfig(w, h, 5.0);
+  if (!learn) c.objects.near_ground_learn.clear();
+  VisionPipeline pipeline = VisionPipeline::create(c, benchTable()).value();
+  static std::map<std::pair<int, int>, std::unique_ptr<FramePool>> pools;
+  std::unique_ptr<FramePool>& pool = pools[{w, h}];
+  if (!pool) {
+    LabelledFrame f = renderFrame(w, h, 4);
+    std::mt19937 rng(11);
+    for (int v = h - h * 35 / 100; v < h; ++v) {
+      for (int u = 0; u < w; u += 2) {
+        std::uint8_t* q = f.yuyv.data() + (static_cast<std::size_t>(v) * w + u) * 2;
+        q[0] = static_cast<std::uint8_t>(96 + rng() % 9);
+        q[1] = static_cast<std::uint8_t>(124 + rng() % 9);
+        q[2] = static_cast<std::uint8_t>(96 + rng() % 9);
+        q[3] = static_cast<std::uint8_t>(132 + rng() % 9);
+      }
+    }
+    pool = std::make_unique<FramePool>(f, kColdPoolBytes);
+  }
+  const Eigen::Isometry3d poses[2] = {benchPose(0.0), benchPose(0.25)};
+  VisionFrame out;
+  (void)pipeline.process(pool->frame(0), poses[0], out);  // warm-up: sizes the buffers
+  if (!(out.nearGroundShare() >= c.objects.near_ground_share)) {
+    state.SkipWithError("the mat is not ground the robot stands on: the bench measures nothing");
+    return;
+  }
+  std::size_t i = 0;
+  for (auto _ : state) {
+    (void)pipeline.process(pool->frame(i), poses[i & 1], out);
+    ++i;
+    benchmark::DoNotOptimize(out.ray(0));
+  }
+  state.counters["near_ground_share"] = out.nearGroundShare();
 }
 
 // The pipeline's stages wired by hand, set up as VisionPipeline sets them up.
@@ -216,6 +263,10 @@ void registerPipelineBenchmarks() {
       benchmark::RegisterBenchmark(name("full_classify_scan", "hot", s).c_str(),
                                    BM_FullClassifyScan<false>, w, h, step);
     }
+    benchmark::RegisterBenchmark(name("pipeline_on_mat", "cold", "/5deg").c_str(), BM_PipelineOnMat,
+                                 w, h, true);
+    benchmark::RegisterBenchmark(name("pipeline_on_mat_unlearned", "cold", "/5deg").c_str(),
+                                 BM_PipelineOnMat, w, h, false);
     benchmark::RegisterBenchmark(name("opencv_baseline", "cold").c_str(), BM_OpenCvBaseline<true>,
                                  w, h);
     benchmark::RegisterBenchmark(name("opencv_baseline", "hot").c_str(), BM_OpenCvBaseline<false>,

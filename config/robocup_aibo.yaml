@@ -101,6 +101,9 @@ objects:
   # ... in a sequence, only while the robot stands on such ground: averaged over
   # its last 0.1 m of travel (turning towards a low box does not make it ground).
   near_ground_memory_m: 0.1
+  # ... and the colours of unknown ground it stands on are floor in the rest of
+  # the frame: a rug that runs up to a wall, a box standing on the rug (§5).
+  near_ground_learn: [unknown]
   # Obstacles of the floor's colour but darker: a floor set under 0.6x the
   # floor before it that rises (a shadow is flat) is an unknown obstacle (§5).
   darker_type: unknown_obstacle

@@ -1,5 +1,6 @@
 #include "vsonar/config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -186,6 +187,19 @@ Status validate(const Config& config) {
         return Error{"objects.near_ground_classes: '" + c + "' is a floor class already"};
       }
     }
+  }
+  for (const std::string& c : objects.near_ground_learn) {
+    if (std::find(objects.near_ground_classes.begin(), objects.near_ground_classes.end(), c) ==
+        objects.near_ground_classes.end()) {
+      return Error{"objects.near_ground_learn: '" + c +
+                   "' is not one of objects.near_ground_classes (only ground the robot stands "
+                   "on is learned)"};
+    }
+  }
+  if (!objects.near_ground_learn.empty() && objects.floor_classes.empty()) {
+    return Error{
+        "objects.near_ground_learn: needs a floor class (objects.floor_classes) for "
+        "what it learns to become"};
   }
   if (!(objects.near_ground_m >= 0.0 && objects.near_ground_m <= 100.0)) {
     return Error{"objects.near_ground_m: must lie in [0, 100] m, got " +

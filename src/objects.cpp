@@ -34,6 +34,10 @@ Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
   id.near_ground_share_ = objects.near_ground_share;
   id.near_ground_floor_px_ = objects.near_ground_floor_px;
   id.near_ground_gap_m_ = objects.near_ground_gap_m;
+  for (const std::string& c : objects.near_ground_learn) id.learn_[classId(colors, c)] = true;
+  id.learns_ = !objects.near_ground_learn.empty();
+  if (!objects.floor_classes.empty())
+    id.floor_id_ = static_cast<std::uint8_t>(classId(colors, objects.floor_classes.front()));
   for (const ObjectRule& r : objects.types) {
     Rule rule;
     for (const std::string& c : r.ok) rule.ok[classId(colors, c)] = true;
@@ -276,6 +280,14 @@ void ObjectIdentifier::walkStarts(const ScanGeometry& g, const ScanRuns& scan,
         if (rule.several_ok && runs[j].class_id != rule.best) continue;
         const std::uint32_t last = setEnd(rule, runs, n, j);
         middle(j, last);
+        // Learned ground colours (near_ground_learn) may cut the set
+        // anywhere: a walk may start at any of its pixels.
+        bool learnable = false;
+        for (std::uint32_t q = j; q <= last; ++q) learnable = learnable || learn_[runs[q].class_id];
+        if (learns_ && learnable) {
+          for (std::uint32_t i = runs[j].first; i < runs[last].first + runs[last].count; ++i)
+            start(i);
+        }
         for (std::uint32_t q = j; rule.bridge_px > 0 && q <= last; ++q) {
           if (!rule.ok[runs[q].class_id]) continue;
           const std::uint32_t first = q;
@@ -432,6 +444,38 @@ void ObjectIdentifier::floorShade(const ScanGeometry& g, const ScanRay& ray,
   report(limit >= ray.num_pixels && in_set && set_last + 1 + static_cast<std::uint32_t>(gap) >= limit);
 }
 
+void ObjectIdentifier::relabelLearned(const ScanGeometry& g, const ScanRay& ray, const Run* runs,
+                                      std::uint32_t n, const std::uint16_t* pixel_boxes,
+                                      const std::uint64_t* learned, std::vector<Run>& out) const {
+  out.clear();
+  const ScanPixel* px = g.pixels(ray);
+  // Appends pixels first..first+count-1 of class c, merged with the run before
+  // when it is of the same class.
+  const auto append = [&](std::uint8_t c, std::uint32_t first, std::uint32_t count) {
+    const ScanPixel& last = px[first + count - 1];
+    if (!out.empty() && out.back().class_id == c) {
+      out.back().count = static_cast<std::uint16_t>(out.back().count + count);
+    } else {
+      const ScanPixel& p = px[first];
+      out.push_back({c, static_cast<std::uint16_t>(first), static_cast<std::uint16_t>(count), p.u,
+                     p.v, 0, 0});
+    }
+    out.back().u1 = last.u;
+    out.back().v1 = last.v;
+  };
+  for (std::uint32_t j = 0; j < n; ++j) {
+    const Run& r = runs[j];
+    if (!learn_[r.class_id]) {
+      append(r.class_id, r.first, r.count);
+      continue;
+    }
+    for (std::uint32_t i = r.first; i < r.first + r.count; ++i) {
+      const std::uint16_t b = pixel_boxes[i];
+      append((learned[b >> 6] >> (b & 63)) & 1u ? floor_id_ : r.class_id, i, 1);
+    }
+  }
+}
+
 void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, VisionFrame& out,
                                 const PixelClasses& pixels, bool near_ground) const {
   const Frame frame{g, pixels};
@@ -458,6 +502,39 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
                                      : std::numeric_limits<double>::quiet_NaN());
   const bool standing_on_ground =
       near_ground && on_ground > 0 && on_ground >= near_ground_share_ * in_view;
+  // The colours of that ground (near_ground_learn): the boxes of its pixels.
+  const bool learned = learns_ && standing_on_ground && scan.numRays() > 0 &&
+                       scan.boxes(g.rays().front()) != nullptr;
+  std::vector<std::uint64_t>& boxes = out.learnedBoxes();
+  std::vector<Run>& relabelled = out.learnedRuns();
+  if (learned) {
+    boxes.assign(kLearnedWords, 0);         // allocates once
+    relabelled.reserve(g.pixelCapacity());  // at most a run per pixel of a ray
+    for (std::size_t k = 0; k < g.rays().size(); ++k) {
+      if (ground_end[k] == 0) continue;
+      const std::uint16_t* pixel_boxes = scan.boxes(g.rays()[k]);
+      const Run* runs = scan.runs(static_cast<int>(k));
+      // Only a stretch mostly of learned classes: the few unknown pixels of
+      // a mat the table calls white are its noise, of colours between the
+      // mat's and the floor's, that a white wall's edges share.
+      std::uint32_t learnable = 0, other = 0;  // pixels; the floor's are neither
+      for (std::uint32_t j = 0; j < ground_end[k]; ++j) {
+        if (learn_[runs[j].class_id]) {
+          learnable += runs[j].count;
+        } else if (!floor_[runs[j].class_id]) {
+          other += runs[j].count;
+        }
+      }
+      if (learnable < other) continue;
+      for (std::uint32_t j = 0; j < ground_end[k]; ++j) {
+        if (!learn_[runs[j].class_id]) continue;
+        for (std::uint32_t i = runs[j].first; i < runs[j].first + runs[j].count; ++i) {
+          const std::uint16_t b = pixel_boxes[i];
+          boxes[b >> 6] |= std::uint64_t{1} << (b & 63);
+        }
+      }
+    }
+  }
   for (std::size_t k = 0; k < g.rays().size(); ++k) {
     const ScanRay& ray = g.rays()[k];
     RayResult& result = out.ray(static_cast<int>(k));
@@ -475,6 +552,11 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
       result.visible_start_m = g.rangeBefore(ray, runs[j0].first);
       runs += j0;
       n -= j0;
+    }
+    if (learned) {
+      relabelLearned(g, ray, runs, n, scan.boxes(ray), boxes.data(), relabelled);
+      runs = relabelled.data();
+      n = static_cast<std::uint32_t>(relabelled.size());
     }
     int floor_total = 0;
     for (std::uint32_t j = 0; j < n; ++j)

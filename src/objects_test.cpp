@@ -137,16 +137,27 @@ class Bands {
     return *this;
   }
   void shadeRow(int v, std::uint8_t y) { std::fill_n(luma_.begin() + v * 320, 320, y); }
+  // Sets the V (red chroma) of columns u0..u1 of the rows between the two
+  // ranges (the rest: 128): colours that the table, which looks at U only,
+  // gives the same class.
+  Bands& tint(double near_m, double far_m, int u0, int u1, std::uint8_t v_chroma) {
+    const double v_near = row(near_m), v_far = far_m > 1e3 ? -1.0 : row(far_m);
+    for (int v = 0; v < 240; ++v) {
+      if (v > v_far && v <= v_near)
+        std::fill(chroma_.begin() + v * 320 + u0, chroma_.begin() + v * 320 + u1 + 1, v_chroma);
+    }
+    return *this;
+  }
   // The frame of a YUYV image of the bands: each class its own U, the
   // luminance shade() painted; classified with a table of those U values and
   // the luminance kept, as the vision pipeline does for ObjectOptions::darker_type.
-  VisionFrame imageFrame() {
+  VisionFrame imageFrame(bool near_ground = true) {
     std::vector<std::uint8_t> yuyv(320 * 240 * 2);
     for (int i = 0; i < 320 * 240; i += 2) {
       yuyv[2 * i] = luma_[i];
       yuyv[2 * i + 1] = classU(labels_[i]);
       yuyv[2 * i + 2] = luma_[i + 1];
-      yuyv[2 * i + 3] = 128;
+      yuyv[2 * i + 3] = chroma_[i];
     }
     ColorTable table(kUnknown);
     for (std::uint8_t c : {kUnknown, kFloor, kWhite, kRed}) {
@@ -155,10 +166,10 @@ class Bands {
     }
     const ImageView image{yuyv.data(), 320, 240, 640, PixelFormat::kYuyv};
     ScanRuns runs;
-    EXPECT_TRUE(classifyScanLines(geometry_, table, image, runs, true, true).ok());
+    EXPECT_TRUE(classifyScanLines(geometry_, table, image, runs, true, true, true).ok());
     const ObjectIdentifier id = ObjectIdentifier::create(config_.colors, config_.objects).value();
     VisionFrame out;
-    id.identify(geometry_, runs, out, PixelClasses(geometry_, table, image));
+    id.identify(geometry_, runs, out, PixelClasses(geometry_, table, image), near_ground);
     return out;
   }
   // Paints the columns u0..u1 (inclusive) of the rows between the two ranges.
@@ -178,6 +189,7 @@ class Bands {
   ScanGeometry geometry_;
   std::vector<std::uint8_t> labels_;
   std::vector<std::uint8_t> luma_ = std::vector<std::uint8_t>(320 * 240, 150);
+  std::vector<std::uint8_t> chroma_ = std::vector<std::uint8_t>(320 * 240, 128);
   static std::uint8_t classU(std::uint8_t c) { return static_cast<std::uint8_t>(40 + 40 * c); }
 };
 
@@ -647,6 +659,95 @@ TEST(NearGround, OnlyWhenHalfTheRaysInViewShowIt) {
 
 // --- obstacles of the floor's colour, darker (objects.darker_type) -----------
 
+// --- the colours of that ground, learned (objects.near_ground_learn) ---------
+
+Config learnConfig() {
+  Config c = groundConfig();
+  c.objects.near_ground_learn = {"unknown"};
+  return c;
+}
+
+// A grey mat (unknown, V 90) from under the robot to 0.6 m, floor, and a box
+// of another grey (V 170) from 1.2 m to the end of the view; in the middle of
+// the image (the ray straight ahead and its neighbours) the mat runs on up to
+// the box with no floor between them.
+Bands& matAndBox(Bands& b, std::uint8_t box_v = 170) {
+  b.paint(0.0, 0.6, kUnknown).tint(0.0, 0.6, 0, 319, 90);
+  b.paint(1.2, 1e9, kUnknown).tint(1.2, 1e9, 0, 319, box_v);
+  b.paintColumns(0.6, 1.2, 130, 190, kUnknown).tint(0.6, 1.2, 130, 190, 90);
+  return b;
+}
+
+TEST(NearGroundLearn, TheMatsColourIsFloorWhereOneRayCannotTellAndTheBoxOnItIsFound) {
+  {  // the stretch rule alone: straight ahead, mat and box are one set at the near edge
+    Bands b(5.0, groundConfig());
+    const Detection d = matAndBox(b).imageFrame().at(0, kObstacleType);
+    ASSERT_TRUE(d.valid);
+    EXPECT_TRUE(d.at_near_edge);
+  }
+  Bands b(5.0, learnConfig());
+  const VisionFrame f = matAndBox(b).imageFrame();
+  // Learned from the rays beside it, where floor ends the mat: the mat is
+  // floor straight ahead too, and the box is found where it stands.
+  const Detection d = f.at(0, kObstacleType);
+  ASSERT_TRUE(d.valid);
+  EXPECT_FALSE(d.at_near_edge);
+  EXPECT_NEAR(d.range_m, 1.2, kRowTol);
+  // No ray in view reports the mat: each finds the box or, if it leaves the
+  // image before the box, nothing.
+  int found = 0;
+  for (int k = 0; k < f.numRays(); ++k) {
+    if (!f.ray(k).in_view) continue;
+    const Detection& e = f.at(k, kObstacleType);
+    if (!e.valid) {
+      EXPECT_LT(f.ray(k).visible_end_m, 1.2) << "ray " << k;
+      continue;
+    }
+    ++found;
+    EXPECT_FALSE(e.at_near_edge) << "ray " << k;
+    EXPECT_GT(e.range_m, 1.15) << "ray " << k;
+  }
+  EXPECT_GE(found, 5);
+}
+
+TEST(NearGroundLearn, OnlyTheColoursSeenAreLearnedABoxOfTheMatsColourIsTheLimit) {
+  {  // a box one colour-table box away from the mat (V 94 vs 90): another colour
+    Bands b(5.0, learnConfig());
+    const Detection d = matAndBox(b, 94).imageFrame().at(0, kObstacleType);
+    ASSERT_TRUE(d.valid);
+    EXPECT_NEAR(d.range_m, 1.2, kRowTol);
+  }
+  {  // a box of the mat's very colour is floor: one frame cannot tell (algorithm.md §5)
+    Bands b(5.0, learnConfig());
+    EXPECT_FALSE(matAndBox(b, 90).imageFrame().at(0, kObstacleType).valid);
+  }
+}
+
+TEST(NearGroundLearn, NothingIsLearnedFromAStretchMostlyOfOtherClassesOrWhenNotOnIt) {
+  // A white mat with two rows of grey (V 170) noise on it, floor, a box of
+  // that grey from 1.2 m: the noise is not the mat's colour, the box stays.
+  Bands b(5.0, learnConfig());
+  b.paint(0.0, 0.6, kWhite);
+  const int v = static_cast<int>(b.row(0.4));
+  b.paintRow(v, kUnknown);
+  b.paintRow(v - 1, kUnknown);
+  b.tint(0.0, 0.6, 0, 319, 170);
+  b.paint(1.2, 1e9, kUnknown).tint(1.2, 1e9, 0, 319, 170);
+  const Detection d = b.imageFrame().at(0, kObstacleType);
+  ASSERT_TRUE(d.valid);
+  EXPECT_NEAR(d.range_m, 1.2, kRowTol);
+  // The sonar loop's robot has not stood on the mat: nothing is learned, and
+  // straight ahead the mat and the box are one set at the near edge again.
+  Bands m(5.0, learnConfig());
+  const Detection e = matAndBox(m).imageFrame(false).at(0, kObstacleType);
+  ASSERT_TRUE(e.valid);
+  EXPECT_TRUE(e.at_near_edge);
+  // A segmented image has no colours to learn: the stretch rule alone.
+  Bands l(5.0, learnConfig());
+  l.paint(0.0, 0.6, kUnknown).paint(1.2, 1e9, kUnknown).paintColumns(0.6, 1.2, 130, 190, kUnknown);
+  EXPECT_TRUE(l.detect(kObstacleType).at_near_edge);
+}
+
 Config darkerConfig() {
   Config c = config();
   c.objects.darker_type = "unknown_obstacle";
@@ -786,6 +887,15 @@ TEST(ObjectRules, NewKeysAreValidated) {
     c = config();
     c.objects.near_ground_gap_m = -0.1;
     EXPECT_NE(validate(c).error().find("near_ground_gap_m"), std::string::npos);
+    c = groundConfig();
+    c.objects.near_ground_learn = {"red"};  // defined, but not ground the robot stands on
+    EXPECT_NE(validate(c).error().find("near_ground_learn: 'red' is not one of"),
+              std::string::npos);
+    c.objects.near_ground_learn = {"unknown"};
+    EXPECT_TRUE(validate(c).ok());
+    c.objects.floor_classes.clear();
+    EXPECT_NE(validate(c).error().find("near_ground_learn: needs a floor class"),
+              std::string::npos);
   }
   for (double bad : {-0.1, std::nan(""), 1e9}) {
     Config c = groundConfig();

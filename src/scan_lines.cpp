@@ -442,11 +442,13 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
   return okStatus();
 }
 
-void ScanRuns::prepare(const ScanGeometry& geometry, bool keep_luma) {
+void ScanRuns::prepare(const ScanGeometry& geometry, bool keep_luma, bool keep_boxes) {
   if (runs_.capacity() < geometry.numPixels()) runs_.reserve(geometry.numPixels());
   runs_.clear();
   has_luma_ = keep_luma;
+  has_boxes_ = keep_boxes;
   if (keep_luma) luma_.resize(geometry.numPixels());  // within the reserve: no allocation
+  if (keep_boxes) boxes_.resize(geometry.numPixels());
   first_.resize(geometry.rays().size());
   count_.resize(geometry.rays().size());
 }
@@ -454,6 +456,7 @@ void ScanRuns::prepare(const ScanGeometry& geometry, bool keep_luma) {
 void ScanRuns::reserve(const ScanGeometry& geometry) {
   runs_.reserve(geometry.pixelCapacity());
   luma_.reserve(geometry.pixelCapacity());
+  boxes_.reserve(geometry.pixelCapacity());
   first_.reserve(geometry.rays().capacity());
   count_.reserve(geometry.rays().capacity());
 }
@@ -463,7 +466,8 @@ namespace {
 // Class of pixel `p` of the frame at `data` (ScanPixel::offset semantics).
 template <PixelFormat kFormat>
 inline std::uint8_t classifyAt(const std::uint8_t* lut, const std::uint8_t* data,
-                               const ImageLayout& l, const ScanPixel& p, std::uint8_t& luma) {
+                               const ImageLayout& l, const ScanPixel& p, std::uint8_t& luma,
+                               std::uint16_t& box) {
   if constexpr (kFormat == PixelFormat::kYuyv || kFormat == PixelFormat::kUyvy) {
     std::uint32_t w;
     std::memcpy(&w, data + p.offset, 4);
@@ -479,31 +483,36 @@ inline std::uint8_t classifyAt(const std::uint8_t* lut, const std::uint8_t* data
       v = (w >> 16) & 0xFFu;
     }
     luma = static_cast<std::uint8_t>(y);
-    return lut[((y >> 4) << 12) | ((u >> 2) << 6) | (v >> 2)];
+    box = static_cast<std::uint16_t>(((y >> 4) << 12) | ((u >> 2) << 6) | (v >> 2));
+    return lut[box];
   } else if constexpr (kFormat == PixelFormat::kNv12) {
     const std::uint8_t* uv =
         data + l.chroma_offset + l.chroma_stride_bytes * (p.v >> 1) + (p.u & ~1);
     luma = data[p.offset];
-    return lut[ColorTable::index(data[p.offset], uv[0], uv[1])];
+    box = ColorTable::index(data[p.offset], uv[0], uv[1]);
+    return lut[box];
   } else if constexpr (kFormat == PixelFormat::kRgb) {
     const std::uint8_t* q = data + p.offset;
     const Yuv c = rgbToYuv(q[0], q[1], q[2]);
     luma = c.y;
-    return lut[ColorTable::index(c.y, c.u, c.v)];
+    box = ColorTable::index(c.y, c.u, c.v);
+    return lut[box];
   } else {
     const std::uint8_t* q = data + p.offset;
     luma = q[0];
-    return lut[ColorTable::index(q[0], q[1], q[2])];
+    box = ColorTable::index(q[0], q[1], q[2]);
+    return lut[box];
   }
 }
 
-// Run-length encodes every ray; classOf(px, i, ray, luma) gives the class of
-// pixel i of a ray whose pixels start at px (and its luminance in `luma`,
-// kept per scan pixel in `lumas` when kLuma).
-template <bool kLuma, class ClassOf>
+// Run-length encodes every ray; classOf(px, i, ray, luma, box) gives the class
+// of pixel i of a ray whose pixels start at px (and its luminance in `luma`
+// and colour-table box in `box`, kept per scan pixel in `lumas` and `boxes`
+// when kKeep and those are not null).
+template <bool kKeep, class ClassOf>
 void encodeAll(const ScanGeometry& g, ClassOf classOf, std::vector<Run>& runs,
                std::vector<std::uint32_t>& first, std::vector<std::uint32_t>& count,
-               std::uint8_t* lumas = nullptr) {
+               std::uint8_t* lumas = nullptr, std::uint16_t* boxes = nullptr) {
   for (std::size_t k = 0; k < g.rays().size(); ++k) {
     const ScanRay& ray = g.rays()[k];
     first[k] = static_cast<std::uint32_t>(runs.size());
@@ -513,8 +522,12 @@ void encodeAll(const ScanGeometry& g, ClassOf classOf, std::vector<Run>& runs,
     Run run;
     for (std::uint32_t i = 0; i < ray.num_pixels; ++i) {
       std::uint8_t luma = 0;
-      const std::uint8_t c = classOf(px, i, ray, luma);
-      if constexpr (kLuma) lumas[ray.first_pixel + i] = luma;
+      std::uint16_t box = 0;
+      const std::uint8_t c = classOf(px, i, ray, luma, box);
+      if constexpr (kKeep) {
+        if (lumas != nullptr) lumas[ray.first_pixel + i] = luma;
+        if (boxes != nullptr) boxes[ray.first_pixel + i] = box;
+      }
       if (i == 0 || c != run.class_id) {
         if (i != 0) {
           run.u1 = px[i - 1].u;
@@ -536,49 +549,57 @@ void encodeAll(const ScanGeometry& g, ClassOf classOf, std::vector<Run>& runs,
   }
 }
 
-template <PixelFormat kFormat, bool kLuma>
+template <PixelFormat kFormat, bool kKeep>
 void scanAll(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t* data,
              std::vector<Run>& runs, std::vector<std::uint32_t>& first,
-             std::vector<std::uint32_t>& count, bool prefetch, std::uint8_t* lumas) {
+             std::vector<std::uint32_t>& count, bool prefetch, std::uint8_t* lumas,
+             std::uint16_t* boxes) {
   // Scan pixels are mostly a row apart, so each is a new cache line that the
   // hardware prefetcher cannot guess; their addresses are known in advance.
   constexpr std::uint32_t kAhead = 12;
   const ImageLayout& l = g.layout();
   const std::size_t total = g.numPixels();
   const ScanPixel* all = g.allPixels();
-  auto classOf = [&](const ScanPixel* px, std::uint32_t i, const ScanRay& ray,
-                     std::uint8_t& luma) {
+  auto classOf = [&](const ScanPixel* px, std::uint32_t i, const ScanRay& ray, std::uint8_t& luma,
+                     std::uint16_t& box) {
     const std::size_t next = ray.first_pixel + i + kAhead;
     if (prefetch && next < total) __builtin_prefetch(data + all[next].offset);
-    return classifyAt<kFormat>(lut, data, l, px[i], luma);
+    return classifyAt<kFormat>(lut, data, l, px[i], luma, box);
   };
-  encodeAll<kLuma>(g, classOf, runs, first, count, lumas);
+  encodeAll<kKeep>(g, classOf, runs, first, count, lumas, boxes);
 }
 
 // scanAll with ScanOptions::smooth_px: each pixel's class from its mean across
 // the line, as PixelClasses gives it for any pixel.
-template <bool kLuma>
+template <bool kKeep>
 void scanAllSmoothed(const ScanGeometry& g, const PixelClasses& pixels, std::vector<Run>& runs,
                      std::vector<std::uint32_t>& first, std::vector<std::uint32_t>& count,
-                     std::uint8_t* lumas) {
-  auto classOf = [&](const ScanPixel* px, std::uint32_t i, const ScanRay& ray,
-                     std::uint8_t& luma) {
-    return pixels.classOf(px[i].u, px[i].v, ray.across_u, ray.across_v, luma);
+                     std::uint8_t* lumas, std::uint16_t* boxes) {
+  auto classOf = [&](const ScanPixel* px, std::uint32_t i, const ScanRay& ray, std::uint8_t& luma,
+                     std::uint16_t& box) {
+    return pixels.classOf(px[i].u, px[i].v, ray.across_u, ray.across_v, luma, box);
   };
-  encodeAll<kLuma>(g, classOf, runs, first, count, lumas);
+  encodeAll<kKeep>(g, classOf, runs, first, count, lumas, boxes);
 }
 
 }  // namespace
 
 std::uint8_t PixelClasses::classOf(int u, int v, int across_u, int across_v) const {
   std::uint8_t luma = 0;
-  return classOf(u, v, across_u, across_v, luma);
+  std::uint16_t box = 0;
+  return classOf(u, v, across_u, across_v, luma, box);
 }
 
-std::uint8_t PixelClasses::classOf(int u, int v, int across_u, int across_v,
-                                   std::uint8_t& luma) const {
+std::uint8_t PixelClasses::classOf(int u, int v, int across_u, int across_v, std::uint8_t& luma,
+                                   std::uint16_t& box) const {
   if (labels_ != nullptr) return labels_[labels_stride_ * v + u];
   if (lut_ == nullptr) return 0;
+  box = meanBox(u, v, across_u, across_v, luma);
+  return lut_[box];
+}
+
+std::uint16_t PixelClasses::meanBox(int u, int v, int across_u, int across_v,
+                                    std::uint8_t& luma) const {
   // The mean of 2 s + 1 pixels (clamped to the image), rounded: a multiply by
   // ceil(2^16 / n) instead of a division, exact for sums up to 7 * 255.
   const std::uint32_t n = 2 * static_cast<std::uint32_t>(smooth_px_) + 1;
@@ -595,7 +616,7 @@ std::uint8_t PixelClasses::classOf(int u, int v, int across_u, int across_v,
     return static_cast<std::uint8_t>(((x + n / 2) * scale) >> 16);
   };
   luma = mean(sy);
-  return lut_[ColorTable::index(luma, mean(su), mean(sv))];
+  return ColorTable::index(luma, mean(su), mean(sv));
 }
 
 Status runLengthEncodeLabels(const ScanGeometry& geometry, const std::uint8_t* labels,
@@ -603,10 +624,10 @@ Status runLengthEncodeLabels(const ScanGeometry& geometry, const std::uint8_t* l
   if (labels == nullptr || labels_stride < geometry.layout().width) {
     return Error{"label image is missing or its stride is below the width"};
   }
-  out.prepare(geometry, false);
+  out.prepare(geometry, false, false);
   encodeAll<false>(
       geometry,
-      [&](const ScanPixel* px, std::uint32_t i, const ScanRay&, std::uint8_t&) {
+      [&](const ScanPixel* px, std::uint32_t i, const ScanRay&, std::uint8_t&, std::uint16_t&) {
         return labels[labels_stride * px[i].v + px[i].u];
       },
       out.runs_, out.first_, out.count_);
@@ -615,36 +636,37 @@ Status runLengthEncodeLabels(const ScanGeometry& geometry, const std::uint8_t* l
 
 namespace {
 
-template <bool kLuma>
+template <bool kKeep>
 void classifyAll(const ScanGeometry& geometry, const ColorTable& table, const ImageView& image,
                  std::vector<Run>& runs, std::vector<std::uint32_t>& first,
-                 std::vector<std::uint32_t>& count, bool prefetch, std::uint8_t* lumas) {
+                 std::vector<std::uint32_t>& count, bool prefetch, std::uint8_t* lumas,
+                 std::uint16_t* boxes) {
   const std::uint8_t* lut = table.data();
   if (geometry.smoothPx() > 0) {
-    scanAllSmoothed<kLuma>(geometry, PixelClasses(geometry, table, image), runs, first, count,
-                           lumas);
+    scanAllSmoothed<kKeep>(geometry, PixelClasses(geometry, table, image), runs, first, count,
+                           lumas, boxes);
     return;
   }
   switch (image.format) {
     case PixelFormat::kYuyv:
-      scanAll<PixelFormat::kYuyv, kLuma>(geometry, lut, image.data, runs, first, count, prefetch,
-                                         lumas);
+      scanAll<PixelFormat::kYuyv, kKeep>(geometry, lut, image.data, runs, first, count, prefetch,
+                                         lumas, boxes);
       break;
     case PixelFormat::kUyvy:
-      scanAll<PixelFormat::kUyvy, kLuma>(geometry, lut, image.data, runs, first, count, prefetch,
-                                         lumas);
+      scanAll<PixelFormat::kUyvy, kKeep>(geometry, lut, image.data, runs, first, count, prefetch,
+                                         lumas, boxes);
       break;
     case PixelFormat::kNv12:
-      scanAll<PixelFormat::kNv12, kLuma>(geometry, lut, image.data, runs, first, count, prefetch,
-                                         lumas);
+      scanAll<PixelFormat::kNv12, kKeep>(geometry, lut, image.data, runs, first, count, prefetch,
+                                         lumas, boxes);
       break;
     case PixelFormat::kYuv444:
-      scanAll<PixelFormat::kYuv444, kLuma>(geometry, lut, image.data, runs, first, count,
-                                           prefetch, lumas);
+      scanAll<PixelFormat::kYuv444, kKeep>(geometry, lut, image.data, runs, first, count, prefetch,
+                                           lumas, boxes);
       break;
     case PixelFormat::kRgb:
-      scanAll<PixelFormat::kRgb, kLuma>(geometry, lut, image.data, runs, first, count, prefetch,
-                                        lumas);
+      scanAll<PixelFormat::kRgb, kKeep>(geometry, lut, image.data, runs, first, count, prefetch,
+                                        lumas, boxes);
       break;
   }
 }
@@ -652,17 +674,19 @@ void classifyAll(const ScanGeometry& geometry, const ColorTable& table, const Im
 }  // namespace
 
 Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
-                         const ImageView& image, ScanRuns& out, bool prefetch, bool keep_luma) {
+                         const ImageView& image, ScanRuns& out, bool prefetch, bool keep_luma,
+                         bool keep_boxes) {
   if (Status s = validate(image); !s) return s;
   if (!(ImageLayout::of(image) == geometry.layout())) {
     return Error{"image layout (size, stride or format) differs from the scan geometry's"};
   }
-  out.prepare(geometry, keep_luma);
-  if (keep_luma) {
+  out.prepare(geometry, keep_luma, keep_boxes);
+  if (keep_luma || keep_boxes) {
     classifyAll<true>(geometry, table, image, out.runs_, out.first_, out.count_, prefetch,
-                      out.luma_.data());
+                      keep_luma ? out.luma_.data() : nullptr,
+                      keep_boxes ? out.boxes_.data() : nullptr);
   } else {
-    classifyAll<false>(geometry, table, image, out.runs_, out.first_, out.count_, prefetch,
+    classifyAll<false>(geometry, table, image, out.runs_, out.first_, out.count_, prefetch, nullptr,
                        nullptr);
   }
   return okStatus();

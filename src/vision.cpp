@@ -53,7 +53,9 @@ Status VisionPipeline::process(const ImageView& image, const Eigen::Isometry3d& 
     have_geometry_ = true;
     geometry_pose_ = robot_T_camera;
   }
-  if (Status s = classifyScanLines(geometry_, table_, image, runs_, true, objects_.needsLuma()); !s)
+  if (Status s = classifyScanLines(geometry_, table_, image, runs_, true, objects_.needsLuma(),
+                                   objects_.needsBoxes());
+      !s)
     return s;
   objects_.identify(geometry_, runs_, out, PixelClasses(geometry_, table_, image),
                     near_ground_allowed_);

@@ -115,6 +115,17 @@ struct ObjectOptions {
   // on changes only when it moves: turning on the carpet towards a low box that fills the view does
   // not make the box ground (0: off, each frame on its own, as vsonar eval's).
   double near_ground_memory_m = 0.0;
+  // Colours of the ground the robot stands on are floor in the rest of the
+  // frame ([]: off). While the rule above holds in a frame, the colour-table
+  // boxes of the pixels of these classes (a subset of near_ground_classes) on
+  // the stretches it took for ground are learned; beyond the stretches, and
+  // on every other ray, a pixel of these classes whose box was learned is
+  // floor. A rug the table calls unknown is then floor also where one ray
+  // alone cannot tell (a wall right after it, a box standing on it), and what
+  // stands on it, of other colours, is found. Needs each scan pixel's box,
+  // which the vision pipeline keeps when this is on (not runs from a
+  // segmented image); learned afresh in each frame.
+  std::vector<std::string> near_ground_learn;
   // Obstacles of the floor's colour but darker (issue 13; "": off). On each
   // ray, before `darker_type`'s own detection, a set of floor-class pixels
   // (other classes of at most 2 pixels inside it: noise) whose luminance is

@@ -81,9 +81,15 @@ class VisionFrame {
   // Per-ray scratch of ObjectIdentifier::identify (kept here so that identify
   // stays const and thread-safe; sized once with the frame).
   std::vector<std::uint32_t>& identifyScratch() { return scratch_; }
+  // ... a ray's runs with learned ground colours made floor
+  // (ObjectOptions::near_ground_learn), and the learned colour-table boxes.
+  std::vector<Run>& learnedRuns() { return learned_runs_; }
+  std::vector<std::uint64_t>& learnedBoxes() { return learned_boxes_; }
 
  private:
   std::vector<std::uint32_t> scratch_;
+  std::vector<Run> learned_runs_;
+  std::vector<std::uint64_t> learned_boxes_;
 };
 
 class ObjectIdentifier {
@@ -91,6 +97,9 @@ class ObjectIdentifier {
   // ObjectOptions::darker_type is on: classification must keep each scan
   // pixel's luminance (classifyScanLines' keep_luma).
   bool needsLuma() const { return shade_type_ >= 0; }
+  // ObjectOptions::near_ground_learn is on: classification must keep each
+  // scan pixel's colour-table box (classifyScanLines' keep_boxes).
+  bool needsBoxes() const { return learns_; }
   static Result<ObjectIdentifier> create(const ColorOptions& colors, const ObjectOptions& objects);
 
   int numTypes() const { return static_cast<int>(rules_.size()); }
@@ -177,7 +186,18 @@ class ObjectIdentifier {
   std::vector<Rule> rules_;
   std::vector<std::string> names_;
   std::array<bool, 256> floor_{};
+  // ObjectOptions::near_ground_learn: the pixels of `ray` (its runs `runs`,
+  // n of them; their colour-table boxes `pixel_boxes`) whose class is learned
+  // and whose box is set in `learned` become floor; the runs, merged again,
+  // go to `out` (cleared first).
+  void relabelLearned(const ScanGeometry& g, const ScanRay& ray, const Run* runs, std::uint32_t n,
+                      const std::uint16_t* pixel_boxes, const std::uint64_t* learned,
+                      std::vector<Run>& out) const;
+  static constexpr std::size_t kLearnedWords = 65536 / 64;  // a bit per colour-table box
   std::array<bool, 256> ground_{};  // ObjectOptions::near_ground_classes
+  std::array<bool, 256> learn_{};   // ObjectOptions::near_ground_learn
+  bool learns_ = false;
+  std::uint8_t floor_id_ = 0;  // the first floor class: what learned pixels become
   double near_ground_m_ = 0.15;
   double near_ground_share_ = 0.5;
   int near_ground_floor_px_ = 3;

@@ -176,17 +176,24 @@ class ScanRuns {
   const std::uint8_t* luma(const ScanRay& ray) const {
     return has_luma_ ? luma_.data() + ray.first_pixel : nullptr;
   }
+  // The colour-table box (ColorTable::index) each pixel of `ray` was looked up
+  // in, when classifyScanLines was asked to keep it; else nullptr.
+  const std::uint16_t* boxes(const ScanRay& ray) const {
+    return has_boxes_ ? boxes_.data() + ray.first_pixel : nullptr;
+  }
 
  private:
   friend Status classifyScanLines(const ScanGeometry&, const ColorTable&, const ImageView&,
-                                  ScanRuns&, bool, bool);
+                                  ScanRuns&, bool, bool, bool);
   friend Status runLengthEncodeLabels(const ScanGeometry&, const std::uint8_t*, std::ptrdiff_t,
                                       ScanRuns&);
   // Empties the runs and sizes the per-ray index for `geometry` (allocates only
   // before warm-up).
-  void prepare(const ScanGeometry& geometry, bool keep_luma);
+  void prepare(const ScanGeometry& geometry, bool keep_luma, bool keep_boxes);
   std::vector<std::uint8_t> luma_;  // per scan pixel, when has_luma_
   bool has_luma_ = false;
+  std::vector<std::uint16_t> boxes_;  // per scan pixel, when has_boxes_
+  bool has_boxes_ = false;
   std::vector<Run> runs_;
   std::vector<std::uint32_t> first_;
   std::vector<std::uint32_t> count_;
@@ -198,10 +205,11 @@ class ScanRuns {
 // `prefetch` issues software prefetches a few pixels ahead (the addresses are
 // known in advance); false gives the plain loop (bench: pipeline_noprefetch).
 // `keep_luma` also keeps each scan pixel's luminance (ScanRuns::luma; for
-// ObjectOptions::darker_type).
+// ObjectOptions::darker_type); `keep_boxes` each one's colour-table box
+// (ScanRuns::boxes; for ObjectOptions::near_ground_learn).
 Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
                          const ImageView& image, ScanRuns& out, bool prefetch = true,
-                         bool keep_luma = false);
+                         bool keep_luma = false, bool keep_boxes = false);
 
 // The class of any pixel of a frame, for rules that look beside a scan line
 // (ObjectRule::min_across_m): the colour table's (with the geometry's
@@ -224,10 +232,13 @@ class PixelClasses {
   int height() const { return image_.height; }
   // (u, v) must lie in the image.
   std::uint8_t classOf(int u, int v, int across_u, int across_v) const;
-  // ... and its (smoothed) luminance in `luma` (0 for labels).
-  std::uint8_t classOf(int u, int v, int across_u, int across_v, std::uint8_t& luma) const;
+  // ... and its (smoothed) luminance in `luma` and colour-table box in `box`
+  // (left as they are for labels).
+  std::uint8_t classOf(int u, int v, int across_u, int across_v, std::uint8_t& luma,
+                       std::uint16_t& box) const;
 
  private:
+  std::uint16_t meanBox(int u, int v, int across_u, int across_v, std::uint8_t& luma) const;
   ImageView image_;
   const std::uint8_t* lut_ = nullptr;
   int smooth_px_ = 0;

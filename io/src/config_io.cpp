@@ -141,6 +141,7 @@ void fields(V& v, ObjectOptions& o) {
   v.field("near_ground_share", o.near_ground_share);
   v.field("near_ground_gap_m", o.near_ground_gap_m);
   v.field("near_ground_memory_m", o.near_ground_memory_m);
+  v.field("near_ground_learn", o.near_ground_learn);
   v.field("darker_type", o.darker_type);
   v.field("darker_ratio", o.darker_ratio);
   v.field("darker_min_px", o.darker_min_px);

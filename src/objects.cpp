@@ -507,9 +507,12 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
                        scan.boxes(g.rays().front()) != nullptr;
   std::vector<std::uint64_t>& boxes = out.learnedBoxes();
   std::vector<Run>& relabelled = out.learnedRuns();
-  if (learned) {
-    boxes.assign(kLearnedWords, 0);         // allocates once
+  if (learns_) {  // sized in every frame, learning or not: no frame allocates later
+    boxes.resize(kLearnedWords);
     relabelled.reserve(g.pixelCapacity());  // at most a run per pixel of a ray
+  }
+  if (learned) {
+    std::fill(boxes.begin(), boxes.end(), 0);
     for (std::size_t k = 0; k < g.rays().size(); ++k) {
       if (ground_end[k] == 0) continue;
       const std::uint16_t* pixel_boxes = scan.boxes(g.rays()[k]);

@@ -60,6 +60,41 @@ TEST(Allocation, VisionPipelineAllocatesNothingPerFrame) {
   }
 }
 
+// The same with the robot on a grey mat in every other frame: the near-ground
+// rule holds there and objects.near_ground_learn learns the mat's colours and
+// relabels them. The warm-up frame is off the mat, so what learning needs must
+// be set up by any frame, not only by the first that learns.
+TEST(Allocation, LearningTheGroundsColoursAllocatesNothingPerFrame) {
+  Config config = testing::robocupConfig(320, 240, 60.0);
+  ASSERT_FALSE(config.objects.near_ground_learn.empty());  // the preset learns
+  const ColorTable table = testing::trainOnArena(config);
+  VisionPipeline pipeline = VisionPipeline::create(config, table).value();
+  const sim::Scene field = testing::arena();
+  sim::Scene mat = field;
+  sim::FloorRegion rug;  // under the robot to 0.55 m ahead, the room's grey (unknown)
+  rug.polygon = {{-0.5, -1.35}, {0.55, -1.35}, {0.55, 1.35}, {-0.5, 1.35}};
+  rug.surface = testing::surface({105, 98, 92}, "unknown", "unknown_obstacle");
+  mat.regions.push_back(rug);
+  std::vector<Eigen::Isometry3d> poses;
+  std::vector<testing::Frame> frames;
+  for (int i = 0; i < 8; ++i) {
+    poses.push_back(poseFromXyzRpy({0, 0, 0.25}, {0, 25 * kDeg, (-20 + 5 * i) * kDeg}).value());
+    frames.push_back(
+        testing::render(i % 2 ? mat : field, pipeline.camera(), poses.back(), config, i));
+  }
+  VisionFrame out;
+  ASSERT_TRUE(pipeline.process(frames[0].view(320, 240), poses[0], out).ok());  // off the mat
+  ASSERT_LT(out.nearGroundShare(), 0.5);
+  const long before = g_allocations.load();
+  int on_mat = 0;
+  for (int i = 0; i < 64; ++i) {
+    ASSERT_TRUE(pipeline.process(frames[i % 8].view(320, 240), poses[i % 8], out).ok());
+    on_mat += out.nearGroundShare() >= config.objects.near_ground_share;
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GE(on_mat, 16);  // the rule held (and learning acted) on the mat's frames
+}
+
 // The loop every front end runs (VisualSonar): odometry, the held samples'
 // motion updates, vision with the head panning, the vision update, the scan
 // and the wander command, frame after frame.

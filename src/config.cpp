@@ -196,6 +196,15 @@ Status validate(const Config& config) {
                    "on is learned)"};
     }
   }
+  for (const std::string& c : objects.near_ground_learn) {
+    for (const ObjectRule& r : objects.types) {
+      if (r.min_across_m > 0.0 && r.best == c) {
+        return Error{"objects.near_ground_learn: '" + c + "' is the best class of type '" + r.name +
+                     "', whose walks across the ray (min_across_m) read the table's classes, "
+                     "not the learned ones"};
+      }
+    }
+  }
   if (!objects.near_ground_learn.empty() && objects.floor_classes.empty()) {
     return Error{
         "objects.near_ground_learn: needs a floor class (objects.floor_classes) for "

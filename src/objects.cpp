@@ -283,8 +283,9 @@ void ObjectIdentifier::walkStarts(const ScanGeometry& g, const ScanRuns& scan,
         // Learned ground colours (near_ground_learn) may cut the set
         // anywhere: a walk may start at any of its pixels.
         bool learnable = false;
-        for (std::uint32_t q = j; q <= last; ++q) learnable = learnable || learn_[runs[q].class_id];
-        if (learns_ && learnable) {
+        for (std::uint32_t q = j; learns_ && q <= last; ++q)
+          learnable = learnable || learn_[runs[q].class_id];
+        if (learnable) {
           for (std::uint32_t i = runs[j].first; i < runs[last].first + runs[last].count; ++i)
             start(i);
         }
@@ -503,8 +504,7 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
   const bool standing_on_ground =
       near_ground && on_ground > 0 && on_ground >= near_ground_share_ * in_view;
   // The colours of that ground (near_ground_learn): the boxes of its pixels.
-  const bool learned = learns_ && standing_on_ground && scan.numRays() > 0 &&
-                       scan.boxes(g.rays().front()) != nullptr;
+  bool learned = learns_ && standing_on_ground && scan.hasBoxes();
   std::vector<std::uint64_t>& boxes = out.learnedBoxes();
   std::vector<Run>& relabelled = out.learnedRuns();
   if (learns_) {  // sized in every frame, learning or not: no frame allocates later
@@ -513,6 +513,7 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
   }
   if (learned) {
     std::fill(boxes.begin(), boxes.end(), 0);
+    bool any = false;
     for (std::size_t k = 0; k < g.rays().size(); ++k) {
       if (ground_end[k] == 0) continue;
       const std::uint16_t* pixel_boxes = scan.boxes(g.rays()[k]);
@@ -534,9 +535,11 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
         for (std::uint32_t i = runs[j].first; i < runs[j].first + runs[j].count; ++i) {
           const std::uint16_t b = pixel_boxes[i];
           boxes[b >> 6] |= std::uint64_t{1} << (b & 63);
+          any = true;
         }
       }
     }
+    learned = any;  // nothing learned: the runs stay as they are
   }
   for (std::size_t k = 0; k < g.rays().size(); ++k) {
     const ScanRay& ray = g.rays()[k];

@@ -891,6 +891,9 @@ TEST(ObjectRules, NewKeysAreValidated) {
     c.objects.near_ground_learn = {"red"};  // defined, but not ground the robot stands on
     EXPECT_NE(validate(c).error().find("near_ground_learn: 'red' is not one of"),
               std::string::npos);
+    c.objects.near_ground_learn = {"white"};  // the wall's best: its walks read the table
+    EXPECT_NE(validate(c).error().find("'white' is the best class of type 'wall'"),
+              std::string::npos);
     c.objects.near_ground_learn = {"unknown"};
     EXPECT_TRUE(validate(c).ok());
     c.objects.floor_classes.clear();

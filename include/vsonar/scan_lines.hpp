@@ -181,6 +181,7 @@ class ScanRuns {
   const std::uint16_t* boxes(const ScanRay& ray) const {
     return has_boxes_ ? boxes_.data() + ray.first_pixel : nullptr;
   }
+  bool hasBoxes() const { return has_boxes_; }
 
  private:
   friend Status classifyScanLines(const ScanGeometry&, const ColorTable&, const ImageView&,

@@ -447,7 +447,8 @@ void ObjectIdentifier::floorShade(const ScanGeometry& g, const ScanRay& ray,
 
 void ObjectIdentifier::relabelLearned(const ScanGeometry& g, const ScanRay& ray, const Run* runs,
                                       std::uint32_t n, const std::uint16_t* pixel_boxes,
-                                      const std::uint64_t* learned, std::vector<Run>& out) const {
+                                      const std::bitset<65536>& learned,
+                                      std::vector<Run>& out) const {
   out.clear();
   const ScanPixel* px = g.pixels(ray);
   // Appends pixels first..first+count-1 of class c, merged with the run before
@@ -471,8 +472,7 @@ void ObjectIdentifier::relabelLearned(const ScanGeometry& g, const ScanRay& ray,
       continue;
     }
     for (std::uint32_t i = r.first; i < r.first + r.count; ++i) {
-      const std::uint16_t b = pixel_boxes[i];
-      append((learned[b >> 6] >> (b & 63)) & 1u ? floor_id_ : r.class_id, i, 1);
+      append(learned[pixel_boxes[i]] ? floor_id_ : r.class_id, i, 1);
     }
   }
 }
@@ -505,14 +505,12 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
       near_ground && on_ground > 0 && on_ground >= near_ground_share_ * in_view;
   // The colours of that ground (near_ground_learn): the boxes of its pixels.
   bool learned = learns_ && standing_on_ground && scan.hasBoxes();
-  std::vector<std::uint64_t>& boxes = out.learnedBoxes();
+  std::bitset<65536>& boxes = out.learnedBoxes();
   std::vector<Run>& relabelled = out.learnedRuns();
-  if (learns_) {  // sized in every frame, learning or not: no frame allocates later
-    boxes.resize(kLearnedWords);
-    relabelled.reserve(g.pixelCapacity());  // at most a run per pixel of a ray
-  }
+  // Sized in every frame, learning or not: no frame allocates later.
+  if (learns_) relabelled.reserve(g.pixelCapacity());  // at most a run per pixel of a ray
   if (learned) {
-    std::fill(boxes.begin(), boxes.end(), 0);
+    boxes.reset();
     bool any = false;
     for (std::size_t k = 0; k < g.rays().size(); ++k) {
       if (ground_end[k] == 0) continue;
@@ -533,8 +531,7 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
       for (std::uint32_t j = 0; j < ground_end[k]; ++j) {
         if (!learn_[runs[j].class_id]) continue;
         for (std::uint32_t i = runs[j].first; i < runs[j].first + runs[j].count; ++i) {
-          const std::uint16_t b = pixel_boxes[i];
-          boxes[b >> 6] |= std::uint64_t{1} << (b & 63);
+          boxes[pixel_boxes[i]] = true;
           any = true;
         }
       }
@@ -560,7 +557,7 @@ void ObjectIdentifier::identify(const ScanGeometry& g, const ScanRuns& scan, Vis
       n -= j0;
     }
     if (learned) {
-      relabelLearned(g, ray, runs, n, scan.boxes(ray), boxes.data(), relabelled);
+      relabelLearned(g, ray, runs, n, scan.boxes(ray), boxes, relabelled);
       runs = relabelled.data();
       n = static_cast<std::uint32_t>(relabelled.size());
     }

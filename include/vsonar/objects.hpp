@@ -13,6 +13,7 @@
 #pragma once
 
 #include <array>
+#include <bitset>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -84,12 +85,12 @@ class VisionFrame {
   // ... a ray's runs with learned ground colours made floor
   // (ObjectOptions::near_ground_learn), and the learned colour-table boxes.
   std::vector<Run>& learnedRuns() { return learned_runs_; }
-  std::vector<std::uint64_t>& learnedBoxes() { return learned_boxes_; }
+  std::bitset<65536>& learnedBoxes() { return learned_boxes_; }  // a bit per table box
 
  private:
   std::vector<std::uint32_t> scratch_;
   std::vector<Run> learned_runs_;
-  std::vector<std::uint64_t> learned_boxes_;
+  std::bitset<65536> learned_boxes_;
 };
 
 class ObjectIdentifier {
@@ -191,9 +192,8 @@ class ObjectIdentifier {
   // and whose box is set in `learned` become floor; the runs, merged again,
   // go to `out` (cleared first).
   void relabelLearned(const ScanGeometry& g, const ScanRay& ray, const Run* runs, std::uint32_t n,
-                      const std::uint16_t* pixel_boxes, const std::uint64_t* learned,
+                      const std::uint16_t* pixel_boxes, const std::bitset<65536>& learned,
                       std::vector<Run>& out) const;
-  static constexpr std::size_t kLearnedWords = 65536 / 64;  // a bit per colour-table box
   std::array<bool, 256> ground_{};  // ObjectOptions::near_ground_classes
   std::array<bool, 256> learn_{};   // ObjectOptions::near_ground_learn
   bool learns_ = false;

@@ -4,6 +4,9 @@
 //   pipeline            VisionPipeline::process with the camera pose changing every frame
 //                       (a panning head): scan-line geometry, lazy classification of the
 //                       scan-line pixels only, RLE, objects
+//   pipeline_issue12    the preset as issue 12 shipped it (3 m, no smoothing, none of issue
+//                       13's rules): the baseline of issue 13's "no more than 1.3x"
+//   pipeline_unsmoothed today's preset with scan.smooth_px 0: what smoothing costs
 //   pipeline_fixed_pose the same with a fixed pose (geometry computed once and reused)
 //   pipeline_noprefetch the same stages wired by hand without software prefetch (the
 //                       plain loop; the pipeline itself always prefetches)
@@ -37,6 +40,7 @@ enum class Pose { kMoving, kFixed };
 Config issue12Config(int w, int h, double step) {
   Config c = benchConfig(w, h, step);
   c.scan.max_range_m = 3.0;
+  c.scan.smooth_px = 0;  // smoothing across the line came with issue 13
   c.objects.near_ground_classes.clear();
   c.objects.near_ground_learn.clear();
   c.objects.darker_type.clear();
@@ -54,9 +58,14 @@ Config issue12Config(int w, int h, double step) {
   return c;
 }
 
+// The preset as it is, as issue 12 shipped it, or as it is without smoothing.
+enum class Preset { kToday, kIssue12, kUnsmoothed };
+
 template <bool kCold>
-void BM_Pipeline(benchmark::State& state, int w, int h, double step, Pose pose_mode, bool issue12) {
-  const Config c = issue12 ? issue12Config(w, h, step) : benchConfig(w, h, step);
+void BM_Pipeline(benchmark::State& state, int w, int h, double step, Pose pose_mode,
+                 Preset preset) {
+  Config c = preset == Preset::kIssue12 ? issue12Config(w, h, step) : benchConfig(w, h, step);
+  if (preset == Preset::kUnsmoothed) c.scan.smooth_px = 0;
   VisionPipeline pipeline = VisionPipeline::create(c, benchTable()).value();
   const FramePool& pool = kCold ? coldPool(w, h) : hotPool(w, h);
   const Eigen::Isometry3d poses[2] = {benchPose(0.0), benchPose(0.25)};
@@ -247,13 +256,16 @@ void registerPipelineBenchmarks() {
     for (double step : {5.0, 1.0}) {
       const std::string s = "/" + std::to_string(static_cast<int>(step)) + "deg";
       benchmark::RegisterBenchmark(name("pipeline", "cold", s).c_str(), BM_Pipeline<true>, w, h,
-                                   step, Pose::kMoving, false);
+                                   step, Pose::kMoving, Preset::kToday);
       benchmark::RegisterBenchmark(name("pipeline", "hot", s).c_str(), BM_Pipeline<false>, w, h,
-                                   step, Pose::kMoving, false);
+                                   step, Pose::kMoving, Preset::kToday);
       benchmark::RegisterBenchmark(name("pipeline_issue12", "cold", s).c_str(), BM_Pipeline<true>,
-                                   w, h, step, Pose::kMoving, true);
+                                   w, h, step, Pose::kMoving, Preset::kIssue12);
+      benchmark::RegisterBenchmark(name("pipeline_unsmoothed", "cold", s).c_str(),
+                                   BM_Pipeline<true>, w, h, step, Pose::kMoving,
+                                   Preset::kUnsmoothed);
       benchmark::RegisterBenchmark(name("pipeline_fixed_pose", "cold", s).c_str(),
-                                   BM_Pipeline<true>, w, h, step, Pose::kFixed, false);
+                                   BM_Pipeline<true>, w, h, step, Pose::kFixed, Preset::kToday);
       benchmark::RegisterBenchmark(name("pipeline_noprefetch", "cold", s).c_str(),
                                    BM_PipelineNoPrefetch, w, h, step);
       benchmark::RegisterBenchmark(name("full_classify_scan", "cold", s).c_str(),

@@ -312,12 +312,25 @@ bool ObjectIdentifier::wideAcross(const Rule& rule, Frame f, const ScanRay& ray,
   const int w = f.pixels.width(), h = f.pixels.height();
   const int au = ray.across_u, av = ray.across_v;
   // The two walks' last pixels of the set's classes, and their floor points.
+  // The points lie on one floor line, so the width only grows along a walk:
+  // it is measured every kCheckPx steps and at each walk's end (each point
+  // costs a ray through the camera), which answers as measuring every step.
+  constexpr int kCheckPx = 4;
   const Eigen::Vector3d centre = *camera.pixelToGround(Eigen::Vector2d(p.u, p.v));
   Eigen::Vector3d ends[2] = {centre, centre};
   for (int side = 0; side < 2; ++side) {
     const int step = side == 0 ? -1 : 1;
-    int gap = 0;
+    int gap = 0, last = 0;  // last: the walk's last pixel of the best class
     bool closed = false;
+    // ends[side] from the last pixel; false when it is at or above the horizon.
+    const auto measure = [&]() {
+      if (last == 0) return true;
+      const std::optional<Eigen::Vector3d> q =
+          camera.pixelToGround(Eigen::Vector2d(p.u + step * last * au, p.v + step * last * av));
+      if (!q) return false;
+      ends[side] = *q;
+      return true;
+    };
     for (int t = 1; t <= reach && !closed; ++t) {
       const int u = p.u + step * t * au, v = p.v + step * t * av;
       if (u < 0 || v < 0 || u >= w || v >= h) break;  // runs out of the image: open
@@ -329,16 +342,18 @@ bool ObjectIdentifier::wideAcross(const Rule& rule, Frame f, const ScanRay& ray,
         continue;
       }
       gap = 0;
-      const std::optional<Eigen::Vector3d> q = camera.pixelToGround(Eigen::Vector2d(u, v));
-      if (!q) break;  // rises above the horizon: open
-      ends[side] = *q;
+      last = t;
+      if (t % kCheckPx != 0) continue;
+      if (!measure()) return true;  // rises above the horizon: open
       if ((ends[1] - ends[0]).norm() >= rule.min_across_m) return true;
     }
-    // Open (the image's side, the horizon, or as far as the floor's scale
-    // says is enough): wide.
+    if (!measure()) return true;
+    if ((ends[1] - ends[0]).norm() >= rule.min_across_m) return true;
+    // Open (the image's side, or as far as the floor's scale says is
+    // enough): wide.
     if (!closed) return true;
   }
-  return (ends[1] - ends[0]).norm() >= rule.min_across_m;
+  return false;
 }
 
 std::uint32_t ObjectIdentifier::nearGroundEnd(const ScanGeometry& g, const ScanRay& ray,

@@ -464,6 +464,41 @@ void ScanRuns::reserve(const ScanGeometry& geometry) {
 namespace {
 
 // Class of pixel `p` of the frame at `data` (ScanPixel::offset semantics).
+// Pixel (u, v) of a frame of layout `l`, as pixelAt reads it, the format known
+// at compile time.
+template <PixelFormat kFormat>
+inline Yuv yuvAt(const std::uint8_t* data, const ImageLayout& l, int u, int v) {
+  const std::uint8_t* uv_row = nullptr;
+  if constexpr (kFormat == PixelFormat::kNv12) {
+    uv_row = data + l.chroma_offset + l.chroma_stride_bytes * (v >> 1);
+  }
+  return pixelIn<kFormat>(data + l.stride_bytes * v, uv_row, u);
+}
+
+// The colour-table box of the mean of the 2 s + 1 pixels across (across_u,
+// across_v) centred on (u, v), clamped to the image, rounded; its Y in `luma`.
+// Rounding is a multiply by ceil(2^16 / n) instead of a division, exact for
+// sums up to 7 * 255. The one smoothing of the scan and of PixelClasses.
+template <PixelFormat kFormat>
+std::uint16_t smoothedBox(const std::uint8_t* data, const ImageLayout& l, int s, int u, int v,
+                          int across_u, int across_v, std::uint8_t& luma) {
+  const std::uint32_t n = 2 * static_cast<std::uint32_t>(s) + 1;
+  const std::uint32_t scale = (65536u + n - 1) / n;
+  std::uint32_t sy = 0, su = 0, sv = 0;
+  for (int t = -s; t <= s; ++t) {
+    const Yuv p = yuvAt<kFormat>(data, l, std::clamp(u + t * across_u, 0, l.width - 1),
+                                 std::clamp(v + t * across_v, 0, l.height - 1));
+    sy += p.y;
+    su += p.u;
+    sv += p.v;
+  }
+  const auto mean = [n, scale](std::uint32_t x) {
+    return static_cast<std::uint8_t>(((x + n / 2) * scale) >> 16);
+  };
+  luma = mean(sy);
+  return ColorTable::index(luma, mean(su), mean(sv));
+}
+
 template <PixelFormat kFormat>
 inline std::uint8_t classifyAt(const std::uint8_t* lut, const std::uint8_t* data,
                                const ImageLayout& l, const ScanPixel& p, std::uint8_t& luma,
@@ -549,40 +584,112 @@ void encodeAll(const ScanGeometry& g, ClassOf classOf, std::vector<Run>& runs,
   }
 }
 
+// smoothedBox for s = 1 in packed 4:2:2 (the preset's smoothing of a camera's
+// YUYV or UYVY frame), away from the image's border: the three pixels read
+// straight from their pair(s), as smoothedBox reads them (false at the border:
+// smoothedBox clamps). Left and right of pixel u: pairs u - 1, u, u + 1 share
+// chroma two to one; above and below: three rows of the same pair.
+template <PixelFormat kFormat>
+inline bool packedMean3(const std::uint8_t* data, const ImageLayout& l, const ScanPixel& p,
+                        int across_u, std::uint8_t& luma, std::uint16_t& box) {
+  // Byte offsets of Y0, U, V in a pair; Y1 = Y0 + 2.
+  constexpr int kY = kFormat == PixelFormat::kYuyv ? 0 : 1;
+  constexpr int kU = kFormat == PixelFormat::kYuyv ? 1 : 0;
+  constexpr int kV = kFormat == PixelFormat::kYuyv ? 3 : 2;
+  const std::uint8_t* a = data + p.offset;  // the pixel's pair
+  std::uint32_t sy, su, sv;
+  if (across_u != 0) {
+    if (p.u < 1 || p.u + 1 >= l.width) return false;
+    if ((p.u & 1) == 0) {  // Y1 of the pair before, Y0 and Y1 of its own
+      sy = a[kY - 2] + a[kY] + a[kY + 2];
+      su = a[kU - 4] + 2u * a[kU];
+      sv = a[kV - 4] + 2u * a[kV];
+    } else {  // Y0 and Y1 of its own, Y0 of the pair after
+      sy = a[kY] + a[kY + 2] + a[kY + 4];
+      su = 2u * a[kU] + a[kU + 4];
+      sv = 2u * a[kV] + a[kV + 4];
+    }
+  } else {
+    if (p.v < 1 || p.v + 1 >= l.height) return false;
+    const std::uint8_t* b = a - l.stride_bytes;
+    const std::uint8_t* c = a + l.stride_bytes;
+    const int y = kY + ((p.u & 1) << 1);
+    sy = b[y] + a[y] + c[y];
+    su = b[kU] + a[kU] + c[kU];
+    sv = b[kV] + a[kV] + c[kV];
+  }
+  // (x + 1) / 3 as smoothedBox rounds it: a multiply by ceil(2^16 / 3).
+  const auto mean = [](std::uint32_t x) {
+    return static_cast<std::uint8_t>(((x + 1) * 21846u) >> 16);
+  };
+  luma = mean(sy);
+  box = ColorTable::index(luma, mean(su), mean(sv));
+  return true;
+}
+
+// Classifies and encodes every scan line of a frame of format kFormat: each
+// pixel by one table lookup of its colour or, with ScanOptions::smooth_px, of
+// its mean across the line (the same smoothedBox as PixelClasses).
 template <PixelFormat kFormat, bool kKeep>
 void scanAll(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t* data,
              std::vector<Run>& runs, std::vector<std::uint32_t>& first,
              std::vector<std::uint32_t>& count, bool prefetch, std::uint8_t* lumas,
              std::uint16_t* boxes) {
   // Scan pixels are mostly a row apart, so each is a new cache line that the
-  // hardware prefetcher cannot guess; their addresses are known in advance.
+  // hardware prefetcher cannot guess; their addresses are known in advance. A
+  // flat line's neighbours across lie on the rows above and below: their own.
   constexpr std::uint32_t kAhead = 12;
   const ImageLayout& l = g.layout();
+  const int s = g.smoothPx();
   const std::size_t total = g.numPixels();
   const ScanPixel* all = g.allPixels();
   auto classOf = [&](const ScanPixel* px, std::uint32_t i, const ScanRay& ray, std::uint8_t& luma,
                      std::uint16_t& box) {
-    const std::size_t next = ray.first_pixel + i + kAhead;
-    if (prefetch && next < total) __builtin_prefetch(data + all[next].offset);
-    return classifyAt<kFormat>(lut, data, l, px[i], luma, box);
-  };
-  encodeAll<kKeep>(g, classOf, runs, first, count, lumas, boxes);
-}
-
-// scanAll with ScanOptions::smooth_px: each pixel's class from its mean across
-// the line, as PixelClasses gives it for any pixel.
-template <bool kKeep>
-void scanAllSmoothed(const ScanGeometry& g, const PixelClasses& pixels, std::vector<Run>& runs,
-                     std::vector<std::uint32_t>& first, std::vector<std::uint32_t>& count,
-                     std::uint8_t* lumas, std::uint16_t* boxes) {
-  auto classOf = [&](const ScanPixel* px, std::uint32_t i, const ScanRay& ray, std::uint8_t& luma,
-                     std::uint16_t& box) {
-    return pixels.classOf(px[i].u, px[i].v, ray.across_u, ray.across_v, luma, box);
+    if (const std::size_t next = ray.first_pixel + i + kAhead; prefetch && next < total) {
+      const std::uint8_t* q = data + all[next].offset;
+      __builtin_prefetch(q);
+      if (s > 0 && ray.across_v != 0) {
+        const std::ptrdiff_t rows = l.stride_bytes * s;
+        if (all[next].v >= s) __builtin_prefetch(q - rows);
+        if (all[next].v + s < l.height) __builtin_prefetch(q + rows);
+      }
+    }
+    if (s == 0) return classifyAt<kFormat>(lut, data, l, px[i], luma, box);
+    if constexpr (kFormat == PixelFormat::kYuyv || kFormat == PixelFormat::kUyvy) {
+      if (s == 1 && packedMean3<kFormat>(data, l, px[i], ray.across_u, luma, box)) return lut[box];
+    }
+    box = smoothedBox<kFormat>(data, l, s, px[i].u, px[i].v, ray.across_u, ray.across_v, luma);
+    return lut[box];
   };
   encodeAll<kKeep>(g, classOf, runs, first, count, lumas, boxes);
 }
 
 }  // namespace
+
+PixelClasses::PixelClasses(const ScanGeometry& geometry, const ColorTable& table,
+                           const ImageView& image)
+    : image_(image),
+      layout_(ImageLayout::of(image)),
+      lut_(table.data()),
+      smooth_px_(geometry.smoothPx()) {
+  switch (layout_.format) {  // the format's smoothedBox, chosen once
+    case PixelFormat::kYuyv:
+      mean_box_ = &smoothedBox<PixelFormat::kYuyv>;
+      break;
+    case PixelFormat::kUyvy:
+      mean_box_ = &smoothedBox<PixelFormat::kUyvy>;
+      break;
+    case PixelFormat::kNv12:
+      mean_box_ = &smoothedBox<PixelFormat::kNv12>;
+      break;
+    case PixelFormat::kYuv444:
+      mean_box_ = &smoothedBox<PixelFormat::kYuv444>;
+      break;
+    case PixelFormat::kRgb:
+      mean_box_ = &smoothedBox<PixelFormat::kRgb>;
+      break;
+  }
+}
 
 std::uint8_t PixelClasses::classOf(int u, int v, int across_u, int across_v) const {
   std::uint8_t luma = 0;
@@ -600,23 +707,7 @@ std::uint8_t PixelClasses::classOf(int u, int v, int across_u, int across_v, std
 
 std::uint16_t PixelClasses::meanBox(int u, int v, int across_u, int across_v,
                                     std::uint8_t& luma) const {
-  // The mean of 2 s + 1 pixels (clamped to the image), rounded: a multiply by
-  // ceil(2^16 / n) instead of a division, exact for sums up to 7 * 255.
-  const std::uint32_t n = 2 * static_cast<std::uint32_t>(smooth_px_) + 1;
-  const std::uint32_t scale = (65536u + n - 1) / n;
-  std::uint32_t sy = 0, su = 0, sv = 0;
-  for (int t = -smooth_px_; t <= smooth_px_; ++t) {
-    const Yuv p = pixelAt(image_, std::clamp(u + t * across_u, 0, image_.width - 1),
-                          std::clamp(v + t * across_v, 0, image_.height - 1));
-    sy += p.y;
-    su += p.u;
-    sv += p.v;
-  }
-  const auto mean = [n, scale](std::uint32_t x) {
-    return static_cast<std::uint8_t>(((x + n / 2) * scale) >> 16);
-  };
-  luma = mean(sy);
-  return ColorTable::index(luma, mean(su), mean(sv));
+  return mean_box_(image_.data, layout_, smooth_px_, u, v, across_u, across_v, luma);
 }
 
 Status runLengthEncodeLabels(const ScanGeometry& geometry, const std::uint8_t* labels,
@@ -642,11 +733,6 @@ void classifyAll(const ScanGeometry& geometry, const ColorTable& table, const Im
                  std::vector<std::uint32_t>& count, bool prefetch, std::uint8_t* lumas,
                  std::uint16_t* boxes) {
   const std::uint8_t* lut = table.data();
-  if (geometry.smoothPx() > 0) {
-    scanAllSmoothed<kKeep>(geometry, PixelClasses(geometry, table, image), runs, first, count,
-                           lumas, boxes);
-    return;
-  }
   switch (image.format) {
     case PixelFormat::kYuyv:
       scanAll<PixelFormat::kYuyv, kKeep>(geometry, lut, image.data, runs, first, count, prefetch,

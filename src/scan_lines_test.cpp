@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -454,6 +455,78 @@ TEST(ScanSmoothing, NoiseAcrossTheLineIsAveragedAwayAndTheBoundaryStays) {
   EXPECT_FALSE(bad.validate().ok());
   bad.smooth_px = -1;
   EXPECT_FALSE(bad.validate().ok());
+}
+
+// The smoothed scan (one loop per pixel format, with prefetches) classifies
+// every scan pixel as PixelClasses does, which the rules use beside the line:
+// the same class, luminance and colour-table box, in every format, for steep
+// and flat lines (neighbours left and right, above and below) that reach the
+// image's borders (clamped neighbours), at every smoothing width; and both
+// as the mean of pixelAt's pixels, divided and rounded.
+TEST(ScanSmoothing, EveryFormatScansAsPixelClassesClassifies) {
+  const CameraModel m = CameraModel::create(pinhole()).value();
+  std::mt19937 rng(17);
+  ColorTable table;
+  for (int i = 0; i < ColorTable::kSize; ++i)
+    table.data()[i] = static_cast<std::uint8_t>(rng() % 4);
+  std::vector<std::uint8_t> bytes(320 * 240 * 3);
+  for (std::uint8_t& b : bytes) b = static_cast<std::uint8_t>(rng());
+  const ImageView views[] = {{bytes.data(), 320, 240, 640, PixelFormat::kYuyv},
+                             {bytes.data(), 320, 240, 640, PixelFormat::kUyvy},
+                             {bytes.data(), 320, 240, 320, PixelFormat::kNv12},
+                             {bytes.data(), 320, 240, 960, PixelFormat::kYuv444},
+                             {bytes.data(), 320, 240, 960, PixelFormat::kRgb}};
+  for (const ImageView& view : views) {
+    for (int smooth = 1; smooth <= 3; ++smooth) {
+      for (const double roll : {0.0, 80.0}) {
+        ScanOptions o;
+        o.smooth_px = smooth;
+        ScanGeometry g;
+        ASSERT_TRUE(computeScanGeometry(PlacedCamera::create(m, pose(0.25, 30, 0, roll)).value(), o,
+                                        ImageLayout::of(view), BodyMask{}, g)
+                        .ok());
+        const PixelClasses pixels(g, table, view);
+        for (const bool prefetch : {true, false}) {
+          ScanRuns runs;
+          ASSERT_TRUE(classifyScanLines(g, table, view, runs, prefetch, true, true).ok());
+          int checked = 0, borders = 0;
+          for (std::size_t k = 0; k < g.rays().size(); ++k) {
+            const ScanRay& r = g.rays()[k];
+            if (!r.in_view) continue;
+            const vsonar::Run* run = runs.runs(static_cast<int>(k));
+            for (std::uint32_t i = 0; i < r.num_pixels; ++i, ++checked) {
+              while (run->first + run->count <= i) ++run;
+              const ScanPixel& p = g.pixels(r)[i];
+              // The mean by pixelAt, clamped to the image, divided and rounded.
+              int sy = 0, su = 0, sv = 0;
+              for (int t = -smooth; t <= smooth; ++t) {
+                const Yuv q = pixelAt(view, std::clamp(p.u + t * r.across_u, 0, 319),
+                                      std::clamp(p.v + t * r.across_v, 0, 239));
+                sy += q.y, su += q.u, sv += q.v;
+              }
+              const int n = 2 * smooth + 1;
+              const auto mean = [n](int x) { return static_cast<std::uint8_t>((x + n / 2) / n); };
+              const std::uint16_t box = ColorTable::index(mean(sy), mean(su), mean(sv));
+              ASSERT_EQ(run->class_id, table.data()[box])
+                  << "format " << static_cast<int>(view.format) << ", smooth " << smooth
+                  << ", roll " << roll;
+              ASSERT_EQ(runs.luma(r)[i], mean(sy));
+              ASSERT_EQ(runs.boxes(r)[i], box);
+              std::uint8_t luma = 0;
+              std::uint16_t pixel_box = 0;
+              ASSERT_EQ(pixels.classOf(p.u, p.v, r.across_u, r.across_v, luma, pixel_box),
+                        table.data()[box]);
+              ASSERT_EQ(luma, mean(sy));
+              ASSERT_EQ(pixel_box, box);
+              borders += p.u < smooth || p.u >= 320 - smooth || p.v < smooth || p.v >= 240 - smooth;
+            }
+          }
+          EXPECT_GT(checked, 1000);
+          EXPECT_GT(borders, 0) << "no scan pixel near the border: clamping is not tested";
+        }
+      }
+    }
+  }
 }
 
 TEST(ScanSmoothing, AFlatScanLineLooksAboveAndBelow) {

@@ -73,33 +73,47 @@ inline Yuv rgbToYuv(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
 // The YUV value at pixel (x, y). No bounds checks: the caller keeps x, y inside
 // a validated view. Chroma of subsampled formats is shared by the pixel pair
 // (and 2x2 block for NV12), as the sensor produced it.
+// Pixel x of a row of a frame of format kFormat: `row` is the row of the Y
+// plane (of the only plane), `uv_row` NV12's chroma row for it (unused
+// otherwise). The one decoder of a pixel: pixelAt and the smoothed scan.
+template <PixelFormat kFormat>
+inline Yuv pixelIn(const std::uint8_t* row, const std::uint8_t* uv_row, int x) {
+  if constexpr (kFormat == PixelFormat::kYuyv) {
+    const std::uint8_t* pair = row + 4 * (x >> 1);
+    return {pair[(x & 1) << 1], pair[1], pair[3]};
+  } else if constexpr (kFormat == PixelFormat::kUyvy) {
+    const std::uint8_t* pair = row + 4 * (x >> 1);
+    return {pair[1 + ((x & 1) << 1)], pair[0], pair[2]};
+  } else if constexpr (kFormat == PixelFormat::kNv12) {
+    const std::uint8_t* uv = uv_row + 2 * (x >> 1);
+    return {row[x], uv[0], uv[1]};
+  } else if constexpr (kFormat == PixelFormat::kYuv444) {
+    const std::uint8_t* p = row + 3 * x;
+    return {p[0], p[1], p[2]};
+  } else {
+    const std::uint8_t* p = row + 3 * x;
+    return rgbToYuv(p[0], p[1], p[2]);
+  }
+}
+
 inline Yuv pixelAt(const ImageView& image, int x, int y) {
   const std::uint8_t* row = image.data + image.stride_bytes * y;
   switch (image.format) {
-    case PixelFormat::kYuyv: {
-      const std::uint8_t* pair = row + 4 * (x >> 1);
-      return {pair[(x & 1) << 1], pair[1], pair[3]};
-    }
-    case PixelFormat::kUyvy: {
-      const std::uint8_t* pair = row + 4 * (x >> 1);
-      return {pair[1 + ((x & 1) << 1)], pair[0], pair[2]};
-    }
+    case PixelFormat::kYuyv:
+      return pixelIn<PixelFormat::kYuyv>(row, nullptr, x);
+    case PixelFormat::kUyvy:
+      return pixelIn<PixelFormat::kUyvy>(row, nullptr, x);
     case PixelFormat::kNv12: {
       const std::uint8_t* chroma =
           image.chroma != nullptr ? image.chroma : image.data + image.stride_bytes * image.height;
       const std::ptrdiff_t chroma_stride =
           image.chroma_stride_bytes != 0 ? image.chroma_stride_bytes : image.stride_bytes;
-      const std::uint8_t* uv = chroma + chroma_stride * (y >> 1) + 2 * (x >> 1);
-      return {row[x], uv[0], uv[1]};
+      return pixelIn<PixelFormat::kNv12>(row, chroma + chroma_stride * (y >> 1), x);
     }
-    case PixelFormat::kYuv444: {
-      const std::uint8_t* p = row + 3 * x;
-      return {p[0], p[1], p[2]};
-    }
-    case PixelFormat::kRgb: {
-      const std::uint8_t* p = row + 3 * x;
-      return rgbToYuv(p[0], p[1], p[2]);
-    }
+    case PixelFormat::kYuv444:
+      return pixelIn<PixelFormat::kYuv444>(row, nullptr, x);
+    case PixelFormat::kRgb:
+      return pixelIn<PixelFormat::kRgb>(row, nullptr, x);
   }
   return {};
 }

@@ -219,8 +219,7 @@ Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
 class PixelClasses {
  public:
   PixelClasses() = default;
-  PixelClasses(const ScanGeometry& geometry, const ColorTable& table, const ImageView& image)
-      : image_(image), lut_(table.data()), smooth_px_(geometry.smoothPx()) {}
+  PixelClasses(const ScanGeometry& geometry, const ColorTable& table, const ImageView& image);
   PixelClasses(const ScanGeometry& geometry, const std::uint8_t* labels,
                std::ptrdiff_t labels_stride)
       : labels_(labels), labels_stride_(labels_stride) {
@@ -241,6 +240,9 @@ class PixelClasses {
  private:
   std::uint16_t meanBox(int u, int v, int across_u, int across_v, std::uint8_t& luma) const;
   ImageView image_;
+  ImageLayout layout_;
+  std::uint16_t (*mean_box_)(const std::uint8_t*, const ImageLayout&, int, int, int, int, int,
+                             std::uint8_t&) = nullptr;
   const std::uint8_t* lut_ = nullptr;
   int smooth_px_ = 0;
   const std::uint8_t* labels_ = nullptr;

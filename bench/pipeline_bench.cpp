@@ -5,7 +5,7 @@
 //                       (a panning head): scan-line geometry, lazy classification of the
 //                       scan-line pixels only, RLE, objects
 //   pipeline_issue12    the preset as issue 12 shipped it (3 m, no smoothing, none of issue
-//                       13's rules): the baseline of issue 13's "no more than 1.3x"
+//                       13's rules; issue12Config): the baseline of issue 13's "no more than 1.3x"
 //   pipeline_unsmoothed today's preset with scan.smooth_px 0: what smoothing costs
 //   pipeline_fixed_pose the same with a fixed pose (geometry computed once and reused)
 //   pipeline_noprefetch the same stages wired by hand without software prefetch (the
@@ -35,25 +35,33 @@ namespace {
 
 enum class Pose { kMoving, kFixed };
 
-// The preset as issue 12 shipped it (3 m, the wall test that counts floor to the
-// end of the ray, no bridging, edges or peek depth): the cost issue 13 is held to.
+// The preset as issue 12 shipped it (git show 1c54f9d:config/robocup_aibo.yaml):
+// 3 m, no smoothing, a wall of white only that counts floor to the end of the
+// ray and is not walked across, no size in metres for unknown obstacles, no
+// bridging, edges or peek depth, none of the ground rules: the cost issue 13
+// is held to.
 Config issue12Config(int w, int h, double step) {
   Config c = benchConfig(w, h, step);
   c.scan.max_range_m = 3.0;
-  c.scan.smooth_px = 0;  // smoothing across the line came with issue 13
+  c.scan.smooth_px = 0;
   c.objects.near_ground_classes.clear();
   c.objects.near_ground_learn.clear();
   c.objects.darker_type.clear();
   for (ObjectRule& r : c.objects.types) {
     r.bridge_px = 0;
     r.edge_px = 0;
+    r.edge_of.clear();
     r.peek_m = -1.0;
     if (r.name == "wall") {
+      r.ok = {"white"};
       r.k = 5;
       r.min_width_rel = 0.0;
       r.max_floor_after = 1.0;
+      r.floor_after_px = 0;
+      r.min_across_m = 0.0;
       r.min_best_to_floor_after = 1.0;
     }
+    if (r.name == "unknown_obstacle") r.min_width_m = 0.0;
   }
   return c;
 }

@@ -312,9 +312,11 @@ bool ObjectIdentifier::wideAcross(const Rule& rule, Frame f, const ScanRay& ray,
   const int w = f.pixels.width(), h = f.pixels.height();
   const int au = ray.across_u, av = ray.across_v;
   // The two walks' last pixels of the set's classes, and their floor points.
-  // The points lie on one floor line, so the width only grows along a walk:
-  // it is measured every kCheckPx steps and at each walk's end (each point
-  // costs a ray through the camera), which answers as measuring every step.
+  // Through a pinhole the points lie on one floor line, so the width only
+  // grows along a walk: it is measured every kCheckPx steps and at each walk's
+  // end (each point costs a ray through the camera), which answers as
+  // measuring every step (nearly so through a distorting lens, whose image row
+  // is a curve on the floor).
   constexpr int kCheckPx = 4;
   const Eigen::Vector3d centre = *camera.pixelToGround(Eigen::Vector2d(p.u, p.v));
   Eigen::Vector3d ends[2] = {centre, centre};

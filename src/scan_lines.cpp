@@ -463,7 +463,6 @@ void ScanRuns::reserve(const ScanGeometry& geometry) {
 
 namespace {
 
-// Class of pixel `p` of the frame at `data` (ScanPixel::offset semantics).
 // Pixel (u, v) of a frame of layout `l`, as pixelAt reads it, the format known
 // at compile time.
 template <PixelFormat kFormat>
@@ -499,6 +498,7 @@ std::uint16_t smoothedBox(const std::uint8_t* data, const ImageLayout& l, int s,
   return ColorTable::index(luma, mean(su), mean(sv));
 }
 
+// Class of pixel `p` of the frame at `data` (ScanPixel::offset semantics).
 template <PixelFormat kFormat>
 inline std::uint8_t classifyAt(const std::uint8_t* lut, const std::uint8_t* data,
                                const ImageLayout& l, const ScanPixel& p, std::uint8_t& luma,

@@ -489,7 +489,7 @@ TEST(ScanSmoothing, EveryFormatScansAsPixelClassesClassifies) {
         for (const bool prefetch : {true, false}) {
           ScanRuns runs;
           ASSERT_TRUE(classifyScanLines(g, table, view, runs, prefetch, true, true).ok());
-          int checked = 0, borders = 0;
+          int checked = 0, borders = 0, even_odd[2] = {0, 0};
           for (std::size_t k = 0; k < g.rays().size(); ++k) {
             const ScanRay& r = g.rays()[k];
             if (!r.in_view) continue;
@@ -518,11 +518,17 @@ TEST(ScanSmoothing, EveryFormatScansAsPixelClassesClassifies) {
                         table.data()[box]);
               ASSERT_EQ(luma, mean(sy));
               ASSERT_EQ(pixel_box, box);
-              borders += p.u < smooth || p.u >= 320 - smooth || p.v < smooth || p.v >= 240 - smooth;
+              // A neighbour across the line is clamped: the general mean's case.
+              const bool clamped = r.across_u != 0 ? p.u < smooth || p.u >= 320 - smooth
+                                                   : p.v < smooth || p.v >= 240 - smooth;
+              borders += clamped;
+              even_odd[p.u & 1] += !clamped;
             }
           }
           EXPECT_GT(checked, 1000);
-          EXPECT_GT(borders, 0) << "no scan pixel near the border: clamping is not tested";
+          EXPECT_GT(borders, 0) << "no neighbour clamped at the border: not tested, roll " << roll;
+          EXPECT_GT(even_odd[0], 0);
+          EXPECT_GT(even_odd[1], 0);
         }
       }
     }

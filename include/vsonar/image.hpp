@@ -70,12 +70,10 @@ inline Yuv rgbToYuv(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
   return {clamp(y), clamp(u), clamp(v)};
 }
 
-// The YUV value at pixel (x, y). No bounds checks: the caller keeps x, y inside
-// a validated view. Chroma of subsampled formats is shared by the pixel pair
-// (and 2x2 block for NV12), as the sensor produced it.
 // Pixel x of a row of a frame of format kFormat: `row` is the row of the Y
 // plane (of the only plane), `uv_row` NV12's chroma row for it (unused
-// otherwise). The one decoder of a pixel: pixelAt and the smoothed scan.
+// otherwise). The decoder behind pixelAt and the smoothed scan's general mean
+// (the scan's fast paths read whole pixel pairs; tests hold them to pixelAt).
 template <PixelFormat kFormat>
 inline Yuv pixelIn(const std::uint8_t* row, const std::uint8_t* uv_row, int x) {
   if constexpr (kFormat == PixelFormat::kYuyv) {
@@ -96,6 +94,9 @@ inline Yuv pixelIn(const std::uint8_t* row, const std::uint8_t* uv_row, int x) {
   }
 }
 
+// The YUV value at pixel (x, y). No bounds checks: the caller keeps x, y inside
+// a validated view. Chroma of subsampled formats is shared by the pixel pair
+// (and 2x2 block for NV12), as the sensor produced it.
 inline Yuv pixelAt(const ImageView& image, int x, int y) {
   const std::uint8_t* row = image.data + image.stride_bytes * y;
   switch (image.format) {

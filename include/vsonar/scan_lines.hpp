@@ -215,7 +215,8 @@ Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
 // The class of any pixel of a frame, for rules that look beside a scan line
 // (ObjectRule::min_across_m): the colour table's (with the geometry's
 // smoothing across `across_u`, `across_v`), or a segmented image's. Holds
-// pointers only; a default one knows no pixel (classOf returns 0 — tests only).
+// pointers into the frame and the table, which must outlive it; a default one
+// knows no pixel (classOf returns 0 — tests only).
 class PixelClasses {
  public:
   PixelClasses() = default;

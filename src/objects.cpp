@@ -322,11 +322,13 @@ bool ObjectIdentifier::wideAcross(const Rule& rule, Frame f, const ScanRay& ray,
   Eigen::Vector3d ends[2] = {centre, centre};
   for (int side = 0; side < 2; ++side) {
     const int step = side == 0 ? -1 : 1;
-    int gap = 0, last = 0;  // last: the walk's last pixel of the best class
+    // last: the walk's last pixel of the best class; measured: the one ends[side] is of.
+    int gap = 0, last = 0, measured = 0;
     bool closed = false;
     // ends[side] from the last pixel; false when it is at or above the horizon.
     const auto measure = [&]() {
-      if (last == 0) return true;
+      if (last == measured) return true;
+      measured = last;
       const std::optional<Eigen::Vector3d> q =
           camera.pixelToGround(Eigen::Vector2d(p.u + step * last * au, p.v + step * last * av));
       if (!q) return false;

@@ -474,15 +474,19 @@ inline Yuv yuvAt(const std::uint8_t* data, const ImageLayout& l, int u, int v) {
   return pixelIn<kFormat>(data + l.stride_bytes * v, uv_row, u);
 }
 
+// sum / n rounded, for a sum of n bytes: a multiply by ceil(2^16 / n) instead
+// of a division, exact for n up to 7 (sums up to 7 * 255).
+inline std::uint8_t roundedMean(std::uint32_t sum, std::uint32_t n) {
+  return static_cast<std::uint8_t>(((sum + n / 2) * ((65536u + n - 1) / n)) >> 16);
+}
+
 // The colour-table box of the mean of the 2 s + 1 pixels across (across_u,
 // across_v) centred on (u, v), clamped to the image, rounded; its Y in `luma`.
-// Rounding is a multiply by ceil(2^16 / n) instead of a division, exact for
-// sums up to 7 * 255. The one smoothing of the scan and of PixelClasses.
+// The one smoothing of the scan and of PixelClasses.
 template <PixelFormat kFormat>
 std::uint16_t smoothedBox(const std::uint8_t* data, const ImageLayout& l, int s, int u, int v,
                           int across_u, int across_v, std::uint8_t& luma) {
   const std::uint32_t n = 2 * static_cast<std::uint32_t>(s) + 1;
-  const std::uint32_t scale = (65536u + n - 1) / n;
   std::uint32_t sy = 0, su = 0, sv = 0;
   for (int t = -s; t <= s; ++t) {
     const Yuv p = yuvAt<kFormat>(data, l, std::clamp(u + t * across_u, 0, l.width - 1),
@@ -491,11 +495,8 @@ std::uint16_t smoothedBox(const std::uint8_t* data, const ImageLayout& l, int s,
     su += p.u;
     sv += p.v;
   }
-  const auto mean = [n, scale](std::uint32_t x) {
-    return static_cast<std::uint8_t>(((x + n / 2) * scale) >> 16);
-  };
-  luma = mean(sy);
-  return ColorTable::index(luma, mean(su), mean(sv));
+  luma = roundedMean(sy, n);
+  return ColorTable::index(luma, roundedMean(su, n), roundedMean(sv, n));
 }
 
 // Class of pixel `p` of the frame at `data` (ScanPixel::offset semantics).
@@ -618,12 +619,8 @@ inline bool packedMean3(const std::uint8_t* data, const ImageLayout& l, const Sc
     su = b[kU] + a[kU] + c[kU];
     sv = b[kV] + a[kV] + c[kV];
   }
-  // (x + 1) / 3 as smoothedBox rounds it: a multiply by ceil(2^16 / 3).
-  const auto mean = [](std::uint32_t x) {
-    return static_cast<std::uint8_t>(((x + 1) * 21846u) >> 16);
-  };
-  luma = mean(sy);
-  box = ColorTable::index(luma, mean(su), mean(sv));
+  luma = roundedMean(sy, 3);
+  box = ColorTable::index(luma, roundedMean(su, 3), roundedMean(sv, 3));
   return true;
 }
 
@@ -668,7 +665,7 @@ void scanAll(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t*
 
 PixelClasses::PixelClasses(const ScanGeometry& geometry, const ColorTable& table,
                            const ImageView& image)
-    : image_(image),
+    : data_(image.data),
       layout_(ImageLayout::of(image)),
       lut_(table.data()),
       smooth_px_(geometry.smoothPx()) {
@@ -707,7 +704,7 @@ std::uint8_t PixelClasses::classOf(int u, int v, int across_u, int across_v, std
 
 std::uint16_t PixelClasses::meanBox(int u, int v, int across_u, int across_v,
                                     std::uint8_t& luma) const {
-  return mean_box_(image_.data, layout_, smooth_px_, u, v, across_u, across_v, luma);
+  return mean_box_(data_, layout_, smooth_px_, u, v, across_u, across_v, luma);
 }
 
 Status runLengthEncodeLabels(const ScanGeometry& geometry, const std::uint8_t* labels,

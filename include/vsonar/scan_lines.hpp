@@ -224,13 +224,13 @@ class PixelClasses {
   PixelClasses(const ScanGeometry& geometry, const std::uint8_t* labels,
                std::ptrdiff_t labels_stride)
       : labels_(labels), labels_stride_(labels_stride) {
-    image_.width = geometry.layout().width;
-    image_.height = geometry.layout().height;
+    layout_.width = geometry.layout().width;
+    layout_.height = geometry.layout().height;
   }
 
   bool known() const { return lut_ != nullptr || labels_ != nullptr; }
-  int width() const { return image_.width; }
-  int height() const { return image_.height; }
+  int width() const { return layout_.width; }
+  int height() const { return layout_.height; }
   // (u, v) must lie in the image.
   std::uint8_t classOf(int u, int v, int across_u, int across_v) const;
   // ... and its (smoothed) luminance in `luma` and colour-table box in `box`
@@ -240,7 +240,7 @@ class PixelClasses {
 
  private:
   std::uint16_t meanBox(int u, int v, int across_u, int across_v, std::uint8_t& luma) const;
-  ImageView image_;
+  const std::uint8_t* data_ = nullptr;  // the frame's first byte (ImageView::data)
   ImageLayout layout_;
   std::uint16_t (*mean_box_)(const std::uint8_t*, const ImageLayout&, int, int, int, int, int,
                              std::uint8_t&) = nullptr;

@@ -22,16 +22,20 @@ void expectError(const Result<Config>& r, const std::string& part) {
 }
 
 TEST(ShippedConfigs, EveryPresetLoadsAndValidates) {
-  int n = 0;
-  for (const auto& e : fs::directory_iterator(sourceDir() + "/config")) {
-    if (e.path().extension() != ".yaml") continue;
-    const Result<LoadedConfig> c = loadConfig(e.path().string(), {});
-    ASSERT_TRUE(c.ok()) << c.error();
-    EXPECT_FALSE(c->config.colors.classes.empty()) << e.path();
-    EXPECT_FALSE(c->config.objects.floor_classes.empty()) << e.path();
-    ++n;
+  // The presets, and the configs of the real-image examples (docs/real_data.md).
+  int presets = 0, examples = 0;
+  for (const char* dir : {"/config", "/examples/real"}) {
+    for (const auto& e : fs::directory_iterator(sourceDir() + dir)) {
+      if (e.path().extension() != ".yaml") continue;
+      const Result<LoadedConfig> c = loadConfig(e.path().string(), {});
+      ASSERT_TRUE(c.ok()) << c.error();
+      EXPECT_FALSE(c->config.colors.classes.empty()) << e.path();
+      EXPECT_FALSE(c->config.objects.floor_classes.empty()) << e.path();
+      ++(std::string(dir) == "/config" ? presets : examples);
+    }
   }
-  EXPECT_GE(n, 2);
+  EXPECT_GE(presets, 2);
+  EXPECT_GE(examples, 2);  // TORSO-21's turf, the MSL fisheye
 }
 
 TEST(ShippedConfigs, RobocupPresetHasThePapersClassesAndObjects) {

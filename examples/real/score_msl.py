@@ -9,11 +9,14 @@ metres would be too):
     projected by the config's camera) meets the box's bottom edge, the object's
     foot on the carpet;
   - on such a line the first detection is *at* the box when it lies within
-    TOL px of that edge (TOL = max(8, a quarter of the box's height)), *before*
-    it when it is nearer the robot (lower in the image: carpet or a line taken
-    for an obstacle, or something the boxes do not label), *late* otherwise
-    (beyond it, or none: missed);
-  - a box is found when the first detection is at it on at least one line.
+    TOL px of that edge (TOL = max(8, a quarter of the box's height)); *behind*
+    another box when it is nearer the robot and on another box (within TOL of
+    it: the nearer thing hides this one's foot, as it should); *before* it when
+    it is nearer and on no box (carpet or a line taken for an obstacle, or
+    something the boxes do not label); *late* otherwise (beyond it, or none:
+    missed);
+  - a box is found when the first detection is at it on at least one line,
+    *hidden* when on every line it crosses a nearer box comes first.
 Detections on lines that cross no box (the field's edge, people and boards
 beyond it) are not scored: read the overlays.
 
@@ -101,8 +104,8 @@ def main():
         sys.exit(__doc__)
     cam = load_camera(sys.argv[1])
     det_dir, label_dir = sys.argv[2], sys.argv[3]
-    totals = dict(boxes=0, crossed=0, found=0, rays=0, at=0, before=0, late=0)
-    print(f"{'frame':42s} {'boxes':>5s} {'crossed':>7s} {'found':>5s} {'rays at/before/late':>20s}")
+    totals = dict(boxes=0, crossed=0, hidden=0, found=0, rays=0, at=0, behind=0, before=0, late=0)
+    print(f"{'frame':42s} {'boxes':>5s} {'crossed':>7s} {'hidden':>6s} {'found':>5s}  lines at / behind / before / late")
     for name in sorted(os.listdir(det_dir)):
         if not name.endswith(".json"):
             continue
@@ -115,6 +118,11 @@ def main():
             if len(f) == 5 and int(f[0]) in CLASSES:
                 c, bx, by, bw, bh = int(f[0]), *map(float, f[1:])
                 boxes.append(((bx - bw / 2) * w, (bx + bw / 2) * w, (by + bh / 2) * h, bh * h))
+
+        def on_a_box(u, v, tol):
+            return any(x0 - tol <= u <= x1 + tol and vb - bh - tol <= v <= vb + tol
+                       for x0, x1, vb, bh in boxes)
+
         # The projection here must be the pipeline's: every detection's ground
         # point lands on its own pixel, or the config is not the one detect ran.
         for ray in det["rays"]:
@@ -125,7 +133,7 @@ def main():
                 if abs(u - d["u"]) > 1.5 or abs(v - d["v"]) > 1.5:
                     sys.exit(f"score_msl.py: {name}: a detection at pixel ({d['u']}, {d['v']}) "
                              f"projects to ({u:.1f}, {v:.1f}): is {sys.argv[1]} the config detect ran?")
-        row = dict(boxes=len(boxes), crossed=0, found=0, rays=0, at=0, before=0, late=0)
+        row = dict(boxes=len(boxes), crossed=0, hidden=0, found=0, rays=0, at=0, behind=0, before=0, late=0)
         for x0, x1, vb, bh in boxes:
             tol = max(8.0, 0.25 * bh)
             hits = []
@@ -137,26 +145,31 @@ def main():
                 if d is not None and abs(d[1] - vb) <= tol:
                     hits.append("at")
                 elif d is not None and d[1] > vb + tol:
-                    hits.append("before")
+                    hits.append("behind" if on_a_box(d[0], d[1], tol) else "before")
                 else:
                     hits.append("late")
             if not hits:
                 continue
             row["crossed"] += 1
+            row["hidden"] += all(x == "behind" for x in hits)
             row["found"] += "at" in hits
             row["rays"] += len(hits)
-            for k in ("at", "before", "late"):
+            for k in ("at", "behind", "before", "late"):
                 row[k] += hits.count(k)
         for k in totals:
             totals[k] += row[k]
-        print(f"{stem:42s} {row['boxes']:5d} {row['crossed']:7d} {row['found']:5d} "
-              f"{row['at']:10d}/{row['before']}/{row['late']}")
+        print(f"{stem:42s} {row['boxes']:5d} {row['crossed']:7d} {row['hidden']:6d} {row['found']:5d}  "
+              f"{row['at']} / {row['behind']} / {row['before']} / {row['late']}")
     t = totals
-    print(f"{'all':42s} {t['boxes']:5d} {t['crossed']:7d} {t['found']:5d} {t['at']:10d}/{t['before']}/{t['late']}")
+    print(f"{'all':42s} {t['boxes']:5d} {t['crossed']:7d} {t['hidden']:6d} {t['found']:5d}  "
+          f"{t['at']} / {t['behind']} / {t['before']} / {t['late']}")
     if t["crossed"]:
-        print(f"boxes found: {t['found']} of {t['crossed']} crossed by a scan line "
-              f"({100.0 * t['found'] / t['crossed']:.1f} %); lines that cross a box: {t['rays']}, "
-              f"first detection at it {t['at']}, before it {t['before']}, beyond it or none {t['late']}")
+        seen = t["crossed"] - t["hidden"]
+        print(f"boxes found: {t['found']} of the {seen} crossed by a scan line and not hidden "
+              f"({100.0 * t['found'] / max(seen, 1):.1f} %); of the {t['rays']} lines that cross a "
+              f"box, the first detection is at it on {t['at']}, on a nearer box on {t['behind']}, "
+              f"before it on no box on {t['before']}, beyond it or none on {t['late']}")
+
 
 
 if __name__ == "__main__":

@@ -68,8 +68,11 @@ scan:
 # beside white is a blurred line edge; one that covers under 4 cm of floor as
 # if flat is speckle or a line's mixed pixels (an upright thing 1.5 cm tall at
 # 0.5 m covers 4 cm; tape less than 4 cm wide along the ray is lost with it).
-# Robots, the ball and goals bridge noise of up to 2 pixels inside them. An unknown obstacle followed within 20
-# pixels and 0.1 m of floor by a robot's uniform becomes that robot.
+# Robots, the ball and goals bridge noise of up to 2 pixels inside them; an
+# unknown obstacle bridges up to 4 pixels of the other objects' colours (a box
+# between the table's classes), never carpet (the floor between two things)
+# nor white (a line between its mixed edges). An unknown obstacle followed
+# within 20 pixels and 0.1 m of floor by a robot's uniform becomes that robot.
 model:
   too_old_s: 4.0              # forget what was not seen again for 4 s
   # ... except within 0.3 m of the body's centre (the camera sees the floor from
@@ -113,7 +116,7 @@ objects:
     - {name: stripe, ok: [white], best: white, k: 5, unless: wall, occludes: false,
        display_rgb: [180, 180, 255]}
     - {name: unknown_obstacle, ok: [unknown], best: unknown, k: 5, min_width_m: 0.04,
-       edge_of: [white], edge_px: 2,
+       bridge_px: 4, bridge_over: [orange, cyan, yellow, red, blue], edge_of: [white], edge_px: 2,
        peek_types: [red_robot, blue_robot], peek_px: 20, peek_m: 0.1, display_rgb: [255, 0, 255]}
     - {name: red_robot, ok: [red], best: red, k: 5, bridge_px: 2, display_rgb: [220, 0, 0]}
     - {name: blue_robot, ok: [blue], best: blue, k: 5, bridge_px: 2, display_rgb: [0, 0, 220]}

@@ -290,6 +290,7 @@ Status validate(const Config& config) {
     if (rule.edge_px < 0) return Error{key + ".edge_px: must be >= 0"};
     if (rule.bridge_px < 0) return Error{key + ".bridge_px: must be >= 0"};
     if (Status s = checkDefined(colors, key + ".edge_of", rule.edge_of); !s) return s;
+    if (Status s = checkDefined(colors, key + ".bridge_over", rule.bridge_over); !s) return s;
     if (rule.peek_px < 0) return Error{key + ".peek_px: must be >= 0"};
     if (!std::isfinite(rule.peek_m)) return Error{key + ".peek_m: must be finite"};
     if (!rule.unless.empty() &&

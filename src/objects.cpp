@@ -54,6 +54,8 @@ Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
     for (const std::string& c : r.edge_of) rule.edge_of[classId(colors, c)] = true;
     rule.edge_px = r.edge_px;
     rule.bridge_px = r.bridge_px;
+    rule.bridges.fill(r.bridge_over.empty());
+    for (const std::string& c : r.bridge_over) rule.bridges[classId(colors, c)] = true;
     rule.unless = r.unless.empty() ? -1 : objectTypeId(objects, r.unless);
     rule.occludes = r.occludes;
     for (const std::string& p : r.peek_types) rule.peek.push_back(objectTypeId(objects, p));
@@ -79,7 +81,7 @@ std::uint32_t setEnd(const Rule& rule, const Run* runs, std::uint32_t n, std::ui
     if (last + 1 < n && rule.ok[runs[last + 1].class_id]) {
       ++last;
     } else if (rule.bridge_px > 0 && last + 2 < n && runs[last + 1].count <= rule.bridge_px &&
-               rule.ok[runs[last + 2].class_id]) {
+               rule.bridges[runs[last + 1].class_id] && rule.ok[runs[last + 2].class_id]) {
       last += 2;
     } else {
       break;

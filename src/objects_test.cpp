@@ -521,6 +521,35 @@ TEST(Bridging, ABridgedSetThatFailsStillFindsThePieceThatPasses) {
   EXPECT_NEAR(r.range_m, start, kRowTol);
 }
 
+TEST(Bridging, OnlyOverTheClassesItMayCross) {
+  // unknown 4, then 2 rows of `gap`, then unknown 4 (rows from 1 m): each piece
+  // fails k = 5; bridged, 8 unknown against 2 passes. Over red (another
+  // object's colour, noise inside a dark box) the bridge holds; over floor (the
+  // floor between two things) or white (a line between its mixed edges) it
+  // does not, once bridge_over names the classes it may cross.
+  auto scene = [](const Config& c, std::uint8_t gap) {
+    Bands b(5.0, c);
+    const int v0 = static_cast<int>(std::floor(b.row(1.0)));
+    for (int i = 0; i < 10; ++i) b.paintRow(v0 - i, i == 4 || i == 5 ? gap : kUnknown);
+    return b.detect(kObstacleType);
+  };
+  Config c = config();
+  c.objects.types[kObstacleType].bridge_px = 4;
+  for (const std::uint8_t gap : {kRed, kFloor, kWhite}) {  // any class: all three bridged
+    const Detection d = scene(c, gap);
+    ASSERT_TRUE(d.valid) << int{gap};
+    EXPECT_NEAR(d.range_m, 1.0, kRowTol);
+  }
+  c.objects.types[kObstacleType].bridge_over = {"red"};
+  const Detection over_red = scene(c, kRed);
+  ASSERT_TRUE(over_red.valid);
+  EXPECT_NEAR(over_red.range_m, 1.0, kRowTol);
+  EXPECT_FALSE(scene(c, kFloor).valid);
+  EXPECT_FALSE(scene(c, kWhite).valid);
+  c.objects.types[kObstacleType].bridge_px = 0;  // the paper's sets
+  EXPECT_FALSE(scene(c, kRed).valid);
+}
+
 // --- ground the robot stands on (objects.near_ground_classes) -----------------
 
 Config groundConfig() {
@@ -936,6 +965,10 @@ TEST(ObjectRules, NewKeysAreValidated) {
   c = config();
   c.objects.types[kObstacleType].edge_of = {"purple"};
   EXPECT_NE(validate(c).error().find("purple"), std::string::npos);
+  c = config();
+  c.objects.types[kObstacleType].bridge_over = {"mauve"};
+  EXPECT_NE(validate(c).error().find("bridge_over"), std::string::npos);
+  EXPECT_NE(validate(c).error().find("mauve"), std::string::npos);
   c = config();
   c.objects.types[kWallType].floor_after_px = -1;
   EXPECT_NE(validate(c).error().find("floor_after_px"), std::string::npos);

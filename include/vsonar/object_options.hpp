@@ -56,6 +56,10 @@ struct ObjectRule {
   // set is bridged: it joins the set, its pixels counted against `best` (sensor
   // noise inside an object; 0: the paper's sets, which any other pixel ends).
   int bridge_px = 0;
+  // The classes a bridge may go over (empty: any). A run of floor between two
+  // runs of an object is floor seen between two things; a line's white between
+  // mixed pixels is a line: neither is noise inside one object.
+  std::vector<std::string> bridge_over;
   // A set of at most `edge_px` pixels touching a run of one of `edge_of`
   // classes is that run's blurred edge (mixed pixels), not of this type.
   std::vector<std::string> edge_of;

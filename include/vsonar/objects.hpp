@@ -141,6 +141,7 @@ class ObjectIdentifier {
     int floor_after_px = 0;
     double min_best_to_floor_after = 0.0;
     int bridge_px = 0;
+    std::array<bool, 256> bridges{};  // the classes a bridge may go over
     std::array<bool, 256> edge_of{};
     int edge_px = 0;
     int unless = -1;

@@ -120,6 +120,7 @@ void fields(V& v, ObjectRule& o) {
   v.field("floor_after_px", o.floor_after_px);
   v.field("min_best_to_floor_after", o.min_best_to_floor_after);
   v.field("bridge_px", o.bridge_px);
+  v.field("bridge_over", o.bridge_over);
   v.field("edge_of", o.edge_of);
   v.field("edge_px", o.edge_px);
   v.field("unless", o.unless);

@@ -113,7 +113,10 @@ def main():
         det = json.load(open(os.path.join(det_dir, name)))
         w, h = det["width"], det["height"]
         boxes = []
-        for line in open(os.path.join(label_dir, stem + ".txt")):
+        label_path = os.path.join(label_dir, stem + ".txt")
+        if not os.path.isfile(label_path):
+            sys.exit(f"score_msl.py: {label_path}: no YOLO boxes for {name}")
+        for line in open(label_path):
             f = line.split()
             if len(f) == 5 and int(f[0]) in CLASSES:
                 c, bx, by, bw, bh = int(f[0]), *map(float, f[1:])

@@ -25,14 +25,17 @@ beyond it) are not scored: read the overlays.
 import json
 import math
 import os
+import re
 import sys
 
-CLASSES = {0: "ball", 1: "obstacle", 2: "human", 3: "parking", 4: "goal post"}  # obj.names: all stand on the carpet
+# obj.names: 0 ball, 1 obstacle (robot), 2 human, 3 parking, 4 goal post: all stand on the carpet.
+CLASSES = {0, 1, 2, 3, 4}
 
 
-def load_camera(path):
-    """fx, fy, cx, cy, height, pitch of the config's equidistant camera (a small
-    YAML subset: the keys this example's config writes, flow style)."""
+def load_config(path):
+    """(fx, fy, cx, cy, height, pitch) of the config's equidistant camera, and
+    the names of its types that do not occlude (a small YAML subset: the keys
+    this example's config writes, flow style)."""
     text = open(path).read()
 
     def numbers_after(key):
@@ -48,11 +51,12 @@ def load_camera(path):
         sys.exit("score_msl.py: the config's camera must be equidistant with zero coefficients")
     if abs(rpy[0]) > 0 or abs(rpy[2]) > 0 or abs(xyz[0]) > 0 or abs(xyz[1]) > 0:
         sys.exit("score_msl.py: the camera must sit above the robot's origin, pitched only")
-    return k[0], k[4], k[2], k[5], xyz[2], math.radians(rpy[1])
+    see_through = set(re.findall(r"name: *([\w-]+)[^}]*occludes: *false", text))
+    return (k[0], k[4], k[2], k[5], xyz[2], math.radians(rpy[1])), see_through
 
 
 def project(cam, x, y):
-    """Ground point (x, y, 0) in the robot's frame -> pixel (u, v), or None behind."""
+    """Ground point (x, y, 0) in the robot's frame -> pixel (u, v)."""
     fx, fy, cx, cy, h, pitch = cam
     dx, dy, dz = x, y, -h
     # Body frame pitched down by `pitch` (x forward, y left, z up), then optical
@@ -68,7 +72,7 @@ def project(cam, x, y):
 
 
 def crossing(cam, ray, v_bottom):
-    """The u where the ray's image meets row v_bottom (within its visible part), or None."""
+    """The u where the ray's image, from the near end of its view, meets row v_bottom, or None."""
     a = ray["angle_rad"]
     r0 = max(ray["visible_start_m"], 0.05)
     r1 = 30.0
@@ -87,11 +91,11 @@ def crossing(cam, ray, v_bottom):
     return project(cam, r0 * math.cos(a), r0 * math.sin(a))[0]
 
 
-def first_detection(ray):
-    """(u, v) of the nearest occluding detection on the ray, or None."""
+def first_detection(ray, see_through):
+    """(u, v) of the nearest detection on the ray of a type that occludes, or None."""
     best = None
     for name, d in ray.get("objects", {}).items():
-        if name == "stripe" or d["range_m"] == "inf":  # stripes do not occlude
+        if name in see_through or d["range_m"] == "inf":
             continue
         r = -1.0 if d["range_m"] == "-inf" else d["range_m"]
         if best is None or r < best[0]:
@@ -102,7 +106,7 @@ def first_detection(ray):
 def main():
     if len(sys.argv) != 4:
         sys.exit(__doc__)
-    cam = load_camera(sys.argv[1])
+    cam, see_through = load_config(sys.argv[1])
     det_dir, label_dir = sys.argv[2], sys.argv[3]
     totals = dict(boxes=0, crossed=0, hidden=0, found=0, rays=0, at=0, behind=0, before=0, late=0)
     print(f"{'frame':42s} {'boxes':>5s} {'crossed':>7s} {'hidden':>6s} {'found':>5s}  lines at / behind / before / late")
@@ -144,7 +148,7 @@ def main():
                 u = crossing(cam, ray, vb)
                 if u is None or not (x0 <= u <= x1):
                     continue
-                d = first_detection(ray)
+                d = first_detection(ray, see_through)
                 if d is not None and abs(d[1] - vb) <= tol:
                     hits.append("at")
                 elif d is not None and d[1] > vb + tol:

@@ -64,6 +64,13 @@ async function testRun(browser) {
   const url = await run.url;
   log("run serves", url);
   const page = await browser.newPage({ viewport: { width: 1600, height: 1000 } });
+  // A slow picture (a busy machine, a slow link): each one takes longer than a
+  // frame. The page must still show pictures, skipping the ones it has no time for,
+  // rather than starting a new one each frame and never finishing any.
+  await page.route("**/camera.jpg*", async (route) => {
+    await new Promise((resolve) => setTimeout(resolve, 120));
+    await route.continue().catch(() => {});  // the page may have moved on already
+  });
   await page.goto(url);
   assert.match(await page.textContent("#source"), /vsonar run/);
   // Frames arrive, the picture and the model follow.

@@ -26,8 +26,9 @@ Result<ObjectIdentifier> ObjectIdentifier::create(const ColorOptions& colors,
   for (const std::string& f : objects.floor_classes) id.floor_[classId(colors, f)] = true;
   if (!objects.darker_type.empty()) {
     id.shade_type_ = objectTypeId(objects, objects.darker_type);
-    id.shade_ = {objects.darker_ratio, objects.darker_min_width_rel, objects.darker_max_range_m,
-                 objects.darker_min_px, objects.darker_ref_px};
+    id.shade_ = {objects.darker_min_width_rel, objects.darker_max_range_m, objects.darker_min_px,
+                 objects.darker_ref_px,
+                 static_cast<int>(std::lround(objects.darker_ratio * 256.0))};
   }
   for (const std::string& c : objects.near_ground_classes) id.ground_[classId(colors, c)] = true;
   id.near_ground_m_ = objects.near_ground_m;
@@ -388,16 +389,35 @@ std::uint32_t ObjectIdentifier::nearGroundEnd(const ScanGeometry& g, const ScanR
   return 0;  // no floor after it: whatever it is, it is not ground under the robot
 }
 
+namespace {
+
+// The darker rule's reference, full: y replaces the oldest of the n values in
+// `ring` (ring[oldest]), whose sum is `sum`; returns the new sum.
+inline int replaceOldest(std::array<int, kMaxDarkerRefPx>& ring, int& oldest, int& sum, int n,
+                         int y) {
+  int& slot = ring[static_cast<std::size_t>(oldest)];
+  sum += y - slot;
+  slot = y;
+  if (++oldest == n) oldest = 0;
+  return sum;
+}
+
+}  // namespace
+
 void ObjectIdentifier::floorShade(const ScanGeometry& g, const ScanRay& ray,
                                   const std::uint8_t* luma, const Run* runs, std::uint32_t n,
                                   Detection& d) const {
   const std::uint32_t limit = d.valid ? d.first_pixel : ray.num_pixels;
   // The reference: the last ref_px floor pixels of the floor's own shade (a
-  // ring), so that light changing slowly along the ray moves it along.
+  // ring, ring[oldest] the oldest once it is full), so that light changing
+  // slowly along the ray moves it along.
   std::array<int, kMaxDarkerRefPx> ring{};
   const int ref_px = shade_.ref_px;
-  const int ratio_q8 = static_cast<int>(std::lround(shade_.ratio * 256.0));
-  int ref_count = 0, ref_sum = 0, ref_next = 0;
+  const int ratio_q8 = shade_.ratio_q8;
+  const int y_scale = ref_px * 256;
+  // A pixel is darker when y < ratio · (ref_sum / ref_px), in integers:
+  // y · ref_px · 256 < ratio_q8 · ref_sum; -1 (no pixel) until the ring is full.
+  int filled = 0, oldest = 0, ref_sum = 0, darker_below = -1;
   std::uint32_t set_first = 0, set_last = 0;
   int set_px = 0, gap = 0;
   bool in_set = false;
@@ -441,9 +461,23 @@ void ObjectIdentifier::floorShade(const ScanGeometry& g, const ScanRay& ray,
     }
     const std::uint32_t end = std::min<std::uint32_t>(r.first + r.count, limit);
     for (std::uint32_t i = r.first; i < end; ++i) {
+      if (!in_set && filled == ref_px) {
+        // Floor of its own shade, outside a set: only the reference moves, in
+        // registers, up to the first darker pixel (most of a ray's floor).
+        int sum = ref_sum, old = oldest, below = darker_below;
+        for (; i < end; ++i) {
+          const int y = luma[i];
+          if (y * y_scale < below) break;
+          below = ratio_q8 * replaceOldest(ring, old, sum, ref_px, y);
+        }
+        ref_sum = sum;
+        oldest = old;
+        darker_below = below;
+        gap = 0;
+        if (i == end) break;
+      }
       const int y = luma[i];
-      // y < ratio · (ref_sum / ref_px), in integers: ratio in 1/256ths.
-      if (ref_count == ref_px && y * ref_px * 256 < ratio_q8 * ref_sum) {
+      if (y * y_scale < darker_below) {
         join(i, i);
         continue;
       }
@@ -453,14 +487,13 @@ void ObjectIdentifier::floorShade(const ScanGeometry& g, const ScanRay& ray,
         in_set = false;
       }
       gap = 0;
-      if (ref_count == ref_px) {
-        ref_sum -= ring[static_cast<std::size_t>(ref_next)];
-      } else {
-        ++ref_count;
+      if (filled < ref_px) {
+        ring[static_cast<std::size_t>(filled++)] = y;
+        ref_sum += y;
+        if (filled == ref_px) darker_below = ratio_q8 * ref_sum;
+        continue;
       }
-      ring[static_cast<std::size_t>(ref_next)] = y;
-      ref_sum += y;
-      if (++ref_next == ref_px) ref_next = 0;
+      darker_below = ratio_q8 * replaceOldest(ring, oldest, ref_sum, ref_px, y);
     }
   }
   report(limit >= ray.num_pixels && in_set && set_last + 1 + static_cast<std::uint32_t>(gap) >= limit);

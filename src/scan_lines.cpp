@@ -1,8 +1,10 @@
 #include "vsonar/scan_lines.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 #include "vsonar/angles.hpp"
 #include "vsonar/labels.hpp"
@@ -155,22 +157,37 @@ void rasterise(Pt a, Pt b, int width, int height, ScanPixel* out, std::size_t& n
   const int major_max = (u_major ? width : height) - 1;
   const int count = std::abs(m1 - m0) + 1;
   if (n + static_cast<std::size_t>(count) > cap) return;  // cannot happen with reserve()
+  // The steps whose major coordinate m0 + i · step lies in the image: i_lo..i_hi.
+  const int i_lo = std::max(0, step > 0 ? -m0 : m0 - major_max);
+  const int i_hi = std::min(count - 1, step > 0 ? major_max - m0 : m0);
   double minor = a_minor + (m0 - a_major) * slope;
   const double dminor = slope * step;
-  const std::ptrdiff_t stride = layout.stride_bytes;
-  const int bytes_per_u =
-      layout.format == PixelFormat::kYuv444 || layout.format == PixelFormat::kRgb ? 3 : 1;
-  const bool pairs = layout.format == PixelFormat::kYuyv || layout.format == PixelFormat::kUyvy;
   int i = 0;
-  for (int m = m0; i < count; ++i, m += step, minor += dminor) {
-    if (m < 0 || m > major_max) continue;
-    const int q = std::clamp(static_cast<int>(minor + 0.5), 0, minor_max);
-    const int u = u_major ? m : q, v = u_major ? q : m;
-    if (i == 0 && n > ray_start && out[n - 1].u == u && out[n - 1].v == v) continue;
-    const int col = pairs ? 2 * (u & ~1) : bytes_per_u * u;
-    const auto offset = static_cast<std::uint32_t>(stride * v + col);
-    if (prefetch != nullptr) __builtin_prefetch(prefetch + offset);
-    out[n++] = {offset, static_cast<std::uint16_t>(u), static_cast<std::uint16_t>(v)};
+  for (; i < i_lo; ++i) minor += dminor;  // the same sums as a step at a time
+  const std::ptrdiff_t stride = layout.stride_bytes;
+  // A pixel's byte column: (u & u_mask) · u_bytes (a pair's 4 bytes for packed 4:2:2).
+  const bool pairs = layout.format == PixelFormat::kYuyv || layout.format == PixelFormat::kUyvy;
+  const bool triples = layout.format == PixelFormat::kYuv444 || layout.format == PixelFormat::kRgb;
+  const int u_mask = pairs ? ~1 : ~0, u_bytes = pairs ? 2 : (triples ? 3 : 1);
+  const auto emit = [&](auto is_u_major) {
+    constexpr bool kUMajor = decltype(is_u_major)::value;
+    std::size_t used = n;  // in a register, not through the reference
+    int m = m0 + i * step;
+    for (; i <= i_hi; ++i, m += step, minor += dminor) {
+      const int q = std::clamp(static_cast<int>(minor + 0.5), 0, minor_max);
+      const int u = kUMajor ? m : q, v = kUMajor ? q : m;
+      // A polyline's joint: its first pixel is the last one appended.
+      if (i == 0 && used > ray_start && out[used - 1].u == u && out[used - 1].v == v) continue;
+      const auto offset = static_cast<std::uint32_t>(stride * v + (u & u_mask) * u_bytes);
+      if (prefetch != nullptr) __builtin_prefetch(prefetch + offset);
+      out[used++] = {offset, static_cast<std::uint16_t>(u), static_cast<std::uint16_t>(v)};
+    }
+    n = used;
+  };
+  if (u_major) {
+    emit(std::true_type{});
+  } else {
+    emit(std::false_type{});
   }
 }
 
@@ -476,7 +493,7 @@ inline Yuv yuvAt(const std::uint8_t* data, const ImageLayout& l, int u, int v) {
 
 // sum / n rounded, for a sum of n bytes: a multiply by ceil(2^16 / n) instead
 // of a division, exact for n up to 7 (sums up to 7 * 255).
-inline std::uint8_t roundedMean(std::uint32_t sum, std::uint32_t n) {
+constexpr std::uint8_t roundedMean(std::uint32_t sum, std::uint32_t n) {
   return static_cast<std::uint8_t>(((sum + n / 2) * ((65536u + n - 1) / n)) >> 16);
 }
 
@@ -541,77 +558,88 @@ inline std::uint8_t classifyAt(const std::uint8_t* lut, const std::uint8_t* data
   }
 }
 
-// Run-length encodes every ray; classOf(px, i, ray, luma, box) gives the class
-// of pixel i of a ray whose pixels start at px (and its luminance in `luma`
-// and colour-table box in `box`, kept per scan pixel in `lumas` and `boxes`
-// when kKeep and those are not null).
-template <bool kKeep, class ClassOf>
-void encodeAll(const ScanGeometry& g, ClassOf classOf, std::vector<Run>& runs,
-               std::vector<std::uint32_t>& first, std::vector<std::uint32_t>& count,
-               std::uint8_t* lumas = nullptr, std::uint16_t* boxes = nullptr) {
-  for (std::size_t k = 0; k < g.rays().size(); ++k) {
-    const ScanRay& ray = g.rays()[k];
-    first[k] = static_cast<std::uint32_t>(runs.size());
-    count[k] = 0;
-    if (!ray.in_view) continue;
-    const ScanPixel* px = g.pixels(ray);
-    Run run;
-    for (std::uint32_t i = 0; i < ray.num_pixels; ++i) {
-      std::uint8_t luma = 0;
-      std::uint16_t box = 0;
-      const std::uint8_t c = classOf(px, i, ray, luma, box);
-      if constexpr (kKeep) {
-        if (lumas != nullptr) lumas[ray.first_pixel + i] = luma;
-        if (boxes != nullptr) boxes[ray.first_pixel + i] = box;
-      }
-      if (i == 0 || c != run.class_id) {
-        if (i != 0) {
-          run.u1 = px[i - 1].u;
-          run.v1 = px[i - 1].v;
-          runs.push_back(run);
-        }
-        run.class_id = c;
-        run.first = static_cast<std::uint16_t>(i);
-        run.count = 0;
-        run.u0 = px[i].u;
-        run.v0 = px[i].v;
-      }
-      ++run.count;
-    }
-    run.u1 = px[ray.num_pixels - 1].u;
-    run.v1 = px[ray.num_pixels - 1].v;
-    runs.push_back(run);
-    count[k] = static_cast<std::uint32_t>(runs.size()) - first[k];
+// For a sum of three bytes (0..765): its rounded mean (roundedMean(sum, 3)),
+// and that mean's bits of a colour-table box as Y, as U and as V
+// (ColorTable::index is their or): table lookups in place of multiplies.
+struct Mean3Table {
+  std::array<std::uint8_t, 766> mean{};
+  std::array<std::uint16_t, 766> y_bits{}, u_bits{}, v_bits{};
+};
+constexpr Mean3Table makeMean3Table() {
+  Mean3Table t;
+  for (std::uint32_t sum = 0; sum < 766; ++sum) {
+    const std::uint8_t m = roundedMean(sum, 3);
+    t.mean[sum] = m;
+    t.y_bits[sum] = ColorTable::index(m, 0, 0);
+    t.u_bits[sum] = ColorTable::index(0, m, 0);
+    t.v_bits[sum] = ColorTable::index(0, 0, m);
   }
+  return t;
+}
+constexpr Mean3Table kMean3 = makeMean3Table();
+
+// Run-length encodes the n pixels of one ray (pixels px) onto `runs`;
+// classOf(i, luma, box) gives the class of pixel i, and its luminance and
+// colour-table box, kept in lumas[i] and boxes[i] when kKeepLuma / kKeepBoxes.
+template <bool kKeepLuma, bool kKeepBoxes, class ClassOf>
+inline void encodeRay(const ScanPixel* px, std::uint32_t n, ClassOf classOf, std::vector<Run>& runs,
+                      std::uint8_t* lumas, std::uint16_t* boxes) {
+  Run run;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    std::uint8_t luma = 0;
+    std::uint16_t box = 0;
+    const std::uint8_t c = classOf(i, luma, box);
+    if constexpr (kKeepLuma) lumas[i] = luma;
+    if constexpr (kKeepBoxes) boxes[i] = box;
+    if (i == 0 || c != run.class_id) {
+      if (i != 0) {
+        run.u1 = px[i - 1].u;
+        run.v1 = px[i - 1].v;
+        runs.push_back(run);
+      }
+      run.class_id = c;
+      run.first = static_cast<std::uint16_t>(i);
+      run.count = 0;
+      run.u0 = px[i].u;
+      run.v0 = px[i].v;
+    }
+    ++run.count;
+  }
+  run.u1 = px[n - 1].u;
+  run.v1 = px[n - 1].v;
+  runs.push_back(run);
 }
 
 // smoothedBox for s = 1 in packed 4:2:2 (the preset's smoothing of a camera's
 // YUYV or UYVY frame), away from the image's border: the three pixels read
 // straight from their pair(s), as smoothedBox reads them (false at the border:
-// smoothedBox clamps). Left and right of pixel u: pairs u - 1, u, u + 1 share
-// chroma two to one; above and below: three rows of the same pair.
-template <PixelFormat kFormat>
+// smoothedBox clamps). Across a steep line (kAcrossU), left and right of pixel
+// u: pairs u - 1, u, u + 1 share chroma two to one; across a flat one, above
+// and below: three rows of the same pair.
+template <PixelFormat kFormat, bool kAcrossU>
 inline bool packedMean3(const std::uint8_t* data, const ImageLayout& l, const ScanPixel& p,
-                        int across_u, std::uint8_t& luma, std::uint16_t& box) {
+                        std::uint8_t& luma, std::uint16_t& box) {
   // Byte offsets of Y0, U, V in a pair; Y1 = Y0 + 2.
   constexpr int kY = kFormat == PixelFormat::kYuyv ? 0 : 1;
   constexpr int kU = kFormat == PixelFormat::kYuyv ? 1 : 0;
   constexpr int kV = kFormat == PixelFormat::kYuyv ? 3 : 2;
   const std::uint8_t* a = data + p.offset;  // the pixel's pair
   std::uint32_t sy, su, sv;
-  if (across_u != 0) {
-    if (p.u < 1 || p.u + 1 >= l.width) return false;
-    if ((p.u & 1) == 0) {  // Y1 of the pair before, Y0 and Y1 of its own
-      sy = a[kY - 2] + a[kY] + a[kY + 2];
-      su = a[kU - 4] + 2u * a[kU];
-      sv = a[kV - 4] + 2u * a[kV];
-    } else {  // Y0 and Y1 of its own, Y0 of the pair after
-      sy = a[kY] + a[kY + 2] + a[kY + 4];
-      su = 2u * a[kU] + a[kU + 4];
-      sv = 2u * a[kV] + a[kV + 4];
-    }
+  if constexpr (kAcrossU) {
+    // 1 <= u <= width - 2, in one comparison.
+    if (static_cast<unsigned>(p.u) - 1u >= static_cast<unsigned>(l.width - 2)) return false;
+    // Even u: Y1 of the pair before, Y0 and Y1 of its own; odd u: Y0 and Y1
+    // of its own, Y0 of the pair after. Without a branch (the parity of the
+    // pixels along a line is not predictable): the other pair is 4 bytes
+    // before or after, the three Y samples 2 bytes apart from 2 before or 0.
+    const int odd = p.u & 1;
+    const std::uint8_t* y3 = a + kY - 2 + 2 * odd;
+    const std::uint8_t* other = a - 4 + 8 * odd;
+    sy = y3[0] + y3[2] + y3[4];
+    su = 2u * a[kU] + other[kU];
+    sv = 2u * a[kV] + other[kV];
   } else {
-    if (p.v < 1 || p.v + 1 >= l.height) return false;
+    if (static_cast<unsigned>(p.v) - 1u >= static_cast<unsigned>(l.height - 2)) return false;
     const std::uint8_t* b = a - l.stride_bytes;
     const std::uint8_t* c = a + l.stride_bytes;
     const int y = kY + ((p.u & 1) << 1);
@@ -619,15 +647,17 @@ inline bool packedMean3(const std::uint8_t* data, const ImageLayout& l, const Sc
     su = b[kU] + a[kU] + c[kU];
     sv = b[kV] + a[kV] + c[kV];
   }
-  luma = roundedMean(sy, 3);
-  box = ColorTable::index(luma, roundedMean(su, 3), roundedMean(sv, 3));
+  luma = kMean3.mean[sy];
+  box = static_cast<std::uint16_t>(kMean3.y_bits[sy] | kMean3.u_bits[su] | kMean3.v_bits[sv]);
   return true;
 }
 
 // Classifies and encodes every scan line of a frame of format kFormat: each
 // pixel by one table lookup of its colour or, with ScanOptions::smooth_px, of
-// its mean across the line (the same smoothedBox as PixelClasses).
-template <PixelFormat kFormat, bool kKeep>
+// its mean across the line (the same smoothedBox as PixelClasses). What is the
+// same for a whole ray (smoothing, its direction across, prefetching) is
+// decided once per ray, so that the per-pixel loop does not branch on it.
+template <PixelFormat kFormat, bool kKeepLuma, bool kKeepBoxes>
 void scanAll(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t* data,
              std::vector<Run>& runs, std::vector<std::uint32_t>& first,
              std::vector<std::uint32_t>& count, bool prefetch, std::uint8_t* lumas,
@@ -636,29 +666,73 @@ void scanAll(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t*
   // hardware prefetcher cannot guess; their addresses are known in advance. A
   // flat line's neighbours across lie on the rows above and below: their own.
   constexpr std::uint32_t kAhead = 12;
+  constexpr bool kPacked = kFormat == PixelFormat::kYuyv || kFormat == PixelFormat::kUyvy;
   const ImageLayout& l = g.layout();
   const int s = g.smoothPx();
-  const std::size_t total = g.numPixels();
+  const std::size_t prefetch_end = prefetch ? g.numPixels() : 0;
   const ScanPixel* all = g.allPixels();
-  auto classOf = [&](const ScanPixel* px, std::uint32_t i, const ScanRay& ray, std::uint8_t& luma,
-                     std::uint16_t& box) {
-    if (const std::size_t next = ray.first_pixel + i + kAhead; prefetch && next < total) {
+  const std::ptrdiff_t rows = l.stride_bytes * s;
+  for (std::size_t k = 0; k < g.rays().size(); ++k) {
+    const ScanRay& ray = g.rays()[k];
+    first[k] = static_cast<std::uint32_t>(runs.size());
+    count[k] = 0;
+    if (!ray.in_view) continue;
+    const ScanPixel* px = g.pixels(ray);
+    const std::size_t base = ray.first_pixel;
+    // The pixel kAhead further (and, with kRows, the rows above and below it).
+    const auto ahead = [&](std::uint32_t i, auto rows_too) {
+      const std::size_t next = base + i + kAhead;
+      if (next >= prefetch_end) return;
       const std::uint8_t* q = data + all[next].offset;
       __builtin_prefetch(q);
-      if (s > 0 && ray.across_v != 0) {
-        const std::ptrdiff_t rows = l.stride_bytes * s;
+      if constexpr (decltype(rows_too)::value) {
         if (all[next].v >= s) __builtin_prefetch(q - rows);
         if (all[next].v + s < l.height) __builtin_prefetch(q + rows);
       }
+    };
+    using NoRows = std::false_type;
+    using Rows = std::true_type;
+    std::uint8_t* ray_lumas = kKeepLuma ? lumas + base : nullptr;
+    std::uint16_t* ray_boxes = kKeepBoxes ? boxes + base : nullptr;
+    const auto encode = [&](auto classOf) {
+      encodeRay<kKeepLuma, kKeepBoxes>(px, ray.num_pixels, classOf, runs, ray_lumas, ray_boxes);
+    };
+    // The general mean, which also takes the image's border (clamped).
+    const auto mean = [&](const ScanPixel& p, std::uint8_t& luma) {
+      return smoothedBox<kFormat>(data, l, s, p.u, p.v, ray.across_u, ray.across_v, luma);
+    };
+    if (s == 0) {
+      encode([&](std::uint32_t i, std::uint8_t& luma, std::uint16_t& box) {
+        ahead(i, NoRows{});
+        return classifyAt<kFormat>(lut, data, l, px[i], luma, box);
+      });
+    } else if (kPacked && s == 1 && ray.across_u != 0) {
+      encode([&](std::uint32_t i, std::uint8_t& luma, std::uint16_t& box) {
+        ahead(i, NoRows{});
+        if (!packedMean3<kFormat, true>(data, l, px[i], luma, box)) box = mean(px[i], luma);
+        return lut[box];
+      });
+    } else if (kPacked && s == 1) {
+      encode([&](std::uint32_t i, std::uint8_t& luma, std::uint16_t& box) {
+        ahead(i, Rows{});
+        if (!packedMean3<kFormat, false>(data, l, px[i], luma, box)) box = mean(px[i], luma);
+        return lut[box];
+      });
+    } else if (ray.across_v != 0) {
+      encode([&](std::uint32_t i, std::uint8_t& luma, std::uint16_t& box) {
+        ahead(i, Rows{});
+        box = mean(px[i], luma);
+        return lut[box];
+      });
+    } else {
+      encode([&](std::uint32_t i, std::uint8_t& luma, std::uint16_t& box) {
+        ahead(i, NoRows{});
+        box = mean(px[i], luma);
+        return lut[box];
+      });
     }
-    if (s == 0) return classifyAt<kFormat>(lut, data, l, px[i], luma, box);
-    if constexpr (kFormat == PixelFormat::kYuyv || kFormat == PixelFormat::kUyvy) {
-      if (s == 1 && packedMean3<kFormat>(data, l, px[i], ray.across_u, luma, box)) return lut[box];
-    }
-    box = smoothedBox<kFormat>(data, l, s, px[i].u, px[i].v, ray.across_u, ray.across_v, luma);
-    return lut[box];
-  };
-  encodeAll<kKeep>(g, classOf, runs, first, count, lumas, boxes);
+    count[k] = static_cast<std::uint32_t>(runs.size()) - first[k];
+  }
 }
 
 }  // namespace
@@ -713,44 +787,42 @@ Status runLengthEncodeLabels(const ScanGeometry& geometry, const std::uint8_t* l
     return Error{"label image is missing or its stride is below the width"};
   }
   out.prepare(geometry, false, false);
-  encodeAll<false>(
-      geometry,
-      [&](const ScanPixel* px, std::uint32_t i, const ScanRay&, std::uint8_t&, std::uint16_t&) {
-        return labels[labels_stride * px[i].v + px[i].u];
-      },
-      out.runs_, out.first_, out.count_);
+  for (std::size_t k = 0; k < geometry.rays().size(); ++k) {
+    const ScanRay& ray = geometry.rays()[k];
+    out.first_[k] = static_cast<std::uint32_t>(out.runs_.size());
+    out.count_[k] = 0;
+    if (!ray.in_view) continue;
+    const ScanPixel* px = geometry.pixels(ray);
+    encodeRay<false, false>(
+        px, ray.num_pixels,
+        [&](std::uint32_t i, std::uint8_t&, std::uint16_t&) {
+          return labels[labels_stride * px[i].v + px[i].u];
+        },
+        out.runs_, nullptr, nullptr);
+    out.count_[k] = static_cast<std::uint32_t>(out.runs_.size()) - out.first_[k];
+  }
   return okStatus();
 }
 
 namespace {
 
-template <bool kKeep>
-void classifyAll(const ScanGeometry& geometry, const ColorTable& table, const ImageView& image,
+template <PixelFormat kFormat>
+void classifyAll(const ScanGeometry& geometry, const std::uint8_t* lut, const ImageView& image,
                  std::vector<Run>& runs, std::vector<std::uint32_t>& first,
                  std::vector<std::uint32_t>& count, bool prefetch, std::uint8_t* lumas,
                  std::uint16_t* boxes) {
-  const std::uint8_t* lut = table.data();
-  switch (image.format) {
-    case PixelFormat::kYuyv:
-      scanAll<PixelFormat::kYuyv, kKeep>(geometry, lut, image.data, runs, first, count, prefetch,
-                                         lumas, boxes);
-      break;
-    case PixelFormat::kUyvy:
-      scanAll<PixelFormat::kUyvy, kKeep>(geometry, lut, image.data, runs, first, count, prefetch,
-                                         lumas, boxes);
-      break;
-    case PixelFormat::kNv12:
-      scanAll<PixelFormat::kNv12, kKeep>(geometry, lut, image.data, runs, first, count, prefetch,
-                                         lumas, boxes);
-      break;
-    case PixelFormat::kYuv444:
-      scanAll<PixelFormat::kYuv444, kKeep>(geometry, lut, image.data, runs, first, count, prefetch,
-                                           lumas, boxes);
-      break;
-    case PixelFormat::kRgb:
-      scanAll<PixelFormat::kRgb, kKeep>(geometry, lut, image.data, runs, first, count, prefetch,
-                                        lumas, boxes);
-      break;
+  if (lumas != nullptr && boxes != nullptr) {
+    scanAll<kFormat, true, true>(geometry, lut, image.data, runs, first, count, prefetch, lumas,
+                                 boxes);
+  } else if (lumas != nullptr) {
+    scanAll<kFormat, true, false>(geometry, lut, image.data, runs, first, count, prefetch, lumas,
+                                  boxes);
+  } else if (boxes != nullptr) {
+    scanAll<kFormat, false, true>(geometry, lut, image.data, runs, first, count, prefetch, lumas,
+                                  boxes);
+  } else {
+    scanAll<kFormat, false, false>(geometry, lut, image.data, runs, first, count, prefetch, lumas,
+                                   boxes);
   }
 }
 
@@ -764,13 +836,30 @@ Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
     return Error{"image layout (size, stride or format) differs from the scan geometry's"};
   }
   out.prepare(geometry, keep_luma, keep_boxes);
-  if (keep_luma || keep_boxes) {
-    classifyAll<true>(geometry, table, image, out.runs_, out.first_, out.count_, prefetch,
-                      keep_luma ? out.luma_.data() : nullptr,
-                      keep_boxes ? out.boxes_.data() : nullptr);
-  } else {
-    classifyAll<false>(geometry, table, image, out.runs_, out.first_, out.count_, prefetch, nullptr,
-                       nullptr);
+  const std::uint8_t* lut = table.data();
+  std::uint8_t* lumas = keep_luma ? out.luma_.data() : nullptr;
+  std::uint16_t* boxes = keep_boxes ? out.boxes_.data() : nullptr;
+  switch (image.format) {
+    case PixelFormat::kYuyv:
+      classifyAll<PixelFormat::kYuyv>(geometry, lut, image, out.runs_, out.first_, out.count_,
+                                      prefetch, lumas, boxes);
+      break;
+    case PixelFormat::kUyvy:
+      classifyAll<PixelFormat::kUyvy>(geometry, lut, image, out.runs_, out.first_, out.count_,
+                                      prefetch, lumas, boxes);
+      break;
+    case PixelFormat::kNv12:
+      classifyAll<PixelFormat::kNv12>(geometry, lut, image, out.runs_, out.first_, out.count_,
+                                      prefetch, lumas, boxes);
+      break;
+    case PixelFormat::kYuv444:
+      classifyAll<PixelFormat::kYuv444>(geometry, lut, image, out.runs_, out.first_, out.count_,
+                                        prefetch, lumas, boxes);
+      break;
+    case PixelFormat::kRgb:
+      classifyAll<PixelFormat::kRgb>(geometry, lut, image, out.runs_, out.first_, out.count_,
+                                     prefetch, lumas, boxes);
+      break;
   }
   return okStatus();
 }

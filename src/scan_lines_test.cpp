@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "vsonar/angles.hpp"
 
@@ -462,7 +463,8 @@ TEST(ScanSmoothing, NoiseAcrossTheLineIsAveragedAwayAndTheBoundaryStays) {
 // the same class, luminance and colour-table box, in every format, for steep
 // and flat lines (neighbours left and right, above and below) that reach the
 // image's borders (clamped neighbours), at every smoothing width; and both
-// as the mean of pixelAt's pixels, divided and rounded.
+// as the mean of pixelAt's pixels, divided and rounded. Whether luminance and
+// boxes are kept changes nothing else.
 TEST(ScanSmoothing, EveryFormatScansAsPixelClassesClassifies) {
   const CameraModel m = CameraModel::create(pinhole()).value();
   std::mt19937 rng(17);
@@ -529,6 +531,36 @@ TEST(ScanSmoothing, EveryFormatScansAsPixelClassesClassifies) {
           EXPECT_GT(borders, 0) << "no neighbour clamped at the border: not tested, roll " << roll;
           EXPECT_GT(even_odd[0], 0);
           EXPECT_GT(even_odd[1], 0);
+          // Keeping the luminance, the boxes, one or neither (a loop of its own
+          // each) gives the same runs, and what was kept is what was computed.
+          for (const auto& [keep_luma, keep_boxes] :
+               {std::pair{true, false}, std::pair{false, true}, std::pair{false, false}}) {
+            ScanRuns other;
+            ASSERT_TRUE(
+                classifyScanLines(g, table, view, other, prefetch, keep_luma, keep_boxes).ok());
+            for (std::size_t k = 0; k < g.rays().size(); ++k) {
+              const ScanRay& r = g.rays()[k];
+              if (!r.in_view) continue;
+              const int ki = static_cast<int>(k);
+              ASSERT_EQ(other.numRuns(ki), runs.numRuns(ki));
+              for (std::uint32_t j = 0; j < runs.numRuns(ki); ++j) {
+                const vsonar::Run &a = other.runs(ki)[j], &b = runs.runs(ki)[j];
+                ASSERT_TRUE(a.class_id == b.class_id && a.first == b.first && a.count == b.count &&
+                            a.u0 == b.u0 && a.v0 == b.v0 && a.u1 == b.u1 && a.v1 == b.v1)
+                    << "ray " << k << ", run " << j;
+              }
+              ASSERT_EQ(other.luma(r) != nullptr, keep_luma);
+              ASSERT_EQ(other.boxes(r) != nullptr, keep_boxes);
+              for (std::uint32_t i = 0; i < r.num_pixels; ++i) {
+                if (keep_luma) {
+                  ASSERT_EQ(other.luma(r)[i], runs.luma(r)[i]);
+                }
+                if (keep_boxes) {
+                  ASSERT_EQ(other.boxes(r)[i], runs.boxes(r)[i]);
+                }
+              }
+            }
+          }
         }
       }
     }

@@ -179,8 +179,9 @@ class ObjectIdentifier {
   void floorShade(const ScanGeometry& g, const ScanRay& ray, const std::uint8_t* luma,
                   const Run* runs, std::uint32_t n, Detection& d) const;
   struct Shade {
-    double ratio = 0.6, min_width_rel = 0.8, max_range_m = 3.0;
+    double min_width_rel = 0.8, max_range_m = 3.0;
     int min_px = 5, ref_px = 8;
+    int ratio_q8 = 154;  // darker_ratio in 1/256ths
   };
   Shade shade_;
   int shade_type_ = -1;  // ObjectOptions::darker_type, -1: off

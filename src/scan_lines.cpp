@@ -558,6 +558,34 @@ inline std::uint8_t classifyAt(const std::uint8_t* lut, const std::uint8_t* data
   }
 }
 
+// f(std::integral_constant<PixelFormat, F>{}) for format F: a loop compiled
+// per pixel format, chosen once per frame.
+template <class F>
+void withFormat(PixelFormat format, F f) {
+  switch (format) {
+    case PixelFormat::kYuyv:
+      return f(std::integral_constant<PixelFormat, PixelFormat::kYuyv>{});
+    case PixelFormat::kUyvy:
+      return f(std::integral_constant<PixelFormat, PixelFormat::kUyvy>{});
+    case PixelFormat::kNv12:
+      return f(std::integral_constant<PixelFormat, PixelFormat::kNv12>{});
+    case PixelFormat::kYuv444:
+      return f(std::integral_constant<PixelFormat, PixelFormat::kYuv444>{});
+    case PixelFormat::kRgb:
+      return f(std::integral_constant<PixelFormat, PixelFormat::kRgb>{});
+  }
+}
+
+// f(std::true_type{}) or f(std::false_type{}): a flag made a compile-time one.
+template <class F>
+void withFlag(bool flag, F f) {
+  if (flag) {
+    f(std::true_type{});
+  } else {
+    f(std::false_type{});
+  }
+}
+
 // For a sum of three bytes (0..765): its rounded mean (roundedMean(sum, 3)),
 // and that mean's bits of a colour-table box as Y, as U and as V
 // (ColorTable::index is their or): table lookups in place of multiplies.
@@ -743,23 +771,9 @@ PixelClasses::PixelClasses(const ScanGeometry& geometry, const ColorTable& table
       layout_(ImageLayout::of(image)),
       lut_(table.data()),
       smooth_px_(geometry.smoothPx()) {
-  switch (layout_.format) {  // the format's smoothedBox, chosen once
-    case PixelFormat::kYuyv:
-      mean_box_ = &smoothedBox<PixelFormat::kYuyv>;
-      break;
-    case PixelFormat::kUyvy:
-      mean_box_ = &smoothedBox<PixelFormat::kUyvy>;
-      break;
-    case PixelFormat::kNv12:
-      mean_box_ = &smoothedBox<PixelFormat::kNv12>;
-      break;
-    case PixelFormat::kYuv444:
-      mean_box_ = &smoothedBox<PixelFormat::kYuv444>;
-      break;
-    case PixelFormat::kRgb:
-      mean_box_ = &smoothedBox<PixelFormat::kRgb>;
-      break;
-  }
+  // The format's smoothedBox, chosen once.
+  withFormat(layout_.format,
+             [&](auto format) { mean_box_ = &smoothedBox<decltype(format)::value>; });
 }
 
 std::uint8_t PixelClasses::classOf(int u, int v, int across_u, int across_v) const {
@@ -806,26 +820,6 @@ Status runLengthEncodeLabels(const ScanGeometry& geometry, const std::uint8_t* l
 
 namespace {
 
-template <PixelFormat kFormat>
-void classifyAll(const ScanGeometry& geometry, const std::uint8_t* lut, const ImageView& image,
-                 std::vector<Run>& runs, std::vector<std::uint32_t>& first,
-                 std::vector<std::uint32_t>& count, bool prefetch, std::uint8_t* lumas,
-                 std::uint16_t* boxes) {
-  if (lumas != nullptr && boxes != nullptr) {
-    scanAll<kFormat, true, true>(geometry, lut, image.data, runs, first, count, prefetch, lumas,
-                                 boxes);
-  } else if (lumas != nullptr) {
-    scanAll<kFormat, true, false>(geometry, lut, image.data, runs, first, count, prefetch, lumas,
-                                  boxes);
-  } else if (boxes != nullptr) {
-    scanAll<kFormat, false, true>(geometry, lut, image.data, runs, first, count, prefetch, lumas,
-                                  boxes);
-  } else {
-    scanAll<kFormat, false, false>(geometry, lut, image.data, runs, first, count, prefetch, lumas,
-                                   boxes);
-  }
-}
-
 }  // namespace
 
 Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
@@ -839,28 +833,14 @@ Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
   const std::uint8_t* lut = table.data();
   std::uint8_t* lumas = keep_luma ? out.luma_.data() : nullptr;
   std::uint16_t* boxes = keep_boxes ? out.boxes_.data() : nullptr;
-  switch (image.format) {
-    case PixelFormat::kYuyv:
-      classifyAll<PixelFormat::kYuyv>(geometry, lut, image, out.runs_, out.first_, out.count_,
-                                      prefetch, lumas, boxes);
-      break;
-    case PixelFormat::kUyvy:
-      classifyAll<PixelFormat::kUyvy>(geometry, lut, image, out.runs_, out.first_, out.count_,
-                                      prefetch, lumas, boxes);
-      break;
-    case PixelFormat::kNv12:
-      classifyAll<PixelFormat::kNv12>(geometry, lut, image, out.runs_, out.first_, out.count_,
-                                      prefetch, lumas, boxes);
-      break;
-    case PixelFormat::kYuv444:
-      classifyAll<PixelFormat::kYuv444>(geometry, lut, image, out.runs_, out.first_, out.count_,
-                                        prefetch, lumas, boxes);
-      break;
-    case PixelFormat::kRgb:
-      classifyAll<PixelFormat::kRgb>(geometry, lut, image, out.runs_, out.first_, out.count_,
-                                     prefetch, lumas, boxes);
-      break;
-  }
+  withFormat(image.format, [&](auto format) {
+    withFlag(keep_luma, [&](auto luma) {
+      withFlag(keep_boxes, [&](auto box) {
+        scanAll<decltype(format)::value, decltype(luma)::value, decltype(box)::value>(
+            geometry, lut, image.data, out.runs_, out.first_, out.count_, prefetch, lumas, boxes);
+      });
+    });
+  });
   return okStatus();
 }
 

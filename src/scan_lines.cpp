@@ -163,7 +163,8 @@ void rasterise(Pt a, Pt b, int width, int height, ScanPixel* out, std::size_t& n
   double minor = a_minor + (m0 - a_major) * slope;
   const double dminor = slope * step;
   int i = 0;
-  for (; i < i_lo; ++i) minor += dminor;  // the same sums as a step at a time
+  // The same sums as a step at a time (none past the segment's end).
+  for (const int skip = std::min(i_lo, count); i < skip; ++i) minor += dminor;
   const std::ptrdiff_t stride = layout.stride_bytes;
   // A pixel's byte column: (u & u_mask) · u_bytes (a pair's 4 bytes for packed 4:2:2).
   const bool pairs = layout.format == PixelFormat::kYuyv || layout.format == PixelFormat::kUyvy;
@@ -661,8 +662,9 @@ inline bool packedMean3(const std::uint8_t* data, const ImageLayout& l, const Sc
     // pixels along a line is not predictable): the other pair is 4 bytes
     // before or after, the three Y samples 2 bytes apart from 2 before or 0.
     const int odd = p.u & 1;
-    const std::uint8_t* y3 = a + kY - 2 + 2 * odd;
-    const std::uint8_t* other = a - 4 + 8 * odd;
+    // (Offsets summed first: no pointer before the frame is ever formed.)
+    const std::uint8_t* y3 = a + (kY - 2 + 2 * odd);
+    const std::uint8_t* other = a + (8 * odd - 4);
     sy = y3[0] + y3[2] + y3[4];
     su = 2u * a[kU] + other[kU];
     sv = 2u * a[kV] + other[kV];
@@ -683,8 +685,9 @@ inline bool packedMean3(const std::uint8_t* data, const ImageLayout& l, const Sc
 // Classifies and encodes every scan line of a frame of format kFormat: each
 // pixel by one table lookup of its colour or, with ScanOptions::smooth_px, of
 // its mean across the line (the same smoothedBox as PixelClasses). What is the
-// same for a whole ray (smoothing, its direction across, prefetching) is
-// decided once per ray, so that the per-pixel loop does not branch on it.
+// same for a whole ray (smoothing, its direction across, whether the rows
+// above and below are prefetched) is decided once per ray, so that the
+// per-pixel loop does not branch on it.
 template <PixelFormat kFormat, bool kKeepLuma, bool kKeepBoxes>
 void scanAll(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t* data,
              std::vector<Run>& runs, std::vector<std::uint32_t>& first,
@@ -707,7 +710,8 @@ void scanAll(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t*
     if (!ray.in_view) continue;
     const ScanPixel* px = g.pixels(ray);
     const std::size_t base = ray.first_pixel;
-    // The pixel kAhead further (and, with kRows, the rows above and below it).
+    // Prefetches the pixel kAhead further (and, when rows_too is true, the
+    // rows above and below it).
     const auto ahead = [&](std::uint32_t i, auto rows_too) {
       const std::size_t next = base + i + kAhead;
       if (next >= prefetch_end) return;

@@ -41,6 +41,18 @@ function startServing(args) {
   return { child, url, exited, output: () => ({ stdout, err }) };
 }
 
+// Waits until the element's text matches: the page fills its texts from fetches
+// it starts on load, and a busy machine answers them after page.goto returns.
+async function waitForText(page, selector, re, timeout = 10000) {
+  try {
+    await page.waitForFunction(([sel, src, flags]) => new RegExp(src, flags).test(document.querySelector(sel).textContent),
+      [selector, re.source, re.flags], { timeout });
+  } catch (e) {
+    assert.match(await page.textContent(selector), re);  // says what the text was
+    throw e;
+  }
+}
+
 const frameOf = (page) => page.evaluate(() => Number(document.body.dataset.frame || -1));
 // The loop's latest frame, as the server has it (not as the page has drawn it so far).
 const serverFrame = async (url) => (await (await fetch(url + "frame.json")).json()).frame;
@@ -71,15 +83,20 @@ async function testRun(browser) {
     await new Promise((resolve) => setTimeout(resolve, 120));
     await route.continue().catch(() => {});  // the page may have moved on already
   });
+  // A slow answer to the page's first fetch too: the page is loaded (goto returns)
+  // before it knows what it shows, as on CI's busy machine.
+  await page.route("**/config", async (route) => {
+    await new Promise((resolve) => setTimeout(resolve, 300));
+    await route.continue().catch(() => {});
+  });
   await page.goto(url);
-  assert.match(await page.textContent("#source"), /vsonar run/);
+  await waitForText(page, "#source", /vsonar run/);
   // Frames arrive, the picture and the model follow.
   await page.waitForFunction(() => Number(document.body.dataset.events) >= 10, null, { timeout: 30000 });
   await page.waitForFunction(() => Number(document.body.dataset.modelPoints) > 0, null, { timeout: 10000 });
   await page.waitForFunction(() => document.getElementById("camera").naturalWidth === 704, null, { timeout: 10000 });
   assert.ok((await drawnPixels(page)) > 2000, "the model canvas is drawn");
-  const health = await page.textContent("#health");
-  assert.match(health, /rays in view/);
+  await waitForText(page, "#health", /rays in view/);
   // Pause: the loop holds (a frame in flight may still come). Counted on the
   // server's latest frame: on a busy machine the page may still be drawing
   // frames the loop published before the pause.
@@ -128,7 +145,7 @@ async function testRun(browser) {
   await page.waitForSelector("#runs tr:nth-child(2)", { timeout: 5000 });
   const rows = await page.locator("#runs tr").count();
   assert.ok(rows >= 2, "the picked ray's runs are listed");
-  assert.match(await page.textContent("#ray"), new RegExp(`ray ${ray.k} at`));
+  await waitForText(page, "#ray", new RegExp(`ray ${ray.k} at`));
   await page.screenshot({ path: `${out}/view_run.png` });
   // Resume: the stream plays to its end (kFrames at 25 fps) and the page says so.
   const t0 = Date.now();
@@ -158,8 +175,8 @@ async function testSim(browser) {
   await page.goto(url);
   await page.waitForFunction(() => Number(document.body.dataset.events) >= 10, null, { timeout: 30000 });
   await page.waitForFunction(() => Number(document.body.dataset.modelPoints) > 0, null, { timeout: 10000 });
-  assert.match(await page.textContent("#source"), /vsonar sim/);
-  assert.match(await page.textContent("#health"), /collisions/);
+  await waitForText(page, "#source", /vsonar sim/);
+  await waitForText(page, "#health", /collisions/);
   await page.waitForFunction(() => document.getElementById("camera").naturalWidth === 704, null, { timeout: 10000 });
   await page.screenshot({ path: `${out}/view_sim.png` });
   log("sim: screenshot taken");

@@ -402,6 +402,49 @@ inline int replaceOldest(std::array<int, kMaxDarkerRefPx>& ring, int& oldest, in
   return sum;
 }
 
+// The darker rule's walk over floor of its own shade takes a stretch whole
+// when it can, else in chunks of up to kChunkPx pixels; shorter ones than
+// kMinChunkPx (at least kMaxDarkerRefPx, which pushLast needs) are walked
+// pixel by pixel.
+constexpr std::uint32_t kChunkPx = 32;
+constexpr std::uint32_t kMinChunkPx = 16;
+static_assert(kMinChunkPx >= static_cast<std::uint32_t>(kMaxDarkerRefPx));
+
+// Whether no pixel of luma[0..n) can be darker than ratio_q8/256 of the mean
+// of the reference (the ref_px values of `ring`) as it moves along them: that mean
+// never exceeds the brightest value in the ring or the stretch, so the darkest
+// pixel at or above ratio · that value is enough. (Min and max over bytes are
+// vector instructions: a fraction of the walk they spare.)
+inline bool noneDarker(const std::uint8_t* luma, std::uint32_t n,
+                       const std::array<int, kMaxDarkerRefPx>& ring, int ref_px, int ratio_q8) {
+  std::uint8_t lo = 255, hi = 0;
+  for (std::uint32_t q = 0; q < n; ++q) {
+    lo = std::min(lo, luma[q]);
+    hi = std::max(hi, luma[q]);
+  }
+  int top = hi;
+  for (int q = 0; q < ref_px; ++q) top = std::max(top, ring[static_cast<std::size_t>(q)]);
+  return lo * 256 >= ratio_q8 * top;
+}
+
+// What pushing luma[0..n) (n >= ref_px) into the full ring one by one with
+// replaceOldest would leave, up to a rotation: the ring keeps only the last
+// ref_px values, and nothing reads it but in order from the oldest index. So
+// those values are written in order from that index, which stays where it is
+// (n pushes would rotate the slots by n mod ref_px and move the index with
+// them); the sum is theirs.
+inline void pushLast(std::array<int, kMaxDarkerRefPx>& ring, int oldest, int& sum, int ref_px,
+                     const std::uint8_t* luma, std::uint32_t n) {
+  const auto keep = static_cast<std::uint32_t>(ref_px);
+  auto at = static_cast<std::uint32_t>(oldest);
+  sum = 0;
+  for (std::uint32_t q = n - keep; q < n; ++q) {
+    ring[at] = luma[q];
+    sum += luma[q];
+    if (++at == keep) at = 0;
+  }
+}
+
 }  // namespace
 
 void ObjectIdentifier::floorShade(const ScanGeometry& g, const ScanRay& ray,
@@ -460,19 +503,42 @@ void ObjectIdentifier::floorShade(const ScanGeometry& g, const ScanRay& ray,
       continue;
     }
     const std::uint32_t end = std::min<std::uint32_t>(r.first + r.count, limit);
+    bool whole_tried = false;  // the rest of the run at once: once per run, then chunks
     for (std::uint32_t i = r.first; i < end; ++i) {
       if (!in_set && filled == ref_px) {
-        // Floor of its own shade, outside a set: only the reference moves, in
-        // registers, up to the first darker pixel (most of a ray's floor).
-        int sum = ref_sum, old = oldest, below = darker_below;
-        for (; i < end; ++i) {
-          const int y = luma[i];
-          if (y * y_scale < below) break;
-          below = ratio_q8 * replaceOldest(ring, old, sum, ref_px, y);
+        // Floor of its own shade, outside a set (most of a ray's floor): only
+        // the reference moves. A chunk in which no pixel can be darker moves
+        // it at once; otherwise pixel by pixel, in registers, up to the first
+        // darker one. (darker_below is ratio_q8 · ref_sum once the ring is full.)
+        while (i < end) {
+          const std::uint32_t rest = end - i;
+          std::uint32_t chunk = std::min(rest, kChunkPx);
+          bool none = false;
+          if (!whole_tried && rest > kChunkPx &&
+              noneDarker(luma + i, rest, ring, ref_px, ratio_q8)) {
+            none = true;
+            chunk = rest;
+          } else if (chunk >= kMinChunkPx) {
+            none = noneDarker(luma + i, chunk, ring, ref_px, ratio_q8);
+          }
+          whole_tried = true;
+          if (none) {
+            pushLast(ring, oldest, ref_sum, ref_px, luma + i, chunk);
+            i += chunk;
+            continue;
+          }
+          int sum = ref_sum, old = oldest, below = ratio_q8 * ref_sum;
+          const std::uint32_t stop = i + chunk;
+          for (; i < stop; ++i) {
+            const int y = luma[i];
+            if (y * y_scale < below) break;
+            below = ratio_q8 * replaceOldest(ring, old, sum, ref_px, y);
+          }
+          ref_sum = sum;
+          oldest = old;
+          if (i < stop) break;  // luma[i] is darker
         }
-        ref_sum = sum;
-        oldest = old;
-        darker_below = below;
+        darker_below = ratio_q8 * ref_sum;
         gap = 0;
         if (i == end) break;
       }

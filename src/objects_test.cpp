@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "vsonar/angles.hpp"
 
@@ -606,14 +607,14 @@ TEST(NearGround, WithoutFloorAfterItOrTooShortItIsStillAnObstacle) {
     EXPECT_TRUE(b.detect(kObstacleType).at_near_edge);
   }
   {
-    Bands b(5.0, groundConfig());  // 10 cm of it on the ground: tape or a low thing
-    b.paint(0.0, near_m + 0.1, kUnknown);
+    Bands b(5.0, groundConfig());  // 7 cm of it on the ground: tape or a low thing
+    b.paint(0.0, near_m + 0.07, kUnknown);
     EXPECT_TRUE(b.detect(kObstacleType).at_near_edge);
   }
-  {
-    Bands b(5.0, groundConfig());  // 25 cm: ground
-    b.paint(0.0, near_m + 0.25, kUnknown);
-    EXPECT_FALSE(b.detect(kObstacleType).valid);
+  for (double m : {0.13, 0.25}) {  // ground: longer than near_ground_m (0.1 m)
+    Bands b(5.0, groundConfig());
+    b.paint(0.0, near_m + m, kUnknown);
+    EXPECT_FALSE(b.detect(kObstacleType).valid) << m;
   }
 }
 
@@ -857,6 +858,72 @@ TEST(Darker, AFlatShadowAndSlightlyDarkerFloorAreFloor) {
       b.shade(r, r + 0.05, static_cast<std::uint8_t>(150 - 90 * (r - 0.5) / 4.0));
     }
     EXPECT_FALSE(b.imageFrame().at(0, kObstacleType).valid);
+  }
+}
+
+TEST(Darker, TheReferenceIsTheFloorRightBeforeTheSetHoweverLongTheFloorBefore) {
+  // Floor of 100 from the near edge to 1.2 m (dozens of pixels), of 150 on to
+  // 1.6 m, then 85 that rises. 85 is darker than 0.6 x 150 = 90 but not than
+  // 0.6 x 100 = 60: the set is found only if the reference, after the long walk
+  // (taken in chunks where no pixel can be darker), is the last 8 floor pixels.
+  Bands probe(5.0, darkerConfig());
+  ASSERT_GE(probe.row(0.5) - probe.row(1.2), 40.0) << "a long floor before";
+  ASSERT_GE(probe.row(1.2) - probe.row(1.6), 9.0) << "8 pixels of 150 at least";
+  {
+    Bands b(5.0, darkerConfig());
+    b.shade(0.0, 1.2, 100).shade(1.2, 1.6, 150).shade(1.6, 1e9, 85);
+    const Detection d = b.imageFrame().at(0, kObstacleType);
+    ASSERT_TRUE(d.valid);
+    EXPECT_NEAR(d.range_m, 1.6, kRowTol);
+  }
+  {  // without the brighter floor just before it, 85 is floor of a shade the rule follows
+    Bands b(5.0, darkerConfig());
+    b.shade(0.0, 1.6, 100).shade(1.6, 1e9, 85);
+    EXPECT_FALSE(b.imageFrame().at(0, kObstacleType).valid);
+  }
+  {  // 3 rows of 150 only: the reference is 5 of 100 and 3 of 150 (mean 119, x 0.6 = 71)
+    Bands b(5.0, darkerConfig());
+    b.shade(0.0, 1.6, 100).shade(1.6, 1e9, 85);
+    const int v = static_cast<int>(std::floor(b.row(1.6)));
+    for (int i = 1; i <= 3; ++i) b.shadeRow(v + i, 150);
+    EXPECT_FALSE(b.imageFrame().at(0, kObstacleType).valid);
+  }
+}
+
+// The reference, exactly, on random floor: rows of random shades of 100-160
+// (none can be darker than 0.6 x another), then from a row on a shade one
+// level below or at the threshold of the 8 floor pixels before it
+// (y * 8 * 256 < 154 * their sum). Just below, the set begins at that row; at
+// the threshold, it is floor, the reference sinks towards it, and nothing is
+// found. Another window than the last 8 pixels would (but for equal sums) move
+// the threshold. Every length of floor, so that the dark row falls at every
+// place of the walk's chunks.
+TEST(Darker, TheReferenceIsExactlyTheLastEightFloorPixelsOnRandomFloor) {
+  std::mt19937 rng(20261221);
+  std::uniform_int_distribution<int> shade(100, 160);
+  Bands probe(5.0, darkerConfig());
+  const int bottom = 239;  // the scan line straight ahead starts at the image's last row
+  ASSERT_NEAR(probe.row(probe.imageFrame().ray(0).visible_start_m), bottom + 0.5, 1.0);
+  // Nearer than 2.6 m: a set from there to the end of the view (5 m) rises
+  // (2.4 m >= 0.8 x 2.6 m), and it lies within darker_max_range_m (3 m).
+  const int last_row = static_cast<int>(std::ceil(probe.row(2.6)));
+  ASSERT_GT(bottom - last_row, 100);
+  for (int floor_rows = 20; floor_rows <= bottom - last_row; ++floor_rows) {
+    std::vector<int> y(static_cast<std::size_t>(floor_rows));
+    for (int& v : y) v = shade(rng);
+    int sum = 0;
+    for (int i = floor_rows - 8; i < floor_rows; ++i) sum += y[static_cast<std::size_t>(i)];
+    const int threshold = (154 * sum + 2047) / 2048;  // the least shade that is not darker
+    for (const bool darker : {true, false}) {
+      Bands b(5.0, darkerConfig());
+      for (int i = 0; i < floor_rows; ++i)
+        b.shadeRow(bottom - i, static_cast<std::uint8_t>(y[static_cast<std::size_t>(i)]));
+      const int dark = darker ? threshold - 1 : threshold;
+      for (int v = bottom - floor_rows; v >= 0; --v) b.shadeRow(v, static_cast<std::uint8_t>(dark));
+      const Detection d = b.imageFrame().at(0, kObstacleType);
+      ASSERT_EQ(d.valid, darker) << floor_rows << " rows, shade " << dark;
+      if (darker) EXPECT_EQ(d.first_pixel, static_cast<std::uint32_t>(floor_rows)) << floor_rows;
+    }
   }
 }
 

@@ -101,7 +101,7 @@ struct ObjectOptions {
   // show floor beyond it; the model's memory of that object, seen while the
   // robot came closer, is what stays (algorithm.md §5).
   std::vector<std::string> near_ground_classes;
-  double near_ground_m = 0.15;
+  double near_ground_m = 0.1;
   int near_ground_floor_px = 3;
   // ... and only when at least this share of the rays in view shows it.
   double near_ground_share = 0.5;

@@ -822,10 +822,6 @@ Status runLengthEncodeLabels(const ScanGeometry& geometry, const std::uint8_t* l
   return okStatus();
 }
 
-namespace {
-
-}  // namespace
-
 Status classifyScanLines(const ScanGeometry& geometry, const ColorTable& table,
                          const ImageView& image, ScanRuns& out, bool prefetch, bool keep_luma,
                          bool keep_boxes) {

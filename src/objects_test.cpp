@@ -922,7 +922,9 @@ TEST(Darker, TheReferenceIsExactlyTheLastEightFloorPixelsOnRandomFloor) {
       for (int v = bottom - floor_rows; v >= 0; --v) b.shadeRow(v, static_cast<std::uint8_t>(dark));
       const Detection d = b.imageFrame().at(0, kObstacleType);
       ASSERT_EQ(d.valid, darker) << floor_rows << " rows, shade " << dark;
-      if (darker) EXPECT_EQ(d.first_pixel, static_cast<std::uint32_t>(floor_rows)) << floor_rows;
+      if (darker) {
+        EXPECT_EQ(d.first_pixel, static_cast<std::uint32_t>(floor_rows)) << floor_rows;
+      }
     }
   }
 }

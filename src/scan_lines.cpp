@@ -109,6 +109,14 @@ double ScanGeometry::groundRange(const ScanRay& ray, double u, double v) const {
     const double len2 = du * du + dv * dv;
     if (len2 > 0.0) {
       const double t = ((u - ray.u_near) * du + (v - ray.v_near) * dv) / len2;
+      if (ray.has_dirs) {
+        // PlacedCamera::pixelToGround along the segment, its direction linear in t.
+        const Eigen::Vector3d d = ray.dir_near + t * ray.dir_step;
+        if (!(d.z() < -1e-12 * d.norm())) return ray.far_m;  // at or above the horizon
+        const Eigen::Vector3d o = camera_.robotTOptical().translation();
+        const double s = -o.z() / d.z();
+        return (o.x() + s * d.x()) * ray.cos + (o.y() + s * d.y()) * ray.sin;
+      }
       u = ray.u_near + t * du;
       v = ray.v_near + t * dv;
     }
@@ -315,6 +323,14 @@ bool tracePinhole(const PlacedCamera& camera, const PinholeSetup& setup, double 
   ray.v_near = p0->y();
   ray.u_far = p1->x();
   ray.v_far = p1->y();
+  // A pinhole's ray through a pixel, (xd, yd, 1), is linear in the pixel.
+  const std::optional<Eigen::Vector3d> r0 = camera.model().pixelToRay(*p0);
+  const std::optional<Eigen::Vector3d> r1 = camera.model().pixelToRay(*p1);
+  ray.has_dirs = r0.has_value() && r1.has_value();
+  if (ray.has_dirs) {
+    ray.dir_near = camera.robotTOptical().linear() * *r0;
+    ray.dir_step = camera.robotTOptical().linear() * (*r1 - *r0);
+  }
   rasterise({p0->x(), p0->y()}, {p1->x(), p1->y()}, w, h, out.pixels, out.used, out.capacity,
             out.layout, out.start, out.prefetch);
   return true;
@@ -404,6 +420,21 @@ void trimBodyMask(const BodyMask& mask, std::vector<ScanPixel>& pixels, std::siz
   used = start + (last - first);
 }
 
+// Whether the s pixels either side across the line (along u when across_u,
+// else along v) lie in the image for each of the ray's n pixels. Those of a
+// straight line (`straight`: one rasterised segment, or part of it) are
+// monotone in u and in v, so its ends bound them.
+bool acrossInside(const ScanPixel* px, std::size_t n, bool across_u, int s, int w, int h,
+                  bool straight) {
+  const int hi = (across_u ? w : h) - 1 - s;
+  const auto inside = [&](const ScanPixel& p) {
+    const int c = across_u ? p.u : p.v;
+    return c >= s && c <= hi;
+  };
+  if (straight) return inside(px[0]) && inside(px[n - 1]);
+  return std::all_of(px, px + n, inside);
+}
+
 }  // namespace
 
 Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& options,
@@ -453,6 +484,7 @@ Status computeScanGeometry(const PlacedCamera& camera, const ScanOptions& option
     const bool steep = std::abs(p1.v - p0.v) >= std::abs(p1.u - p0.u);
     ray.across_u = steep ? 1 : 0;
     ray.across_v = steep ? 0 : 1;
+    ray.across_inside = acrossInside(&p0, ray.num_pixels, steep, options.smooth_px, w, h, pinhole);
     const bool masked = !mask.empty();
     ray.near_m = exact_near >= 0 && !masked ? exact_near : out.rangeAt(ray, 0);
     ray.far_m = exact_far >= 0 && !masked ? exact_far : out.rangeAt(ray, ray.num_pixels - 1);
@@ -645,7 +677,8 @@ inline void encodeRay(const ScanPixel* px, std::uint32_t n, ClassOf classOf, std
 // smoothedBox clamps). Across a steep line (kAcrossU), left and right of pixel
 // u: pairs u - 1, u, u + 1 share chroma two to one; across a flat one, above
 // and below: three rows of the same pair.
-template <PixelFormat kFormat, bool kAcrossU>
+// kChecked false: the ray's across_inside says the test cannot fail.
+template <PixelFormat kFormat, bool kAcrossU, bool kChecked>
 inline bool packedMean3(const std::uint8_t* data, const ImageLayout& l, const ScanPixel& p,
                         std::uint8_t& luma, std::uint16_t& box) {
   // Byte offsets of Y0, U, V in a pair; Y1 = Y0 + 2.
@@ -656,7 +689,9 @@ inline bool packedMean3(const std::uint8_t* data, const ImageLayout& l, const Sc
   std::uint32_t sy, su, sv;
   if constexpr (kAcrossU) {
     // 1 <= u <= width - 2, in one comparison.
-    if (static_cast<unsigned>(p.u) - 1u >= static_cast<unsigned>(l.width - 2)) return false;
+    if (kChecked && static_cast<unsigned>(p.u) - 1u >= static_cast<unsigned>(l.width - 2)) {
+      return false;
+    }
     // Even u: Y1 of the pair before, Y0 and Y1 of its own; odd u: Y0 and Y1
     // of its own, Y0 of the pair after. Without a branch (the parity of the
     // pixels along a line is not predictable): the other pair is 4 bytes
@@ -669,7 +704,9 @@ inline bool packedMean3(const std::uint8_t* data, const ImageLayout& l, const Sc
     su = 2u * a[kU] + other[kU];
     sv = 2u * a[kV] + other[kV];
   } else {
-    if (static_cast<unsigned>(p.v) - 1u >= static_cast<unsigned>(l.height - 2)) return false;
+    if (kChecked && static_cast<unsigned>(p.v) - 1u >= static_cast<unsigned>(l.height - 2)) {
+      return false;
+    }
     const std::uint8_t* b = a - l.stride_bytes;
     const std::uint8_t* c = a + l.stride_bytes;
     const int y = kY + ((p.u & 1) << 1);
@@ -738,17 +775,21 @@ void scanAll(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t*
         ahead(i, NoRows{});
         return classifyAt<kFormat>(lut, data, l, px[i], luma, box);
       });
-    } else if (kPacked && s == 1 && ray.across_u != 0) {
-      encode([&](std::uint32_t i, std::uint8_t& luma, std::uint16_t& box) {
-        ahead(i, NoRows{});
-        if (!packedMean3<kFormat, true>(data, l, px[i], luma, box)) box = mean(px[i], luma);
-        return lut[box];
-      });
     } else if (kPacked && s == 1) {
-      encode([&](std::uint32_t i, std::uint8_t& luma, std::uint16_t& box) {
-        ahead(i, Rows{});
-        if (!packedMean3<kFormat, false>(data, l, px[i], luma, box)) box = mean(px[i], luma);
-        return lut[box];
+      // Steep (left and right) or flat (above and below); checked at the
+      // image's border unless the ray lies inside it.
+      const auto packed = [&](auto across_u, auto checked) {
+        constexpr bool kAcrossU = decltype(across_u)::value, kChecked = decltype(checked)::value;
+        encode([&](std::uint32_t i, std::uint8_t& luma, std::uint16_t& box) {
+          ahead(i, std::integral_constant<bool, !kAcrossU>{});
+          if (!packedMean3<kFormat, kAcrossU, kChecked>(data, l, px[i], luma, box)) {
+            box = mean(px[i], luma);
+          }
+          return lut[box];
+        });
+      };
+      withFlag(ray.across_u != 0, [&](auto across_u) {
+        withFlag(!ray.across_inside, [&](auto checked) { packed(across_u, checked); });
       });
     } else if (ray.across_v != 0) {
       encode([&](std::uint32_t i, std::uint8_t& luma, std::uint16_t& box) {
@@ -767,6 +808,27 @@ void scanAll(const ScanGeometry& g, const std::uint8_t* lut, const std::uint8_t*
   }
 }
 
+// smoothedBox, by packedMean3 where that applies (packed 4:2:2, s = 1, one
+// step across, away from the border): PixelClasses' mean at a pixel off the
+// scan lines, the same as the scan's.
+template <PixelFormat kFormat>
+std::uint16_t anyMeanBox(const std::uint8_t* data, const ImageLayout& l, int s, int u, int v,
+                         int across_u, int across_v, std::uint8_t& luma) {
+  if constexpr (kFormat == PixelFormat::kYuyv || kFormat == PixelFormat::kUyvy) {
+    const bool steep = std::abs(across_u) == 1 && across_v == 0;
+    if (s == 1 && (steep || (across_u == 0 && std::abs(across_v) == 1))) {
+      const ScanPixel p{static_cast<std::uint32_t>(l.stride_bytes * v + (u & ~1) * 2),
+                        static_cast<std::uint16_t>(u), static_cast<std::uint16_t>(v)};
+      std::uint16_t box = 0;
+      if (steep ? packedMean3<kFormat, true, true>(data, l, p, luma, box)
+                : packedMean3<kFormat, false, true>(data, l, p, luma, box)) {
+        return box;
+      }
+    }
+  }
+  return smoothedBox<kFormat>(data, l, s, u, v, across_u, across_v, luma);
+}
+
 }  // namespace
 
 PixelClasses::PixelClasses(const ScanGeometry& geometry, const ColorTable& table,
@@ -775,9 +837,9 @@ PixelClasses::PixelClasses(const ScanGeometry& geometry, const ColorTable& table
       layout_(ImageLayout::of(image)),
       lut_(table.data()),
       smooth_px_(geometry.smoothPx()) {
-  // The format's smoothedBox, chosen once.
+  // The format's mean, chosen once.
   withFormat(layout_.format,
-             [&](auto format) { mean_box_ = &smoothedBox<decltype(format)::value>; });
+             [&](auto format) { mean_box_ = &anyMeanBox<decltype(format)::value>; });
 }
 
 std::uint8_t PixelClasses::classOf(int u, int v, int across_u, int across_v) const {

@@ -130,6 +130,86 @@ TEST(ScanGeometry, FisheyeScansWideButNeverBehindTheCamera) {
   }
 }
 
+// across_inside holds exactly when every pixel's smooth_px neighbours across
+// the line lie in the image: from the ends of a pinhole's straight line, from
+// every pixel of another camera's curve, after a body mask's trimming too.
+TEST(ScanGeometry, AcrossInsideSaysEveryNeighbourAcrossLiesInTheImage) {
+  CameraIntrinsics plumb = pinhole();
+  plumb.distortion = DistortionModel::kPlumbBob;
+  plumb.coefficients = {-0.3, 0.1, 0, 0, 0};
+  CameraIntrinsics fish = pinhole(800, 608, 60);
+  fish.fx = fish.fy = 230;
+  fish.distortion = DistortionModel::kEquidistant;
+  fish.coefficients = {0.01, -0.002, 0.0, 0.0};
+  const BodyMask bumper({{0, 239}, {319, 239}, {319, 200}, {0, 225}}, 320, 240);
+  int inside = 0, outside = 0;
+  for (const CameraIntrinsics& k : {pinhole(), plumb, fish}) {
+    const CameraModel m = CameraModel::create(k).value();
+    for (const int smooth : {1, 3}) {
+      for (const double roll : {0.0, 80.0}) {
+        for (const bool masked : {false, true}) {
+          if (masked && k.width != 320) continue;
+          ScanOptions o;
+          o.smooth_px = smooth;
+          o.angle_increment_deg = 2;
+          ScanGeometry g;
+          ASSERT_TRUE(
+              computeScanGeometry(
+                  PlacedCamera::create(m, pose(0.3, 35, 10, roll)).value(), o,
+                  ImageLayout::of({nullptr, k.width, k.height, k.width * 2, PixelFormat::kYuyv}),
+                  masked ? bumper : BodyMask{}, g)
+                  .ok());
+          for (const ScanRay& r : g.rays()) {
+            if (!r.in_view) continue;
+            bool all = true;
+            for (std::uint32_t i = 0; i < r.num_pixels; ++i) {
+              const ScanPixel& p = g.pixels(r)[i];
+              const int c = r.across_u != 0 ? p.u : p.v;
+              const int size = r.across_u != 0 ? k.width : k.height;
+              all = all && c >= smooth && c < size - smooth;
+            }
+            ASSERT_EQ(r.across_inside, all) << k.width << " smooth " << smooth << " roll " << roll;
+            (all ? inside : outside) += 1;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(inside, 50);
+  EXPECT_GT(outside, 20);
+}
+
+// A pinhole ray's ground ranges come from its direction, linear along its
+// image segment: the same as the camera's pixelToGround of the point on the
+// segment, up to rounding, horizon included.
+TEST(ScanGeometry, GroundRangesAlongTheSegmentAreTheCamerasOwn) {
+  const CameraModel m = CameraModel::create(pinhole()).value();
+  int compared = 0;
+  for (const Eigen::Isometry3d& p :
+       {pose(0.25, 30), pose(0.3, 12, 20, 3), pose(0.5, 8, -35, -10), pose(0.2, 40, 0, 80)}) {
+    ScanOptions o;
+    o.max_range_m = 50;
+    const ScanGeometry g = geometryFor(m, p, o);
+    const PlacedCamera& cam = g.camera();
+    for (const ScanRay& r : g.rays()) {
+      if (!r.in_view) continue;
+      ASSERT_TRUE(r.has_dirs);
+      const double du = r.u_far - r.u_near, dv = r.v_far - r.v_near;
+      for (std::uint32_t i = 1; i < r.num_pixels; i += 3) {
+        const ScanPixel &a = g.pixels(r)[i - 1], &b = g.pixels(r)[i];
+        const double u = 0.5 * (a.u + b.u), v = 0.5 * (a.v + b.v);
+        const double t = ((u - r.u_near) * du + (v - r.v_near) * dv) / (du * du + dv * dv);
+        const std::optional<Eigen::Vector3d> gp =
+            cam.pixelToGround({r.u_near + t * du, r.v_near + t * dv});
+        const double want = gp ? gp->x() * r.cos + gp->y() * r.sin : r.far_m;
+        ASSERT_NEAR(g.rangeBefore(r, i), want, 1e-9 * std::max(1.0, want)) << "pixel " << i;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 500);
+}
+
 // The closed form for pinhole cameras and the sampled polyline agree.
 TEST(ScanGeometry, ClosedFormEqualsTheGeneralPath) {
   CameraIntrinsics plain = pinhole();
@@ -488,6 +568,26 @@ TEST(ScanSmoothing, EveryFormatScansAsPixelClassesClassifies) {
                                         ImageLayout::of(view), BodyMask{}, g)
                         .ok());
         const PixelClasses pixels(g, table, view);
+        // Off the scan lines too (the walks across read there): anywhere in
+        // the image, the border included, in both directions across.
+        for (int q = 0; q < 2000; ++q) {
+          const int u = static_cast<int>(rng() % 320), v = static_cast<int>(rng() % 240);
+          const bool steep = q % 2 == 0;
+          int sy = 0, su = 0, sv = 0;
+          for (int t = -smooth; t <= smooth; ++t) {
+            const Yuv c = pixelAt(view, std::clamp(u + (steep ? t : 0), 0, 319),
+                                  std::clamp(v + (steep ? 0 : t), 0, 239));
+            sy += c.y, su += c.u, sv += c.v;
+          }
+          const int n = 2 * smooth + 1;
+          const auto mean = [n](int x) { return static_cast<std::uint8_t>((x + n / 2) / n); };
+          std::uint8_t luma = 0;
+          std::uint16_t box = 0;
+          ASSERT_EQ(pixels.classOf(u, v, steep ? 1 : 0, steep ? 0 : 1, luma, box),
+                    table.data()[ColorTable::index(mean(sy), mean(su), mean(sv))])
+              << "format " << static_cast<int>(view.format) << " at " << u << ", " << v;
+          ASSERT_EQ(luma, mean(sy));
+        }
         for (const bool prefetch : {true, false}) {
           ScanRuns runs;
           ASSERT_TRUE(classifyScanLines(g, table, view, runs, prefetch, true, true).ok());

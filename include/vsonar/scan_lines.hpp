@@ -84,10 +84,18 @@ struct ScanRay {
   // Pinhole cameras: the exact image segment of the visible part, near → far
   // (the pixels are its rounding); used to place boundaries with sub-pixel care.
   double u_near = 0.0, v_near = 0.0, u_far = 0.0, v_far = 0.0;
+  // And the robot-frame direction through its point near + t (far - near),
+  // dir_near + t dir_step: K⁻¹ is linear, so a ground range along the segment
+  // needs no call into the camera (`has_dirs` false: the camera is asked).
+  Eigen::Vector3d dir_near = Eigen::Vector3d::Zero(), dir_step = Eigen::Vector3d::Zero();
+  bool has_dirs = false;
   std::uint32_t first_pixel = 0;
   std::uint32_t num_pixels = 0;
   // One image step across the line (1, 0) or (0, 1): where smoothing looks.
   std::int8_t across_u = 1, across_v = 0;
+  // Every pixel's ScanOptions::smooth_px neighbours either side across the
+  // line lie in the image: smoothing needs no clamp on this ray.
+  bool across_inside = false;
 };
 
 // Pixels of the image that belong to the robot's body (from ScanOptions::body_mask).

@@ -181,7 +181,7 @@ TEST(ScanGeometry, AcrossInsideSaysEveryNeighbourAcrossLiesInTheImage) {
 
 // A pinhole ray's ground ranges come from its direction, linear along its
 // image segment: the same as the camera's pixelToGround of the point on the
-// segment, up to rounding, horizon included.
+// segment, up to rounding.
 TEST(ScanGeometry, GroundRangesAlongTheSegmentAreTheCamerasOwn) {
   const CameraModel m = CameraModel::create(pinhole()).value();
   int compared = 0;
@@ -570,8 +570,13 @@ TEST(ScanSmoothing, EveryFormatScansAsPixelClassesClassifies) {
         const PixelClasses pixels(g, table, view);
         // Off the scan lines too (the walks across read there): anywhere in
         // the image, the border included, in both directions across.
+        // The first 32 lie on the border and beside it (u 0, 1, 318, 319 and
+        // v 0, 1, 238, 239), the rest anywhere.
+        constexpr int kEdgeU[] = {0, 1, 318, 319}, kEdgeV[] = {0, 1, 238, 239};
         for (int q = 0; q < 2000; ++q) {
-          const int u = static_cast<int>(rng() % 320), v = static_cast<int>(rng() % 240);
+          int u = static_cast<int>(rng() % 320), v = static_cast<int>(rng() % 240);
+          if (q < 16) u = kEdgeU[q % 4];
+          if (q >= 16 && q < 32) v = kEdgeV[q % 4];
           const bool steep = q % 2 == 0;
           int sy = 0, su = 0, sv = 0;
           for (int t = -smooth; t <= smooth; ++t) {
@@ -583,9 +588,11 @@ TEST(ScanSmoothing, EveryFormatScansAsPixelClassesClassifies) {
           const auto mean = [n](int x) { return static_cast<std::uint8_t>((x + n / 2) / n); };
           std::uint8_t luma = 0;
           std::uint16_t box = 0;
+          const std::uint16_t want = ColorTable::index(mean(sy), mean(su), mean(sv));
           ASSERT_EQ(pixels.classOf(u, v, steep ? 1 : 0, steep ? 0 : 1, luma, box),
-                    table.data()[ColorTable::index(mean(sy), mean(su), mean(sv))])
+                    table.data()[want])
               << "format " << static_cast<int>(view.format) << " at " << u << ", " << v;
+          ASSERT_EQ(box, want);
           ASSERT_EQ(luma, mean(sy));
         }
         for (const bool prefetch : {true, false}) {

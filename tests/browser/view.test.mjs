@@ -66,7 +66,7 @@ const drawnPixels = (page) =>
     return n;
   });
 
-const kFrames = 120;  // of the recording's 251: 4.8 s at 25 fps
+const kFrames = 200;  // of the recording's 251: 8 s at 25 fps
 
 async function testRun(browser) {
   const R = `${src}/examples/recording`;
@@ -91,17 +91,20 @@ async function testRun(browser) {
   });
   await page.goto(url);
   await waitForText(page, "#source", /vsonar run/);
-  // Frames arrive, the picture and the model follow.
+  // Frames arrive. Pause at once: the stream plays at the camera's pace from
+  // the start, and on a busy machine (CI, a fresh browser profile) the checks
+  // of the picture and the model below took longer than the whole stream.
   await page.waitForFunction(() => Number(document.body.dataset.events) >= 10, null, { timeout: 30000 });
-  await page.waitForFunction(() => Number(document.body.dataset.modelPoints) > 0, null, { timeout: 10000 });
-  await page.waitForFunction(() => document.getElementById("camera").naturalWidth === 704, null, { timeout: 10000 });
-  assert.ok((await drawnPixels(page)) > 2000, "the model canvas is drawn");
-  await waitForText(page, "#health", /rays in view/);
   // Pause: the loop holds (a frame in flight may still come). Counted on the
   // server's latest frame: on a busy machine the page may still be drawing
   // frames the loop published before the pause.
   await page.click("#pause");
-  await page.waitForFunction(() => document.getElementById("status").textContent === "paused", null, { timeout: 5000 });
+  await page.waitForFunction(() => document.getElementById("status").textContent === "paused", null, { timeout: 10000 });
+  // The picture and the model follow, those of the last frames while paused.
+  await page.waitForFunction(() => Number(document.body.dataset.modelPoints) > 0, null, { timeout: 10000 });
+  await page.waitForFunction(() => document.getElementById("camera").naturalWidth === 704, null, { timeout: 10000 });
+  assert.ok((await drawnPixels(page)) > 2000, "the model canvas is drawn");
+  await waitForText(page, "#health", /rays in view/);
   const held = await serverFrame(url);
   await page.waitForTimeout(1000);
   const still = await serverFrame(url);
@@ -167,7 +170,7 @@ async function testRun(browser) {
 }
 
 async function testSim(browser) {
-  const sim = startServing(["sim", "--seconds", "4", "--seed", "2", "--video", "0", "-o", `${out}/sim`,
+  const sim = startServing(["sim", "--seconds", "6", "--seed", "2", "--video", "0", "-o", `${out}/sim`,
     "--serve", "127.0.0.1:0"]);
   const url = await sim.url;
   log("sim serves", url);

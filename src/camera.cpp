@@ -287,7 +287,10 @@ std::optional<Eigen::Vector3d> PlacedCamera::pixelToGround(const Eigen::Vector2d
   if (model_ == nullptr) return std::nullopt;
   const std::optional<Eigen::Vector3d> ray = model_->pixelToRay(uv);
   if (!ray) return std::nullopt;
-  const Eigen::Vector3d d = robot_T_optical_.linear() * *ray;
+  return groundAlong(robot_T_optical_.linear() * *ray);
+}
+
+std::optional<Eigen::Vector3d> PlacedCamera::groundAlong(const Eigen::Vector3d& d) const {
   const Eigen::Vector3d o = robot_T_optical_.translation();
   if (!(d.z() < -1e-12 * d.norm())) return std::nullopt;  // at or above the horizon
   const double t = -o.z() / d.z();

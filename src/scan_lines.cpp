@@ -111,11 +111,9 @@ double ScanGeometry::groundRange(const ScanRay& ray, double u, double v) const {
       const double t = ((u - ray.u_near) * du + (v - ray.v_near) * dv) / len2;
       if (ray.has_dirs) {
         // PlacedCamera::pixelToGround along the segment, its direction linear in t.
-        const Eigen::Vector3d d = ray.dir_near + t * ray.dir_step;
-        if (!(d.z() < -1e-12 * d.norm())) return ray.far_m;  // at or above the horizon
-        const Eigen::Vector3d o = camera_.robotTOptical().translation();
-        const double s = -o.z() / d.z();
-        return (o.x() + s * d.x()) * ray.cos + (o.y() + s * d.y()) * ray.sin;
+        const std::optional<Eigen::Vector3d> g =
+            camera_.groundAlong(ray.dir_near + t * ray.dir_step);
+        return g ? g->x() * ray.cos + g->y() * ray.sin : ray.far_m;
       }
       u = ray.u_near + t * du;
       v = ray.v_near + t * dv;

@@ -112,6 +112,9 @@ class PlacedCamera {
   // The floor point (z = 0, robot frame) seen at pixel `uv`, or nullopt at or
   // above the horizon.
   std::optional<Eigen::Vector3d> pixelToGround(const Eigen::Vector2d& uv) const;
+  // The floor point reached from the camera along robot-frame direction `d`
+  // (any length), or nullopt at or above the horizon: pixelToGround's second half.
+  std::optional<Eigen::Vector3d> groundAlong(const Eigen::Vector3d& d) const;
   // The pixel where the robot-frame point `p` appears, or nullopt when it is
   // behind the camera or outside the model's field of view.
   std::optional<Eigen::Vector2d> pointToPixel(const Eigen::Vector3d& p) const;
